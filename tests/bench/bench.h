@@ -1,0 +1,33 @@
+// p2m-bench: one executable, a subcommand per benchmark, each printing one JSON line.
+// A benchmark file registers itself with P2M_BENCH(name, usage, function).
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace p2m::bench {
+
+using BenchFn = int (*)(const std::vector<std::string>& args);  // returns the exit code
+
+struct BenchEntry {
+  const char* name;
+  const char* usage;
+  BenchFn fn;
+};
+std::vector<BenchEntry>& bench_table();
+
+struct BenchRegistrar {
+  BenchRegistrar(const char* name, const char* usage, BenchFn fn) { bench_table().push_back({name, usage, fn}); }
+};
+
+inline double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace p2m::bench
+
+#define P2M_BENCH_CAT2(a, b) a##b
+#define P2M_BENCH_CAT(a, b) P2M_BENCH_CAT2(a, b)
+#define P2M_BENCH(name, usage, fn) \
+  static ::p2m::bench::BenchRegistrar P2M_BENCH_CAT(p2m_bench_registrar_, __LINE__)(name, usage, fn)

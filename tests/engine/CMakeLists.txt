@@ -1,0 +1,2 @@
+file(GLOB P2M_ENGINE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+p2m_add_unit_tests(p2m_engine_tests SOURCES ${P2M_ENGINE_TEST_SOURCES} LIBS p2m_engine)
