@@ -1,0 +1,25 @@
+// Loading any supported file by extension (.bvh, .gltf, .glb) and saving clips (.bvh).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/clip.h"
+#include "engine/status.h"
+
+namespace p2m::engine {
+
+struct LoadOptions {
+  double gltf_sample_fps = 30.0;     // glTF animations are resampled at this rate
+  std::string gltf_animation;        // empty: the first animation (or the rest pose if none)
+};
+
+// One clip: a BVH file, or one glTF animation (the rest pose when the file has none).
+Result<Clip> load_clip(const std::string& path, const LoadOptions& options = {});
+// Every pose a file offers as unordered poses: all BVH frames, or every glTF animation plus
+// the rest pose, each as a separate clip on the same skeleton.
+Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadOptions& options = {});
+// Writes a clip as BVH through a temporary file renamed into place.
+Status save_clip(const std::string& path, const Clip& clip);
+
+}  // namespace p2m::engine
