@@ -1,0 +1,9 @@
+# End-to-end tests of the p2m executable, written in Python so they share no code with it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli:inspect_matches_independent_fk
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_inspect.py $<TARGET_FILE:p2m>
+                 ${P2M_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR}/samples)
+add_test(NAME cli:contract_and_bad_input
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py $<TARGET_FILE:p2m>
+                 ${P2M_TEST_DATA_DIR} ${P2M_SHARED_DATA_DIR})
+set_tests_properties(cli:inspect_matches_independent_fk cli:contract_and_bad_input PROPERTIES LABELS cli TIMEOUT 600)

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""The CLI contract (DESIGN.md): help and version, options before or after files, and for every
+bad input one line on stderr, a non-zero exit and no output file left behind."""
+import os, pathlib, subprocess, sys, tempfile
+
+p2m, fixtures, shared = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
+failures, passed = [], 0
+
+
+def run(*args):
+    return subprocess.run([p2m, *map(str, args)], capture_output=True, text=True, timeout=120)
+
+
+def check(name, cond, detail=''):
+    global passed
+    if cond:
+        passed += 1
+    else:
+        failures.append(f'{name}: {detail}')
+        print(f'FAIL {name}: {detail}')
+
+
+def expect_error(name, args, substring='', out=None):
+    r = run(*args)
+    lines = r.stderr.strip().splitlines()
+    check(name + ' exits non-zero', r.returncode != 0, f'exit {r.returncode}')
+    check(name + ' prints one stderr line', len(lines) == 1 and lines[0].startswith('p2m: '), repr(r.stderr))
+    if substring:
+        check(name + ' names the problem', substring in r.stderr, f'{substring!r} not in {r.stderr!r}')
+    if out is not None:
+        check(name + ' leaves no output', not pathlib.Path(out).exists(), f'{out} exists')
+
+
+tmp = pathlib.Path(tempfile.mkdtemp())
+dog = shared / 'dog' / 'D1_010_KAN01_002.bvh'
+
+r = run('--help')
+check('--help', r.returncode == 0 and 'inspect' in r.stdout and 'convert' in r.stdout, r.stdout)
+r = run('--version')
+check('--version', r.returncode == 0 and r.stdout.startswith('p2m '), r.stdout)
+for cmd in ('inspect', 'convert'):
+    r = run(cmd, '--help')
+    check(cmd + ' --help', r.returncode == 0 and r.stdout.startswith('usage: p2m ' + cmd), r.stdout)
+
+a, b = run('inspect', '--json', dog), run('inspect', dog, '--json')
+check('options before or after the file', a.returncode == 0 and a.stdout == b.stdout, a.stderr + b.stderr)
+
+expect_error('unknown command', ['frobnicate'], 'unknown command')
+expect_error('unknown option', ['inspect', dog, '--bogus'], '--bogus')
+expect_error('missing file', ['inspect', tmp / 'nope.bvh'], 'nope.bvh')
+expect_error('wrong extension', ['inspect', tmp / 'x.txt'], 'x.txt')
+expect_error('positions out of range', ['inspect', dog, '--positions', '100000'], 'frame')
+expect_error('bad positions value', ['inspect', dog, '--positions', 'abc'], '--positions')
+expect_error('convert needs two files', ['convert', dog], 'convert')
+expect_error('convert to an unsupported type', ['convert', dog, tmp / 'out.xyz'], 'out.xyz', tmp / 'out.xyz')
+
+bad = sorted(fixtures.glob('bvh/bad_*.bvh')) + sorted(fixtures.glob('gltf/bad_*.gl*'))
+check('bad fixtures exist', len(bad) >= 10, f'{len(bad)} found')
+for f in bad:
+    out = tmp / (f.stem + '.bvh')
+    expect_error('inspect ' + f.name, ['inspect', f], f.name)
+    expect_error('convert ' + f.name, ['convert', f, out], f.name, out)
+
+out = tmp / 'dog.bvh'
+r = run('convert', dog, out)
+check('convert writes a file', r.returncode == 0 and out.exists(), r.stderr)
+r = run('convert', shared / 'gltf' / 'Fox.glb', tmp / 'fox.bvh', '--animation', 'Walk')
+check('glTF to BVH', r.returncode == 0 and (tmp / 'fox.bvh').exists(), r.stderr)
+expect_error('missing glTF animation', ['convert', shared / 'gltf' / 'Fox.glb', tmp / 'f2.bvh', '--animation', 'Fly'],
+             'Fly', tmp / 'f2.bvh')
+leftovers = [p.name for p in tmp.iterdir() if p.name not in ('dog.bvh', 'fox.bvh')]
+check('no temporary files left', not leftovers, str(leftovers))
+
+print(f'{passed} passed, {len(failures)} failed')
+sys.exit(1 if failures else 0)
