@@ -1,0 +1,579 @@
+// BVH reader: a token lexer for the HIERARCHY section (braces may share lines, keywords in any
+// case) and a line-oriented, allocation-free number scanner for the MOTION rows.
+#include "engine/bvh_reader.h"
+
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+namespace p2m::engine {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+bool is_control(unsigned char c) { return (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v') || c == 0x7f; }
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const auto ca = static_cast<unsigned char>(a[i]), cb = static_cast<unsigned char>(b[i]);
+    if (std::tolower(ca) != std::tolower(cb)) return false;
+  }
+  return true;
+}
+
+// A token as it appears in a message: quoted, printable, short.
+std::string quote(std::string_view s) {
+  constexpr size_t kMax = 40;
+  std::string out = "'";
+  for (size_t i = 0; i < s.size() && i < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
+  }
+  if (s.size() > kMax) out += "...";
+  return out + "'";
+}
+
+// Parses a whole token as a double. Returns false with `why` set when it is not a finite number.
+bool parse_double(std::string_view tok, double* out, std::string* why) {
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  if (b != e && *b == '+') ++b;  // from_chars rejects a leading '+', which some exporters write
+  const auto r = std::from_chars(b, e, *out);
+  if (r.ec == std::errc::result_out_of_range && r.ptr == e) {
+    // Overflow is an error; underflow is a tiny number. strtod tells them apart.
+    const std::string copy(b, e);
+    *out = std::strtod(copy.c_str(), nullptr);
+  } else if (r.ec != std::errc() || r.ptr != e) {
+    *why = "not a number";
+    return false;
+  }
+  if (!std::isfinite(*out)) {
+    *why = "not finite";
+    return false;
+  }
+  return true;
+}
+
+struct Token {
+  std::string_view text;  // empty at end of input
+  int line = 0;
+  bool eof() const { return text.empty(); }
+};
+
+struct ParseError {
+  int line = 0;
+  std::string what, expected, found;
+};
+
+// The HIERARCHY lexer. Braces are tokens of their own even when glued to a word.
+class Lexer {
+ public:
+  Lexer(const char* begin, const char* end) : p_(begin), end_(end) {}
+
+  // Returns false on a control byte (binary data), leaving `bad_line` and `bad_byte` set.
+  bool next(Token* t) {
+    while (p_ < end_ && (is_space(*p_) || *p_ == '\n')) {
+      if (*p_ == '\n') ++line_;
+      ++p_;
+    }
+    t->line = line_;
+    if (p_ == end_) {
+      t->text = {};
+      return true;
+    }
+    const char* start = p_;
+    if (*p_ == '{' || *p_ == '}') {
+      ++p_;
+    } else {
+      while (p_ < end_ && !is_space(*p_) && *p_ != '\n' && *p_ != '{' && *p_ != '}') {
+        if (is_control(static_cast<unsigned char>(*p_))) return binary(*p_);
+        ++p_;
+      }
+    }
+    t->text = std::string_view(start, static_cast<size_t>(p_ - start));
+    return true;
+  }
+
+  // The rest of the current line, trimmed; a trailing '{' is split off into `brace`.
+  bool rest_of_line(std::string_view* out, bool* brace) {
+    const char* start = p_;
+    while (p_ < end_ && *p_ != '\n') {
+      if (is_control(static_cast<unsigned char>(*p_))) return binary(*p_);
+      ++p_;
+    }
+    const char* e = p_;
+    while (start < e && is_space(*start)) ++start;
+    while (e > start && is_space(e[-1])) --e;
+    *brace = e > start && e[-1] == '{';
+    if (*brace) {
+      --e;
+      while (e > start && is_space(e[-1])) --e;
+    }
+    *out = std::string_view(start, static_cast<size_t>(e - start));
+    return true;
+  }
+
+  // Moves to the start of the next line; returns false when the current line holds more.
+  bool finish_line() {
+    while (p_ < end_ && *p_ != '\n') {
+      if (!is_space(*p_)) return false;
+      ++p_;
+    }
+    if (p_ < end_) {
+      ++p_;
+      ++line_;
+    }
+    return true;
+  }
+
+  const char* pos() const { return p_; }
+  int line() const { return line_; }
+  int bad_line = 0;
+  unsigned char bad_byte = 0;
+
+ private:
+  bool binary(char c) {
+    bad_line = line_;
+    bad_byte = static_cast<unsigned char>(c);
+    return false;
+  }
+  const char* p_;
+  const char* end_;
+  int line_ = 1;
+};
+
+// Everything the hierarchy tells about one joint beyond the SkeletonDesc.
+struct JointInfo {
+  int line = 0;
+  int first_value = 0;  // index of its first channel in a frame row
+};
+
+class BvhParser {
+ public:
+  BvhParser(std::string_view text, const BvhReadOptions& o)
+      : text_(text), opt_(o), lex_(text.data(), text.data() + text.size()) {}
+
+  bool parse_hierarchy();
+  bool parse_motion();
+  ParseError err;
+  SkeletonDesc sk;
+  std::vector<JointInfo> info;
+  MotionDesc motion;
+  std::vector<std::string> warnings;
+
+ private:
+  bool fail(int line, std::string what, std::string expected = {}, std::string found = {}) {
+    err = {line, std::move(what), std::move(expected), std::move(found)};
+    return false;
+  }
+  bool fail_binary() {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02x", lex_.bad_byte);
+    return fail(lex_.bad_line, "binary data in a BVH file", "text", std::string("byte ") + hex);
+  }
+  bool next(Token* t) { return lex_.next(t) || fail_binary(); }
+  bool add_joint(std::string_view name, int parent, bool end_site, int line);
+  bool read_offset(int joint);
+  bool read_channels(int joint, int line);
+  bool read_header_line(std::string_view line, int line_no, long long* frames, double* frame_time);
+  bool decode_row(const double* values, int frame);
+  std::string joint_label(int j) const {
+    return sk.end_site[j] ? "End Site of '" + sk.names[sk.parents[j]] + "'" : "joint '" + sk.names[j] + "'";
+  }
+
+  std::string_view text_;
+  BvhReadOptions opt_;
+  Lexer lex_;
+  std::unordered_map<std::string_view, int> name_lines_;
+  int value_count_ = 0;
+  std::vector<std::string> end_site_names_;
+};
+
+bool BvhParser::add_joint(std::string_view name, int parent, bool end_site, int line) {
+  if (static_cast<int>(sk.names.size()) >= opt_.max_joints)
+    return fail(line, "too many joints", "at most " + std::to_string(opt_.max_joints), "more");
+  if (!end_site) {
+    if (name.empty()) return fail(line, "joint without a name", "a name after ROOT/JOINT", "end of line");
+    const auto [it, fresh] = name_lines_.emplace(name, line);
+    if (!fresh)
+      return fail(line, "duplicate joint name " + quote(name) + " (first at line " + std::to_string(it->second) + ")",
+                  "unique joint names", quote(name) + " twice");
+  }
+  sk.names.emplace_back(name);  // End Sites are named once the whole hierarchy is known
+  sk.parents.push_back(parent);
+  sk.rest_offsets.push_back({});
+  sk.channels.emplace_back();
+  sk.end_site.push_back(end_site);
+  info.push_back({line, value_count_});
+  return true;
+}
+
+bool BvhParser::read_offset(int joint) {
+  Vec3 v;
+  for (int k = 0; k < 3; ++k) {
+    Token t;
+    if (!next(&t)) return false;
+    std::string why;
+    if (t.eof() || !parse_double(t.text, &v[k], &why))
+      return fail(t.line, "bad OFFSET of " + joint_label(joint), "3 finite numbers",
+                  t.eof() ? "end of file" : quote(t.text));
+  }
+  sk.rest_offsets[joint] = v;
+  return true;
+}
+
+bool is_keyword(std::string_view t) {
+  for (const char* k : {"JOINT", "End", "OFFSET", "CHANNELS", "MOTION", "ROOT", "{", "}"})
+    if (iequals(t, k)) return true;
+  return false;
+}
+
+bool BvhParser::read_channels(int joint, int line) {
+  Token t;
+  if (!next(&t)) return false;
+  int count = -1;
+  const auto r = std::from_chars(t.text.data(), t.text.data() + t.text.size(), count);
+  if (t.eof() || r.ec != std::errc() || r.ptr != t.text.data() + t.text.size() || count < 0 || count > 6)
+    return fail(t.eof() ? line : t.line, "bad CHANNELS count of " + joint_label(joint), "a count from 0 to 6",
+                t.eof() ? "end of file" : quote(t.text));
+  auto& chans = sk.channels[joint];
+  for (int k = 0; k < count; ++k) {
+    if (!next(&t)) return false;
+    Channel c{};
+    if (t.eof() || is_keyword(t.text))
+      return fail(t.eof() ? line : t.line, "CHANNELS of " + joint_label(joint) + " lists fewer names than its count",
+                  std::to_string(count) + " channel names", std::to_string(k));
+    if (!channel_from_name(std::string(t.text), &c))
+      return fail(t.line, "bad channel name in " + joint_label(joint),
+                  "Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation", quote(t.text));
+    for (Channel seen : chans)
+      if (seen == c) return fail(t.line, "channel listed twice in " + joint_label(joint), "each channel once", quote(t.text));
+    chans.push_back(c);
+  }
+  value_count_ += count;
+  return true;
+}
+
+bool BvhParser::parse_hierarchy() {
+  Token t;
+  if (!next(&t)) return false;
+  if (t.eof()) return fail(t.line, "empty file", "HIERARCHY", "end of file");
+  if (!iequals(t.text, "HIERARCHY")) return fail(t.line, "not a BVH file", "HIERARCHY", quote(t.text));
+  if (!next(&t)) return false;
+  if (!iequals(t.text, "ROOT")) return fail(t.line, "missing ROOT", "ROOT", t.eof() ? "end of file" : quote(t.text));
+
+  struct Open {
+    int joint;
+    bool has_offset;
+    bool has_channels;
+  };
+  std::vector<Open> stack;
+  // Opens a joint whose keyword was just read: name (unless End Site), then '{'.
+  auto open = [&](bool end_site, int line) {
+    std::string_view name;
+    bool brace = false;
+    if (!end_site && !lex_.rest_of_line(&name, &brace)) return fail_binary();
+    const int parent = stack.empty() ? -1 : stack.back().joint;
+    if (!add_joint(name, parent, end_site, line)) return false;
+    const int j = static_cast<int>(sk.names.size()) - 1;
+    if (!brace) {
+      Token b;
+      if (!next(&b)) return false;
+      if (b.text != "{")
+        return fail(b.eof() ? line : b.line, "missing '{' after " + (end_site ? std::string("End Site") : quote(name)),
+                    "'{'", b.eof() ? "end of file" : quote(b.text));
+    }
+    stack.push_back({j, false, false});
+    return true;
+  };
+  if (!open(false, t.line)) return false;
+
+  while (!stack.empty()) {
+    if (!next(&t)) return false;
+    Open& top = stack.back();
+    const int j = top.joint;
+    if (t.eof() || iequals(t.text, "MOTION")) {
+      return fail(t.line, joint_label(j) + " opened at line " + std::to_string(info[j].line) + " is not closed", "'}'",
+                  t.eof() ? "end of file" : quote(t.text));
+    } else if (t.text == "}") {
+      if (!top.has_offset) return fail(t.line, joint_label(j) + " has no OFFSET", "OFFSET before '}'", "'}'");
+      stack.pop_back();
+    } else if (iequals(t.text, "OFFSET")) {
+      if (top.has_offset) return fail(t.line, joint_label(j) + " has a second OFFSET", "one OFFSET", "another");
+      top.has_offset = true;
+      if (!read_offset(j)) return false;
+    } else if (iequals(t.text, "CHANNELS")) {
+      if (sk.end_site[j]) return fail(t.line, "End Site with CHANNELS", "only an OFFSET in an End Site", "CHANNELS");
+      if (top.has_channels) return fail(t.line, joint_label(j) + " has a second CHANNELS", "one CHANNELS", "another");
+      top.has_channels = true;
+      if (!read_channels(j, t.line)) return false;
+    } else if (iequals(t.text, "JOINT") || iequals(t.text, "End")) {
+      const bool end_site = iequals(t.text, "End");
+      if (sk.end_site[j])
+        return fail(t.line, "End Site with a child", "only an OFFSET in an End Site", quote(t.text));
+      if (end_site) {
+        Token s;
+        if (!next(&s)) return false;
+        if (!iequals(s.text, "Site")) return fail(t.line, "'End' not followed by 'Site'", "End Site", quote(s.text));
+      }
+      if (!open(end_site, t.line)) return false;
+    } else if (iequals(t.text, "ROOT")) {
+      return fail(t.line, "ROOT inside " + joint_label(j), "JOINT", "ROOT");
+    } else {
+      Channel c;
+      if (top.has_channels && channel_from_name(std::string(t.text), &c))
+        return fail(t.line, "CHANNELS of " + joint_label(j) + " lists more names than its count",
+                    std::to_string(sk.channels[j].size()) + " channel names", "more");
+      return fail(t.line, "unexpected token in " + joint_label(j), "OFFSET, CHANNELS, JOINT, End Site or '}'",
+                  quote(t.text));
+    }
+  }
+
+  if (!next(&t)) return false;
+  if (t.eof()) return fail(t.line, "file ends after the hierarchy", "MOTION", "end of file");
+  if (iequals(t.text, "ROOT")) return fail(t.line, "a second ROOT", "one skeleton per file, then MOTION", "ROOT");
+  if (!iequals(t.text, "MOTION")) return fail(t.line, "unexpected token after the hierarchy", "MOTION", quote(t.text));
+  if (!lex_.finish_line()) return fail(t.line, "text after MOTION", "a line break", "more text");
+
+  // End Sites get "<parent>_End", numbered when that name is already taken.
+  std::unordered_set<std::string> taken(sk.names.begin(), sk.names.end());
+  for (size_t j = 0; j < sk.names.size(); ++j) {
+    if (!sk.end_site[j]) continue;
+    const std::string base = sk.names[sk.parents[j]] + "_End";
+    std::string name = base;
+    for (int k = 2; taken.count(name); ++k) name = base + std::to_string(k);
+    taken.insert(name);
+    sk.names[j] = name;
+  }
+  return true;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// "Frames: N" or "Frame Time: T", in any case and spacing ("Frame Time :", "FrameTime:").
+bool BvhParser::read_header_line(std::string_view line, int line_no, long long* frames, double* frame_time) {
+  size_t i = 0;
+  std::string label;
+  while (i < line.size() && (std::isalpha(static_cast<unsigned char>(line[i])) || is_space(line[i]))) {
+    if (!is_space(line[i])) label += static_cast<char>(std::tolower(static_cast<unsigned char>(line[i])));
+    ++i;
+  }
+  if (i < line.size() && line[i] == ':') ++i;
+  const std::string_view value = trim(line.substr(i));
+  if (label == "frames") {
+    if (*frames >= 0) return fail(line_no, "a second Frames line", "one Frames line", quote(line));
+    long long n = -1;
+    const auto r = std::from_chars(value.data(), value.data() + value.size(), n);
+    if (value.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size() || n < 0)
+      return fail(line_no, "bad Frames count", "a whole number >= 0", quote(value));
+    if (n > opt_.max_frames)
+      return fail(line_no, "too many frames", "at most " + std::to_string(opt_.max_frames), std::to_string(n));
+    *frames = n;
+    return true;
+  }
+  if (label == "frametime") {
+    if (*frame_time >= 0) return fail(line_no, "a second Frame Time line", "one Frame Time line", quote(line));
+    std::string why;
+    double t = 0;
+    if (!parse_double(value, &t, &why)) return fail(line_no, "bad Frame Time", "a finite number of seconds", quote(value));
+    if (!(t > 0)) return fail(line_no, "Frame Time is not positive", "a time > 0 s", quote(value));
+    *frame_time = t;
+    return true;
+  }
+  return fail(line_no, "bad MOTION header", *frames < 0 ? "'Frames: N'" : "'Frame Time: T'", quote(trim(line)));
+}
+
+bool BvhParser::decode_row(const double* values, int frame) {
+  const int n = static_cast<int>(sk.names.size());
+  Vec3* tr = motion.local_translations.data() + static_cast<size_t>(frame) * n;
+  Quat* rot = motion.local_rotations.data() + static_cast<size_t>(frame) * n;
+  for (int j = 0; j < n; ++j) {
+    Vec3 t = sk.rest_offsets[j];
+    const auto& chans = sk.channels[j];
+    const double* v = values + info[j].first_value;
+    std::array<double, 3> angles{};
+    std::array<int, 3> axes{};
+    int rotations = 0;
+    for (size_t k = 0; k < chans.size(); ++k) {
+      if (is_position(chans[k])) {
+        t[channel_axis(chans[k])] = v[k];
+      } else {
+        axes[rotations] = channel_axis(chans[k]);
+        angles[rotations++] = v[k];
+      }
+    }
+    tr[j] = t;
+    EulerOrder order;
+    if (rotations == 3 && euler_order_from_axes(axes, &order)) {
+      rot[j] = from_euler_deg(order, angles);
+    } else {
+      Quat q;
+      for (int k = 0; k < rotations; ++k) {
+        Vec3 axis;
+        axis[axes[k]] = 1;
+        q = q * axis_angle(axis, deg_to_rad(angles[k]));
+      }
+      rot[j] = q;
+    }
+  }
+  return true;
+}
+
+bool BvhParser::parse_motion() {
+  const char* p = lex_.pos();
+  const char* const end = text_.data() + text_.size();
+  int line = lex_.line();
+  long long frames = -1;
+  double frame_time = -1;
+  // Header: the first two non-blank lines, in either order.
+  while (frames < 0 || frame_time < 0) {
+    const char* s = p;
+    while (p < end && *p != '\n') ++p;
+    const std::string_view l = trim(std::string_view(s, static_cast<size_t>(p - s)));
+    if (!l.empty() && !read_header_line(l, line, &frames, &frame_time)) return false;
+    if (p == end) {
+      if (frames < 0 || frame_time < 0)
+        return fail(line, "MOTION header ends early", frames < 0 ? "'Frames: N'" : "'Frame Time: T'", "end of file");
+      break;
+    }
+    ++p;
+    ++line;
+  }
+  const int joints = static_cast<int>(sk.names.size());
+  if (frames > 0 && value_count_ == 0)
+    return fail(line, "frame rows but no channels", "CHANNELS in the hierarchy", "none");
+  if (static_cast<unsigned long long>(frames) * static_cast<unsigned long long>(joints) > opt_.max_samples)
+    return fail(line, "motion too large (frames x joints)", "at most " + std::to_string(opt_.max_samples),
+                std::to_string(frames * joints));
+  motion.frame_time_s = frame_time;
+  motion.joint_count = joints;
+  motion.frame_count = static_cast<int>(frames);
+  const size_t samples = static_cast<size_t>(frames) * static_cast<size_t>(joints);
+  motion.local_translations.resize(samples);
+  motion.local_rotations.resize(samples);
+
+  std::vector<double> row(static_cast<size_t>(value_count_));
+  int f = 0;
+  auto count_tokens = [&](const char* s) {
+    int n = 0;
+    while (s < end && *s != '\n') {
+      while (s < end && is_space(*s)) ++s;
+      if (s == end || *s == '\n') break;
+      ++n;
+      while (s < end && !is_space(*s) && *s != '\n') ++s;
+    }
+    return n;
+  };
+  while (p < end) {
+    const char* row_start = p;
+    int k = 0;
+    bool extra = false;  // a value beyond the row's channels, or a row beyond Frames
+    for (;;) {
+      while (p < end && is_space(*p)) ++p;
+      if (p == end || *p == '\n') break;
+      const char* tok = p;
+      while (p < end && !is_space(*p) && *p != '\n') ++p;
+      if (k == value_count_ || f == frames) {
+        extra = true;
+        break;
+      }
+      double v;
+      const char* b = *tok == '+' ? tok + 1 : tok;
+      const auto r = std::from_chars(b, p, v);
+      if (r.ec != std::errc() || r.ptr != p || !std::isfinite(v)) {
+        std::string why;
+        if (!parse_double(std::string_view(tok, static_cast<size_t>(p - tok)), &v, &why))
+          return fail(line, "bad value in frame " + std::to_string(f) + " (" + why + ")", "a finite number",
+                      quote(std::string_view(tok, static_cast<size_t>(p - tok))));
+      }
+      row[k++] = v;
+    }
+    if (extra) {
+      if (f == frames)
+        return fail(line, "more frame rows than the Frames header declares", std::to_string(frames) + " rows", "more");
+      return fail(line, "wrong number of values in frame " + std::to_string(f), std::to_string(value_count_),
+                  std::to_string(count_tokens(row_start)));
+    }
+    if (k > 0) {
+      if (k != value_count_)
+        return fail(line, "wrong number of values in frame " + std::to_string(f), std::to_string(value_count_),
+                    std::to_string(k));
+      decode_row(row.data(), f++);
+    }
+    if (p < end) {
+      ++p;
+      ++line;
+    }
+  }
+  if (f < frames)
+    return fail(line, "truncated motion: the file ends after " + std::to_string(f) + " frame rows",
+                std::to_string(frames) + " rows (Frames header)", std::to_string(f));
+  if (frames == 0) {
+    warnings.push_back("no frames; the rest pose is used as the one frame");
+    motion.frame_count = 1;
+    for (int j = 0; j < joints; ++j) {
+      motion.local_translations.push_back(sk.rest_offsets[j]);
+      motion.local_rotations.push_back(Quat{});
+    }
+  }
+  return true;
+}
+
+std::string clip_name(const std::string& source) {
+  return std::filesystem::path(source).stem().string();
+}
+
+}  // namespace
+
+Result<Clip> parse_bvh(std::string_view text, const std::string& source, const BvhReadOptions& options) {
+  if (text.size() > options.max_file_bytes)
+    return Status::error(format_error(source, 0, "file too large", "at most " + std::to_string(options.max_file_bytes) + " bytes",
+                                      std::to_string(text.size()) + " bytes"));
+  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
+  BvhParser parser(text, options);
+  if (!parser.parse_hierarchy() || !parser.parse_motion()) {
+    const ParseError& e = parser.err;
+    return Status::error(format_error(source, e.line, e.what, e.expected, e.found));
+  }
+  auto sk = Skeleton::build(std::move(parser.sk), source);
+  if (!sk) return sk.status();
+  auto mo = Motion::build(std::move(parser.motion), *sk, source);
+  if (!mo) return mo.status();
+  Result<Clip> out(Clip{source, clip_name(source), std::move(*sk), std::move(*mo)});
+  out.warnings = std::move(parser.warnings);
+  return out;
+}
+
+Result<Clip> read_bvh_file(const std::string& path, const BvhReadOptions& options) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return Status::error(format_error(path, 0, "cannot read file", "a readable BVH file", ec.message()));
+  if (size > options.max_file_bytes)
+    return Status::error(format_error(path, 0, "file too large", "at most " + std::to_string(options.max_file_bytes) + " bytes",
+                                      std::to_string(size) + " bytes"));
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return Status::error(format_error(path, 0, "cannot open file", "a readable BVH file", std::strerror(errno)));
+  std::string text(static_cast<size_t>(size), '\0');
+  const size_t got = size ? std::fread(text.data(), 1, text.size(), f) : 0;
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed || got != text.size())
+    return Status::error(format_error(path, 0, "cannot read file", std::to_string(size) + " bytes",
+                                      std::to_string(got) + " bytes"));
+  return parse_bvh(text, path, options);
+}
+
+}  // namespace p2m::engine

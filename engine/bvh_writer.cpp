@@ -1,0 +1,253 @@
+// BVH writer: plans a channel layout per joint that can express its motion, then prints the
+// hierarchy and one row of Euler angles / positions per frame.
+#include "engine/bvh_writer.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <unordered_set>
+
+namespace p2m::engine {
+namespace {
+
+// How one joint is written.
+struct JointPlan {
+  bool end_site = false;          // written as `End Site` (no channels)
+  std::vector<Channel> layout;    // channels in file order
+  EulerOrder full_order{};        // the three-axis order the angles are decomposed in
+  std::array<int, 3> rot_slot{};  // for the k-th rotation channel: its index in full_order
+  int rotations = 0;
+};
+
+constexpr double kRotationTolerance = 1e-7;  // quaternion distance ~ half the angle in radians
+
+double quat_distance(Quat a, Quat b) {
+  const double d1 = std::sqrt(dot(Quat{a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z},
+                                  Quat{a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z}));
+  const double d2 = std::sqrt(dot(Quat{a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z},
+                                  Quat{a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z}));
+  return std::min(d1, d2);
+}
+
+Quat axis_rotation_deg(int axis, double angle_deg) {
+  Vec3 a;
+  a[axis] = 1;
+  return axis_angle(a, deg_to_rad(angle_deg));
+}
+
+// Fills full_order / rot_slot from the rotation channels of plan.layout: the present axes in
+// their listed order, then the missing ones in x, y, z order.
+void derive_order(JointPlan* plan) {
+  std::array<int, 3> axes{};
+  int n = 0;
+  bool used[3] = {};
+  for (Channel c : plan->layout)
+    if (!is_position(c)) {
+      axes[n++] = channel_axis(c);
+      used[channel_axis(c)] = true;
+    }
+  plan->rotations = n;
+  for (int k = 0; k < n; ++k) plan->rot_slot[k] = k;
+  int m = n;
+  for (int a = 0; a < 3; ++a)
+    if (!used[a]) axes[m++] = a;
+  euler_order_from_axes(axes, &plan->full_order);
+}
+
+// True when the layout's rotation channels reproduce every frame's rotation of joint j.
+bool rotations_expressible(const JointPlan& plan, const Motion& motion, int j) {
+  if (plan.rotations == 3) return true;
+  const auto axes = euler_axes(plan.full_order);
+  std::array<double, 3> prev{};
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    const Quat q = motion.rotation(f, j);
+    Quat rebuilt;
+    if (plan.rotations > 0) {
+      prev = to_euler_deg_near(plan.full_order, q, prev);
+      for (int k = 0; k < plan.rotations; ++k) rebuilt = rebuilt * axis_rotation_deg(axes[k], prev[k]);
+    }
+    if (quat_distance(rebuilt, q) > kRotationTolerance) return false;
+  }
+  return true;
+}
+
+std::vector<JointPlan> plan_joints(const Skeleton& sk, const Motion& mo) {
+  const int n = sk.joint_count();
+  double scale = 1.0;
+  for (int j = 0; j < n; ++j)
+    for (int a = 0; a < 3; ++a) scale = std::max(scale, std::fabs(sk.rest_offset(j)[a]));
+  const double tol = 1e-9 * scale;
+
+  std::vector<JointPlan> plans(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    JointPlan& p = plans[j];
+    p.end_site = j > 0 && sk.is_end_site(j) && sk.is_leaf(j);
+    if (p.end_site) continue;
+    // Which translation axes leave the rest offset in some frame.
+    bool moves[3] = {};
+    for (int f = 0; f < mo.frame_count(); ++f) {
+      const Vec3 t = mo.translation(f, j), o = sk.rest_offset(j);
+      for (int a = 0; a < 3; ++a) moves[a] = moves[a] || std::fabs(t[a] - o[a]) > tol;
+    }
+    static constexpr Channel kPos[3] = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
+    static constexpr Channel kRotZXY[3] = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+    if (sk.channels(j).empty()) {
+      if (j == 0 || moves[0] || moves[1] || moves[2]) p.layout.assign(kPos, kPos + 3);
+      p.layout.insert(p.layout.end(), kRotZXY, kRotZXY + 3);
+      derive_order(&p);
+      continue;
+    }
+    // Keep the file's layout; add position channels for axes it lacks but the motion moves.
+    const auto& src = sk.channels(j);
+    bool has_pos[3] = {};
+    for (Channel c : src)
+      if (is_position(c)) has_pos[channel_axis(c)] = true;
+    bool need_pos = false;
+    for (int a = 0; a < 3; ++a) need_pos = need_pos || (moves[a] && !has_pos[a]);
+    if (need_pos) {
+      for (Channel c : src)
+        if (is_position(c)) p.layout.push_back(c);
+      for (int a = 0; a < 3; ++a)
+        if (!has_pos[a]) p.layout.push_back(kPos[a]);
+      for (Channel c : src)
+        if (!is_position(c)) p.layout.push_back(c);
+    } else {
+      p.layout = src;
+    }
+    derive_order(&p);
+    if (!rotations_expressible(p, mo, j)) {
+      // Append the missing rotation axes in the order derive_order decomposes them.
+      const auto axes = euler_axes(p.full_order);
+      for (int k = p.rotations; k < 3; ++k) p.layout.push_back(static_cast<Channel>(3 + axes[k]));
+      derive_order(&p);
+    }
+  }
+  return plans;
+}
+
+// Names the reader will give back unchanged.
+std::vector<std::string> safe_names(const Skeleton& sk) {
+  std::vector<std::string> out;
+  std::unordered_set<std::string> taken;
+  for (int j = 0; j < sk.joint_count(); ++j) {
+    std::string s = sk.name(j);
+    for (char& c : s)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
+    const auto first = s.find_first_not_of(' ');
+    s = first == std::string::npos ? std::string() : s.substr(first, s.find_last_not_of(' ') - first + 1);
+    if (!s.empty() && s.back() == '{') s.back() = '_';
+    if (s.empty()) s = "joint_" + std::to_string(j);
+    while (taken.count(s)) s += "_" + std::to_string(j);
+    taken.insert(s);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void append_number(std::string* out, double v, int digits = 9) {
+  if (v == 0) v = 0;  // no "-0"
+  char buf[40];
+  const auto r = digits > 0 ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits)
+                            : std::to_chars(buf, buf + sizeof buf, v);
+  out->append(buf, r.ptr);
+}
+
+void write_joint(const Skeleton& sk, const std::vector<JointPlan>& plans, const std::vector<std::string>& names,
+                 int j, int depth, std::string* out, std::vector<int>* order) {
+  const std::string ind(static_cast<size_t>(depth), '\t');
+  const JointPlan& p = plans[j];
+  if (p.end_site) {
+    *out += ind + "End Site\n" + ind + "{\n";
+  } else {
+    order->push_back(j);
+    *out += ind + (depth == 0 ? "ROOT " : "JOINT ") + names[j] + "\n" + ind + "{\n";
+  }
+  *out += ind + "\tOFFSET";
+  for (int a = 0; a < 3; ++a) {
+    *out += ' ';
+    append_number(out, sk.rest_offset(j)[a]);
+  }
+  *out += '\n';
+  if (!p.end_site) {
+    *out += ind + "\tCHANNELS " + std::to_string(p.layout.size());
+    for (Channel c : p.layout) *out += std::string(" ") + channel_name(c);
+    *out += '\n';
+    for (int c : sk.children(j)) write_joint(sk, plans, names, c, depth + 1, out, order);
+  }
+  *out += ind + "}\n";
+}
+
+}  // namespace
+
+std::string write_bvh_string(const Skeleton& sk, const Motion& mo) {
+  const auto plans = plan_joints(sk, mo);
+  const auto names = safe_names(sk);
+  std::string out = "HIERARCHY\n";
+  std::vector<int> order;  // joints with channels, in the order their values appear in a row
+  write_joint(sk, plans, names, 0, 0, &out, &order);
+  out += "MOTION\nFrames: " + std::to_string(mo.frame_count()) + "\nFrame Time: ";
+  append_number(&out, mo.frame_time_s(), 0);
+  out += '\n';
+
+  std::vector<std::array<double, 3>> prev(static_cast<size_t>(sk.joint_count()), std::array<double, 3>{});
+  for (int f = 0; f < mo.frame_count(); ++f) {
+    bool first = true;
+    for (int j : order) {
+      const JointPlan& p = plans[j];
+      std::array<double, 3> angles{};
+      if (p.rotations > 0) angles = prev[j] = to_euler_deg_near(p.full_order, mo.rotation(f, j), prev[j]);
+      const Vec3 t = mo.translation(f, j);
+      int k = 0;
+      for (Channel c : p.layout) {
+        if (!first) out += ' ';
+        first = false;
+        append_number(&out, is_position(c) ? t[channel_axis(c)] : angles[p.rot_slot[k++]]);
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+Status write_bvh_file(const std::string& path, const Skeleton& sk, const Motion& mo) {
+  const std::string text = write_bvh_string(sk, mo);
+  std::string tmp = path + ".tmp-XXXXXX";
+  const int fd = mkstemp(tmp.data());
+  if (fd < 0) return Status::error(format_error(path, 0, "cannot create a temporary file", "a writable folder", std::strerror(errno)));
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      std::remove(tmp.c_str());
+      return Status::error(format_error(path, 0, "cannot write file", std::to_string(text.size()) + " bytes written", why));
+    }
+    done += static_cast<size_t>(w);
+  }
+  // mkstemp creates 0600; a BVH is an ordinary document. (umask is process-wide state that
+  // another thread may be using, so it is not consulted.)
+  ::fchmod(fd, 0644);
+  const bool synced = ::fsync(fd) == 0;
+  const bool closed = ::close(fd) == 0;
+  if (!synced || !closed) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    return Status::error(format_error(path, 0, "cannot write file", "a complete file", why));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    return Status::error(format_error(path, 0, "cannot rename the temporary file into place", "a writable path", why));
+  }
+  return Status::ok();
+}
+
+}  // namespace p2m::engine
