@@ -1,0 +1,247 @@
+// Renderer: instanced unit meshes (tube, sphere, disc) plus streamed flat geometry, drawn
+// into a multisampled framebuffer and resolved into whatever framebuffer was bound.
+#include "engine/render/renderer.h"
+
+#include <glad/gl.h>
+
+#include <algorithm>
+#include <cstddef>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "engine/render/meshes.h"
+#include "engine/render/p2m_shaders.h"
+#include "engine/render/shader_program.h"
+
+namespace p2m::render {
+
+static_assert(sizeof(BoneInstance) == 12 * sizeof(float), "bone instances are three vec4s");
+static_assert(sizeof(SphereInstance) == 8 * sizeof(float), "sphere instances are two vec4s");
+static_assert(sizeof(DiscInstance) == 8 * sizeof(float), "disc instances are two vec4s");
+static_assert(sizeof(FlatVertex) == 7 * sizeof(float), "flat vertices are vec3 + vec4");
+
+namespace {
+
+struct MeshGl {
+  GLuint vao = 0, vertices = 0, indices = 0, instances = 0;
+  GLsizei index_count = 0;
+};
+
+// A unit mesh at locations 0 (position) and 1 (normal), plus per-instance vec4s from 2 on.
+MeshGl make_instanced_mesh(const MeshData& m, int instance_vec4s) {
+  MeshGl g;
+  glGenVertexArrays(1, &g.vao);
+  glBindVertexArray(g.vao);
+  glGenBuffers(1, &g.vertices);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vertices);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertices.size() * sizeof(float)), m.vertices.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glGenBuffers(1, &g.indices);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.indices);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(), GL_STATIC_DRAW);
+  g.index_count = static_cast<GLsizei>(m.indices.size());
+  glGenBuffers(1, &g.instances);
+  glBindBuffer(GL_ARRAY_BUFFER, g.instances);
+  const GLsizei stride = static_cast<GLsizei>(instance_vec4s * 4 * sizeof(float));
+  for (int i = 0; i < instance_vec4s; ++i) {
+    glEnableVertexAttribArray(2 + i);
+    glVertexAttribPointer(2 + i, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(static_cast<size_t>(i) * 4 * sizeof(float)));
+    glVertexAttribDivisor(2 + i, 1);
+  }
+  glBindVertexArray(0);
+  return g;
+}
+
+void destroy(MeshGl& g) {
+  glDeleteBuffers(1, &g.vertices);
+  glDeleteBuffers(1, &g.indices);
+  glDeleteBuffers(1, &g.instances);
+  glDeleteVertexArrays(1, &g.vao);
+  g = {};
+}
+
+template <class T>
+void draw_instances(const MeshGl& g, const std::vector<T>& items) {
+  if (items.empty()) return;
+  glBindBuffer(GL_ARRAY_BUFFER, g.instances);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(items.size() * sizeof(T)), items.data(), GL_STREAM_DRAW);
+  glBindVertexArray(g.vao);
+  glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(items.size()));
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  GLuint bone_program = 0, sphere_program = 0, disc_program = 0, flat_program = 0;
+  MeshGl tube, sphere, disc;
+  GLuint flat_vao = 0, flat_vbo = 0;
+  int samples = 0;
+  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
+  int msaa_width = 0, msaa_height = 0;
+
+  ~Impl() {
+    for (GLuint p : {bone_program, sphere_program, disc_program, flat_program})
+      if (p) glDeleteProgram(p);
+    if (tube.vao) destroy(tube);
+    if (sphere.vao) destroy(sphere);
+    if (disc.vao) destroy(disc);
+    if (flat_vbo) glDeleteBuffers(1, &flat_vbo);
+    if (flat_vao) glDeleteVertexArrays(1, &flat_vao);
+    release_msaa();
+  }
+  void release_msaa() {
+    if (msaa_fbo) glDeleteFramebuffers(1, &msaa_fbo);
+    if (msaa_colour) glDeleteRenderbuffers(1, &msaa_colour);
+    if (msaa_depth) glDeleteRenderbuffers(1, &msaa_depth);
+    msaa_fbo = msaa_colour = msaa_depth = 0;
+    msaa_width = msaa_height = 0;
+  }
+  Status ensure_msaa(int w, int h) {
+    if (msaa_fbo && msaa_width == w && msaa_height == h) return Status::ok();
+    release_msaa();
+    glGenRenderbuffers(1, &msaa_colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, msaa_colour);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    glGenRenderbuffers(1, &msaa_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
+    glGenFramebuffers(1, &msaa_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_colour);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      release_msaa();
+      return Status::error(format_error("renderer", 0, "multisampled framebuffer incomplete", "GL_FRAMEBUFFER_COMPLETE",
+                                        "status 0x" + std::to_string(status)));
+    }
+    msaa_width = w;
+    msaa_height = h;
+    return Status::ok();
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+Renderer::~Renderer() = default;
+
+int Renderer::msaa_samples() const { return impl_->samples; }
+
+Result<Renderer> Renderer::create(const RendererOptions& options) {
+  if (!glCreateShader)
+    return Status::error(format_error("renderer", 0, "OpenGL is not loaded", "render::load_gl before Renderer::create", "no entry points"));
+  Renderer r;
+  Impl& m = *r.impl_;
+  struct {
+    const char* name;
+    const char* vs;
+    const char* fs;
+    GLuint* out;
+  } programs[] = {{"bone", shaders::kBoneVert, shaders::kLitFrag, &m.bone_program},
+                  {"sphere", shaders::kSphereVert, shaders::kLitFrag, &m.sphere_program},
+                  {"disc", shaders::kDiscVert, shaders::kFlatFrag, &m.disc_program},
+                  {"flat", shaders::kFlatVert, shaders::kFlatFrag, &m.flat_program}};
+  for (auto& p : programs) {
+    auto linked = link_program(p.name, p.vs, p.fs);
+    if (!linked) return linked.status();
+    *p.out = *linked;
+  }
+  m.tube = make_instanced_mesh(unit_tube(14), 3);
+  m.sphere = make_instanced_mesh(unit_sphere(10, 16), 2);
+  m.disc = make_instanced_mesh(unit_disc(24), 2);
+
+  glGenVertexArrays(1, &m.flat_vao);
+  glBindVertexArray(m.flat_vao);
+  glGenBuffers(1, &m.flat_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, m.flat_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(FlatVertex), reinterpret_cast<void*>(offsetof(FlatVertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(FlatVertex), reinterpret_cast<void*>(offsetof(FlatVertex, colour)));
+  glBindVertexArray(0);
+
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  m.samples = options.msaa_samples > 1 ? std::min(options.msaa_samples, static_cast<int>(max_samples)) : 0;
+  if (m.samples < 2) m.samples = 0;
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Status::error(format_error("renderer", 0, "OpenGL error while creating the renderer", "GL_NO_ERROR", "0x" + std::to_string(e)));
+  return r;
+}
+
+Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int height) {
+  if (width < 1 || height < 1)
+    return Status::error(format_error("renderer", 0, "bad viewport", "a positive size", std::to_string(width) + "x" + std::to_string(height)));
+  Impl& m = *impl_;
+  GLint target_fbo = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target_fbo);
+  if (m.samples > 0) {
+    if (Status s = m.ensure_msaa(width, height); !s) return s;
+    glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
+  }
+  glViewport(0, 0, width, height);
+  glClearColor(scene.background.r, scene.background.g, scene.background.b, scene.background.a);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  const glm::mat4 view_proj = camera.projection(aspect) * camera.view();
+  // The key light follows the camera: above it and a little to its left, so the visible side
+  // of every bone is lit whatever the orbit.
+  const glm::vec3 eye = camera.eye();
+  const glm::vec3 back = glm::normalize(eye - camera.target);
+  const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), back));
+  const glm::vec3 light = glm::normalize(back * 0.55f + glm::vec3(0, 1, 0) * 0.8f - right * 0.35f);
+  for (GLuint p : {m.bone_program, m.sphere_program, m.disc_program, m.flat_program}) {
+    glUseProgram(p);
+    glUniformMatrix4fv(glGetUniformLocation(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
+    if (const GLint l = glGetUniformLocation(p, "u_light_dir"); l >= 0) glUniform3fv(l, 1, glm::value_ptr(light));
+    if (const GLint l = glGetUniformLocation(p, "u_eye"); l >= 0) glUniform3fv(l, 1, glm::value_ptr(eye));
+  }
+
+  // The ground layers paint in order without writing depth; everything on them stays visible.
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glUseProgram(m.flat_program);
+  glBindVertexArray(m.flat_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, m.flat_vbo);
+  const auto draw_flat = [](const std::vector<FlatVertex>& v, GLenum mode) {
+    if (v.empty()) return;
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(FlatVertex)), v.data(), GL_STREAM_DRAW);
+    glDrawArrays(mode, 0, static_cast<GLsizei>(v.size()));
+  };
+  draw_flat(scene.ground_triangles, GL_TRIANGLES);
+  draw_flat(scene.ground_lines, GL_LINES);
+  draw_flat(scene.path_triangles, GL_TRIANGLES);
+  glUseProgram(m.disc_program);
+  draw_instances(m.disc, scene.footprints);
+
+  glDepthMask(GL_TRUE);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glUseProgram(m.bone_program);
+  draw_instances(m.tube, scene.bones);
+  glUseProgram(m.sphere_program);
+  draw_instances(m.sphere, scene.joints);
+  glBindVertexArray(0);
+  glDisable(GL_CULL_FACE);
+
+  if (m.samples > 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
+  }
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Status::error(format_error("renderer", 0, "OpenGL error while drawing", "GL_NO_ERROR", "0x" + std::to_string(e)));
+  return Status::ok();
+}
+
+}  // namespace p2m::render

@@ -1,0 +1,273 @@
+// Scene building: every size is a fraction of the skeleton's display height, so a hamster in
+// centimetres and a T.rex in metres produce the same picture proportions.
+#include "engine/render/scene_builder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/kinematics.h"
+
+namespace p2m::render {
+
+namespace {
+// Sizes as fractions of a skeleton's height.
+constexpr float kJointRadius = 0.022f;
+constexpr float kRootRadius = 0.032f;
+constexpr float kBoneRadiusParent = 0.02f;
+constexpr float kBoneRadiusChildRatio = 0.45f;
+constexpr float kBoneRadiusMaxOfLength = 0.3f;
+constexpr float kFootprintRadius = 0.05f;
+constexpr float kContactJointScale = 1.8f;
+constexpr float kPastHalfWidth = 0.006f;
+constexpr float kFutureHalfWidth = 0.011f;
+constexpr float kStageMargin = 0.3f;
+constexpr float kGapBetween = 0.25f;
+constexpr float kGhostScale = 0.7f;
+constexpr float kGhostFade = 0.6f;
+constexpr int kMaxLayoutSamples = 240;
+
+glm::vec3 to_display(engine::Vec3 p, engine::UpAxis up, float scale) {
+  // Z-up data turns -90 degrees about X: (x, y, z) -> (x, z, -y), a proper rotation.
+  const glm::vec3 v = up == engine::UpAxis::Z ? glm::vec3(p.x, p.z, -p.y) : glm::vec3(p.x, p.y, p.z);
+  return v * scale;
+}
+
+glm::vec4 fade(glm::vec4 c, glm::vec4 towards, float t) { return glm::vec4(glm::mix(glm::vec3(c), glm::vec3(towards), t), 1); }
+
+void add_ribbon(std::vector<FlatVertex>& out, glm::vec3 a, glm::vec3 b, float half_width, glm::vec4 colour) {
+  const glm::vec3 d(b.x - a.x, 0, b.z - a.z);
+  const float len = glm::length(d);
+  if (len < 1e-9f) return;
+  const glm::vec3 n = glm::vec3(-d.z, 0, d.x) * (half_width / len);
+  for (glm::vec3 p : {a - n, b - n, b + n, a - n, b + n, a + n}) out.push_back({p, colour});
+}
+
+// 1, 2 or 5 times a power of ten, at least `x`.
+float nice_step(float x) {
+  const float p = std::pow(10.0f, std::floor(std::log10(std::max(x, 1e-6f))));
+  for (float m : {1.0f, 2.0f, 5.0f, 10.0f})
+    if (m * p >= x * 0.999f) return m * p;
+  return 10 * p;
+}
+
+void add_pose(Scene& s, const ClipTrack& t, int frame, glm::vec3 offset, glm::vec4 colour, float size_scale) {
+  const float h = t.height;
+  for (int j = 0; j < t.joint_count; ++j) {
+    const glm::vec3 p = t.position(frame, j) + offset;
+    const float r = (t.parents[j] < 0 ? kRootRadius : kJointRadius) * h * size_scale;
+    s.joints.push_back({p, r, colour});
+    const int parent = t.parents[j];
+    if (parent < 0) continue;
+    const glm::vec3 q = t.position(frame, parent) + offset;
+    const float len = glm::length(p - q);
+    if (len < 1e-6f * h) continue;
+    const float r0 = std::min(kBoneRadiusParent * h * size_scale, kBoneRadiusMaxOfLength * len);
+    s.bones.push_back({q, r0, p, r0 * kBoneRadiusChildRatio, colour});
+  }
+}
+
+void add_grid(Scene& s, const Bounds& stage, float max_height) {
+  const glm::vec4 stage_colour(0.205f, 0.215f, 0.235f, 1), minor(0.27f, 0.28f, 0.31f, 1), major(0.37f, 0.38f, 0.42f, 1);
+  const glm::vec3 a(stage.lo.x, 0, stage.lo.z), b(stage.hi.x, 0, stage.lo.z), c(stage.hi.x, 0, stage.hi.z),
+      d(stage.lo.x, 0, stage.hi.z);
+  for (glm::vec3 p : {a, b, c, a, c, d}) s.ground_triangles.push_back({p, stage_colour});
+  const float step = nice_step(max_height / 4);
+  for (int axis = 0; axis < 2; ++axis) {
+    const float lo = axis == 0 ? stage.lo.x : stage.lo.z, hi = axis == 0 ? stage.hi.x : stage.hi.z;
+    const float olo = axis == 0 ? stage.lo.z : stage.lo.x, ohi = axis == 0 ? stage.hi.z : stage.hi.x;
+    for (long i = static_cast<long>(std::ceil(lo / step)); i * step <= hi; ++i) {
+      const float v = static_cast<float>(i) * step;
+      const glm::vec4 col = (i % 5 == 0) ? major : minor;
+      const glm::vec3 p = axis == 0 ? glm::vec3(v, 0, olo) : glm::vec3(olo, 0, v);
+      const glm::vec3 q = axis == 0 ? glm::vec3(v, 0, ohi) : glm::vec3(ohi, 0, v);
+      s.ground_lines.push_back({p, col});
+      s.ground_lines.push_back({q, col});
+    }
+  }
+}
+
+int window_frames(const ClipTrack& t, double window_s) { return std::max(0, static_cast<int>(std::lround(window_s * t.fps))); }
+
+Bounds track_bounds(const ClipTrack& t, int first, int last, const SceneOptions& o) {
+  Bounds b;
+  const int w = window_frames(t, o.trajectory_window_s);
+  const int pose_lo = o.ghost_every > 0 ? std::max(0, first - w) : first;
+  const int pose_hi = o.ghost_every > 0 ? std::min(t.frame_count - 1, last + w) : last;
+  const int stride = std::max(1, (pose_hi - pose_lo + 1) / kMaxLayoutSamples);
+  for (int f = pose_lo; f <= pose_hi; f += stride)
+    for (int j = 0; j < t.joint_count; ++j) b.add(t.position(f, j), kRootRadius * t.height);
+  for (int j = 0; j < t.joint_count; ++j) b.add(t.position(pose_hi, j), kRootRadius * t.height);
+  if (o.trajectories)
+    for (int f = std::max(0, first - w); f <= std::min(t.frame_count - 1, last + w); ++f) b.add(t.root_path[f]);
+  b.lo.y = std::min(b.lo.y, 0.0f);
+  return b;
+}
+
+Result<ClipTrack> fail(const engine::Clip& clip, const std::string& what, const std::string& expected, const std::string& found) {
+  return Status::error(format_error(clip.source.empty() ? clip.name : clip.source, 0, what, expected, found));
+}
+}  // namespace
+
+Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale) {
+  const engine::SkeletonAnalysis a = engine::analyze_skeleton(clip.skeleton, clip.motion);
+  const std::vector<unsigned char> contacts = engine::foot_contacts(clip.skeleton, clip.motion, a.feet, a.height);
+  return make_clip_track(clip, a, contacts, scale);
+}
+
+Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::SkeletonAnalysis& analysis,
+                                  const std::vector<unsigned char>& contacts, DisplayScale scale) {
+  const engine::Skeleton& sk = clip.skeleton;
+  const engine::Motion& mo = clip.motion;
+  const int J = sk.joint_count(), F = mo.frame_count();
+  if (J < 1 || F < 1 || mo.joint_count() != J)
+    return fail(clip, "nothing to draw", "a skeleton with a motion of at least one frame",
+                std::to_string(J) + " joints, " + std::to_string(F) + " frames");
+  for (int f : analysis.feet)
+    if (f < 0 || f >= J) return fail(clip, "bad foot index", "0.." + std::to_string(J - 1), std::to_string(f));
+  if (!contacts.empty() && contacts.size() != static_cast<size_t>(F) * analysis.feet.size())
+    return fail(clip, "contact labels do not match the clip", std::to_string(F * analysis.feet.size()) + " labels",
+                std::to_string(contacts.size()));
+  double height = analysis.height;
+  if (!(height > 0) || !std::isfinite(height)) height = analysis.rest_extent;
+  if (!(height > 0) || !std::isfinite(height)) height = 1;
+
+  ClipTrack t;
+  t.name = clip.name.empty() ? clip.source : clip.name;
+  t.parents = sk.parents();
+  t.joint_count = J;
+  t.frame_count = F;
+  t.fps = mo.fps();
+  t.up = analysis.up;
+  t.feet = analysis.feet;
+  t.contacts = contacts.empty() ? std::vector<unsigned char>(static_cast<size_t>(F) * t.feet.size(), 0) : contacts;
+  const double mpu = analysis.metres_per_unit > 0 ? analysis.metres_per_unit : 1.0;
+  t.display_scale = static_cast<float>(scale == DisplayScale::kCommonHeight ? 1.0 / height : mpu);
+  t.height = static_cast<float>(height) * t.display_scale;
+
+  const std::vector<engine::Vec3> world = engine::clip_world_positions(sk, mo);
+  t.positions.resize(world.size());
+  for (size_t i = 0; i < world.size(); ++i) t.positions[i] = to_display(world[i], t.up, t.display_scale);
+  // Stand the clip on y = 0: its lowest foot over the clip (any joint when it has no feet).
+  float ground = 1e30f;
+  for (int f = 0; f < F; ++f) {
+    if (t.feet.empty())
+      for (int j = 0; j < J; ++j) ground = std::min(ground, t.position(f, j).y);
+    for (int j : t.feet) ground = std::min(ground, t.position(f, j).y);
+  }
+  for (glm::vec3& p : t.positions) p.y -= ground;
+  const std::vector<engine::Vec3> path = engine::root_trajectory(mo, t.up);
+  t.root_path.resize(F);
+  for (int f = 0; f < F; ++f) {
+    const glm::vec3 p = f < static_cast<int>(path.size()) ? to_display(path[f], t.up, t.display_scale) : t.position(f, 0);
+    t.root_path[f] = {p.x, 0, p.z};
+  }
+  for (const glm::vec3& p : t.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return fail(clip, "non-finite joint position", "finite numbers", "NaN or Inf");
+  return t;
+}
+
+Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptions& options) {
+  Layout out;
+  float cursor = 0, max_height = 0;
+  for (const TrackSpan& s : spans) max_height = std::max(max_height, s.track->height);
+  std::vector<Bounds> boxes;
+  for (const TrackSpan& s : spans) {
+    const int first = std::clamp(s.first_frame, 0, s.track->frame_count - 1);
+    const int last = std::clamp(s.last_frame, first, s.track->frame_count - 1);
+    const Bounds b = track_bounds(*s.track, first, last, options);
+    const glm::vec3 offset(cursor - b.lo.x, 0, -b.centre().z);
+    cursor += b.size().x + kGapBetween * max_height;
+    out.offsets.push_back(offset);
+    boxes.push_back({b.lo + offset, b.hi + offset});
+  }
+  const glm::vec3 centre_shift(-(cursor - kGapBetween * max_height) * 0.5f, 0, 0);
+  for (size_t i = 0; i < spans.size(); ++i) {
+    out.offsets[i] += centre_shift;
+    out.view.add(boxes[i].lo + centre_shift);
+    out.view.add(boxes[i].hi + centre_shift);
+  }
+  if (out.view.empty()) return out;
+  const float m = kStageMargin * max_height;
+  out.stage.lo = {out.view.lo.x - m, 0, out.view.lo.z - m};
+  out.stage.hi = {out.view.hi.x + m, 0, out.view.hi.z + m};
+  out.view.add(out.stage);
+  return out;
+}
+
+Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
+  Scene s;
+  s.background = o.background;
+  float max_height = 0;
+  Bounds content;
+  for (const TrackView& v : views) {
+    const ClipTrack& t = *v.track;
+    const int f = std::clamp(v.frame, 0, t.frame_count - 1);
+    const float h = t.height;
+    max_height = std::max(max_height, h);
+    const int w = window_frames(t, o.trajectory_window_s);
+
+    SceneSkeleton info;
+    info.name = t.name;
+    info.colour = v.colour;
+    info.frame = f;
+    info.feet = t.feet;
+    info.joint_radius = kJointRadius * h;
+    info.footprint_radius = kFootprintRadius * h;
+    for (int j = 0; j < t.joint_count; ++j) {
+      info.joint_positions.push_back(t.position(f, j) + v.offset);
+      content.add(info.joint_positions.back(), kRootRadius * h);
+    }
+
+    if (o.ghost_every > 0) {
+      const glm::vec4 ghost = fade(v.colour, o.background, kGhostFade);
+      for (int g = f - (w / o.ghost_every) * o.ghost_every; g <= f + w; g += o.ghost_every)
+        if (g != f && g >= 0 && g < t.frame_count) add_pose(s, t, g, v.offset, ghost, kGhostScale);
+    }
+    add_pose(s, t, f, v.offset, v.colour, 1);
+
+    if (o.trajectories) {
+      const glm::vec4 past = fade(v.colour, o.background, 0.55f);
+      for (int g = std::max(0, f - w); g < std::min(t.frame_count - 1, f + w); ++g) {
+        const bool future = g >= f;
+        add_ribbon(s.path_triangles, t.root_path[g] + v.offset, t.root_path[g + 1] + v.offset,
+                   (future ? kFutureHalfWidth : kPastHalfWidth) * h, future ? v.colour : past);
+        content.add(t.root_path[g] + v.offset);
+      }
+    }
+    for (size_t k = 0; k < t.feet.size(); ++k) {
+      const bool contact = t.in_contact(f, static_cast<int>(k));
+      const glm::vec3 p = t.position(f, t.feet[k]) + v.offset;
+      info.foot_in_contact.push_back(contact);
+      info.footprints.push_back({p.x, 0, p.z});
+      if (!contact || !o.contacts) continue;
+      s.footprints.push_back({info.footprints.back(), info.footprint_radius, o.contact_colour});
+      s.joints.push_back({p, kJointRadius * h * kContactJointScale, o.contact_colour});
+    }
+    s.skeletons.push_back(std::move(info));
+  }
+  Bounds stage = o.stage;
+  if (stage.empty() && !content.empty()) {
+    const float m = kStageMargin * max_height;
+    stage.lo = {content.lo.x - m, 0, content.lo.z - m};
+    stage.hi = {content.hi.x + m, 0, content.hi.z + m};
+  }
+  if (o.grid && !stage.empty()) add_grid(s, stage, max_height);
+  s.bounds = content;
+  s.bounds.add(stage);
+  return s;
+}
+
+glm::vec4 track_colour(int index) {
+  static const glm::vec4 kColours[] = {{0.30f, 0.56f, 0.96f, 1}, {0.96f, 0.50f, 0.20f, 1}, {0.40f, 0.80f, 0.45f, 1},
+                                       {0.80f, 0.40f, 0.85f, 1}};
+  return kColours[static_cast<size_t>(index) % 4];
+}
+
+int frame_at_time(const ClipTrack& track, double time_s) {
+  const long f = std::lround(time_s * track.fps);
+  const long n = track.frame_count;
+  return static_cast<int>(((f % n) + n) % n);
+}
+
+}  // namespace p2m::render

@@ -1,0 +1,89 @@
+// Building a Scene from clips without GL: a ClipTrack holds one clip in display space (Y up,
+// ground at 0, scaled), layout_side_by_side places tracks next to each other, build_scene
+// turns a frame of each track into instances (bones, joints, footprints, paths, ghosts, grid).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "engine/analysis.h"
+#include "engine/clip.h"
+#include "engine/render/scene.h"
+
+namespace p2m::render {
+
+// Display scale. kCommonHeight (the default) scales every skeleton to height 1 so a hamster
+// and a T.rex are equally readable side by side; kTrueScale keeps metres (file units times the
+// analysis' metres_per_unit) so relative sizes are real.
+enum class DisplayScale { kCommonHeight, kTrueScale };
+
+struct ClipTrack {
+  std::string name;
+  std::vector<int> parents;
+  int joint_count = 0;
+  int frame_count = 0;
+  double fps = 30;
+  float height = 1;         // display units
+  float display_scale = 1;  // display units per file unit
+  engine::UpAxis up = engine::UpAxis::Y;
+  std::vector<glm::vec3> positions;  // [frame * joint_count + joint], display space
+  std::vector<int> feet;
+  std::vector<unsigned char> contacts;  // [frame * feet.size() + k]
+  std::vector<glm::vec3> root_path;     // per frame, on the ground (y = 0)
+  glm::vec3 position(int frame, int joint) const { return positions[static_cast<size_t>(frame) * joint_count + joint]; }
+  bool in_contact(int frame, int foot) const { return contacts[static_cast<size_t>(frame) * feet.size() + foot] != 0; }
+};
+
+// Runs the analysis (up axis, height, feet, contacts) and forward kinematics of every frame.
+Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale = DisplayScale::kCommonHeight);
+// From precomputed parts (tests, or a GUI that already has an analysis).
+Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::SkeletonAnalysis& analysis,
+                                  const std::vector<unsigned char>& contacts, DisplayScale scale);
+
+struct SceneOptions {
+  double trajectory_window_s = 1.0;  // the root path shown this long into the past and future
+  int ghost_every = 0;               // > 0: a pale pose every N frames inside the window
+  bool grid = true;
+  bool trajectories = true;
+  bool contacts = true;
+  glm::vec4 background{0.15f, 0.16f, 0.18f, 1};
+  glm::vec4 contact_colour{1.0f, 0.85f, 0.1f, 1};
+  // The ground stage (and the grid on it). Empty: fit to this frame's content.
+  Bounds stage;
+};
+
+// One track at one frame, shifted by `offset` (display units) and drawn in `colour`.
+struct TrackView {
+  const ClipTrack* track = nullptr;
+  int frame = 0;
+  glm::vec3 offset{0};
+  glm::vec4 colour{0.3f, 0.55f, 0.95f, 1};
+};
+
+// A frame range of a track to place; the layout keeps every frame of the range in view.
+struct TrackSpan {
+  const ClipTrack* track = nullptr;
+  int first_frame = 0;
+  int last_frame = 0;
+};
+
+struct Layout {
+  std::vector<glm::vec3> offsets;  // per span
+  Bounds stage;                    // the ground rectangle under all spans (y = 0)
+  Bounds view;                     // what the camera should frame over the whole range
+};
+
+// Left to right in the order given, a gap of a quarter of the tallest height between them.
+Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptions& options);
+
+Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& options);
+
+// The default colours: source blue, target orange, then more.
+glm::vec4 track_colour(int index);
+
+// The frame of `track` at the time of frame `frame` of a clip playing at `fps`, looping.
+int frame_at_time(const ClipTrack& track, double time_s);
+
+}  // namespace p2m::render

@@ -1,0 +1,5 @@
+// The colour as given: flat geometry keeps exact colours (tests look for them).
+#version 330 core
+in vec4 v_colour;
+out vec4 o_colour;
+void main() { o_colour = v_colour; }
