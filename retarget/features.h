@@ -1,0 +1,92 @@
+// Motion features of METHOD.md section 1: per frame, 6D local rotations of every joint (slot 0
+// the root) plus a velocity slot; normalisation, windows, constant joints, and the way back.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "engine/math.h"
+#include "engine/motion.h"
+#include "engine/skeleton.h"
+#include "engine/status.h"
+
+namespace p2m::retarget {
+
+constexpr int kChannelsPerSlot = 6;
+constexpr int kWindowFrames = 64;
+constexpr double kFeatureFps = 30.0;
+constexpr float kMinStd = 1e-5f;
+
+// One clip's features, frame-major: data[frame * channels() + slot * 6 + c].
+// Slots 0..J-1 hold joint j's local rotation in 6D; slot J holds [vx vy vz 0 0 0], the root's
+// world displacement to the next frame (zero on the last frame, and zero for target poses).
+struct ClipFeatures {
+  int slots = 0;  // J + 1
+  int frames = 0;
+  double fps = kFeatureFps;
+  std::vector<float> data;
+  int channels() const { return slots * kChannelsPerSlot; }
+  int velocity_slot() const { return slots - 1; }
+  float at(int frame, int slot, int c) const {
+    return data[static_cast<size_t>(frame) * channels() + static_cast<size_t>(slot) * kChannelsPerSlot + c];
+  }
+};
+
+// The clip resampled at `fps` over the same duration (slerp rotations, lerp translations); the
+// last sample is at or before the clip's end. Frame count = floor(duration * fps) + 1.
+engine::Motion resample(const engine::Skeleton& skeleton, const engine::Motion& motion, double fps);
+
+// Features of a clip at `fps` (resampled first when the clip's rate differs by more than 1e-6).
+// `with_velocity` false gives a target pose set: the velocity slot is all zeros.
+ClipFeatures motion_features(const engine::Skeleton& skeleton, const engine::Motion& motion,
+                             double fps = kFeatureFps, bool with_velocity = true);
+
+// Per (slot, channel) mean and standard deviation (population) over every frame of every clip;
+// a std below kMinStd becomes 1 so constant channels pass through unscaled.
+struct NormStats {
+  std::vector<float> mean;
+  std::vector<float> std;
+  int slots() const { return static_cast<int>(mean.size()) / kChannelsPerSlot; }
+};
+NormStats compute_stats(const std::vector<ClipFeatures>& clips);
+
+// The coupling of METHOD.md section 1: the target's root-orientation statistics (slot 0) are the
+// source's, and its velocity statistics the source's scaled by h_T / h_S.
+void couple_target_stats(const NormStats& source, NormStats* target, double target_over_source_h);
+
+void normalise(const NormStats& stats, ClipFeatures* clip);
+void denormalise(const NormStats& stats, ClipFeatures* clip);
+
+// Windows of `length` frames at stride `stride` inside each clip, never across clips.
+struct WindowRef {
+  int clip = 0;
+  int start = 0;
+};
+std::vector<WindowRef> window_starts(const std::vector<ClipFeatures>& clips, int length = kWindowFrames,
+                                     int stride = 1);
+// Copies one window as [C, T] (channel-major, T = length): out[c * length + t].
+void copy_window(const ClipFeatures& clip, int start, int length, float* out);
+
+// Target poses for the pose discriminator: every frame of every clip pooled, shuffled with a
+// fixed-seed generator and cut into windows [C, length] laid one after another. A pose set
+// smaller than one window is cycled (reshuffled each pass) to fill one window; otherwise the
+// remainder that does not fill a window is dropped. Returns the number of windows written.
+int shuffled_pose_windows(const std::vector<ClipFeatures>& poses, int length, std::uint64_t seed,
+                          std::vector<float>* out);
+
+// Joints whose 6D rotation never moves (max |x - x_frame0| <= tolerance over all frames):
+// the generator fixes them to `values` at its output.
+struct ConstantJoints {
+  std::vector<int> joints;
+  std::vector<std::array<float, 6>> values;
+};
+ConstantJoints constant_joints(const std::vector<ClipFeatures>& clips, float tolerance = 1e-6f);
+
+// Back to a Motion on `skeleton` (un-normalised features): rotations by Gram-Schmidt from 6D,
+// non-root translations = the skeleton's rest offsets, root translation = `root_start` plus the
+// cumulative sum of the velocity slot (p[0] = root_start, p[t+1] = p[t] + v[t]).
+Result<engine::Motion> features_to_motion(const engine::Skeleton& skeleton, const ClipFeatures& features,
+                                          engine::Vec3 root_start);
+
+}  // namespace p2m::retarget
