@@ -403,16 +403,13 @@ Result<Trs> node_rest_trs(const tinygltf::Node& n, int index, const Fail& fail, 
 struct JointMap {
   int node = -1;      // -1: the synthetic root
   int parent = -1;    // skeleton index
-  bool has_prefix = false;
-  Affine prefix;      // product of non-joint node matrices between the parent joint and this node
-  Quat prefix_rotation;
-  double prefix_scale = 1;
+  std::vector<int> between;  // non-joint nodes from the parent joint (or scene root) down to this node
 };
 
 struct Mapping {
   std::vector<JointMap> joints;
   std::vector<int> joint_of_node;      // node -> skeleton index or -1
-  std::vector<bool> folded_node;       // node is a non-joint folded into some joint's prefix
+  std::vector<bool> folded_node;       // node is a non-joint folded into some joint (animated like a joint)
   std::vector<Trs> rest;               // node -> rest TRS
   std::vector<std::string> names;
 };
@@ -435,10 +432,17 @@ void evaluate_pose(const Mapping& map, const std::vector<Trs>& node_trs, Vec3* t
     if (!uniform) *lost_scale = true;
     Vec3 t = x.t;
     Quat r = x.r;
-    if (jm.has_prefix) {
-      t = jm.prefix.linear * t + jm.prefix.translation;
-      r = jm.prefix_rotation * r;
-      sigma *= jm.prefix_scale;
+    if (!jm.between.empty()) {
+      // Few joints have these (usually just the root), so the product is formed per pose.
+      Affine prefix;
+      for (int b : jm.between) prefix = prefix * to_affine(node_trs[std::size_t(b)]);
+      Quat prefix_rotation;
+      Vec3 prefix_scale;
+      decompose(prefix.linear, &prefix_rotation, &prefix_scale);
+      t = prefix.linear * t + prefix.translation;
+      r = prefix_rotation * r;
+      sigma *= uniform_scale(prefix_scale, &uniform);
+      if (!uniform) *lost_scale = true;
     }
     const double parent_scale = jm.parent >= 0 ? accumulated_scale[std::size_t(jm.parent)] : 1.0;
     translations[j] = t * parent_scale;
@@ -540,20 +544,8 @@ Result<Mapping> map_skin(const tinygltf::Model& m, const GltfReadOptions& opt, c
     jm.node = node;
     jm.parent = joint_parent_slot[std::size_t(k)] >= 0 ? skel_of_slot[std::size_t(joint_parent_slot[std::size_t(k)])]
                                                        : (synthetic_root ? 0 : -1);
-    if (!between[std::size_t(k)].empty()) {
-      jm.has_prefix = true;
-      for (int b : between[std::size_t(k)]) {
-        jm.prefix = jm.prefix * to_affine(map.rest[std::size_t(b)]);
-        map.folded_node[std::size_t(b)] = true;
-      }
-      Vec3 s;
-      decompose(jm.prefix.linear, &jm.prefix_rotation, &s);
-      bool uniform = true;
-      jm.prefix_scale = uniform_scale(s, &uniform);
-      if (!uniform)
-        warnings->push_back(file + ": node " + str(node) + " has non-joint ancestors with non-uniform scale; approximated by " +
-                            str(jm.prefix_scale));
-    }
+    jm.between = between[std::size_t(k)];
+    for (int b : jm.between) map.folded_node[std::size_t(b)] = true;
     skel_of_slot[std::size_t(k)] = int(map.joints.size());
     map.joint_of_node[std::size_t(node)] = int(map.joints.size());
     map.joints.push_back(jm);
@@ -567,9 +559,14 @@ Result<Mapping> map_skin(const tinygltf::Model& m, const GltfReadOptions& opt, c
     if (node < 0) continue;
     bool uniform = true;
     uniform_scale(map.rest[std::size_t(node)].s, &uniform);
+    for (int b : map.joints[j].between) {
+      bool ancestor_uniform = true;
+      uniform_scale(map.rest[std::size_t(b)].s, &ancestor_uniform);
+      uniform = uniform && ancestor_uniform;  // a matrix node's scale was decomposed into .s
+    }
     if (!uniform)
       warnings->push_back(file + ": joint '" + map.names[j] + "' (node " + str(node) +
-                          ") has a non-uniform or negative scale; approximated by its geometric mean");
+                          ") or a non-joint ancestor has a non-uniform or negative scale; approximated by its geometric mean");
   }
   return map;
 }
@@ -665,12 +662,8 @@ Result<Clip> read_animation(const tinygltf::Model& m, int index, const Mapping& 
     }
     if (std::size_t(ch.target_node) >= m.nodes.size())
       return fail(cname + ": target node out of range", "0.." + str(std::uint64_t(m.nodes.size())) + " (exclusive)", str(ch.target_node));
-    if (map.joint_of_node[std::size_t(ch.target_node)] < 0) {
-      if (map.folded_node[std::size_t(ch.target_node)])
-        warnings->push_back(file + ": " + cname + " animates node " + str(ch.target_node) +
-                            ", an ancestor of the skin that is not a joint; it is taken at rest");
-      continue;
-    }
+    // Meshes, cameras and other nodes outside the skeleton's ancestry do not move joints.
+    if (map.joint_of_node[std::size_t(ch.target_node)] < 0 && !map.folded_node[std::size_t(ch.target_node)]) continue;
     tr.node = ch.target_node;
     if (!seen_targets.insert({tr.node, int(tr.path)}).second)
       warnings->push_back(file + ": " + cname + " animates node " + str(tr.node) + " " + ch.target_path + " again; the last channel wins");

@@ -23,7 +23,7 @@ struct GltfReadOptions {
 // - Joints are the skin's joint nodes, parents first (depth-first in glTF child order). A joint's
 //   parent is its nearest ancestor that is also a joint; transforms of non-joint nodes in between
 //   (and above the root: e.g. CesiumMan's Z_UP and Armature) are folded into the child joint's
-//   local transform, so world positions equal the glTF's. Non-joint nodes are taken at rest.
+//   local transform, so world positions equal the glTF's; their animation channels apply too.
 // - A skin with several roots gets a synthetic root "skin_root" at the origin (identity) and each
 //   former root carries its full world transform.
 // - Scale: uniform scale is baked into descendants' translations (FK without scale reproduces the

@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""Writes the tiny glTF/GLB fixtures of tests/engine/gltf_reader_test.cpp (run from anywhere).
+
+Good fixtures exercise one reader behaviour each (interpolation, scale baking, naming, ...);
+bad ones break exactly one thing. The expected numbers are derived by hand in the test."""
+import base64
+import json
+import math
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FLOAT, SHORT = 5126, 5122
+
+
+class Doc:
+    """A glTF document with one embedded buffer; add_* return accessor indices."""
+
+    def __init__(self):
+        self.blob = bytearray()
+        self.j = {"asset": {"version": "2.0", "generator": "p2m make_fixtures.py"},
+                  "buffers": [], "bufferViews": [], "accessors": [], "nodes": [], "skins": [],
+                  "animations": []}
+
+    def _view(self, data):
+        while len(self.blob) % 4:
+            self.blob.append(0)
+        self.j["bufferViews"].append({"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(data)})
+        self.blob += data
+        return len(self.j["bufferViews"]) - 1
+
+    def add(self, values, kind, comp=FLOAT, normalized=False):
+        fmt = {FLOAT: "f", SHORT: "h"}[comp]
+        flat = [x for v in values for x in (v if isinstance(v, (list, tuple)) else [v])]
+        view = self._view(struct.pack("<%d%s" % (len(flat), fmt), *flat))
+        acc = {"bufferView": view, "componentType": comp, "count": len(values), "type": kind}
+        if normalized:
+            acc["normalized"] = True
+        if kind == "SCALAR" and comp == FLOAT:
+            acc["min"], acc["max"] = [min(values)], [max(values)]
+        self.j["accessors"].append(acc)
+        return len(self.j["accessors"]) - 1
+
+    def node(self, **kw):
+        self.j["nodes"].append(kw)
+        return len(self.j["nodes"]) - 1
+
+    def channel(self, name, node, path, times, values, interp="LINEAR", kind=None, **acc_kw):
+        kind = kind or ("VEC4" if path == "rotation" else "VEC3")
+        anim = next((a for a in self.j["animations"] if a.get("name") == name), None)
+        if anim is None:
+            anim = {"name": name, "channels": [], "samplers": []}
+            self.j["animations"].append(anim)
+        anim["samplers"].append({"input": self.add(times, "SCALAR"), "output": self.add(values, kind, **acc_kw),
+                                 "interpolation": interp})
+        anim["channels"].append({"sampler": len(anim["samplers"]) - 1, "target": {"node": node, "path": path}})
+        return anim
+
+    def finish(self):
+        j = json.loads(json.dumps(self.j))
+        if self.blob:
+            uri = "data:application/octet-stream;base64," + base64.b64encode(bytes(self.blob)).decode()
+            j["buffers"] = [{"byteLength": len(self.blob), "uri": uri}]
+        # Empty top-level arrays are invalid glTF (and an empty data URI upsets tinygltf).
+        for key in [k for k, v in j.items() if v == []]:
+            del j[key]
+        roots = set(range(len(j["nodes"]))) - {c for n in j["nodes"] for c in n.get("children", [])}
+        j["scenes"], j["scene"] = [{"nodes": sorted(roots)}], 0
+        return j
+
+    def write(self, name, mutate=None):
+        j = self.finish()
+        if mutate:
+            mutate(j)
+        with open(os.path.join(HERE, name), "w") as f:
+            json.dump(j, f, indent=1, allow_nan=True)
+            f.write("\n")
+
+    def write_glb(self, name):
+        j = self.finish()
+        j["buffers"] = [{"byteLength": len(self.blob)}]
+        js = json.dumps(j).encode()
+        js += b" " * (-len(js) % 4)
+        bin_ = bytes(self.blob) + b"\0" * (-len(self.blob) % 4)
+        body = struct.pack("<II", len(js), 0x4E4F534A) + js + struct.pack("<II", len(bin_), 0x004E4942) + bin_
+        data = struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
+        with open(os.path.join(HERE, name), "wb") as f:
+            f.write(data)
+        return data
+
+
+def two_joint_chain():
+    """root (node 0) -> tip (node 1, 1 unit along x); the skin lists both."""
+    d = Doc()
+    d.node(name="root", children=[1])
+    d.node(name="tip", translation=[1, 0, 0])
+    d.j["skins"].append({"joints": [0, 1]})
+    return d
+
+
+def quat_z(deg):
+    h = math.radians(deg) / 2
+    return [0, 0, math.sin(h), math.cos(h)]
+
+
+def main():
+    # LINEAR: translation (0,0,0) -> (2,4,6) and rotation 0 -> 90 deg about z over one second.
+    d = two_joint_chain()
+    d.channel("move", 0, "translation", [0, 1], [[0, 0, 0], [2, 4, 6]])
+    d.channel("move", 1, "rotation", [0, 1], [quat_z(0), quat_z(90)])
+    d.write("linear.gltf")
+
+    # STEP: the value holds until the next key.
+    d = two_joint_chain()
+    d.channel("hold", 0, "translation", [0, 1], [[1, 1, 1], [5, 5, 5]], interp="STEP")
+    d.write("step.gltf")
+
+    # CUBICSPLINE over two keys 2 s apart; per key: in-tangent, value, out-tangent.
+    d = two_joint_chain()
+    d.channel("curve", 0, "translation", [0, 2],
+              [[9, 9, 9], [0, 0, 0], [1, 4, 0], [2, 0, 0], [1, 0, 0], [7, 7, 7]], interp="CUBICSPLINE")
+    d.write("cubic.gltf")
+
+    # Rotation keys as normalised SHORT: 32767 -> 1.0; (0,0,-23170,23170) ~ -90 deg about z (signed).
+    d = two_joint_chain()
+    d.channel("short", 1, "rotation", [0, 1], [[0, 0, 0, 32767], [0, 0, -23170, 23170]], interp="STEP",
+              comp=SHORT, normalized=True)
+    d.write("normalized_short.gltf")
+
+    # Scale baking and a folded non-joint ancestor: "world" (not a joint) turns 90 deg about z and
+    # moves (10,0,0); joint "hip" has uniform scale 2; "knee" is 1 along x, "foot" 1 along y.
+    d = Doc()
+    d.node(name="world", translation=[10, 0, 0], rotation=quat_z(90), children=[1])
+    d.node(name="hip", scale=[2, 2, 2], children=[2])
+    d.node(name="knee", translation=[1, 0, 0], children=[3])
+    d.node(name="foot", translation=[0, 1, 0])
+    d.j["skins"].append({"joints": [1, 2, 3]})
+    d.channel("grow", 1, "scale", [0, 1], [[2, 2, 2], [3, 3, 3]])
+    # The non-joint ancestor is animated too: "world" slides from x=10 to x=20.
+    d.channel("slide", 0, "translation", [0, 1], [[10, 0, 0], [20, 0, 0]])
+    d.write("scaled.gltf")
+
+    # Non-uniform scale: kept as a warning, approximated by the geometric mean.
+    d = two_joint_chain()
+    d.j["nodes"][0]["scale"] = [1, 2, 4]
+    d.write("nonuniform_scale.gltf")
+
+    # A node matrix (90 deg about x, then (1,2,3)); the joint set lists the child first.
+    d = Doc()
+    d.node(name="root", matrix=[1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 1, 2, 3, 1], children=[1])
+    d.node(name="end", translation=[0, 1, 0])
+    d.j["skins"].append({"joints": [1, 0]})
+    d.write("matrix.gltf")
+
+    # Two roots: joined under a synthetic root. Unnamed and duplicate names get unique names.
+    d = Doc()
+    d.node(children=[1])
+    d.node(name="bone")
+    d.node(name="bone", translation=[0, 0, 3])
+    d.j["skins"].append({"joints": [0, 1, 2]})
+    d.write("two_roots_names.gltf")
+
+    # A GLB twin of linear.gltf, and broken containers made from it.
+    d = two_joint_chain()
+    d.channel("move", 0, "translation", [0, 1], [[0, 0, 0], [2, 4, 6]])
+    glb = d.write_glb("tiny.glb")
+    with open(os.path.join(HERE, "bad_truncated.glb"), "wb") as f:
+        f.write(glb[:-9])
+    with open(os.path.join(HERE, "bad_magic.glb"), "wb") as f:
+        f.write(b"glTX" + glb[4:])
+    with open(os.path.join(HERE, "bad_chunk_length.glb"), "wb") as f:
+        f.write(glb[:12] + struct.pack("<I", len(glb)) + glb[16:])
+    with open(os.path.join(HERE, "bad_not_json.gltf"), "w") as f:
+        f.write("{ this is not json\n")
+
+    # One broken thing each.
+    d = Doc()
+    d.node(name="lonely")
+    d.write("bad_no_skin.gltf")
+
+    def bad(name, mutate, channel_values=None, times=(0, 1), **kw):
+        d = two_joint_chain()
+        d.channel("bad", 0, "translation", list(times), channel_values or [[0, 0, 0], [1, 1, 1]], **kw)
+        d.write(name, mutate)
+
+    def sampler(j):
+        return j["animations"][0]["samplers"][0]
+
+    bad("bad_accessor_index.gltf", lambda j: sampler(j).update(output=99))
+    bad("bad_accessor_count.gltf", lambda j: j["accessors"][sampler(j)["output"]].update(count=1000))
+    bad("bad_absurd_count.gltf", lambda j: j["accessors"][sampler(j)["output"]].update(count=10 ** 12))
+    bad("bad_view_past_buffer.gltf", lambda j: j["bufferViews"][1].update(byteLength=10 ** 6))
+    bad("bad_view_index.gltf", lambda j: j["accessors"][sampler(j)["input"]].update(bufferView=42))
+    bad("bad_nan_key.gltf", None, channel_values=[[0, 0, 0], [1, float("nan"), 1]])
+    bad("bad_decreasing_times.gltf", None, times=(1, 0.5))
+    bad("bad_count_mismatch.gltf", None, channel_values=[[0, 0, 0], [1, 1, 1], [2, 2, 2]])
+    bad("bad_interpolation.gltf", lambda j: sampler(j).update(interpolation="BOUNCY"))
+    bad("bad_output_type.gltf", lambda j: j["accessors"][sampler(j)["output"]].update(type="VEC2"))
+    bad("bad_sampler_index.gltf", lambda j: j["animations"][0]["channels"][0].update(sampler=5))
+    bad("bad_target_node.gltf", lambda j: j["animations"][0]["channels"][0]["target"].update(node=77))
+    bad("bad_too_long.gltf", None, times=(0, 1e9))
+    bad("bad_joint_node.gltf", lambda j: j["skins"][0]["joints"].append(12))
+    bad("bad_cycle.gltf", lambda j: j["nodes"][1].update(children=[0]))
+    bad("bad_node_translation.gltf", lambda j: j["nodes"][1].update(translation=[1, 2]))
+
+
+if __name__ == "__main__":
+    main()
