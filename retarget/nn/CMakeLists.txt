@@ -1,0 +1,15 @@
+# p2m_nn: float32 tensors and reverse-mode autodiff (with double backward) on Eigen; no skeletons here.
+file(GLOB P2M_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(p2m_nn STATIC ${P2M_NN_SOURCES})
+target_link_libraries(p2m_nn PUBLIC Threads::Threads PRIVATE Eigen3::Eigen p2m_warnings)
+
+# The kernels are the hot path of training; let the compiler use the host's vector units (AVX2/AVX-512).
+# Eigen appears only inside p2m_nn's .cpp files (never in its headers), so other targets are unaffected.
+option(P2M_NN_NATIVE "Compile p2m_nn kernels with -march=native" ON)
+if(P2M_NN_NATIVE)
+  target_compile_options(p2m_nn PRIVATE -march=native)
+  # GCC 12 (bug 105593) reports false "uninitialized" inside its own AVX-512 intrinsics headers when Eigen inlines them.
+  target_compile_options(p2m_nn PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+endif()
+# Eigen stays single-threaded: p2m_nn partitions work itself, deterministically.
+target_compile_definitions(p2m_nn PRIVATE EIGEN_DONT_PARALLELIZE)

@@ -1,0 +1,271 @@
+// Block-masked conv1d kernels: per output block an im2col of only its listed input blocks and one GEMM;
+// the input gradient works per input block over the output blocks reading it. Every output element is
+// owned by one thread and summed in a fixed order, so results do not depend on the thread count.
+#include "retarget/nn/block_conv.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+
+#include "retarget/nn/autograd.h"
+#include "retarget/nn/ops.h"
+#include "retarget/nn/parallel.h"
+
+namespace p2m::nn {
+namespace {
+
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using MapC = Eigen::Map<const RowMat>;
+using MapM = Eigen::Map<RowMat>;
+
+constexpr int kTargetCols = 256;  // im2col columns per GEMM: keeps the panel in L2
+
+// A per-thread scratch buffer that only grows (no allocation in steady state).
+float* scratch(int slot, size_t n) {
+  thread_local std::vector<float> buffers[3];
+  if (buffers[slot].size() < n) buffers[slot].resize(n);
+  return buffers[slot].data();
+}
+
+int batch_chunk(int batch, int t_out) { return std::clamp(kTargetCols / std::max(1, t_out), 1, std::max(1, batch)); }
+
+// col[(l, ci, k), (bb, t)] = x[b0 + bb, blk_l * c_in + ci, t * s + k].
+void im2col(const BlockConvSpec& sp, const std::vector<int>& blocks, const float* x, int t_in, int t_out, int b0,
+            int nb, float* col) {
+  int cols = nb * t_out;
+  int64_t c_total = int64_t(sp.n_in_blocks) * sp.c_in;
+  int64_t row = 0;
+  for (int blk : blocks)
+    for (int ci = 0; ci < sp.c_in; ++ci) {
+      for (int k = 0; k < sp.kernel; ++k, ++row) {
+        float* dst = col + row * cols;
+        for (int bb = 0; bb < nb; ++bb) {
+          const float* src = x + ((b0 + bb) * c_total + int64_t(blk) * sp.c_in + ci) * t_in + k;
+          float* d = dst + bb * t_out;
+          if (sp.stride == 1)
+            std::copy(src, src + t_out, d);
+          else
+            for (int t = 0; t < t_out; ++t) d[t] = src[t * sp.stride];
+        }
+      }
+    }
+}
+
+void check_input(const char* op, const Tensor& x, const BlockConvPlan& plan, const Tensor& w) {
+  P2M_NN_CHECK(x.rank() == 3 && x.dim(1) == plan.in_channels(), op,
+               "input " + x.shape().str() + " where the plan expects [B, " + std::to_string(plan.in_channels()) + ", T]");
+  P2M_NN_CHECK(x.dim(2) >= plan.spec().kernel, op,
+               "input length " + std::to_string(x.dim(2)) + " shorter than the kernel " + std::to_string(plan.spec().kernel));
+  P2M_NN_CHECK(w.rank() == 1 && w.numel() == plan.weight_count(), op,
+               "weight " + w.shape().str() + " where the plan stores [" + std::to_string(plan.weight_count()) + "]");
+}
+
+std::vector<int64_t> out_block_costs(const BlockConvPlan& plan) {
+  std::vector<int64_t> c(plan.spec().n_out_blocks);
+  for (int o = 0; o < plan.spec().n_out_blocks; ++o) c[o] = plan.fan_in(o) + 1;
+  return c;
+}
+
+Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& plan) {
+  const BlockConvSpec& sp = plan.spec();
+  int batch = x.dim(0), t_in = x.dim(2), t_out = plan.out_length(t_in);
+  Tensor y = Tensor::empty(Shape{batch, plan.out_channels(), t_out});
+  int bc = batch_chunk(batch, t_out);
+  const float* px = x.data();
+  const float* pw = w.data();
+  float* py = y.data();
+  parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
+    for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
+      int n = plan.fan_in(o);
+      MapC wo(pw + plan.weight_offset(o), sp.c_out, n);
+      for (int b0 = 0; b0 < batch; b0 += bc) {
+        int nb = std::min(bc, batch - b0), cols = nb * t_out;
+        float* col = scratch(0, size_t(n) * cols);
+        float* out = scratch(1, size_t(sp.c_out) * cols);
+        im2col(sp, sp.reads[o], px, t_in, t_out, b0, nb, col);
+        MapM(out, sp.c_out, cols).noalias() = wo * MapC(col, n, cols);
+        for (int bb = 0; bb < nb; ++bb)
+          for (int co = 0; co < sp.c_out; ++co)
+            std::copy_n(out + int64_t(co) * cols + bb * t_out, t_out,
+                        py + ((int64_t(b0 + bb) * sp.n_out_blocks + o) * sp.c_out + co) * t_out);
+      }
+    }
+  });
+  return y;
+}
+
+Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
+  const BlockConvSpec& sp = plan.spec();
+  int batch = d_y.dim(0), t_out = d_y.dim(2);
+  Tensor dx = Tensor::zeros(Shape{batch, plan.in_channels(), t_in});
+  int bc = batch_chunk(batch, t_out);
+  int rows = sp.c_in * sp.kernel;
+  const float* pg = d_y.data();
+  const float* pw = w.data();
+  float* pdx = dx.data();
+  std::vector<int64_t> cost(sp.n_in_blocks);
+  for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
+  parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
+    for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
+      const auto& rd = plan.readers(i);
+      if (rd.empty()) continue;
+      int inner = static_cast<int>(rd.size()) * sp.c_out;
+      // wt[(ci, k), (r, co)] = W_{o_r}[co, (l_r * c_in + ci) * K + k]: the transposed, stacked weight slices.
+      float* wt = scratch(0, size_t(rows) * inner);
+      for (size_t r = 0; r < rd.size(); ++r) {
+        auto [o, l] = rd[r];
+        int n = plan.fan_in(o);
+        const float* wo = pw + plan.weight_offset(o);
+        for (int co = 0; co < sp.c_out; ++co)
+          for (int q = 0; q < rows; ++q) wt[int64_t(q) * inner + r * sp.c_out + co] = wo[int64_t(co) * n + l * rows + q];
+      }
+      for (int b0 = 0; b0 < batch; b0 += bc) {
+        int nb = std::min(bc, batch - b0), cols = nb * t_out;
+        float* gs = scratch(1, size_t(inner) * cols);
+        float* dcol = scratch(2, size_t(rows) * cols);
+        for (size_t r = 0; r < rd.size(); ++r)
+          for (int co = 0; co < sp.c_out; ++co)
+            for (int bb = 0; bb < nb; ++bb)
+              std::copy_n(pg + ((int64_t(b0 + bb) * sp.n_out_blocks + rd[r].first) * sp.c_out + co) * t_out, t_out,
+                          gs + (int64_t(r) * sp.c_out + co) * cols + bb * t_out);
+        MapM(dcol, rows, cols).noalias() = MapC(wt, rows, inner) * MapC(gs, inner, cols);
+        // col2im: the rows of this input block belong to this thread alone.
+        for (int ci = 0; ci < sp.c_in; ++ci)
+          for (int bb = 0; bb < nb; ++bb) {
+            float* dst = pdx + ((int64_t(b0 + bb) * sp.n_in_blocks + i) * sp.c_in + ci) * t_in;
+            for (int k = 0; k < sp.kernel; ++k) {
+              const float* src = dcol + (int64_t(ci) * sp.kernel + k) * cols + bb * t_out;
+              float* d = dst + k;
+              for (int t = 0; t < t_out; ++t) d[t * sp.stride] += src[t];
+            }
+          }
+      }
+    }
+  });
+  return dx;
+}
+
+Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPlan& plan) {
+  const BlockConvSpec& sp = plan.spec();
+  int batch = x.dim(0), t_in = x.dim(2), t_out = d_y.dim(2);
+  Tensor dw = Tensor::empty(Shape{static_cast<int>(plan.weight_count())});
+  int bc = batch_chunk(batch, t_out);
+  const float* px = x.data();
+  const float* pg = d_y.data();
+  float* pdw = dw.data();
+  parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
+    for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
+      int n = plan.fan_in(o);
+      MapM dwo(pdw + plan.weight_offset(o), sp.c_out, n);
+      for (int b0 = 0; b0 < batch; b0 += bc) {
+        int nb = std::min(bc, batch - b0), cols = nb * t_out;
+        float* col = scratch(0, size_t(n) * cols);
+        float* g = scratch(1, size_t(sp.c_out) * cols);
+        im2col(sp, sp.reads[o], px, t_in, t_out, b0, nb, col);
+        for (int co = 0; co < sp.c_out; ++co)
+          for (int bb = 0; bb < nb; ++bb)
+            std::copy_n(pg + ((int64_t(b0 + bb) * sp.n_out_blocks + o) * sp.c_out + co) * t_out, t_out,
+                        g + int64_t(co) * cols + bb * t_out);
+        if (b0 == 0)
+          dwo.noalias() = MapC(g, sp.c_out, cols) * MapC(col, n, cols).transpose();
+        else
+          dwo.noalias() += MapC(g, sp.c_out, cols) * MapC(col, n, cols).transpose();
+      }
+    }
+  });
+  return dw;
+}
+
+void check_grad_output(const char* op, const Tensor& d_y, const BlockConvPlan& plan, int t_out_expected) {
+  P2M_NN_CHECK(d_y.rank() == 3 && d_y.dim(1) == plan.out_channels() && d_y.dim(2) == t_out_expected, op,
+               "output gradient " + d_y.shape().str() + " where the plan expects [B, " +
+                   std::to_string(plan.out_channels()) + ", " + std::to_string(t_out_expected) + "]");
+}
+
+}  // namespace
+
+std::shared_ptr<const BlockConvPlan> BlockConvPlan::make(BlockConvSpec spec) {
+  const char* op = "BlockConvPlan::make";
+  P2M_NN_CHECK(spec.n_in_blocks > 0 && spec.c_in > 0 && spec.n_out_blocks > 0 && spec.c_out > 0, op,
+               "block counts and channels per block must be positive");
+  P2M_NN_CHECK(spec.kernel > 0 && spec.stride > 0, op, "kernel and stride must be positive");
+  P2M_NN_CHECK(static_cast<int>(spec.reads.size()) == spec.n_out_blocks, op,
+               "reads lists " + std::to_string(spec.reads.size()) + " output blocks; expected " +
+                   std::to_string(spec.n_out_blocks));
+  auto plan = std::shared_ptr<BlockConvPlan>(new BlockConvPlan());
+  plan->readers_.resize(spec.n_in_blocks);
+  plan->offsets_.push_back(0);
+  for (int o = 0; o < spec.n_out_blocks; ++o) {
+    const auto& r = spec.reads[o];
+    P2M_NN_CHECK(!r.empty(), op, "output block " + std::to_string(o) + " reads no input block");
+    for (size_t l = 0; l < r.size(); ++l) {
+      P2M_NN_CHECK(r[l] >= 0 && r[l] < spec.n_in_blocks, op,
+                   "output block " + std::to_string(o) + " reads block " + std::to_string(r[l]) + " of " +
+                       std::to_string(spec.n_in_blocks));
+      P2M_NN_CHECK(l == 0 || r[l] > r[l - 1], op, "reads of output block " + std::to_string(o) + " must ascend without repeats");
+      plan->readers_[r[l]].push_back({o, static_cast<int>(l)});
+    }
+    plan->offsets_.push_back(plan->offsets_.back() + int64_t(spec.c_out) * int64_t(r.size()) * spec.c_in * spec.kernel);
+  }
+  plan->spec_ = std::move(spec);
+  return plan;
+}
+
+std::shared_ptr<const BlockConvPlan> BlockConvPlan::dense(int c_in, int c_out, int kernel, int stride) {
+  return make(BlockConvSpec{1, c_in, 1, c_out, kernel, stride, {{0}}});
+}
+
+int64_t BlockConvPlan::forward_macs(int batch, int t_out) const { return weight_count() * batch * t_out; }
+
+Tensor block_conv1d(const Tensor& x, const Tensor& w, const BlockConvPlanPtr& plan) {
+  check_input("block_conv1d", x, *plan, w);
+  Tensor y = forward_values(x, w, *plan);
+  int t_in = x.dim(2);
+  return record(y, "block_conv1d", {x, w}, [x, w, plan, t_in](const Tensor& g, const std::vector<bool>& needs) {
+    return std::vector<Tensor>{needs[0] ? block_conv1d_input_grad(g, w, plan, t_in) : Tensor(),
+                               needs[1] ? block_conv1d_weight_grad(g, x, plan) : Tensor()};
+  });
+}
+
+Tensor block_conv1d_input_grad(const Tensor& d_y, const Tensor& w, const BlockConvPlanPtr& plan, int t_in) {
+  const char* op = "block_conv1d_input_grad";
+  P2M_NN_CHECK(t_in >= plan->spec().kernel, op, "input length " + std::to_string(t_in) + " shorter than the kernel");
+  check_grad_output(op, d_y, *plan, plan->out_length(t_in));
+  P2M_NN_CHECK(w.rank() == 1 && w.numel() == plan->weight_count(), op,
+               "weight " + w.shape().str() + " where the plan stores [" + std::to_string(plan->weight_count()) + "]");
+  Tensor dx = input_grad_values(d_y, w, *plan, t_in);
+  return record(dx, op, {d_y, w}, [d_y, w, plan](const Tensor& g, const std::vector<bool>& needs) {
+    return std::vector<Tensor>{needs[0] ? block_conv1d(g, w, plan) : Tensor(),
+                               needs[1] ? block_conv1d_weight_grad(d_y, g, plan) : Tensor()};
+  });
+}
+
+Tensor block_conv1d_weight_grad(const Tensor& d_y, const Tensor& x, const BlockConvPlanPtr& plan) {
+  const char* op = "block_conv1d_weight_grad";
+  P2M_NN_CHECK(x.rank() == 3 && x.dim(1) == plan->in_channels() && x.dim(2) >= plan->spec().kernel, op,
+               "input " + x.shape().str() + " where the plan expects [B, " + std::to_string(plan->in_channels()) + ", T >= K]");
+  check_grad_output(op, d_y, *plan, plan->out_length(x.dim(2)));
+  P2M_NN_CHECK(d_y.dim(0) == x.dim(0), op, "batch of " + d_y.shape().str() + " and " + x.shape().str() + " differ");
+  Tensor dw = weight_grad_values(d_y, x, *plan);
+  int t_in = x.dim(2);
+  return record(dw, op, {d_y, x}, [d_y, x, plan, t_in](const Tensor& g, const std::vector<bool>& needs) {
+    return std::vector<Tensor>{needs[0] ? block_conv1d(x, g, plan) : Tensor(),
+                               needs[1] ? block_conv1d_input_grad(d_y, g, plan, t_in) : Tensor()};
+  });
+}
+
+Tensor skeleton_conv(const Tensor& x, const Tensor& w, const Tensor& bias, const BlockConvPlanPtr& plan, int pad) {
+  Tensor y = block_conv1d(pad_reflect(x, pad), w, plan);
+  if (!bias.defined()) return y;
+  P2M_NN_CHECK(bias.rank() == 1 && bias.dim(0) == plan->out_channels(), "skeleton_conv",
+               "bias " + bias.shape().str() + " for " + std::to_string(plan->out_channels()) + " output channels");
+  return add(y, reshape(bias, Shape{1, plan->out_channels(), 1}));
+}
+
+Tensor conv1d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, int pad) {
+  P2M_NN_CHECK(w.rank() == 3 && x.rank() == 3 && x.dim(1) == w.dim(1), "conv1d",
+               "input " + x.shape().str() + " does not fit weight " + w.shape().str() + " [C_out, C_in, K]");
+  auto plan = BlockConvPlan::dense(w.dim(1), w.dim(0), w.dim(2), stride);
+  return skeleton_conv(x, reshape(w, Shape{static_cast<int>(w.numel())}), bias, plan, pad);
+}
+
+}  // namespace p2m::nn

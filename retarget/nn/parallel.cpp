@@ -1,0 +1,133 @@
+// The compute pool: N-1 workers plus the calling thread, one contiguous range each, no work stealing.
+#include "retarget/nn/parallel.h"
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "retarget/nn/tensor.h"
+
+namespace p2m::nn {
+namespace {
+
+thread_local bool t_inside_pool = false;
+
+class Pool {
+ public:
+  explicit Pool(int n) : n_(n) {
+    for (int i = 1; i < n; ++i) workers_.emplace_back([this, i] { loop(i); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+      ++generation_;
+    }
+    cv_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  int size() const { return n_; }
+
+  // Runs job(i) for i in [0, n_), job(0) on the caller; returns when all are done.
+  void run(const std::function<void(int)>& job) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      job_ = &job;
+      pending_ = n_ - 1;
+      ++generation_;
+    }
+    cv_.notify_all();
+    t_inside_pool = true;
+    job(0);
+    t_inside_pool = false;
+    std::unique_lock<std::mutex> lock(mu_);
+    done_cv_.wait(lock, [this] { return pending_ == 0; });
+    job_ = nullptr;
+  }
+
+ private:
+  void loop(int index) {
+    t_inside_pool = true;
+    uint64_t seen = 0;
+    for (;;) {
+      const std::function<void(int)>* job;
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [&] { return generation_ != seen; });
+        seen = generation_;
+        if (stop_) return;
+        job = job_;
+      }
+      (*job)(index);
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (--pending_ == 0) done_cv_.notify_one();
+      }
+    }
+  }
+
+  int n_;
+  std::vector<std::thread> workers_;
+  std::mutex mu_;
+  std::condition_variable cv_, done_cv_;
+  const std::function<void(int)>* job_ = nullptr;
+  int pending_ = 0;
+  uint64_t generation_ = 0;
+  bool stop_ = false;
+};
+
+int g_threads = 1;
+std::unique_ptr<Pool> g_pool;
+
+}  // namespace
+
+void set_num_threads(int n) {
+  P2M_NN_CHECK(n >= 1 && n <= kMaxThreads, "set_num_threads",
+               "thread count must be 1.." + std::to_string(kMaxThreads) + "; found " + std::to_string(n));
+  if (n == g_threads) return;
+  g_pool.reset();
+  g_threads = n;
+  if (n > 1) g_pool = std::make_unique<Pool>(n);
+}
+
+int num_threads() { return g_threads; }
+
+void parallel_for(int64_t n, const std::function<void(int64_t, int64_t)>& fn, int64_t grain) {
+  if (n <= 0) return;
+  int parts = g_threads;
+  if (t_inside_pool || parts == 1 || n < 2 * grain || n < parts) {
+    fn(0, n);
+    return;
+  }
+  g_pool->run([&](int i) {
+    int64_t begin = n * i / parts, end = n * (i + 1) / parts;
+    if (begin < end) fn(begin, end);
+  });
+}
+
+void parallel_for_cost(const std::vector<int64_t>& cost, const std::function<void(int64_t, int64_t)>& fn) {
+  int64_t n = static_cast<int64_t>(cost.size());
+  if (n <= 0) return;
+  int parts = g_threads;
+  if (t_inside_pool || parts == 1 || n < parts) {
+    fn(0, n);
+    return;
+  }
+  // Cut where the prefix cost crosses i/parts of the total: a fixed function of the costs.
+  std::vector<int64_t> cut(parts + 1, n);
+  cut[0] = 0;
+  int64_t total = 0;
+  for (int64_t c : cost) total += c;
+  int64_t acc = 0;
+  int next = 1;
+  for (int64_t i = 0; i < n && next < parts; ++i) {
+    acc += cost[i];
+    while (next < parts && acc * parts >= total * next) cut[next++] = i + 1;
+  }
+  g_pool->run([&](int i) {
+    if (cut[i] < cut[i + 1]) fn(cut[i], cut[i + 1]);
+  });
+}
+
+}  // namespace p2m::nn
