@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -396,39 +397,62 @@ bool BvhParser::read_header_line(std::string_view line, int line_no, long long* 
   return fail(line_no, "bad MOTION header", *frames < 0 ? "'Frames: N'" : "'Frame Time: T'", quote(trim(line)));
 }
 
+// q * (cos(a/2) + sin(a/2) e_axis), multiplied out for the three unit axes.
+inline Quat times_axis(Quat q, int axis, double angle_deg) {
+  const double half = angle_deg * (kPi / 360.0);
+  const double c = std::cos(half), s = std::sin(half);
+  switch (axis) {
+    case 0: return {q.w * c - q.x * s, q.x * c + q.w * s, q.y * c + q.z * s, q.z * c - q.y * s};
+    case 1: return {q.w * c - q.y * s, q.x * c - q.z * s, q.y * c + q.w * s, q.z * c + q.x * s};
+    default: return {q.w * c - q.z * s, q.x * c + q.y * s, q.y * c - q.x * s, q.z * c + q.w * s};
+  }
+}
+
+// Composes the rotation channels in file order (R = R_first * R_second * R_third), the same
+// product as from_euler_deg, unrolled because it runs once per joint per frame.
 bool BvhParser::decode_row(const double* values, int frame) {
   const int n = static_cast<int>(sk.names.size());
   Vec3* tr = motion.local_translations.data() + static_cast<size_t>(frame) * n;
   Quat* rot = motion.local_rotations.data() + static_cast<size_t>(frame) * n;
   for (int j = 0; j < n; ++j) {
     Vec3 t = sk.rest_offsets[j];
+    Quat q;
     const auto& chans = sk.channels[j];
     const double* v = values + info[j].first_value;
-    std::array<double, 3> angles{};
-    std::array<int, 3> axes{};
-    int rotations = 0;
     for (size_t k = 0; k < chans.size(); ++k) {
-      if (is_position(chans[k])) {
+      if (is_position(chans[k]))
         t[channel_axis(chans[k])] = v[k];
-      } else {
-        axes[rotations] = channel_axis(chans[k]);
-        angles[rotations++] = v[k];
-      }
+      else
+        q = times_axis(q, channel_axis(chans[k]), v[k]);
     }
     tr[j] = t;
-    EulerOrder order;
-    if (rotations == 3 && euler_order_from_axes(axes, &order)) {
-      rot[j] = from_euler_deg(order, angles);
-    } else {
-      Quat q;
-      for (int k = 0; k < rotations; ++k) {
-        Vec3 axis;
-        axis[axes[k]] = 1;
-        q = q * axis_angle(axis, deg_to_rad(angles[k]));
-      }
-      rot[j] = q;
-    }
+    rot[j] = q;
   }
+  return true;
+}
+
+// Fast path for the plain decimals that fill BVH rows ("-36.5914"): at most 2^53 as an integer
+// mantissa and at most 22 fraction digits, so one correctly rounded division gives exactly
+// what from_chars would. Anything else (exponents, long mantissas, junk) returns false.
+inline bool parse_plain_decimal(const char*& p, const char* end, double* out) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* s = p;
+  bool negative = false;
+  if (s < end && (*s == '-' || *s == '+')) negative = *s++ == '-';
+  std::uint64_t m = 0;
+  int digits = 0, frac = 0;
+  while (s < end && static_cast<unsigned>(*s - '0') < 10 && digits < 19) m = m * 10 + static_cast<unsigned>(*s++ - '0'), ++digits;
+  if (s < end && *s == '.') {
+    ++s;
+    while (s < end && static_cast<unsigned>(*s - '0') < 10 && digits < 19)
+      m = m * 10 + static_cast<unsigned>(*s++ - '0'), ++digits, ++frac;
+  }
+  if (digits == 0 || m > (std::uint64_t{1} << 53) || frac > 22) return false;
+  if (s < end && !is_space(*s) && *s != '\n') return false;  // exponent, 20th digit or junk
+  const double v = static_cast<double>(m) / kPow10[frac];
+  *out = negative ? -v : v;
+  p = s;
   return true;
 }
 
@@ -484,20 +508,18 @@ bool BvhParser::parse_motion() {
     for (;;) {
       while (p < end && is_space(*p)) ++p;
       if (p == end || *p == '\n') break;
-      const char* tok = p;
-      while (p < end && !is_space(*p) && *p != '\n') ++p;
       if (k == value_count_ || f == frames) {
         extra = true;
         break;
       }
       double v;
-      const char* b = *tok == '+' ? tok + 1 : tok;
-      const auto r = std::from_chars(b, p, v);
-      if (r.ec != std::errc() || r.ptr != p || !std::isfinite(v)) {
+      if (!parse_plain_decimal(p, end, &v)) {
+        const char* tok = p;
+        while (p < end && !is_space(*p) && *p != '\n') ++p;
+        const std::string_view token(tok, static_cast<size_t>(p - tok));
         std::string why;
-        if (!parse_double(std::string_view(tok, static_cast<size_t>(p - tok)), &v, &why))
-          return fail(line, "bad value in frame " + std::to_string(f) + " (" + why + ")", "a finite number",
-                      quote(std::string_view(tok, static_cast<size_t>(p - tok))));
+        if (!parse_double(token, &v, &why))
+          return fail(line, "bad value in frame " + std::to_string(f) + " (" + why + ")", "a finite number", quote(token));
       }
       row[k++] = v;
     }
