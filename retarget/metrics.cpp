@@ -1,0 +1,152 @@
+// Metrics over FK positions: jitter, contacts, sliding, pose-set precision / recall, errors.
+#include "retarget/metrics.h"
+
+#include <algorithm>
+#include <cassert>
+#include <limits>
+
+#include "engine/kinematics.h"
+
+namespace p2m::retarget {
+
+using engine::Vec3;
+
+PositionTrack world_track(const engine::Skeleton& skeleton, const engine::Motion& motion) {
+  return {motion.frame_count(), skeleton.joint_count(), engine::clip_world_positions(skeleton, motion)};
+}
+
+double mean_jitter(const PositionTrack& tr, double height) {
+  if (tr.frames < 4 || tr.joints == 0) return 0;
+  double sum = 0;
+  for (int t = 0; t + 3 < tr.frames; ++t)
+    for (int j = 0; j < tr.joints; ++j) {
+      const Vec3 d = tr.at(t + 3, j) - 3.0 * tr.at(t + 2, j) + 3.0 * tr.at(t + 1, j) - tr.at(t, j);
+      sum += engine::length(d);
+    }
+  return 100.0 * sum / (static_cast<double>(tr.frames - 3) * tr.joints * height);
+}
+
+double contact_consistency(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
+  assert(a.size() == b.size() && "contact labels of both sides need the same frames and feet count");
+  if (a.empty()) return 1.0;
+  size_t agree = 0;
+  for (size_t i = 0; i < a.size(); ++i) agree += (a[i] != 0) == (b[i] != 0) ? 1 : 0;
+  return static_cast<double>(agree) / static_cast<double>(a.size());
+}
+
+double foot_sliding(const PositionTrack& tr, const std::vector<int>& feet, const std::vector<unsigned char>& labels,
+                    double height, int up_axis) {
+  const size_t k = feet.size();
+  assert(labels.size() == static_cast<size_t>(tr.frames) * k && "one label per frame and foot");
+  double sum = 0;
+  size_t n = 0;
+  for (int t = 1; t < tr.frames; ++t)
+    for (size_t i = 0; i < k; ++i) {
+      if (!labels[static_cast<size_t>(t) * k + i]) continue;
+      Vec3 d = tr.at(t, feet[i]) - tr.at(t - 1, feet[i]);
+      d[up_axis] = 0;
+      sum += engine::length(d);
+      ++n;
+    }
+  return n == 0 ? 0.0 : 100.0 * sum / (static_cast<double>(n) * height);
+}
+
+PoseSet root_relative_poses(const engine::Skeleton& sk, const engine::Motion& m, double height) {
+  PoseSet s;
+  s.count = m.frame_count();
+  s.joints = sk.joint_count() - 1;
+  s.p.reserve(static_cast<size_t>(s.count) * s.joints);
+  for (int f = 0; f < m.frame_count(); ++f) {
+    const engine::WorldPose w = engine::world_pose(sk, m, f);
+    const engine::Quat inv = engine::conjugate(w.rotations[0]);
+    for (int j = 1; j < sk.joint_count(); ++j)
+      s.p.push_back(engine::rotate(inv, w.positions[j] - w.positions[0]) / height);
+  }
+  return s;
+}
+
+PoseSet concat(const std::vector<PoseSet>& sets) {
+  PoseSet out;
+  for (const auto& s : sets) {
+    assert((out.count == 0 || s.joints == out.joints) && "pose sets of one skeleton");
+    out.joints = s.joints;
+    out.count += s.count;
+    out.p.insert(out.p.end(), s.p.begin(), s.p.end());
+  }
+  return out;
+}
+
+std::vector<double> nearest_distances(const PoseSet& q, const PoseSet& set) {
+  assert(q.joints == set.joints && "poses of one skeleton");
+  const int jn = q.joints;
+  std::vector<double> out(static_cast<size_t>(q.count), std::numeric_limits<double>::infinity());
+  if (jn == 0) {
+    std::fill(out.begin(), out.end(), 0.0);
+    return out;
+  }
+  for (int a = 0; a < q.count; ++a) {
+    const Vec3* pa = q.p.data() + static_cast<size_t>(a) * jn;
+    double best_sum = std::numeric_limits<double>::infinity();  // best distance x J
+    for (int b = 0; b < set.count && best_sum > 0; ++b) {
+      const Vec3* pb = set.p.data() + static_cast<size_t>(b) * jn;
+      double s = 0;
+      int j = 0;
+      for (; j < jn && s < best_sum; ++j) s += engine::length(pa[j] - pb[j]);
+      if (j == jn && s < best_sum) best_sum = s;
+    }
+    out[a] = best_sum / jn;
+  }
+  return out;
+}
+
+PrecisionRecall precision_recall(const PoseSet& retargeted, const PoseSet& training,
+                                 const std::vector<double>& epsilons) {
+  const auto to_train = nearest_distances(retargeted, training);
+  const auto to_retargeted = nearest_distances(training, retargeted);
+  const auto share_below = [](const std::vector<double>& d, double eps) {
+    if (d.empty()) return 0.0;
+    const auto n = std::count_if(d.begin(), d.end(), [eps](double x) { return x < eps; });
+    return static_cast<double>(n) / static_cast<double>(d.size());
+  };
+  PrecisionRecall pr;
+  pr.epsilons = epsilons;
+  for (double e : epsilons) {
+    pr.precision.push_back(share_below(to_train, e));
+    pr.recall.push_back(share_below(to_retargeted, e));
+  }
+  return pr;
+}
+
+double joint_angle_error_deg(const engine::Motion& pred, const engine::Motion& truth) {
+  assert(pred.frame_count() == truth.frame_count() && pred.joint_count() == truth.joint_count());
+  const size_t n = static_cast<size_t>(pred.frame_count()) * pred.joint_count();
+  if (n == 0) return 0;
+  double sum = 0;
+  for (int f = 0; f < pred.frame_count(); ++f)
+    for (int j = 0; j < pred.joint_count(); ++j)
+      sum += engine::angle_between_rad(pred.rotation(f, j), truth.rotation(f, j));
+  return engine::rad_to_deg(sum / static_cast<double>(n));
+}
+
+double root_relative_position_error(const engine::Skeleton& sk, const engine::Motion& pred,
+                                    const engine::Motion& truth, double height) {
+  assert(pred.frame_count() == truth.frame_count());
+  // root_relative_poses already divides by H, so squared distances come out / H^2.
+  const PoseSet a = root_relative_poses(sk, pred, height), b = root_relative_poses(sk, truth, height);
+  if (a.p.empty()) return 0;
+  double sum = 0;
+  for (size_t i = 0; i < a.p.size(); ++i) sum += engine::dot(a.p[i] - b.p[i], a.p[i] - b.p[i]);
+  return 1000.0 * sum / static_cast<double>(a.p.size());
+}
+
+double global_position_error(const engine::Skeleton& sk, const engine::Motion& pred, const engine::Motion& truth,
+                             double height) {
+  assert(pred.frame_count() == truth.frame_count());
+  const auto a = engine::clip_world_positions(sk, pred), b = engine::clip_world_positions(sk, truth);
+  if (a.empty()) return 0;
+  double sum = 0;
+  for (size_t i = 0; i < a.size(); ++i) sum += engine::dot(a[i] - b[i], a[i] - b[i]);
+  return 1000.0 * sum / (static_cast<double>(a.size()) * height * height);
+}
+
+}  // namespace p2m::retarget

@@ -1,0 +1,127 @@
+// Metrics against values computed by hand on tiny synthetic motions.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "retarget/metrics.h"
+
+using namespace p2m;
+using namespace p2m::retarget;
+using engine::Vec3;
+
+namespace {
+
+PositionTrack one_joint(const std::vector<Vec3>& p) { return {static_cast<int>(p.size()), 1, p}; }
+
+PoseSet poses_1d(const std::vector<double>& xs) {
+  PoseSet s;
+  s.count = static_cast<int>(xs.size());
+  s.joints = 1;
+  for (double x : xs) s.p.push_back({x, 0, 0});
+  return s;
+}
+
+// root + one child at (1,0,0); per frame the root translation and root / child rotations.
+struct Chain2 {
+  engine::Skeleton sk;
+  Chain2() {
+    engine::SkeletonDesc d;
+    d.names = {"root", "tip"};
+    d.parents = {-1, 0};
+    d.rest_offsets = {{0, 0, 0}, {1, 0, 0}};
+    sk = *engine::Skeleton::build(d);
+  }
+  engine::Motion motion(const std::vector<Vec3>& root, const std::vector<engine::Quat>& root_rot,
+                        const std::vector<engine::Quat>& tip_rot) const {
+    engine::MotionDesc d;
+    d.frame_count = static_cast<int>(root.size());
+    d.joint_count = 2;
+    for (size_t t = 0; t < root.size(); ++t) {
+      d.local_translations.insert(d.local_translations.end(), {root[t], {1, 0, 0}});
+      d.local_rotations.insert(d.local_rotations.end(), {root_rot[t], tip_rot[t]});
+    }
+    return *engine::Motion::build(d, sk);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("constant-acceleration motion has zero jitter") {
+  std::vector<Vec3> p;
+  for (int t = 0; t < 10; ++t) p.push_back({0.5 * 3.0 * t * t + 2.0 * t, -1.0 * t * t, 7.0});
+  CHECK(mean_jitter(one_joint(p), 1.0) < 1e-9);
+}
+
+TEST_CASE("a zig-zag of amplitude a has jitter 8a / H x 100") {
+  // p alternates +a, -a: every third difference is +-8a.
+  const double a = 0.25, h = 2.0;
+  std::vector<Vec3> p;
+  for (int t = 0; t < 9; ++t) p.push_back({t % 2 == 0 ? a : -a, 0, 0});
+  CHECK(mean_jitter(one_joint(p), h) == doctest::Approx(100.0 * 8 * a / h));
+}
+
+TEST_CASE("jitter of fewer than four frames is 0") { CHECK(mean_jitter(one_joint({{}, {1, 0, 0}, {5, 0, 0}}), 1) == 0); }
+
+TEST_CASE("contact consistency is the share of agreeing labels") {
+  CHECK(contact_consistency({0, 1, 1, 0}, {0, 1, 0, 0}) == doctest::Approx(0.75));
+  CHECK(contact_consistency({0, 1, 1, 1, 0, 0}, {0, 1, 1, 1, 0, 0}) == doctest::Approx(1.0));
+}
+
+TEST_CASE("foot sliding averages the ground-plane displacement of labelled frames only") {
+  // One foot: moves 0.01 along x per frame and 0.5 up (ignored); labelled in contact on frames
+  // 1 and 2, free on frame 3 where it jumps by 1.
+  const PositionTrack tr = one_joint({{0, 0, 0}, {0.01, 0.5, 0}, {0.02, 1.0, 0}, {1.02, 0, 0}});
+  const double s = foot_sliding(tr, {0}, {0, 1, 1, 0}, 2.0, 1);
+  CHECK(s == doctest::Approx(100.0 * 0.01 / 2.0));
+  CHECK(foot_sliding(tr, {0}, {0, 0, 0, 0}, 2.0, 1) == 0.0);
+}
+
+TEST_CASE("nearest distances find the closest pose and ignore the query's order") {
+  const auto d = nearest_distances(poses_1d({0.05, 0.5, 2.0}), poses_1d({1.0, 0.0}));
+  REQUIRE(d.size() == 3);
+  CHECK(d[0] == doctest::Approx(0.05));
+  CHECK(d[1] == doctest::Approx(0.5));
+  CHECK(d[2] == doctest::Approx(1.0));
+}
+
+TEST_CASE("precision and recall against a pose set at epsilon") {
+  // Training poses at 0 and 1; retargeted at 0.05 and 0.5. At eps 0.1: one of two retargeted
+  // poses is accurate, and one of two training poses (0) is covered.
+  const auto pr = precision_recall(poses_1d({0.05, 0.5}), poses_1d({0.0, 1.0}), {0.1, 0.6, 0.01});
+  CHECK(pr.precision[0] == doctest::Approx(0.5));
+  CHECK(pr.recall[0] == doctest::Approx(0.5));
+  CHECK(pr.precision[1] == doctest::Approx(1.0));
+  CHECK(pr.recall[1] == doctest::Approx(1.0));  // 1 is 0.5 from 0.5
+  CHECK(pr.precision[2] == 0.0);
+}
+
+TEST_CASE("root-relative poses remove the root's translation and rotation and divide by H") {
+  const Chain2 c;
+  const auto m = c.motion({{5, 5, 5}}, {engine::axis_angle({0, 0, 1}, engine::kPi / 2)}, {{}});
+  const PoseSet s = root_relative_poses(c.sk, m, 4.0);
+  REQUIRE(s.count == 1);
+  REQUIRE(s.joints == 1);
+  CHECK(engine::length(s.p[0] - Vec3{0.25, 0, 0}) < 1e-12);
+}
+
+TEST_CASE("joint angle error is the mean rotation angle between predicted and true joints") {
+  const Chain2 c;
+  const auto truth = c.motion({{0, 0, 0}}, {{}}, {{}});
+  const auto pred = c.motion({{0, 0, 0}}, {{}}, {engine::axis_angle({0, 0, 1}, engine::deg_to_rad(10))});
+  CHECK(joint_angle_error_deg(pred, truth) == doctest::Approx(5.0));  // (0 + 10) / 2 joints
+}
+
+TEST_CASE("position errors by hand: a bent tip, then a shifted root") {
+  const Chain2 c;
+  const auto truth = c.motion({{0, 0, 0}}, {{}}, {{}});
+  // Tip bent 90 degrees about Z does not move the tip joint itself (it is the last joint) ...
+  // so rotate the root instead: the tip goes from (1,0,0) to (0,1,0), squared distance 2.
+  const auto turned = c.motion({{0, 0, 0}}, {engine::axis_angle({0, 0, 1}, engine::kPi / 2)}, {{}});
+  // Root-relative removes the root rotation: no error. Global: joints (root 0, tip 2) / 2 / H^2.
+  CHECK(root_relative_position_error(c.sk, turned, truth, 2.0) == doctest::Approx(0.0));
+  CHECK(global_position_error(c.sk, turned, truth, 2.0) == doctest::Approx(1000.0 * 2.0 / 2 / 4));
+  // A shifted root (by 1 along y) moves both joints by 1: global error 1 / H^2 x 1000.
+  const auto shifted = c.motion({{0, 1, 0}}, {{}}, {{}});
+  CHECK(global_position_error(c.sk, shifted, truth, 2.0) == doctest::Approx(1000.0 / 4));
+  CHECK(root_relative_position_error(c.sk, shifted, truth, 2.0) == doctest::Approx(0.0));
+}
