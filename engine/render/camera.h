@@ -29,8 +29,8 @@ class Camera {
  public:
   glm::vec3 target{0, 0, 0};
   float distance = 5;
-  float azimuth_rad = 0.6f;     // about +Y, 0 looks along -Z (camera on +Z)
-  float elevation_rad = 0.35f;  // above the ground plane
+  float azimuth_rad = 0.4f;     // about +Y, 0 looks along -Z (camera on +Z)
+  float elevation_rad = 0.3f;   // above the ground plane
   float fov_y_rad = 0.7f;
   float near_plane = 0.05f;
   float far_plane = 100;

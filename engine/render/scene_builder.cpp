@@ -21,7 +21,7 @@ constexpr float kContactJointScale = 1.8f;
 constexpr float kPastHalfWidth = 0.006f;
 constexpr float kFutureHalfWidth = 0.011f;
 constexpr float kStageMargin = 0.3f;
-constexpr float kGapBetween = 0.25f;
+constexpr float kGapBetween = 0.5f;
 constexpr float kGhostScale = 0.7f;
 constexpr float kGhostFade = 0.6f;
 constexpr int kMaxLayoutSamples = 240;
@@ -33,6 +33,28 @@ glm::vec3 to_display(engine::Vec3 p, engine::UpAxis up, float scale) {
 }
 
 glm::vec4 fade(glm::vec4 c, glm::vec4 towards, float t) { return glm::vec4(glm::mix(glm::vec3(c), glm::vec3(towards), t), 1); }
+
+// Clips the ground segment a-b to the stage rectangle (Liang-Barsky); false when outside.
+bool clip_to_stage(const Bounds& stage, glm::vec3& a, glm::vec3& b) {
+  float t0 = 0, t1 = 1;
+  const float dx = b.x - a.x, dz = b.z - a.z;
+  const float p[4] = {-dx, dx, -dz, dz};
+  const float q[4] = {a.x - stage.lo.x, stage.hi.x - a.x, a.z - stage.lo.z, stage.hi.z - a.z};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0) {
+      if (q[i] < 0) return false;
+      continue;
+    }
+    const float t = q[i] / p[i];
+    if (p[i] < 0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
+  }
+  if (t0 > t1) return false;
+  const glm::vec3 a0 = a;
+  a = a0 + (b - a0) * t0;
+  b = a0 + (b - a0) * t1;
+  return true;
+}
 
 void add_ribbon(std::vector<FlatVertex>& out, glm::vec3 a, glm::vec3 b, float half_width, glm::vec4 colour) {
   const glm::vec3 d(b.x - a.x, 0, b.z - a.z);
@@ -97,8 +119,6 @@ Bounds track_bounds(const ClipTrack& t, int first, int last, const SceneOptions&
   for (int f = pose_lo; f <= pose_hi; f += stride)
     for (int j = 0; j < t.joint_count; ++j) b.add(t.position(f, j), kRootRadius * t.height);
   for (int j = 0; j < t.joint_count; ++j) b.add(t.position(pose_hi, j), kRootRadius * t.height);
-  if (o.trajectories)
-    for (int f = std::max(0, first - w); f <= std::min(t.frame_count - 1, last + w); ++f) b.add(t.root_path[f]);
   b.lo.y = std::min(b.lo.y, 0.0f);
   return b;
 }
@@ -127,10 +147,6 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
   if (!contacts.empty() && contacts.size() != static_cast<size_t>(F) * analysis.feet.size())
     return fail(clip, "contact labels do not match the clip", std::to_string(F * analysis.feet.size()) + " labels",
                 std::to_string(contacts.size()));
-  double height = analysis.height;
-  if (!(height > 0) || !std::isfinite(height)) height = analysis.rest_extent;
-  if (!(height > 0) || !std::isfinite(height)) height = 1;
-
   ClipTrack t;
   t.name = clip.name.empty() ? clip.source : clip.name;
   t.parents = sk.parents();
@@ -140,13 +156,13 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
   t.up = analysis.up;
   t.feet = analysis.feet;
   t.contacts = contacts.empty() ? std::vector<unsigned char>(static_cast<size_t>(F) * t.feet.size(), 0) : contacts;
-  const double mpu = analysis.metres_per_unit > 0 ? analysis.metres_per_unit : 1.0;
-  t.display_scale = static_cast<float>(scale == DisplayScale::kCommonHeight ? 1.0 / height : mpu);
-  t.height = static_cast<float>(height) * t.display_scale;
 
   const std::vector<engine::Vec3> world = engine::clip_world_positions(sk, mo);
   t.positions.resize(world.size());
-  for (size_t i = 0; i < world.size(); ++i) t.positions[i] = to_display(world[i], t.up, t.display_scale);
+  for (size_t i = 0; i < world.size(); ++i) t.positions[i] = to_display(world[i], t.up, 1.0f);
+  for (const glm::vec3& p : t.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return fail(clip, "non-finite joint position", "finite numbers", "NaN or Inf");
   // Stand the clip on y = 0: its lowest foot over the clip (any joint when it has no feet).
   float ground = 1e30f;
   for (int f = 0; f < F; ++f) {
@@ -154,16 +170,24 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
       for (int j = 0; j < J; ++j) ground = std::min(ground, t.position(f, j).y);
     for (int j : t.feet) ground = std::min(ground, t.position(f, j).y);
   }
-  for (glm::vec3& p : t.positions) p.y -= ground;
+  // The display height is what the eye sees, the first pose's top above the ground (the
+  // analysis' H sums chain lengths, which overstates crouched or long-necked creatures).
+  float top = -1e30f;
+  for (int j = 0; j < J; ++j) top = std::max(top, t.position(0, j).y);
+  double height = top - ground;
+  if (!(height > 1e-9)) height = analysis.height;
+  if (!(height > 1e-9) || !std::isfinite(height)) height = analysis.rest_extent;
+  if (!(height > 1e-9) || !std::isfinite(height)) height = 1;
+  const double mpu = analysis.metres_per_unit > 0 ? analysis.metres_per_unit : 1.0;
+  t.display_scale = static_cast<float>(scale == DisplayScale::kCommonHeight ? 1.0 / height : mpu);
+  t.height = static_cast<float>(height) * t.display_scale;
+  for (glm::vec3& p : t.positions) p = glm::vec3(p.x, p.y - ground, p.z) * t.display_scale;
   const std::vector<engine::Vec3> path = engine::root_trajectory(mo, t.up);
   t.root_path.resize(F);
   for (int f = 0; f < F; ++f) {
     const glm::vec3 p = f < static_cast<int>(path.size()) ? to_display(path[f], t.up, t.display_scale) : t.position(f, 0);
     t.root_path[f] = {p.x, 0, p.z};
   }
-  for (const glm::vec3& p : t.positions)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      return fail(clip, "non-finite joint position", "finite numbers", "NaN or Inf");
   return t;
 }
 
@@ -206,7 +230,6 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
     const float h = t.height;
     max_height = std::max(max_height, h);
     const int w = window_frames(t, o.trajectory_window_s);
-
     SceneSkeleton info;
     info.name = t.name;
     info.colour = v.colour;
@@ -214,10 +237,7 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
     info.feet = t.feet;
     info.joint_radius = kJointRadius * h;
     info.footprint_radius = kFootprintRadius * h;
-    for (int j = 0; j < t.joint_count; ++j) {
-      info.joint_positions.push_back(t.position(f, j) + v.offset);
-      content.add(info.joint_positions.back(), kRootRadius * h);
-    }
+    for (int j = 0; j < t.joint_count; ++j) info.joint_positions.push_back(t.position(f, j) + v.offset);
 
     if (o.ghost_every > 0) {
       const glm::vec4 ghost = fade(v.colour, o.background, kGhostFade);
@@ -226,15 +246,6 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
     }
     add_pose(s, t, f, v.offset, v.colour, 1);
 
-    if (o.trajectories) {
-      const glm::vec4 past = fade(v.colour, o.background, 0.55f);
-      for (int g = std::max(0, f - w); g < std::min(t.frame_count - 1, f + w); ++g) {
-        const bool future = g >= f;
-        add_ribbon(s.path_triangles, t.root_path[g] + v.offset, t.root_path[g + 1] + v.offset,
-                   (future ? kFutureHalfWidth : kPastHalfWidth) * h, future ? v.colour : past);
-        content.add(t.root_path[g] + v.offset);
-      }
-    }
     for (size_t k = 0; k < t.feet.size(); ++k) {
       const bool contact = t.in_contact(f, static_cast<int>(k));
       const glm::vec3 p = t.position(f, t.feet[k]) + v.offset;
@@ -246,12 +257,26 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
     }
     s.skeletons.push_back(std::move(info));
   }
+  for (const SphereInstance& j : s.joints) content.add(j.centre, j.radius);
   Bounds stage = o.stage;
   if (stage.empty() && !content.empty()) {
     const float m = kStageMargin * max_height;
     stage.lo = {content.lo.x - m, 0, content.lo.z - m};
     stage.hi = {content.hi.x + m, 0, content.hi.z + m};
   }
+  // Paths are cut at the stage's edge: they can be far longer than the skeletons are tall.
+  if (o.trajectories && !stage.empty())
+    for (const TrackView& v : views) {
+      const ClipTrack& t = *v.track;
+      const int f = std::clamp(v.frame, 0, t.frame_count - 1), w = window_frames(t, o.trajectory_window_s);
+      const glm::vec4 past = fade(v.colour, o.background, 0.55f);
+      for (int g = std::max(0, f - w); g < std::min(t.frame_count - 1, f + w); ++g) {
+        glm::vec3 a = t.root_path[g] + v.offset, b = t.root_path[g + 1] + v.offset;
+        if (!clip_to_stage(stage, a, b)) continue;
+        const bool future = g >= f;
+        add_ribbon(s.path_triangles, a, b, (future ? kFutureHalfWidth : kPastHalfWidth) * t.height, future ? v.colour : past);
+      }
+    }
   if (o.grid && !stage.empty()) add_grid(s, stage, max_height);
   s.bounds = content;
   s.bounds.add(stage);

@@ -75,7 +75,7 @@ struct Layout {
   Bounds view;                     // what the camera should frame over the whole range
 };
 
-// Left to right in the order given, a gap of a quarter of the tallest height between them.
+// Left to right (+X) in the order given, a gap of half the tallest height between them.
 Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptions& options);
 
 Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& options);

@@ -1,0 +1,230 @@
+// `p2m render`: pictures of one or two clips without a display (OSMesa), as one PNG, numbered
+// PNGs for a frame range, or an MP4 through ffmpeg when it is installed.
+#if P2M_HAVE_RENDER
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "app/command.h"
+#include "engine/clip_io.h"
+#include "engine/offscreen/offscreen_renderer.h"
+#include "engine/render/scene_builder.h"
+
+namespace p2m::app {
+namespace {
+
+using render::ClipTrack;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+Status parse_size(const Args& a, int* w, int* h) {
+  if (!a.has("--size")) return Status::ok();
+  const std::string v = a.get("--size");
+  int x = 0, y = 0;
+  char tail = 0;
+  if (std::sscanf(v.c_str(), "%dx%d%c", &x, &y, &tail) != 2 || x < 16 || y < 16 || x > 8192 || y > 8192)
+    return Status::error(format_error("--size", 0, "bad value", "WxH with 16..8192 pixels a side, e.g. 1280x720", "'" + v + "'"));
+  *w = x;
+  *h = y;
+  return Status::ok();
+}
+
+// --frame N or --frames A:B (inclusive), checked against the source clip.
+Status parse_frames(const Args& a, int frame_count, int* first, int* last) {
+  if (a.has("--frame") && a.has("--frames"))
+    return Status::error(format_error("render", 0, "--frame and --frames given together", "one of them"));
+  const std::string range = "0.." + std::to_string(frame_count - 1);
+  if (a.has("--frames")) {
+    const std::string v = a.get("--frames");
+    int x = 0, y = 0;
+    char tail = 0;
+    if (std::sscanf(v.c_str(), "%d:%d%c", &x, &y, &tail) != 2 || x < 0 || y < x || y >= frame_count)
+      return Status::error(format_error("--frames", 0, "bad frame range", "A:B with A <= B in " + range, "'" + v + "'"));
+    *first = x;
+    *last = y;
+    return Status::ok();
+  }
+  int n = 0;
+  if (Status s = parse_int_option(a, "--frame", 0, frame_count - 1, &n); !s) return s;
+  *first = *last = n;
+  return Status::ok();
+}
+
+// out.png -> out_0012.png
+std::string numbered(const std::string& out, int frame) {
+  const std::filesystem::path p(out);
+  char num[16];
+  std::snprintf(num, sizeof num, "_%04d", frame);
+  return (p.parent_path() / (p.stem().string() + num + p.extension().string())).string();
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
+
+struct Job {
+  std::vector<const ClipTrack*> tracks;
+  render::Layout layout;
+  render::SceneOptions options;
+  render::Camera camera;
+  double fps = 30;
+  int first = 0, last = 0;
+  bool numbered = false;  // --frames: out_0001.png ...
+};
+
+render::Scene scene_at(const Job& job, int frame) {
+  std::vector<render::TrackView> views;
+  const double t = frame / job.fps;
+  for (size_t i = 0; i < job.tracks.size(); ++i) {
+    const int f = i == 0 ? frame : render::frame_at_time(*job.tracks[i], t);
+    views.push_back({job.tracks[i], f, job.layout.offsets[i], render::track_colour(static_cast<int>(i))});
+  }
+  return render::build_scene(views, job.options);
+}
+
+int run_png(const Job& job, offscreen::OffscreenRenderer& r, const std::string& out) {
+  std::vector<std::string> written;
+  for (int f = job.first; f <= job.last; ++f) {
+    auto image = r.render(scene_at(job, f), job.camera);
+    const std::string path = job.numbered ? numbered(out, f) : out;
+    Status s = image ? render::write_png(path, *image) : image.status();
+    if (!s) {
+      for (const std::string& w : written) std::remove(w.c_str());  // no partial output
+      return report_error(s.message());
+    }
+    written.push_back(path);
+  }
+  std::printf("%s\n", !job.numbered ? out.c_str() : (numbered(out, job.first) + " .. " + numbered(out, job.last)).c_str());
+  return 0;
+}
+
+int run_mp4(const Job& job, offscreen::OffscreenRenderer& r, const std::string& out) {
+  if (!have_ffmpeg()) return report_error(format_error(out, 0, "cannot write MP4", "ffmpeg on the PATH", "none"));
+  const std::string tmp = out + ".tmp-" + std::to_string(::getpid()) + ".mp4";
+  char fps[32];
+  std::snprintf(fps, sizeof fps, "%.6f", job.fps);
+  const std::string cmd = "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s " + std::to_string(r.width()) + "x" +
+                          std::to_string(r.height()) + " -r " + fps +
+                          " -i - -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 " +
+                          shell_quote(tmp);
+  std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg must give an error, not kill us
+  FILE* pipe = ::popen(cmd.c_str(), "w");
+  if (!pipe) return report_error(format_error(out, 0, "cannot start ffmpeg", "a runnable ffmpeg", cmd));
+  Status status;
+  for (int f = job.first; f <= job.last && status; ++f) {
+    auto image = r.render(scene_at(job, f), job.camera);
+    if (!image) {
+      status = image.status();
+      break;
+    }
+    if (std::fwrite(image->rgba.data(), 1, image->rgba.size(), pipe) != image->rgba.size())
+      status = Status::error(format_error(out, 0, "ffmpeg stopped reading frames", "an MP4 encoder", "a broken pipe at frame " + std::to_string(f)));
+  }
+  const int rc = ::pclose(pipe);
+  if (status && rc != 0) status = Status::error(format_error(out, 0, "ffmpeg failed", "exit status 0", std::to_string(rc)));
+  std::error_code ec;
+  if (status) std::filesystem::rename(tmp, out, ec);
+  if (status && ec) status = Status::error(format_error(out, 0, "cannot write MP4", "a writable path", ec.message()));
+  if (!status) {
+    std::remove(tmp.c_str());
+    return report_error(status.message());
+  }
+  std::printf("%s\n", out.c_str());
+  return 0;
+}
+
+int run_render(const Args& a) {
+  if (!a.positional.empty())
+    return report_error(format_error("render", 0, "unexpected argument '" + a.positional[0] + "'", "options only (see `p2m render --help`)"));
+  if (!a.has("--input")) return report_error(format_error("render", 0, "missing --input", "--input CLIP"));
+  if (!a.has("--out")) return report_error(format_error("render", 0, "missing --out", "--out FILE.png or FILE.mp4"));
+  const std::string out = a.get("--out");
+  const std::string ext = lower(std::filesystem::path(out).extension().string());
+  if (ext != ".png" && ext != ".mp4")
+    return report_error(format_error(out, 0, "unsupported output type", ".png or .mp4", "'" + ext + "'"));
+  int width = 1280, height = 720;
+  if (Status s = parse_size(a, &width, &height); !s) return report_error(s.message());
+  render::SceneOptions options;
+  if (Status s = parse_int_option(a, "--ghosts", 0, 100000, &options.ghost_every); !s) return report_error(s.message());
+  const render::DisplayScale scale = a.has("--true-scale") ? render::DisplayScale::kTrueScale : render::DisplayScale::kCommonHeight;
+
+  std::vector<engine::Clip> clips;
+  std::vector<std::string> paths = {a.get("--input")};
+  if (a.has("--target")) paths.push_back(a.get("--target"));
+  for (const std::string& p : paths) {
+    auto clip = engine::load_clip(p);
+    if (!clip) return report_error(clip.message());
+    clips.push_back(std::move(*clip));
+  }
+  std::vector<ClipTrack> tracks;
+  for (const engine::Clip& c : clips) {
+    auto t = render::make_clip_track(c, scale);
+    if (!t) return report_error(t.message());
+    tracks.push_back(std::move(*t));
+  }
+  Job job;
+  job.options = options;
+  job.fps = tracks[0].fps;
+  if (Status s = parse_frames(a, tracks[0].frame_count, &job.first, &job.last); !s) return report_error(s.message());
+  job.numbered = a.has("--frames");
+  std::vector<render::TrackSpan> spans;
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    job.tracks.push_back(&tracks[i]);
+    int lo = job.first, hi = job.last;
+    if (i > 0) {  // the target plays at the same time, looping: cover every frame it will show
+      lo = hi = render::frame_at_time(tracks[i], job.first / job.fps);
+      for (int f = job.first; f <= job.last; ++f) {
+        const int g = render::frame_at_time(tracks[i], f / job.fps);
+        lo = std::min(lo, g);
+        hi = std::max(hi, g);
+      }
+    }
+    spans.push_back({&tracks[i], lo, hi});
+  }
+  job.layout = render::layout_side_by_side(spans, options);
+  job.options.stage = job.layout.stage;
+  job.camera.frame(job.layout.view, static_cast<float>(width) / static_cast<float>(height));
+
+  auto r = offscreen::OffscreenRenderer::create(width, height);
+  if (!r) return report_error(r.message());
+  return ext == ".mp4" ? run_mp4(job, *r, out) : run_png(job, *r, out);
+}
+
+const CommandRegistrar kRegistrar({
+    "render",
+    "render clips offscreen to PNG (one frame or a numbered range) or MP4",
+    "p2m render --input CLIP [--target CLIP] [--frame N | --frames A:B] --out FILE.png|FILE.mp4 [--size WxH]\n"
+    "           [--ghosts N] [--true-scale]\n\n"
+    "Draws the source (blue) and the target (orange) side by side on a ground grid, with root\n"
+    "trajectories (+-1 s; past dim, future bright) and foot contacts (yellow foot and footprint).\n"
+    "The target plays at the source's time, looping. Each skeleton is scaled to a common height\n"
+    "unless --true-scale (metres). --frames A:B renders frames A to B inclusive: with a .png OUT\n"
+    "it writes OUT with the frame number before the extension (out_0001.png, out_0002.png, ...);\n"
+    "with a .mp4 OUT it encodes one video at the source's fps through ffmpeg (needs ffmpeg).\n"
+    "Default: --frame 0, --size 1280x720. On failure no output file is left behind.",
+    {{"--input", true, false, false, "source clip (.bvh, .gltf, .glb)"},
+     {"--target", true, false, false, "target clip drawn beside it"},
+     {"--frame", true, false, false, "source frame to draw (default 0)"},
+     {"--frames", true, false, false, "A:B inclusive range: numbered PNGs or one MP4"},
+     {"--out", true, false, false, "output .png or .mp4"},
+     {"--size", true, false, false, "WxH in pixels (default 1280x720)"},
+     {"--ghosts", true, false, false, "pale poses every N frames within +-1 s (default 0: none)"},
+     {"--true-scale", false, false, false, "keep real sizes (metres) instead of a common height"}},
+    &run_render,
+});
+
+}  // namespace
+}  // namespace p2m::app
+
+#endif  // P2M_HAVE_RENDER
