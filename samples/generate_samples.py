@@ -581,6 +581,299 @@ def make_dog_clip(gait_keys, duration):
 
 
 
+
+# ----------------------------------------------------------------------------------------
+# Pose sets: every frame is one pose (order does not matter). Limbs are placed by a contact
+# point plus the directions of their distal segments, solved back to the 2-bone IK target.
+# ----------------------------------------------------------------------------------------
+
+
+def place_limb(rig, wp, wr, local, names, contact, segment_dirs, normal, bend):
+    """names: upper, middle, distal joint, then the joints/End Site of the distal segments;
+    segment_dirs: world direction of each distal segment; contact: where the last one ends."""
+    idx = [rig.index(n) for n in names]
+    tail = idx[2:]
+    p = contact
+    for j, d in zip(reversed(tail[1:]), reversed(segment_dirs)):
+        p = sub(p, scale(normalize(d), length(rig.offsets[j])))
+    reach = solve_leg(rig, wp, wr, local, idx[:4], p, segment_dirs[0], normal, bend)
+    for k in range(1, len(segment_dirs)):
+        j, child = tail[k], tail[k + 1]
+        w = aim(rig.offsets[child], (1.0, 0.0, 0.0), segment_dirs[k], normal)
+        local[j] = mat_mul(transpose(wr[rig.parents[j]]), w)
+        wr[j] = w
+        wp[child] = add(wp[j], mat_vec(w, rig.offsets[child]))
+    return reach
+
+
+def pitched(direction, pitch_down_deg):
+    """`direction` turned about the creature's lateral (X) axis, tip going down when positive."""
+    return mat_vec(rot_x(math.radians(pitch_down_deg)), direction)
+
+
+def trex_rig():
+    r = Rig("ZYX")
+    hips = r.joint("Hips", -1, (0, 0, 0))
+    spine = r.joint("Spine", hips, (0, 4, 60))
+    spine1 = r.joint("Spine1", spine, (0, 4, 75))
+    spine2 = r.joint("Spine2", spine1, (0, 0, 75))
+    spine3 = r.joint("Spine3", spine2, (0, -6, 70))
+    neck = r.joint("Neck", spine3, (0, 28, 45))
+    head = r.joint("Head", neck, (0, 38, 32))
+    r.end_site(head, (0, -12, 140))
+    for side, sx in (("Left", 1), ("Right", -1)):
+        arm = r.joint(side + "Arm", spine3, (40 * sx, -55, 10))
+        forearm = r.joint(side + "ForeArm", arm, (0, -36, 12))
+        hand = r.joint(side + "Hand", forearm, (0, -6, 26))
+        r.end_site(hand, (0, -6, 16))
+    for side, sx in (("Left", 1), ("Right", -1)):
+        upleg = r.joint(side + "UpLeg", hips, (45 * sx, -20, 0))
+        leg = r.joint(side + "Leg", upleg, (0, -130, 50))
+        foot = r.joint(side + "Foot", leg, (0, -122, -40))
+        toe = r.joint(side + "Toe", foot, (0, -66, -14))
+        r.end_site(toe, (0, -8, 42))
+    parent = hips
+    for i, off in enumerate(((0, 6, -70), (0, -4, -130), (0, -8, -130), (0, -8, -120), (0, -8, -110))):
+        parent = r.joint("Tail" + ("" if i == 0 else str(i)), parent, off)
+    r.end_site(parent, (0, -6, -100))
+    return r
+
+
+TREX_DEFAULT = dict(height=305.0, pitch=0.0, roll=0.0, yaw=0.0, spine_pitch=0.0, spine_yaw=0.0,
+                    neck_pitch=0.0, neck_yaw=0.0, head_pitch=0.0, head_yaw=0.0, head_roll=0.0,
+                    arm_pitch=0.0, arm_spread=0.0, elbow=0.0, tail_pitch=0.0, tail_yaw=0.0,
+                    tail_wave=0.0, tail_phase=0.0,
+                    # per leg (left, right): toe-tip fore-aft place (cm from the hip), lift
+                    # (cm), metatarsus angle (deg, + = ball behind the ankle), toe pitch down.
+                    feet=((35.0, 0.0, -22.0, 0.0), (5.0, 0.0, -18.0, 0.0)))
+
+
+def trex_pose(rig, q):
+    q = dict(TREX_DEFAULT, **q)
+    root_rot = mat_mul(rot_y(math.radians(q["yaw"])),
+                       mat_mul(rot_x(math.radians(-q["pitch"])), rot_z(math.radians(q["roll"]))))
+    local = {0: root_rot}
+    for i, name in enumerate(("Spine", "Spine1", "Spine2", "Spine3")):
+        local[rig.index(name)] = rxyz(q["spine_pitch"] * (0.5 + 0.25 * i) / 1.75, q["spine_yaw"] * 0.25)
+    local[rig.index("Neck")] = rxyz(q["neck_pitch"], q["neck_yaw"])
+    local[rig.index("Head")] = rxyz(q["head_pitch"], q["head_yaw"], q["head_roll"])
+    for side, sx in (("Left", 1.0), ("Right", -1.0)):
+        local[rig.index(side + "Arm")] = rxyz(q["arm_pitch"], 0.0, -sx * q["arm_spread"])
+        local[rig.index(side + "ForeArm")] = rxyz(q["elbow"])
+        local[rig.index(side + "Hand")] = rxyz(q["elbow"] * 0.5)
+    for i, name in enumerate(("Tail", "Tail1", "Tail2", "Tail3", "Tail4")):
+        wave = q["tail_wave"] * math.sin(q["tail_phase"] - 0.7 * i)
+        local[rig.index(name)] = rxyz(q["tail_pitch"] * (1.0 if i == 0 else 0.35), q["tail_yaw"] * 0.2 + wave)
+    wp, wr = rig.fk((0.0, q["height"], 0.0), local)
+    yaw = rot_y(math.radians(q["yaw"]))
+    fwd = mat_vec(yaw, (0.0, 0.0, 1.0))
+    normal = mat_vec(yaw, (1.0, 0.0, 0.0))
+    reach = 0.0
+    for (side, sx), (z, lift, meta, toe) in zip((("Left", 1.0), ("Right", -1.0)), q["feet"]):
+        hip = wp[rig.index(side + "UpLeg")]
+        contact = add(add((hip[0], lift, hip[2]), scale(normal, sx * -5.0)), scale(fwd, z))
+        toe_dir = mat_vec(yaw, pitched(rig.offsets[rig.index(side + "Toe_End")], toe))
+        reach = max(reach, place_limb(rig, wp, wr, local, [side + n for n in ("UpLeg", "Leg", "Foot", "Toe", "Toe_End")],
+                                      contact, [distal_direction(meta, fwd), toe_dir], normal, 1.0))
+    return (0.0, q["height"], 0.0), local, reach
+
+
+def trex_gait_pose(phase, run):
+    """A snapshot of the procedural walk (duty 0.62) or run (duty 0.52, always a foot down)."""
+    duty, stride, swing, h0, bob = (0.52, 270.0, 55.0, 290.0, 9.0) if run else (0.62, 180.0, 32.0, 303.0, 5.0)
+    feet = []
+    for offset in (0.0, 0.5):
+        q = (phase + offset) % 1.0
+        if q < duty:
+            s = q / duty
+            feet.append((15.0 + stride * (0.5 - s), 0.0, lerp(-34.0, 22.0, s), 0.0))
+        else:
+            s = (q - duty) / (1.0 - duty)
+            z = 15.0 + stride * (smoothstep((s - 0.1) / 0.8) - 0.5)
+            feet.append((z, swing * math.sin(math.pi * s) ** 2, lerp(22.0, -34.0, smoothstep(s)) + 30.0 * math.sin(math.pi * s),
+                         40.0 * math.sin(math.pi * s)))
+    two_pi = 2.0 * math.pi
+    # A walking giant vaults over its stance leg (highest at mid-stance); a run compresses.
+    vault = math.cos(2.0 * two_pi * (phase - duty * 0.5))
+    return dict(height=h0 + (bob * vault if not run else -bob * vault),
+                pitch=(-6.0 if run else -1.0) + 1.5 * math.sin(2.0 * two_pi * phase),
+                roll=4.0 * math.sin(two_pi * phase + 0.6),
+                yaw=3.0 * math.sin(two_pi * phase),
+                spine_yaw=-4.0 * math.sin(two_pi * phase),
+                neck_pitch=(12.0 if run else 4.0) - 3.0 * vault, head_pitch=(8.0 if run else 6.0) + 2.0 * vault,
+                neck_yaw=-3.0 * math.sin(two_pi * phase), arm_pitch=-15.0 + 8.0 * math.sin(two_pi * phase),
+                elbow=20.0, tail_pitch=(6.0 if run else 2.0), tail_yaw=-6.0 * math.sin(two_pi * phase),
+                tail_wave=(4.0 if run else 3.0), tail_phase=two_pi * phase, feet=tuple(feet))
+
+
+def trex_poses():
+    poses = [dict()]  # the neutral stance first: the reference pose of the set
+    poses += [trex_gait_pose(k / 12.0, False) for k in range(12)]
+    poses += [trex_gait_pose(0.05 + k / 10.0, True) for k in range(10)]
+    planted = ((30.0, 0.0, -22.0, 0.0), (-10.0, 0.0, -16.0, 0.0))
+    for k in range(4):  # idle: breathing and shifting weight
+        poses.append(dict(height=305.0 - 3.0 * k % 2, spine_pitch=-2.0 + 2.0 * k, neck_pitch=3.0 * k - 4.0,
+                          head_yaw=(-8.0, 5.0, 12.0, -3.0)[k], roll=(-2.0, 2.0, -1.0, 1.0)[k],
+                          tail_yaw=(10.0, -12.0, 6.0, -4.0)[k], tail_wave=3.0, tail_phase=k,
+                          arm_pitch=-10.0 - 4.0 * k, elbow=25.0, feet=planted if k % 2 else TREX_DEFAULT["feet"]))
+    for k in range(5):  # roar: rear up, neck raised, head thrown back and to a side
+        a = 0.6 + 0.1 * k
+        poses.append(dict(height=300.0 + 6.0 * a, pitch=8.0 * a, spine_pitch=-10.0 * a,
+                          neck_pitch=-20.0 * a, head_pitch=-14.0 * a, head_yaw=(-20.0, -8.0, 0.0, 10.0, 22.0)[k],
+                          neck_yaw=(-12.0, -4.0, 0.0, 6.0, 12.0)[k], head_roll=(-8.0, 0.0, 0.0, 4.0, 10.0)[k],
+                          arm_pitch=-40.0 * a, arm_spread=25.0 * a, elbow=-10.0, tail_pitch=-8.0 * a,
+                          tail_yaw=(8.0, -6.0, 0.0, 6.0, -8.0)[k],
+                          feet=((45.0, 0.0, -26.0, 0.0), (-25.0, 0.0, -12.0, 0.0)) if k % 2 else planted))
+    for k in range(6):  # look around: the neck turns, the head follows further
+        y = (-55.0, -30.0, -12.0, 15.0, 35.0, 60.0)[k]
+        poses.append(dict(neck_yaw=y * 0.45, head_yaw=y * 0.55, head_pitch=(10.0, -6.0, 18.0, 4.0, -10.0, 8.0)[k],
+                          neck_pitch=(0.0, -10.0, 12.0, -4.0, -14.0, 4.0)[k], spine_yaw=y * 0.25, yaw=y * 0.1,
+                          tail_yaw=-y * 0.3, arm_pitch=-12.0, elbow=25.0,
+                          feet=planted if k % 2 else TREX_DEFAULT["feet"]))
+    for k in range(2):  # crouch and sniff the ground
+        poses.append(dict(height=255.0 + 15.0 * k, pitch=-14.0 + 4.0 * k, spine_pitch=8.0, neck_pitch=26.0 - 6.0 * k,
+                          head_pitch=8.0, head_yaw=(-10.0, 14.0)[k], tail_pitch=12.0, arm_pitch=10.0, elbow=40.0,
+                          feet=((60.0, 0.0, -40.0, 0.0), (10.0, 0.0, -34.0, 0.0))))
+    return poses
+
+
+def hamster_rig():
+    r = Rig("ZXY")
+    hips = r.joint("Hips", -1, (0, 0, 0))
+    # A round body: the spine arches over the belly and the head sits low, with no visible neck.
+    spine = r.joint("Spine", hips, (0, 0.6, 1.9))
+    spine1 = r.joint("Spine1", spine, (0, -0.1, 2.3))
+    neck = r.joint("Neck", spine1, (0, 0.1, 1.0))
+    head = r.joint("Head", neck, (0, 0.0, 0.9))
+    r.end_site(head, (0, -0.6, 1.9))
+    for side, sx in (("Left", 1), ("Right", -1)):
+        arm = r.joint(side + "Arm", spine1, (0.9 * sx, -1.0, 0.3))
+        forearm = r.joint(side + "ForeArm", arm, (0, -0.8, -0.3))
+        hand = r.joint(side + "Hand", forearm, (0, -0.8, 0.15))
+        r.end_site(hand, (0, -0.25, 0.5))
+    for side, sx in (("Left", 1), ("Right", -1)):
+        upleg = r.joint(side + "UpLeg", hips, (1.1 * sx, -0.6, 0.1))
+        leg = r.joint(side + "Leg", upleg, (0, -0.9, 0.5))
+        foot = r.joint(side + "Foot", leg, (0, -0.8, -0.5))
+        r.end_site(foot, (0, -0.35, 1.0))
+    tail = r.joint("Tail", hips, (0, 0.3, -1.6))
+    r.end_site(tail, (0, 0.0, -0.8))
+    return r
+
+
+HAMSTER_DEFAULT = dict(height=2.15, pitch=0.0, roll=0.0, yaw=0.0, spine_pitch=0.0, spine_yaw=0.0,
+                       neck_pitch=0.0, neck_yaw=0.0, head_pitch=0.0, head_yaw=0.0, head_roll=0.0, tail_pitch=0.0,
+                       tail_yaw=0.0,
+                       # per leg (LH, RH, LF, RF): contact fore-aft (cm from the girdle joint), lift,
+                       # heel/wrist lift (deg); or a 'hands' override: chest-frame targets.
+                       feet=((0.35, 0.0, 0.0), (0.35, 0.0, 0.0), (0.2, 0.0, 0.0), (0.2, 0.0, 0.0)),
+                       hands=None)
+HAMSTER_LEGS = (("Left", "UpLeg", "Leg", "Foot", 1.0, 1.0), ("Right", "UpLeg", "Leg", "Foot", -1.0, 1.0),
+                ("Left", "Arm", "ForeArm", "Hand", 1.0, -1.0), ("Right", "Arm", "ForeArm", "Hand", -1.0, -1.0))
+
+
+def hamster_pose(rig, q):
+    q = dict(HAMSTER_DEFAULT, **q)
+    root_rot = mat_mul(rot_y(math.radians(q["yaw"])),
+                       mat_mul(rot_x(math.radians(-q["pitch"])), rot_z(math.radians(q["roll"]))))
+    local = {0: root_rot}
+    local[rig.index("Spine")] = rxyz(q["spine_pitch"] * 0.5, q["spine_yaw"] * 0.5)
+    local[rig.index("Spine1")] = rxyz(q["spine_pitch"] * 0.5, q["spine_yaw"] * 0.5)
+    local[rig.index("Neck")] = rxyz(q["neck_pitch"], q["neck_yaw"])
+    local[rig.index("Head")] = rxyz(q["head_pitch"], q["head_yaw"], q["head_roll"])
+    local[rig.index("Tail")] = rxyz(q["tail_pitch"], q["tail_yaw"])
+    wp, wr = rig.fk((0.0, q["height"], 0.0), local)
+    yaw = rot_y(math.radians(q["yaw"]))
+    fwd = mat_vec(yaw, (0.0, 0.0, 1.0))
+    normal = mat_vec(yaw, (1.0, 0.0, 0.0))
+    reach = 0.0
+    for i, ((side, a, b, c, sx, bend), (z, lift, heel)) in enumerate(zip(HAMSTER_LEGS, q["feet"])):
+        names = [side + a, side + b, side + c, side + c + "_End"]
+        girdle = wp[rig.index(names[0])]
+        rest_dir = rig.offsets[rig.index(names[3])]
+        if i >= 2 and q["hands"] is not None:
+            # Paws held up (sitting, grooming): a target in the chest's frame, palms inward.
+            chest = wr[rig.index("Spine1")]
+            target = add(wp[rig.index("Spine1")], mat_vec(chest, (sx * q["hands"][0], q["hands"][1], q["hands"][2])))
+            direction = mat_vec(chest, pitched(rest_dir, q["hands"][3]))
+            reach = max(reach, place_limb(rig, wp, wr, local, names, target, [direction], mat_vec(chest, (1.0, 0.0, 0.0)), bend))
+            continue
+        contact = add(add((girdle[0], lift, girdle[2]), scale(normal, sx * -0.15)), scale(fwd, z))
+        direction = mat_vec(yaw, pitched(rest_dir, heel))
+        reach = max(reach, place_limb(rig, wp, wr, local, names, contact, [direction], normal, bend))
+    return (0.0, q["height"], 0.0), local, reach
+
+
+def hamster_gait_pose(phase, scurry):
+    """Walk: lateral sequence, duty 0.68. Scurry: diagonal pairs, duty 0.55 (a foot always down)."""
+    two_pi = 2.0 * math.pi
+    if scurry:
+        duty, stride, swing, h0, offsets = 0.55, 2.0, 0.6, 1.9, (0.0, 0.5, 0.5, 0.0)
+    else:
+        duty, stride, swing, h0, offsets = 0.68, 1.3, 0.45, 2.1, (0.0, 0.5, 0.25, 0.75)
+    feet = []
+    for i, off in enumerate(offsets):
+        q = (phase + off) % 1.0
+        centre = 0.35 if i < 2 else 0.2
+        if q < duty:
+            s = q / duty
+            feet.append((centre + stride * (0.5 - s), 0.0, 35.0 * smoothstep((s - 0.7) / 0.3)))
+        else:
+            s = (q - duty) / (1.0 - duty)
+            feet.append((centre + stride * (smoothstep((s - 0.1) / 0.8) - 0.5), swing * math.sin(math.pi * s) ** 2,
+                         lerp(35.0, -10.0, smoothstep(s)) + 25.0 * math.sin(math.pi * s)))
+    bob = math.cos(2.0 * two_pi * phase)
+    return dict(height=h0 + (0.06 if scurry else 0.04) * bob, pitch=(-4.0 if scurry else 0.0) + 1.5 * bob,
+                spine_yaw=5.0 * math.sin(two_pi * phase), roll=3.0 * math.sin(two_pi * phase + 0.5),
+                spine_pitch=(6.0 if scurry else 0.0) - 4.0 * bob, neck_pitch=(4.0 if scurry else 0.0) + 3.0 * bob,
+                head_yaw=-4.0 * math.sin(two_pi * phase), tail_yaw=10.0 * math.sin(two_pi * phase - 1.0),
+                tail_pitch=-10.0, feet=tuple(feet))
+
+
+def hamster_poses():
+    poses = [dict()]
+    poses += [hamster_gait_pose(k / 12.0, False) for k in range(12)]
+    poses += [hamster_gait_pose(0.04 + k / 10.0, True) for k in range(10)]
+    for k in range(6):  # sitting up on the haunches, paws at the mouth or the chest
+        up = (55.0, 62.0, 70.0, 75.0, 66.0, 80.0)[k]
+        poses.append(dict(height=1.2 + 0.6 * up / 80.0, pitch=up, spine_pitch=-12.0, neck_pitch=up * 0.6,
+                          head_pitch=6.0 + 3.0 * k, head_yaw=(-25.0, 0.0, 15.0, 30.0, -10.0, 5.0)[k],
+                          tail_pitch=up * 0.9,
+                          feet=((0.9, 0.0, 0.0), (0.9, 0.0, 0.0), (0, 0, 0), (0, 0, 0)),
+                          hands=((0.35, -1.1, 1.7, -60.0), (0.45, -1.4, 1.4, -40.0), (0.3, -1.0, 1.8, -70.0),
+                                 (0.55, -1.5, 1.2, -30.0), (0.35, -1.1, 1.75, -65.0), (0.6, -1.7, 1.0, -10.0))[k]))
+    for k in range(6):  # sniffing: head up, down and to the sides, body stretched or bunched
+        poses.append(dict(height=2.15 + (0.0, -0.1, 0.0, 0.0, -0.15, 0.0)[k],
+                          pitch=(0.0, -5.0, 0.0, 0.0, -6.0, 0.0)[k],
+                          neck_pitch=(-25.0, 12.0, -35.0, -5.0, 16.0, -15.0)[k],
+                          head_pitch=(-10.0, 15.0, -15.0, 0.0, 10.0, -5.0)[k],
+                          neck_yaw=(0.0, 10.0, -20.0, 30.0, -10.0, -30.0)[k],
+                          head_yaw=(5.0, 5.0, -15.0, 25.0, -10.0, -25.0)[k], head_roll=(0, 0, 8.0, -6.0, 0, 6.0)[k],
+                          spine_yaw=(0.0, 4.0, -10.0, 12.0, -4.0, -12.0)[k],
+                          feet=((0.3, 0.0, 0.0), (0.45, 0.0, 0.0), (0.25 + 0.05 * k, 0.0, 0.0), (0.1, 0.0, 0.0))))
+    for k in range(3):  # grooming crouch: body bunched, head down to the paws
+        poses.append(dict(height=1.9, pitch=10.0 + 8.0 * k, spine_pitch=15.0, neck_pitch=35.0, head_pitch=20.0,
+                          head_yaw=(-15.0, 0.0, 15.0)[k], tail_pitch=10.0 + 8.0 * k,
+                          feet=((0.6, 0.0, 0.0), (0.6, 0.0, 0.0), (0, 0, 0), (0, 0, 0)),
+                          hands=((0.35, -1.4, 1.5, -30.0), (0.3, -1.3, 1.7, -40.0), (0.35, -1.5, 1.4, -20.0))[k]))
+    for k in range(2):  # a long stretch, and a look back over the shoulder
+        if k == 0:
+            poses.append(dict(height=2.0, pitch=-4.0, spine_pitch=-10.0, neck_pitch=-10.0,
+                              feet=((-0.4, 0.0, 0.0), (-0.4, 0.0, 0.0), (1.1, 0.0, 0.0), (1.1, 0.0, 0.0))))
+        else:
+            poses.append(dict(spine_yaw=30.0, neck_yaw=35.0, head_yaw=40.0, roll=4.0, tail_yaw=-20.0,
+                              feet=((0.5, 0.0, 0.0), (0.2, 0.0, 0.0), (0.0, 0.0, 0.0), (0.4, 0.0, 0.0))))
+    return poses
+
+
+def make_pose_set(rig, pose_fn, poses):
+    frames, worst = [], 0.0
+    for q in poses:
+        root_pos, local, reach = pose_fn(rig, q)
+        frames.append((root_pos, local))
+        worst = max(worst, reach)
+    return frames, worst
+
 # ----------------------------------------------------------------------------------------
 # --check: an independent reader (tokens, channel lists, per-axis Euler composition) and
 # forward kinematics over the written text, with assertions on what a user would notice.
@@ -640,6 +933,9 @@ class ParsedBvh:
         self.frames = [values[f * per_frame:(f + 1) * per_frame] for f in range(self.frame_count)]
 
     def world_positions(self, frame):
+        return self.world_transforms(frame)[0]
+
+    def world_transforms(self, frame):
         values = self.frames[frame]
         k = 0
         pos, rot = [], []
@@ -661,7 +957,7 @@ class ParsedBvh:
             else:
                 pos.append(add(pos[p], mat_vec(rot[p], t)))
                 rot.append(mat_mul(rot[p], r))
-        return pos
+        return pos, rot
 
     def chains(self):
         """METHOD.md chains: from each child of the root and of every branching joint down to a
@@ -840,7 +1136,7 @@ def run_checks():
 
 POSE_SETS_TO_CHECK = [
     ("trex_poses.bvh", 26, "Hips", (270.0, 340.0), (1000.0, 1350.0), ("LeftToe_End", "RightToe_End")),
-    ("hamster_poses.bvh", 17, "Hips", (1.5, 4.0), (8.0, 13.0),
+    ("hamster_poses.bvh", 18, "Hips", (1.5, 4.0), (8.0, 13.0),
      ("LeftFoot_End", "RightFoot_End", "LeftHand_End", "RightHand_End")),
 ]
 
@@ -891,12 +1187,10 @@ def render_frames(path, bvh_path, frames, columns, cell, view="side"):
     extent = max(max(p[2] for p in rest) - min(p[2] for p in rest), max(p[1] for p in rest)) * 1.25
     px_per_unit = cell / extent
     for n, f in enumerate(frames):
-        pos = b.world_positions(f)
+        pos, rot = b.world_transforms(f)
         # Express the frame in the root's heading frame so the figure is seen from its side.
         root = pos[0]
-        spine_dir = sub(pos[b.names.index(b.names[1])], root)
-        fwd_z = (pos[b.names.index("Head_End")][0] - root[0], 0, pos[b.names.index("Head_End")][2] - root[2])
-        heading = math.atan2(fwd_z[0], fwd_z[2]) if length(fwd_z) > 1e-6 else 0.0
+        heading = math.atan2(rot[0][0][2], rot[0][2][2])
         ox, oy = (n % columns) * cell, (n // columns) * cell
         ground = oy + cell * 0.85
         cv.line(ox + 2, ground, ox + cell - 2, ground, (180, 180, 180), 0)
@@ -920,7 +1214,6 @@ def render_frames(path, bvh_path, frames, columns, cell, view="side"):
         for j in range(len(b.names)):
             x, y = project(pos[j])
             cv.dot(x, y, (0, 150, 0), 1)
-        _ = spine_dir
     write_png(path, cv.w, cv.h, cv.px)
 
 
@@ -935,6 +1228,7 @@ def render_all(out_dir):
         if os.path.exists(path):
             n = ParsedBvh(path).frame_count
             render_frames(os.path.join(out_dir, name + ".png"), path, list(range(n)), 8, 200)
+            render_frames(os.path.join(out_dir, name + "_zoom.png"), path, list(range(0, n, 3)), 5, 320)
     print("wrote PNGs to " + out_dir)
 
 
@@ -953,6 +1247,11 @@ def main(argv):
         rig, frames, stats = make_dog_clip(keys, duration)
         write_bvh(os.path.join(HERE, name), rig, frames)
         print("%s: %d frames, max stance reach %.3f" % (name, len(frames), stats.get("max_stance_reach", 0)))
+    for name, rig, fn, poses in (("trex_poses.bvh", trex_rig(), trex_pose, trex_poses()),
+                                 ("hamster_poses.bvh", hamster_rig(), hamster_pose, hamster_poses())):
+        frames, reach = make_pose_set(rig, fn, poses)
+        write_bvh(os.path.join(HERE, name), rig, frames, unwrap=False)
+        print("%s: %d poses, max limb reach %.3f" % (name, len(frames), reach))
     return 0
 
 
