@@ -1,0 +1,87 @@
+// Every hyperparameter of the asymmetric CycleGAN (METHOD.md sections 3-4) with its default, and the
+// choices METHOD.md marks **decide** as settings. One place, so a model file can record what it used.
+#pragma once
+
+#include "retarget/topology.h"
+
+namespace p2m::retarget {
+
+// The method and the baselines of METHOD.md section 5, built from the same code.
+enum class Variant {
+  kP2m,         // the full method
+  kFrameLevel,  // per-frame CycleGAN: kernel 1, no temporal scaling, no motion D, no contact loss
+  kNoGan,       // the full method without the adversarial terms (no pose prior)
+};
+
+// How the WGAN-GP interpolates and measures the critic's gradient (**decide**).
+enum class GradientPenaltyForm {
+  kPerSample,  // alpha per sample, norm over the whole sample (the usual WGAN-GP; default)
+  kReleased,   // one alpha per batch, norm along the joint axis only (the authors' released code)
+};
+
+struct ModelConfig {
+  Variant variant = Variant::kP2m;
+  GlobalNeighbourhood global_neighbourhood = GlobalNeighbourhood::kFixed;  // **decide**
+  int layers = 2;                 // encoder layers (the last one pools whole chains)
+  int neighbour_distance = 2;     // N(i) = { j : edge distance <= 2 }
+  int input_channels = 6;         // per slot: 6D rotation, or the padded root velocity
+  int kernel_size = 15;           // odd; reflect padding (K - 1) / 2
+  int encoder_stride = 2;         // decoders upsample by the same factor (linear x2)
+  bool temporal_scaling = true;   // false: stride 1 and no upsampling (frame-level)
+  float leaky_slope = 0.2f;
+  float residual_scale = 0.1f;    // root and velocity slots: residual_scale * net + input
+  // Pose discriminator (per frame, on the non-root non-velocity joints).
+  int pose_joint_features = 64;   // shared per-joint feature 6 -> 64 -> 64
+  int pose_whole_hidden = 128;    // whole-pose MLP 64 * J_d -> 128 -> 128 -> 1
+  float pose_head_scale = 10.0f;  // output per joint = 10 * head_j + whole
+  float pose_head_init_std = 0.05f;
+  int motion_last_channels = 1;   // motion D = Encoder_S with 1 channel per slot at its last conv
+
+  // The frame-level baseline runs the same networks per frame.
+  static ModelConfig for_variant(Variant v) {
+    ModelConfig c;
+    c.variant = v;
+    if (v == Variant::kFrameLevel) {
+      c.kernel_size = 1;
+      c.temporal_scaling = false;
+    }
+    return c;
+  }
+};
+
+struct LossWeights {
+  float adversarial_pose = 0.1f;
+  float adversarial_motion = 0.1f;
+  float cycle = 1.0f;
+  float auto_encoding = 0.1f;
+  float ee_offset = 5.0f;
+  float ee_velocity = 100.0f;
+  float contact = 5.0f;
+  float gradient_penalty = 0.1f;
+  float critic_scale = 0.5f;  // D loss = 0.5 * (mean D(fake) - mean D(real)) + GP
+};
+
+struct TrainConfig {
+  LossWeights weights;
+  // The paper's equation trains G against D_M; the released code gives G no gradient from D_M (**decide**).
+  bool motion_adversarial_for_g = true;
+  GradientPenaltyForm gradient_penalty_form = GradientPenaltyForm::kPerSample;
+  float gradient_penalty_eps = 1e-12f;  // inside the norm's sqrt: finite gradient at 0
+  float learning_rate = 1e-4f;
+  float adam_beta1 = 0.5f;
+  float adam_beta2 = 0.999f;
+  float adam_eps = 1e-8f;
+  int batch_size = 16;        // the paper uses 128; CPU default smaller
+  int window = 64;            // frames per window (T)
+  int history_size = 20;      // generated windows kept for the D step (CycleGAN image pool)
+  float history_probability = 0.5f;
+  float fps = 30.0f;          // the source is resampled to this rate
+  float contact_epsilon = 0.003f;  // contact when |e_t - e_{t-1}| / H < eps per frame
+  int threads = 0;            // 0: all cores
+  unsigned long long seed = 1;
+};
+
+inline bool uses_gan(Variant v) { return v != Variant::kNoGan; }
+inline bool uses_motion(Variant v) { return v != Variant::kFrameLevel; }  // motion D, contact, velocity
+
+}  // namespace p2m::retarget

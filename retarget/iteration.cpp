@@ -1,0 +1,151 @@
+// Networks construction and the training iteration, top to bottom: G step, pose D step, motion D step.
+#include "retarget/iteration.h"
+
+#include "retarget/nn/autograd.h"
+#include "retarget/nn/ops.h"
+
+namespace p2m::retarget {
+namespace {
+
+// Freezing the critics during the G step skips their weight gradients (they would be zeroed anyway).
+void set_trainable(nn::ParamStore& store, bool on) {
+  for (const nn::Tensor& p : store.params()) nn::Tensor(p).set_requires_grad(on);
+}
+
+nn::AdamOptions adam_options(const TrainConfig& t) {
+  nn::AdamOptions o;
+  o.lr = t.learning_rate;
+  o.beta1 = t.adam_beta1;
+  o.beta2 = t.adam_beta2;
+  o.eps = t.adam_eps;
+  return o;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Networks>> Networks::build(const std::vector<int>& source_parents,
+                                                  const std::vector<int>& target_parents, const ModelConfig& model,
+                                                  const TrainConfig& train, nn::Rng& rng) {
+  TopologyOptions options;
+  options.global = model.global_neighbourhood;
+  options.layers = model.layers;
+  options.max_distance = model.neighbour_distance;
+  auto sp = plan_topology(source_parents, options);
+  if (!sp) return sp.status();
+  auto tp = plan_topology(target_parents, options);
+  if (!tp) return tp.status();
+  if (sp->final_slots != tp->final_slots)
+    return Status::error(format_error("networks", 0, "source and target skeletons pool to different primal skeletons",
+                                      std::to_string(sp->final_slots) + " slots on both sides",
+                                      std::to_string(tp->final_slots) + " target slots"));
+  std::unique_ptr<Networks> n(new Networks());
+  n->model = model;
+  n->train = train;
+  n->source_plan = *sp;
+  n->target_plan = *tp;
+  n->enc_s = std::make_shared<Encoder>(n->generator_params, "enc_s", n->source_plan, model, rng);
+  n->dec_t = std::make_shared<Decoder>(n->generator_params, "dec_t", n->target_plan, model, rng);
+  n->enc_t = std::make_shared<Encoder>(n->generator_params, "enc_t", n->target_plan, model, rng);
+  n->dec_s = std::make_shared<Decoder>(n->generator_params, "dec_s", n->source_plan, model, rng);
+  n->g = std::make_unique<Generator>(n->enc_s, n->dec_t, model.residual_scale);
+  n->f = std::make_unique<Generator>(n->enc_t, n->dec_s, model.residual_scale);
+  n->ae = std::make_unique<Generator>(n->enc_s, n->dec_s, model.residual_scale);
+  n->d_pose = std::make_unique<PoseDiscriminator>(n->pose_params, "d_pose", n->target_plan.layers[0].in_slots, model, rng);
+  n->d_motion = std::make_unique<MotionDiscriminator>(n->motion_params, "d_motion", n->source_plan, model, rng);
+  n->opt_generators = std::make_unique<nn::Adam>(n->generator_params, adam_options(train));
+  n->opt_pose = std::make_unique<nn::Adam>(n->pose_params, adam_options(train));
+  n->opt_motion = std::make_unique<nn::Adam>(n->motion_params, adam_options(train));
+  return n;
+}
+
+IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& pool, nn::Rng& rng) {
+  const LossWeights& w = net.train.weights;
+  const bool gan = uses_gan(net.model.variant), motion = uses_motion(net.model.variant);
+  IterationLosses out;
+  const nn::Tensor& x = batch.source;
+
+  // ---- G step ----
+  set_trainable(net.pose_params, false);
+  set_trainable(net.motion_params, false);
+  nn::Tensor y = net.g->forward(x);
+  nn::Tensor x_cycle = net.f->forward(y);
+  nn::Tensor x_auto = net.ae->forward(x);
+  EndEffectorPositions ee_s;
+  {
+    nn::NoGradGuard constant;  // the source side is data
+    ee_s = end_effector_positions(denormalise(x, batch.source_info.mean, batch.source_info.std),
+                                  batch.source_info.skeleton);
+  }
+  EndEffectorPositions ee_t = end_effector_positions(denormalise(y, batch.target_info.mean, batch.target_info.std),
+                                                     batch.target_info.skeleton);
+  nn::Tensor cycle = l1_loss(x_cycle, x);
+  nn::Tensor autoenc = l1_loss(x_auto, x);
+  nn::Tensor offset = ee_offset_loss(ee_t.root_frame, batch.target_info, ee_s.root_frame, batch.source_info);
+  nn::Tensor total = nn::add(nn::mul_scalar(cycle, w.cycle), nn::mul_scalar(autoenc, w.auto_encoding));
+  total = nn::add(total, nn::mul_scalar(offset, w.ee_offset));
+  out.cycle = cycle.item();
+  out.auto_encoding = autoenc.item();
+  out.ee_offset = offset.item();
+  if (motion) {
+    nn::Tensor velocity = ee_velocity_loss(ee_t.global, batch.target_info, ee_s.global, batch.source_info);
+    nn::Tensor contact = contact_loss(ee_t.global, batch.target_info, batch.source_contacts, batch.feet);
+    total = nn::add(total, nn::add(nn::mul_scalar(velocity, w.ee_velocity), nn::mul_scalar(contact, w.contact)));
+    out.ee_velocity = velocity.item();
+    out.contact = contact.item();
+  }
+  if (gan) {
+    nn::Tensor adv_pose = nn::neg(nn::mean(net.d_pose->forward(y)));
+    total = nn::add(total, nn::mul_scalar(adv_pose, w.adversarial_pose));
+    out.adversarial_pose = adv_pose.item();
+    if (motion && net.train.motion_adversarial_for_g) {
+      nn::Tensor adv_motion = nn::neg(nn::mean(net.d_motion->forward(x_cycle)));
+      total = nn::add(total, nn::mul_scalar(adv_motion, w.adversarial_motion));
+      out.adversarial_motion = adv_motion.item();
+    }
+  }
+  out.generator_total = total.item();
+  net.generator_params.zero_grad();
+  total.backward();
+  net.opt_generators->step();
+  set_trainable(net.pose_params, true);
+  set_trainable(net.motion_params, true);
+  if (!gan) return out;
+
+  // ---- pose D step: target poses against generated ones ----
+  {
+    nn::Tensor fake = pool.pose.query(y.detach(), rng);
+    const PoseDiscriminator& d = *net.d_pose;
+    nn::Tensor critic = critic_loss(d.forward(batch.target_poses), d.forward(fake), w.critic_scale);
+    nn::Tensor penalty = gradient_penalty([&d](const nn::Tensor& v) { return d.forward(v); }, batch.target_poses, fake,
+                                          net.train.gradient_penalty_form, PenaltyUnit::kFrame, rng,
+                                          net.train.gradient_penalty_eps);
+    nn::Tensor loss = nn::add(critic, nn::mul_scalar(penalty, w.gradient_penalty));
+    out.critic_pose = critic.item();
+    out.penalty_pose = penalty.item();
+    out.discriminator_pose_total = loss.item();
+    net.pose_params.zero_grad();
+    loss.backward();
+    net.opt_pose->step();
+  }
+  if (!motion) return out;
+
+  // ---- motion D step: source windows against cycled ones ----
+  {
+    nn::Tensor fake = pool.motion.query(x_cycle.detach(), rng);
+    const MotionDiscriminator& d = *net.d_motion;
+    nn::Tensor critic = critic_loss(d.forward(x), d.forward(fake), w.critic_scale);
+    nn::Tensor penalty = gradient_penalty([&d](const nn::Tensor& v) { return d.forward(v); }, x, fake,
+                                          net.train.gradient_penalty_form, PenaltyUnit::kWindow, rng,
+                                          net.train.gradient_penalty_eps);
+    nn::Tensor loss = nn::add(critic, nn::mul_scalar(penalty, w.gradient_penalty));
+    out.critic_motion = critic.item();
+    out.penalty_motion = penalty.item();
+    out.discriminator_motion_total = loss.item();
+    net.motion_params.zero_grad();
+    loss.backward();
+    net.opt_motion->step();
+  }
+  return out;
+}
+
+}  // namespace p2m::retarget
