@@ -2,6 +2,7 @@
 // case) and a line-oriented, allocation-free number scanner for the MOTION rows.
 #include "engine/bvh_reader.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cerrno>
@@ -183,7 +184,7 @@ class BvhParser {
   }
   bool next(Token* t) { return lex_.next(t) || fail_binary(); }
   bool add_joint(std::string_view name, int parent, bool end_site, int line);
-  bool read_offset(int joint);
+  bool read_offset(int joint, int line);
   bool read_channels(int joint, int line);
   bool read_header_line(std::string_view line, int line_no, long long* frames, double* frame_time);
   bool decode_row(const double* values, int frame);
@@ -218,14 +219,14 @@ bool BvhParser::add_joint(std::string_view name, int parent, bool end_site, int 
   return true;
 }
 
-bool BvhParser::read_offset(int joint) {
+bool BvhParser::read_offset(int joint, int line) {
   Vec3 v;
   for (int k = 0; k < 3; ++k) {
     Token t;
     if (!next(&t)) return false;
     std::string why;
     if (t.eof() || !parse_double(t.text, &v[k], &why))
-      return fail(t.line, "bad OFFSET of " + joint_label(joint), "3 finite numbers",
+      return fail(line, "bad OFFSET of " + joint_label(joint), "3 finite numbers",
                   t.eof() ? "end of file" : quote(t.text));
   }
   sk.rest_offsets[joint] = v;
@@ -251,7 +252,7 @@ bool BvhParser::read_channels(int joint, int line) {
     if (!next(&t)) return false;
     Channel c{};
     if (t.eof() || is_keyword(t.text))
-      return fail(t.eof() ? line : t.line, "CHANNELS of " + joint_label(joint) + " lists fewer names than its count",
+      return fail(line, "CHANNELS of " + joint_label(joint) + " lists fewer names than its count",
                   std::to_string(count) + " channel names", std::to_string(k));
     if (!channel_from_name(std::string(t.text), &c))
       return fail(t.line, "bad channel name in " + joint_label(joint),
@@ -265,9 +266,20 @@ bool BvhParser::read_channels(int joint, int line) {
 }
 
 bool BvhParser::parse_hierarchy() {
+  // Binary files usually show a NUL or control byte early; say so rather than "not HIERARCHY".
+  const size_t head = std::min<size_t>(text_.size(), 4096);
+  for (size_t i = 0, line = 1; i < head; ++i) {
+    const auto c = static_cast<unsigned char>(text_[i]);
+    if (c == '\n') ++line;
+    if (is_control(c)) {
+      lex_.bad_line = static_cast<int>(line);
+      lex_.bad_byte = c;
+      return fail_binary();
+    }
+  }
   Token t;
   if (!next(&t)) return false;
-  if (t.eof()) return fail(t.line, "empty file", "HIERARCHY", "end of file");
+  if (t.eof()) return fail(1, "empty file", "HIERARCHY", "end of file");
   if (!iequals(t.text, "HIERARCHY")) return fail(t.line, "not a BVH file", "HIERARCHY", quote(t.text));
   if (!next(&t)) return false;
   if (!iequals(t.text, "ROOT")) return fail(t.line, "missing ROOT", "ROOT", t.eof() ? "end of file" : quote(t.text));
@@ -311,7 +323,7 @@ bool BvhParser::parse_hierarchy() {
     } else if (iequals(t.text, "OFFSET")) {
       if (top.has_offset) return fail(t.line, joint_label(j) + " has a second OFFSET", "one OFFSET", "another");
       top.has_offset = true;
-      if (!read_offset(j)) return false;
+      if (!read_offset(j, t.line)) return false;
     } else if (iequals(t.text, "CHANNELS")) {
       if (sk.end_site[j]) return fail(t.line, "End Site with CHANNELS", "only an OFFSET in an End Site", "CHANNELS");
       if (top.has_channels) return fail(t.line, joint_label(j) + " has a second CHANNELS", "one CHANNELS", "another");
@@ -462,11 +474,13 @@ bool BvhParser::parse_motion() {
   int line = lex_.line();
   long long frames = -1;
   double frame_time = -1;
+  int frames_line = line;
   // Header: the first two non-blank lines, in either order.
   while (frames < 0 || frame_time < 0) {
     const char* s = p;
     while (p < end && *p != '\n') ++p;
     const std::string_view l = trim(std::string_view(s, static_cast<size_t>(p - s)));
+    if (!l.empty() && frames < 0) frames_line = line;
     if (!l.empty() && !read_header_line(l, line, &frames, &frame_time)) return false;
     if (p == end) {
       if (frames < 0 || frame_time < 0)
@@ -478,9 +492,9 @@ bool BvhParser::parse_motion() {
   }
   const int joints = static_cast<int>(sk.names.size());
   if (frames > 0 && value_count_ == 0)
-    return fail(line, "frame rows but no channels", "CHANNELS in the hierarchy", "none");
+    return fail(frames_line, "frames but no channels", "CHANNELS in the hierarchy", "none");
   if (static_cast<unsigned long long>(frames) * static_cast<unsigned long long>(joints) > opt_.max_samples)
-    return fail(line, "motion too large (frames x joints)", "at most " + std::to_string(opt_.max_samples),
+    return fail(frames_line, "motion too large (frames x joints)", "at most " + std::to_string(opt_.max_samples),
                 std::to_string(frames * joints));
   motion.frame_time_s = frame_time;
   motion.joint_count = joints;
@@ -525,7 +539,8 @@ bool BvhParser::parse_motion() {
     }
     if (extra) {
       if (f == frames)
-        return fail(line, "more frame rows than the Frames header declares", std::to_string(frames) + " rows", "more");
+        return fail(line, "more frame rows than the Frames header declares", "Frames: " + std::to_string(frames),
+                    "more rows");
       return fail(line, "wrong number of values in frame " + std::to_string(f), std::to_string(value_count_),
                   std::to_string(count_tokens(row_start)));
     }
