@@ -108,3 +108,67 @@ TEST_CASE("every projected joint of both skeletons has skeleton-coloured pixels 
                                          << test::keep_artifact(s.image, "joints_frame_" + std::to_string(frame)));
   }
 }
+
+TEST_CASE("contact markers appear exactly on the frames where a foot is labelled in contact") {
+  const ClipTrack& dog = fixture().dog;
+  const size_t K = dog.feet.size();
+  REQUIRE(K > 0);
+  // For each foot, a few frames in contact and a few not, from the labels themselves.
+  std::vector<int> frames;
+  for (size_t k = 0; k < K; ++k) {
+    int on = 0, off = 0;
+    for (int f = 0; f < dog.frame_count && (on < 2 || off < 1); ++f) {
+      const bool c = dog.in_contact(f, static_cast<int>(k));
+      if (c && on < 2) frames.push_back(f), ++on;
+      if (!c && off < 1 && f % 37 == 5) frames.push_back(f), ++off;
+    }
+  }
+  REQUIRE(frames.size() >= K);
+  int checked_on = 0, checked_off = 0;
+  for (int frame : frames) {
+    const Shot s = render_pair(frame);
+    const SceneSkeleton& sk = s.scene.skeletons[0];
+    for (size_t k = 0; k < K; ++k) {
+      const glm::vec2 c = s.camera.project(sk.footprints[k], kWidth, kHeight);
+      const glm::vec2 edge = s.camera.project(sk.footprints[k] + glm::vec3(sk.footprint_radius, 0, 0), kWidth, kHeight);
+      const float r = std::max(2.0f, glm::length(edge - c));
+      // Another foot's footprint this close would answer for this one: skip that foot here.
+      bool crowded = false;
+      for (const SceneSkeleton& other : s.scene.skeletons)
+        for (size_t m = 0; m < other.footprints.size(); ++m)
+          if ((&other != &sk || m != k) && other.foot_in_contact[m] &&
+              glm::length(s.camera.project(other.footprints[m], kWidth, kHeight) - c) < 3 * r)
+            crowded = true;
+      if (crowded) continue;
+      const bool marked = test::any_pixel_near(s.image, c, r * 1.5f, [&](const std::uint8_t* p) {
+        return test::near_colour(p, SceneOptions{}.contact_colour, 24);
+      });
+      const bool labelled = dog.in_contact(frame, static_cast<int>(k));
+      (labelled ? checked_on : checked_off)++;
+      CHECK_MESSAGE(marked == labelled, "frame " << frame << " foot " << k << " labelled " << labelled << " marked "
+                                                 << marked << "; render kept at "
+                                                 << test::keep_artifact(s.image, "contact_f" + std::to_string(frame) + "_k" + std::to_string(k)));
+    }
+  }
+  CHECK(checked_on >= 2);
+  CHECK(checked_off >= 2);
+}
+
+TEST_CASE("the PNG written from an offscreen render has the requested size in its header") {
+  const Shot s = render_pair(10);
+  const std::string path = std::string(P2M_BINARY_DIR) + "/render_test_header.png";
+  REQUIRE(write_png(path, s.image));
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  REQUIRE(f);
+  unsigned char head[24] = {};
+  const size_t n = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  std::remove(path.c_str());
+  REQUIRE(n == sizeof head);
+  CHECK(head[1] == 'P');
+  CHECK(head[2] == 'N');
+  CHECK(head[3] == 'G');
+  const auto be32 = [&](int at) { return (head[at] << 24) | (head[at + 1] << 16) | (head[at + 2] << 8) | head[at + 3]; };
+  CHECK(be32(16) == kWidth);   // IHDR width
+  CHECK(be32(20) == kHeight);  // IHDR height
+}
