@@ -484,7 +484,8 @@ class DogLegPlan:
             t = k * tl.DT
             g = row[5]
             p = gait_blend(g)
-            phase = row[4] + p["offsets"][leg_index]
+            # A leg touches down when the stride phase reaches its offset.
+            phase = row[4] - p["offsets"][leg_index]
             stance = t < tl.start or (phase - math.floor(phase)) < p["duty"]
             if stance and not in_stance:
                 t_down = t
@@ -552,6 +553,9 @@ def dog_pose(rig, tl, plans, t, stats):
             a1 = stance_distal_angle(is_fore, paw_relative(rig, rig.fk(rp1, l1)[0], st1, leg, paw1))
             fold = DOG_DISTAL[is_fore][3] * math.sin(math.pi * s ** 0.75)
             angle = lerp(a0, a1, smoothstep(s)) + fold
+            # A folded paw must not push its wrist or hock through the ground.
+            distal_len = length(rig.offsets[tip])
+            angle = min(angle, math.degrees(math.acos(clamp((1.0 - lift) / distal_len, -1.0, 1.0))))
         if is_fore:
             # The scapula swings the shoulder joint towards the paw (it is a free girdle).
             shoulder = rig.parents[upper]
@@ -1080,6 +1084,15 @@ def check_dog(c, path, gait_segments):
         diagonal = sum(1 for r in rows if r[0] == r[3] and r[1] == r[2]) / n
         print("    %-6s duty LH %.2f RH %.2f LF %.2f RF %.2f, airborne %.2f, diagonal pairs agree %.2f" %
               (gait, duty[0], duty[1], duty[2], duty[3], airborne, diagonal))
+        # Footfall sequence: which paw touches down after which (LH 0, RH 1, LF 2, RF 3).
+        downs = sorted((f, i) for f in range(1, n) for i in range(4) if rows[f][i] and not rows[f - 1][i])
+        successor = {"walk": {0: 2, 2: 1, 1: 3, 3: 0}, "gallop": {0: 1, 1: 3, 3: 2, 2: 0}}.get(gait)
+        if successor:
+            pairs = list(zip(downs, downs[1:]))
+            right = sum(1 for (_, a), (_, b) in pairs if successor[a] == b) / max(1, len(pairs))
+            sequence = "LH LF RH RF" if gait == "walk" else "LH RH RF LF"
+            c.expect(right > 0.9, name + ": %s footfalls in order %s (%.0f%% of %d)" %
+                     (gait, sequence, 100 * right, len(pairs)))
         if gait == "walk":
             c.expect(all(0.5 < d < 0.8 for d in duty) and airborne == 0.0, name + ": walk duty 0.5-0.8, never airborne")
         if gait == "trot":
@@ -1245,11 +1258,15 @@ def main(argv):
     for name, keys, duration in (("dog_gaits.bvh", DOG_GAITS_KEYS, 20.0),
                                  ("dog_walk_short.bvh", DOG_WALK_KEYS, 4.0)):
         rig, frames, stats = make_dog_clip(keys, duration)
+        if stats.get("max_stance_reach", 0.0) > 0.99:
+            raise SystemExit("%s: a stance leg cannot reach its paw (reach %.3f)" % (name, stats["max_stance_reach"]))
         write_bvh(os.path.join(HERE, name), rig, frames)
         print("%s: %d frames, max stance reach %.3f" % (name, len(frames), stats.get("max_stance_reach", 0)))
     for name, rig, fn, poses in (("trex_poses.bvh", trex_rig(), trex_pose, trex_poses()),
                                  ("hamster_poses.bvh", hamster_rig(), hamster_pose, hamster_poses())):
         frames, reach = make_pose_set(rig, fn, poses)
+        if reach > 0.99:
+            raise SystemExit("%s: a limb cannot reach its target (reach %.3f)" % (name, reach))
         write_bvh(os.path.join(HERE, name), rig, frames, unwrap=False)
         print("%s: %d poses, max limb reach %.3f" % (name, len(frames), reach))
     return 0
