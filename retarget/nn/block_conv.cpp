@@ -28,26 +28,48 @@ float* scratch(int slot, size_t n) {
 
 int batch_chunk(int batch, int t_out) { return std::clamp(kTargetCols / std::max(1, t_out), 1, std::max(1, batch)); }
 
-// col[(l, ci, k), (bb, t)] = x[b0 + bb, blk_l * c_in + ci, t * s + k].
-void im2col(const BlockConvSpec& sp, const std::vector<int>& blocks, const float* x, int t_in, int t_out, int b0,
-            int nb, float* col) {
-  int cols = nb * t_out;
-  int64_t c_total = int64_t(sp.n_in_blocks) * sp.c_in;
+// Strided taps become contiguous once each row is split into its stride phases: element p + s*u of a
+// row goes to phase p, position u. Tap k of output t then reads phase k % s at k / s + t.
+struct Phased {
+  const float* data = nullptr;  // [rows][s][len]
+  int len = 0;                  // positions per phase
+  std::vector<float> own;
+};
+
+Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
+  Phased ph;
+  if (s == 1) {
+    ph.data = x;
+    ph.len = t_in;
+    return ph;
+  }
+  ph.len = (t_in + s - 1) / s;
+  ph.own.assign(size_t(rows) * s * ph.len, 0.0f);
+  float* dst = ph.own.data();
+  int len = ph.len;
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      const float* a = x + r * t_in;
+      float* b = dst + r * s * len;
+      for (int t = 0; t < t_in; ++t) b[(t % s) * len + t / s] = a[t];
+    }
+  }, 64);
+  ph.data = ph.own.data();
+  return ph;
+}
+
+// col[(l, ci, k), (bb, t)] = x[b0 + bb, blk_l * c_in + ci, t * s + k], from the phase-split input.
+void im2col(const BlockConvSpec& sp, const std::vector<int>& blocks, const Phased& ph, int t_out, int b0, int nb, float* col) {
+  int cols = nb * t_out, s = sp.stride;
+  int64_t c_total = int64_t(sp.n_in_blocks) * sp.c_in, row_len = int64_t(s) * ph.len;
   int64_t row = 0;
   for (int blk : blocks)
-    for (int ci = 0; ci < sp.c_in; ++ci) {
+    for (int ci = 0; ci < sp.c_in; ++ci)
       for (int k = 0; k < sp.kernel; ++k, ++row) {
         float* dst = col + row * cols;
-        for (int bb = 0; bb < nb; ++bb) {
-          const float* src = x + ((b0 + bb) * c_total + int64_t(blk) * sp.c_in + ci) * t_in + k;
-          float* d = dst + bb * t_out;
-          if (sp.stride == 1)
-            std::copy(src, src + t_out, d);
-          else
-            for (int t = 0; t < t_out; ++t) d[t] = src[t * sp.stride];
-        }
+        const float* src = ph.data + (int64_t(b0) * c_total + int64_t(blk) * sp.c_in + ci) * row_len + (k % s) * ph.len + k / s;
+        for (int bb = 0; bb < nb; ++bb) std::copy_n(src + bb * c_total * row_len, t_out, dst + bb * t_out);
       }
-    }
 }
 
 void check_input(const char* op, const Tensor& x, const BlockConvPlan& plan, const Tensor& w) {
@@ -73,6 +95,7 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   const float* px = x.data();
   const float* pw = w.data();
   float* py = y.data();
+  Phased ph = split_phases(px, int64_t(batch) * plan.in_channels(), t_in, sp.stride);
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
@@ -81,7 +104,7 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
         int nb = std::min(bc, batch - b0), cols = nb * t_out;
         float* col = scratch(0, size_t(n) * cols);
         float* out = scratch(1, size_t(sp.c_out) * cols);
-        im2col(sp, sp.reads[o], px, t_in, t_out, b0, nb, col);
+        im2col(sp, sp.reads[o], ph, t_out, b0, nb, col);
         MapM(out, sp.c_out, cols).noalias() = wo * MapC(col, n, cols);
         for (int bb = 0; bb < nb; ++bb)
           for (int co = 0; co < sp.c_out; ++co)
@@ -102,6 +125,10 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   const float* pg = d_y.data();
   const float* pw = w.data();
   float* pdx = dx.data();
+  int s = sp.stride, len = s == 1 ? t_in : (t_in + s - 1) / s;
+  int64_t row_len = int64_t(s) * len;
+  std::vector<float> phased(s == 1 ? 0 : size_t(batch) * plan.in_channels() * row_len, 0.0f);
+  float* acc = s == 1 ? pdx : phased.data();
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
   parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
@@ -128,19 +155,29 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
               std::copy_n(pg + ((int64_t(b0 + bb) * sp.n_out_blocks + rd[r].first) * sp.c_out + co) * t_out, t_out,
                           gs + (int64_t(r) * sp.c_out + co) * cols + bb * t_out);
         MapM(dcol, rows, cols).noalias() = MapC(wt, rows, inner) * MapC(gs, inner, cols);
-        // col2im: the rows of this input block belong to this thread alone.
+        // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
         for (int ci = 0; ci < sp.c_in; ++ci)
           for (int bb = 0; bb < nb; ++bb) {
-            float* dst = pdx + ((int64_t(b0 + bb) * sp.n_in_blocks + i) * sp.c_in + ci) * t_in;
+            float* dst = acc + ((int64_t(b0 + bb) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len;
             for (int k = 0; k < sp.kernel; ++k) {
               const float* src = dcol + (int64_t(ci) * sp.kernel + k) * cols + bb * t_out;
-              float* d = dst + k;
-              for (int t = 0; t < t_out; ++t) d[t * sp.stride] += src[t];
+              float* d = dst + (k % s) * len + k / s;
+              for (int t = 0; t < t_out; ++t) d[t] += src[t];
             }
           }
       }
     }
   });
+  if (s > 1) {
+    int64_t rows_all = int64_t(batch) * plan.in_channels();
+    parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
+      for (int64_t r = r0; r < r1; ++r) {
+        const float* a = acc + r * row_len;
+        float* b = pdx + r * t_in;
+        for (int t = 0; t < t_in; ++t) b[t] = a[(t % s) * len + t / s];
+      }
+    }, 64);
+  }
   return dx;
 }
 
@@ -152,6 +189,7 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   const float* px = x.data();
   const float* pg = d_y.data();
   float* pdw = dw.data();
+  Phased ph = split_phases(px, int64_t(batch) * plan.in_channels(), t_in, sp.stride);
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
@@ -160,7 +198,7 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
         int nb = std::min(bc, batch - b0), cols = nb * t_out;
         float* col = scratch(0, size_t(n) * cols);
         float* g = scratch(1, size_t(sp.c_out) * cols);
-        im2col(sp, sp.reads[o], px, t_in, t_out, b0, nb, col);
+        im2col(sp, sp.reads[o], ph, t_out, b0, nb, col);
         for (int co = 0; co < sp.c_out; ++co)
           for (int bb = 0; bb < nb; ++bb)
             std::copy_n(pg + ((int64_t(b0 + bb) * sp.n_out_blocks + o) * sp.c_out + co) * t_out, t_out,
