@@ -2,6 +2,7 @@
 // PNGs for a frame range, or an MP4 through ffmpeg when it is installed.
 #if P2M_HAVE_RENDER
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -113,10 +114,12 @@ int run_mp4(const Job& job, offscreen::OffscreenRenderer& r, const std::string& 
   if (!have_ffmpeg()) return report_error(format_error(out, 0, "cannot write MP4", "ffmpeg on the PATH", "none"));
   const std::string tmp = out + ".tmp-" + std::to_string(::getpid()) + ".mp4";
   char fps[32];
-  std::snprintf(fps, sizeof fps, "%.6f", job.fps);
+  // 1 / 0.016667 s is 60 fps, not 59.9988: near-integer rates are written as integers.
+  const double rounded = std::round(job.fps);
+  std::snprintf(fps, sizeof fps, "%.6g", std::abs(job.fps - rounded) < 1e-2 ? rounded : job.fps);
   const std::string cmd = "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s " + std::to_string(r.width()) + "x" +
                           std::to_string(r.height()) + " -r " + fps +
-                          " -i - -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 " +
+                          " -i - -vf " + shell_quote("pad=ceil(iw/2)*2:ceil(ih/2)*2") + " -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 " +
                           shell_quote(tmp);
   std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg must give an error, not kill us
   FILE* pipe = ::popen(cmd.c_str(), "w");

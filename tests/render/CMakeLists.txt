@@ -4,3 +4,7 @@ if(TARGET p2m_render AND TARGET p2m_offscreen)
   p2m_add_unit_tests(p2m_render_tests SOURCES ${P2M_RENDER_TEST_SOURCES} ${P2M_RENDER_TEST_EXTRA_SOURCES}
                      LIBS p2m_offscreen p2m_render)
 endif()
+# The `p2m render` end-to-end tests run the built CLI.
+if(TARGET p2m_render_tests AND TARGET p2m)
+  add_dependencies(p2m_render_tests p2m)
+endif()

@@ -1,0 +1,85 @@
+// p2m-bench render: one 1280x720 offscreen frame of two skeletons (MANN dog, Truebones
+// chicken) with trajectories and contacts on llvmpipe; prints ms_per_frame (scene build +
+// draw + read back) as one JSON line.
+#if P2M_RENDER_AVAILABLE && P2M_OFFSCREEN_AVAILABLE
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "engine/clip_io.h"
+#include "engine/offscreen/offscreen_renderer.h"
+#include "engine/render/gl_loader.h"
+#include "engine/render/scene_builder.h"
+#include "tests/bench/bench.h"
+
+namespace {
+
+using namespace p2m;
+
+// The shared data beside the checkout (../shared/data), found from this file's own path.
+std::string shared_data_dir() {
+  std::string here = __FILE__;
+  const std::string tail = "/tests/bench/bench_render.cpp";
+  if (here.size() > tail.size() && here.compare(here.size() - tail.size(), tail.size(), tail) == 0)
+    return here.substr(0, here.size() - tail.size()) + "/../shared/data";
+  return "../shared/data";
+}
+
+int bench_render(const std::vector<std::string>& args) {
+  std::string source = shared_data_dir() + "/dog/D1_010_KAN01_002.bvh";
+  std::string target = shared_data_dir() + "/zoo/truebones_Chicken_Walk.bvh";
+  int frames = 30, width = 1280, height = 720;
+  render::RendererOptions ropt;
+  for (size_t i = 0; i + 1 < args.size(); i += 2) {
+    if (args[i] == "--frames") frames = std::max(1, std::atoi(args[i + 1].c_str()));
+    if (args[i] == "--msaa") ropt.msaa_samples = std::atoi(args[i + 1].c_str());
+    if (args[i] == "--source") source = args[i + 1];
+    if (args[i] == "--target") target = args[i + 1];
+  }
+  std::vector<render::ClipTrack> tracks;
+  for (const std::string& p : {source, target}) {
+    auto clip = engine::load_clip(p);
+    if (!clip) return std::fprintf(stderr, "p2m-bench: %s\n", clip.message().c_str()), 1;
+    auto t = render::make_clip_track(*clip);
+    if (!t) return std::fprintf(stderr, "p2m-bench: %s\n", t.message().c_str()), 1;
+    tracks.push_back(std::move(*t));
+  }
+  auto r = offscreen::OffscreenRenderer::create(width, height, ropt);
+  if (!r) return std::fprintf(stderr, "p2m-bench: %s\n", r.message().c_str()), 1;
+  render::SceneOptions options;
+  const render::Layout layout =
+      render::layout_side_by_side({{&tracks[0], 0, tracks[0].frame_count - 1}, {&tracks[1], 0, tracks[1].frame_count - 1}}, options);
+  options.stage = layout.stage;
+  render::Camera camera;
+  camera.frame(layout.view, static_cast<float>(width) / height);
+  const auto frame = [&](int i) {
+    const int f = i % tracks[0].frame_count;
+    const render::Scene s = render::build_scene(
+        {{&tracks[0], f, layout.offsets[0], render::track_colour(0)},
+         {&tracks[1], render::frame_at_time(tracks[1], f / tracks[0].fps), layout.offsets[1], render::track_colour(1)}},
+        options);
+    return r->render(s, camera);
+  };
+  if (auto warm = frame(0); !warm) return std::fprintf(stderr, "p2m-bench: %s\n", warm.message().c_str()), 1;
+  double best = 1e30, total = 0;
+  for (int i = 0; i < frames; ++i) {
+    const double t0 = bench::now_s();
+    auto image = frame(i + 1);
+    const double dt = bench::now_s() - t0;
+    if (!image) return std::fprintf(stderr, "p2m-bench: %s\n", image.message().c_str()), 1;
+    best = std::min(best, dt);
+    total += dt;
+  }
+  std::printf("{\"bench\":\"render\",\"width\":%d,\"height\":%d,\"skeletons\":2,\"msaa\":%d,\"frames\":%d,"
+              "\"ms_per_frame\":%.3f,\"ms_best\":%.3f,\"gl\":\"%s\"}\n",
+              width, height, r->renderer().msaa_samples(), frames, 1e3 * total / frames, 1e3 * best,
+              render::gl_description().c_str());
+  return 0;
+}
+
+P2M_BENCH("render", "[--frames N] [--msaa S] [--source CLIP] [--target CLIP]: ms per 1280x720 offscreen frame, 2 skeletons", bench_render);
+
+}  // namespace
+
+#endif
