@@ -66,11 +66,12 @@ Tensor matmul(const Tensor& a, const Tensor& b) {
       for (int64_t i = s; i < e; ++i) gemm(pa + i * n * k, pb + i * k * m, py + i * n * m, n, k, m);
     }, std::max<int64_t>(1, 32768 / std::max<int64_t>(1, n * k * m)));
   }
-  return record(y, "matmul", {a, b}, [a, b, shared_b, batch, k, m](const Tensor& g, const std::vector<bool>& needs) {
+  bool broadcast_b = shared_b && sa.rank > 2;  // b's gradient sums over a's batch dimensions
+  return record(y, "matmul", {a, b}, [a, b, broadcast_b, k, m](const Tensor& g, const std::vector<bool>& needs) {
     Tensor da, db;
     if (needs[0]) da = matmul(g, transpose(b, -1, -2));
     if (needs[1]) {
-      if (shared_b && batch > 1)
+      if (broadcast_b)
         db = matmul(transpose(reshape(a, Shape{-1, static_cast<int>(k)}), 0, 1), reshape(g, Shape{-1, static_cast<int>(m)}));
       else
         db = matmul(transpose(a, -1, -2), g);
