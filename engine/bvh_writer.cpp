@@ -35,14 +35,7 @@ double quat_distance(Quat a, Quat b) {
   return std::min(d1, d2);
 }
 
-Quat axis_rotation_deg(int axis, double angle_deg) {
-  Vec3 a;
-  a[axis] = 1;
-  return axis_angle(a, deg_to_rad(angle_deg));
-}
-
-// Fills full_order / rot_slot from the rotation channels of plan.layout: the present axes in
-// their listed order, then the missing ones in x, y, z order.
+// Fills full_order / rot_slot from the rotation channels of plan.layout (none or three).
 void derive_order(JointPlan* plan) {
   std::array<int, 3> axes{};
   int n = 0;
@@ -60,73 +53,67 @@ void derive_order(JointPlan* plan) {
   euler_order_from_axes(axes, &plan->full_order);
 }
 
-// True when the layout's rotation channels reproduce every frame's rotation of joint j.
-bool rotations_expressible(const JointPlan& plan, const Motion& motion, int j) {
-  if (plan.rotations == 3) return true;
-  const auto axes = euler_axes(plan.full_order);
-  std::array<double, 3> prev{};
-  for (int f = 0; f < motion.frame_count(); ++f) {
-    const Quat q = motion.rotation(f, j);
-    Quat rebuilt;
-    if (plan.rotations > 0) {
-      prev = to_euler_deg_near(plan.full_order, q, prev);
-      for (int k = 0; k < plan.rotations; ++k) rebuilt = rebuilt * axis_rotation_deg(axes[k], prev[k]);
-    }
-    if (quat_distance(rebuilt, q) > kRotationTolerance) return false;
-  }
-  return true;
+bool rotates_in_some_frame(const Motion& motion, int j) {
+  for (int f = 0; f < motion.frame_count(); ++f)
+    if (quat_distance(motion.rotation(f, j), Quat{}) > kRotationTolerance) return true;
+  return false;
 }
 
+// Position and rotation channels come as complete triples: Blender's importer reads a missing
+// position component as 0 (not the offset) and fails outright on one or two rotation channels.
 std::vector<JointPlan> plan_joints(const Skeleton& sk, const Motion& mo) {
   const int n = sk.joint_count();
   double scale = 1.0;
   for (int j = 0; j < n; ++j)
     for (int a = 0; a < 3; ++a) scale = std::max(scale, std::fabs(sk.rest_offset(j)[a]));
   const double tol = 1e-9 * scale;
+  static constexpr Channel kPos[3] = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
+  static constexpr Channel kRotZXY[3] = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
 
   std::vector<JointPlan> plans(static_cast<size_t>(n));
   for (int j = 0; j < n; ++j) {
     JointPlan& p = plans[j];
     p.end_site = j > 0 && sk.is_end_site(j) && sk.is_leaf(j);
     if (p.end_site) continue;
-    // Which translation axes leave the rest offset in some frame.
-    bool moves[3] = {};
-    for (int f = 0; f < mo.frame_count(); ++f) {
+    bool moves = false;  // the translation leaves the rest offset in some frame
+    for (int f = 0; f < mo.frame_count() && !moves; ++f) {
       const Vec3 t = mo.translation(f, j), o = sk.rest_offset(j);
-      for (int a = 0; a < 3; ++a) moves[a] = moves[a] || std::fabs(t[a] - o[a]) > tol;
+      for (int a = 0; a < 3; ++a) moves = moves || std::fabs(t[a] - o[a]) > tol;
     }
-    static constexpr Channel kPos[3] = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
-    static constexpr Channel kRotZXY[3] = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
-    if (sk.channels(j).empty()) {
-      if (j == 0 || moves[0] || moves[1] || moves[2]) p.layout.assign(kPos, kPos + 3);
+    const auto& src = sk.channels(j);
+    if (src.empty()) {  // no layout of its own (glTF): the defaults
+      if (j == 0 || moves) p.layout.assign(kPos, kPos + 3);
       p.layout.insert(p.layout.end(), kRotZXY, kRotZXY + 3);
       derive_order(&p);
       continue;
     }
-    // Keep the file's layout; add position channels for axes it lacks but the motion moves.
-    const auto& src = sk.channels(j);
-    bool has_pos[3] = {};
-    for (Channel c : src)
-      if (is_position(c)) has_pos[channel_axis(c)] = true;
-    bool need_pos = false;
-    for (int a = 0; a < 3; ++a) need_pos = need_pos || (moves[a] && !has_pos[a]);
-    if (need_pos) {
+    bool has[6] = {};
+    int positions = 0, rotations = 0;
+    for (Channel c : src) {
+      has[static_cast<int>(c)] = true;
+      (is_position(c) ? positions : rotations) += 1;
+    }
+    const bool need_pos = positions == 0 && moves;
+    const bool need_rot = rotations == 0 && rotates_in_some_frame(mo, j);
+    if ((positions == 0 || positions == 3) && (rotations == 0 || rotations == 3) && !need_pos && !need_rot) {
+      p.layout = src;  // the file's own layout, as it was
+    } else {
+      // Present channels keep their order; missing axes follow, positions before rotations.
       for (Channel c : src)
         if (is_position(c)) p.layout.push_back(c);
-      for (int a = 0; a < 3; ++a)
-        if (!has_pos[a]) p.layout.push_back(kPos[a]);
+      if (positions > 0 || need_pos)
+        for (int a = 0; a < 3; ++a)
+          if (!has[a]) p.layout.push_back(kPos[a]);
       for (Channel c : src)
         if (!is_position(c)) p.layout.push_back(c);
-    } else {
-      p.layout = src;
+      if (rotations > 0) {
+        for (int a = 0; a < 3; ++a)
+          if (!has[3 + a]) p.layout.push_back(static_cast<Channel>(3 + a));
+      } else if (need_rot) {
+        p.layout.insert(p.layout.end(), kRotZXY, kRotZXY + 3);
+      }
     }
     derive_order(&p);
-    if (!rotations_expressible(p, mo, j)) {
-      // Append the missing rotation axes in the order derive_order decomposes them.
-      const auto axes = euler_axes(p.full_order);
-      for (int k = p.rotations; k < 3; ++k) p.layout.push_back(static_cast<Channel>(3 + axes[k]));
-      derive_order(&p);
-    }
   }
   return plans;
 }

@@ -13,11 +13,13 @@ namespace p2m::engine {
 // What is written (see bvh_writer.cpp for the reasons):
 // - Joints in depth-first order, children in index order, so a skeleton read from BVH keeps
 //   its joint indices. Tabs for indentation, '\n' line ends.
-// - A joint's channel layout and rotation order are kept whenever they can express its motion.
-//   A joint without channels (glTF) gets `Zrotation Xrotation Yrotation`, preceded by
-//   `Xposition Yposition Zposition` on the root and on any joint whose translation leaves its
-//   rest offset in some frame (beyond 1e-9 of the skeleton's scale). A kept layout is extended
-//   the same way when the motion needs an axis it lacks.
+// - A joint's channel layout and rotation order are kept when they are complete triples that
+//   can express its motion. A joint without channels (glTF) gets `Zrotation Xrotation
+//   Yrotation`, preceded by `Xposition Yposition Zposition` on the root and on any joint whose
+//   translation leaves its rest offset in some frame (beyond 1e-9 of the skeleton's scale).
+//   One or two position (rotation) channels are completed to three, present ones first, since
+//   Blender's importer reads a missing position as 0 and rejects partial rotations; a joint
+//   whose motion needs positions or rotations it has no channels for gets them added.
 // - End Sites (leaves flagged end_site) are written as `End Site` with their rest offset; other
 //   leaves (glTF) as a JOINT with channels and no body: BVH readers, Blender's and ours included,
 //   accept a childless JOINT, and an added zero End Site would change the joint count on reading.

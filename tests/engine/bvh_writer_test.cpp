@@ -144,15 +144,14 @@ TEST_CASE("a channel-less skeleton keeps its world positions through BVH") {
   CHECK(worst_gap(g.sk, g.mo, b.skeleton, b.motion) < 1e-8);
 }
 
-TEST_CASE("a partial rotation layout is kept when the motion stays on its axes") {
-  // Arm lists Xrotation Zrotation only; its rotations are products of those two.
+TEST_CASE("partial channel triples are completed, present channels first, and keep the motion") {
+  // Root: all positions and Yrotation only; Arm: Xrotation Zrotation only.
   SkeletonDesc d;
   d.names = {"hips", "arm", "arm_End"};
   d.parents = {-1, 0, 1};
   d.rest_offsets = {{0, 0, 0}, {0, 10, 0}, {0, 0, 5}};
-  d.channels = {{Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Yrotation},
-                {Channel::Xrotation, Channel::Zrotation},
-                {}};
+  using C = Channel;
+  d.channels = {{C::Xposition, C::Yposition, C::Zposition, C::Yrotation}, {C::Xrotation, C::Zrotation}, {}};
   d.end_site = {false, false, true};
   auto sk = Skeleton::build(d);
   REQUIRE(sk);
@@ -168,30 +167,55 @@ TEST_CASE("a partial rotation layout is kept when the motion stays on its axes")
   auto mo = Motion::build(m, *sk);
   REQUIRE(mo);
   const Clip b = reparse(*sk, *mo, "b.bvh");
-  CHECK(b.skeleton.desc().channels == d.channels);
+  CHECK(b.skeleton.channels(0) ==
+        std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Yrotation, C::Xrotation, C::Zrotation});
+  CHECK(b.skeleton.channels(1) == std::vector<C>{C::Xrotation, C::Zrotation, C::Yrotation});
   CHECK(worst_gap(*sk, *mo, b.skeleton, b.motion) < 1e-8);
 }
 
-TEST_CASE("a partial layout is extended when the motion leaves its axes") {
+TEST_CASE("a lone position channel is completed to x, y, z") {
   SkeletonDesc d;
-  d.names = {"hips", "arm"};
+  d.names = {"hips", "tail"};
   d.parents = {-1, 0};
-  d.rest_offsets = {{0, 0, 0}, {0, 10, 0}};
-  d.channels = {{Channel::Zrotation}, {Channel::Yrotation}};
+  d.rest_offsets = {{0, 0, 0}, {1, 2, 3}};
+  using C = Channel;
+  d.channels = {{C::Zrotation, C::Xrotation, C::Yrotation}, {C::Yposition}};
   auto sk = Skeleton::build(d);
   REQUIRE(sk);
   MotionDesc m;
   m.frame_count = 2;
   m.joint_count = 2;
-  // Frame 1 moves the root (no position channels) and turns the arm about X (only Y listed).
+  m.local_translations = {{0, 0, 0}, {1, 2, 3}, {0, 0, 0}, {1, 7, 3}};
+  m.local_rotations = {Quat{}, Quat{}, axis_angle({0, 0, 1}, 0.5), Quat{}};
+  auto mo = Motion::build(m, *sk);
+  REQUIRE(mo);
+  const Clip b = reparse(*sk, *mo, "b.bvh");
+  CHECK(b.skeleton.channels(1) == std::vector<C>{C::Yposition, C::Xposition, C::Zposition});
+  CHECK(worst_gap(*sk, *mo, b.skeleton, b.motion) < 1e-8);
+}
+
+TEST_CASE("channels are added where the motion moves or turns a joint that has none for it") {
+  SkeletonDesc d;
+  d.names = {"hips", "arm"};
+  d.parents = {-1, 0};
+  d.rest_offsets = {{0, 0, 0}, {0, 10, 0}};
+  using C = Channel;
+  d.channels = {{C::Zrotation, C::Xrotation, C::Yrotation}, {C::Xposition, C::Yposition, C::Zposition}};
+  auto sk = Skeleton::build(d);
+  REQUIRE(sk);
+  MotionDesc m;
+  m.frame_count = 2;
+  m.joint_count = 2;
+  // Frame 1 moves the root (no position channels) and turns the arm (no rotation channels).
   m.local_translations = {{0, 0, 0}, {0, 10, 0}, {0, 0.5, 0}, {0, 10, 0}};
   m.local_rotations = {Quat{}, Quat{}, axis_angle({0, 0, 1}, 0.5), axis_angle({1, 0, 0}, 0.7)};
   auto mo = Motion::build(m, *sk);
   REQUIRE(mo);
   const Clip b = reparse(*sk, *mo, "b.bvh");
-  using C = Channel;
-  CHECK(b.skeleton.channels(0) == std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation});
-  CHECK(b.skeleton.channels(1) == std::vector<C>{C::Yrotation, C::Xrotation, C::Zrotation});
+  CHECK(b.skeleton.channels(0) ==
+        std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation});
+  CHECK(b.skeleton.channels(1) ==
+        std::vector<C>{C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation});
   CHECK(worst_gap(*sk, *mo, b.skeleton, b.motion) < 1e-8);
 }
 
