@@ -12,7 +12,7 @@ using test::check_gradients;
 using test::random_tensor;
 using V = std::vector<Tensor>;
 
-TEST_CASE("mean pooling averages member groups; unpooling copies back") {
+TEST_CASE("mean pooling averages member groups and unpooling copies back") {
   // 3 groups of 2 channels, T = 1: groups {0, 1} and {2}.
   auto pool = GroupMapPlan::mean_pool(3, 2, {{0, 1}, {2}});
   Tensor x = Tensor::from({1, 6, 1}, {1, 2, 3, 4, 5, 6});

@@ -35,7 +35,7 @@ void fill(ParamStore& s, float base) {
   for (int64_t i = 0; i < s.size(); ++i) s.values()[i] = base + 0.5f * float(i);
 }
 
-TEST_CASE("parameters live in one buffer and gradients in another; growth keeps values") {
+TEST_CASE("parameters live in one buffer and gradients in another, and growth keeps values") {
   ParamStore s;
   Tensor a = s.add("a", Shape{2});
   a.data()[0] = 3;

@@ -16,7 +16,7 @@ TEST_CASE("PCG32 reproduces the reference stream for seed 42, stream 54") {
   for (uint32_t w : want) CHECK(r.next_u32() == w);
 }
 
-TEST_CASE("uniform lies in [0, 1) with mean 1/2 and variance 1/12") {
+TEST_CASE("uniform lies in 0..1 with mean 1/2 and variance 1/12") {
   Rng r(1);
   double s = 0, s2 = 0;
   const int n = 200000;
@@ -54,7 +54,7 @@ TEST_CASE("below is in range and unbiased over a small modulus") {
   for (int c : counts) CHECK(c == doctest::Approx(10000).epsilon(0.05));
 }
 
-TEST_CASE("the same seed gives the same stream; another seed another") {
+TEST_CASE("the same seed gives the same stream and another seed another") {
   Rng a(9), b(9), c(10);
   bool all_same = true, any_diff = false;
   for (int i = 0; i < 100; ++i) {

@@ -77,7 +77,7 @@ TEST_CASE("batched 3x3 products and the cross product") {
   CHECK(cross(ex, ey).to_vector() == std::vector<float>{0, 0, 1});
 }
 
-TEST_CASE("reshape shares data; clone does not") {
+TEST_CASE("reshape shares data but clone does not") {
   Tensor x = Tensor::from({2, 2}, {1, 2, 3, 4});
   Tensor v = reshape(x, Shape{4});
   Tensor c = x.clone();
