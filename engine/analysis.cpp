@@ -53,60 +53,93 @@ double up_score(const Skeleton& sk, const std::vector<Vec3>& p, int axis) {
   return gap - 2.0 * std::fabs(leaf_h[1] - leaf_h[0]);
 }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
 SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion) {
   SkeletonAnalysis a;
   const int n = sk.joint_count();
-  const Motion reference = motion.frame_count() > 0 ? motion : Motion::rest_pose(sk);
-  const auto frames = sampled_positions(sk, reference, 200);
-  const std::vector<Vec3>& p0 = frames.front();
+  // Poses come from the clip itself (up to 200 evenly spaced frames): a file's zero pose is
+  // often not a standing pose (LaFAN1's lies down, MANN's lifts the front paws), while the
+  // typical frame of a clip stands on the ground. Medians keep a few odd frames from deciding.
+  const auto frames = sampled_positions(sk, motion.frame_count() > 0 ? motion : Motion::rest_pose(sk), 200);
 
-  a.up = up_score(sk, p0, 2) > 1.5 * std::max(0.0, up_score(sk, p0, 1)) ? UpAxis::Z : UpAxis::Y;
+  std::vector<double> score_y, score_z;
+  for (const auto& p : frames) {
+    score_y.push_back(up_score(sk, p, 1));
+    score_z.push_back(up_score(sk, p, 2));
+  }
+  a.up = median(score_z) > 1.5 * std::max(0.0, median(score_y)) ? UpAxis::Z : UpAxis::Y;
   const int up = up_index(a.up);
 
   a.chains = find_chains(sk);
   for (int j = 0; j < n; ++j)
     if (sk.is_leaf(j) && j != 0) a.end_effectors.push_back(j);
 
-  // h_j: bone lengths from the root down to j's parent (the root's and j's own offsets excluded).
+  // h_j: bone lengths from the root down to j's parent (the root's and j's own bones excluded).
+  // A bone is the joint's local translation: its offset, or, where position channels animate it
+  // (Truebones writes 6 channels on every joint), its typical animated length.
   a.chain_length.assign(n, 0.0);
   std::vector<double> through(n, 0.0);  // including j's own bone
+  const int step = std::max(1, motion.frame_count() / 200);
   for (int j = 1; j < n; ++j) {
+    double bone = length(sk.rest_offset(j));
+    if (sk.has_position_channels(j) && motion.frame_count() > 0) {
+      std::vector<double> lengths;
+      for (int f = 0; f < motion.frame_count(); f += step) lengths.push_back(length(motion.translation(f, j)));
+      bone = median(lengths);
+    }
     const int p = sk.parent(j);
     a.chain_length[j] = through[p];
-    through[j] = through[p] + length(sk.rest_offset(j));
+    through[j] = through[p] + bone;
   }
 
-  Vec3 lo = p0[0], hi = p0[0];
-  for (const Vec3& q : p0)
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], q[k]);
-      hi[k] = std::max(hi[k], q[k]);
-    }
-  a.rest_extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  const double vertical_extent = hi[up] - lo[up];
+  std::vector<double> ground_per_frame, extent_per_frame;
+  for (const auto& p : frames) {
+    Vec3 lo = p[0], hi = p[0];
+    for (const Vec3& q : p)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], q[k]);
+        hi[k] = std::max(hi[k], q[k]);
+      }
+    ground_per_frame.push_back(lo[up]);
+    extent_per_frame.push_back(hi[up] - lo[up]);
+    if (&p == &frames.front()) a.rest_extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  }
+  const double ground = median(ground_per_frame), vertical_extent = median(extent_per_frame);
 
-  // Feet: leaves whose low point over the sampled frames comes within 10 % of the reference
-  // pose's vertical extent from the ground (the lowest joint over the samples).
-  double ground = 1e300;
-  for (const auto& f : frames)
-    for (const Vec3& q : f) ground = std::min(ground, q[up]);
+  // Feet: leaves that spend at least a quarter of the clip within 15 % of the typical vertical
+  // extent from the ground (a gallop keeps paws up half the time). Head: the non-foot leaf that
+  // is typically highest.
+  std::vector<double> typical_height(n, 0.0);
   for (int e : a.end_effectors) {
     std::vector<double> h;
-    for (const auto& f : frames) h.push_back(f[e][up]);
-    std::sort(h.begin(), h.end());
-    const double low = h[h.size() / 10];
-    if (low - ground <= 0.1 * vertical_extent + 1e-9) a.feet.push_back(e);
+    for (const auto& p : frames) h.push_back(p[e][up] - ground);
+    typical_height[e] = median(h);
+    std::nth_element(h.begin(), h.begin() + h.size() / 4, h.end());
+    if (h[h.size() / 4] <= 0.15 * vertical_extent + 1e-12) a.feet.push_back(e);
   }
-
-  // H = h(foot) + h(head): the longest foot chain plus the chain of the highest non-foot leaf.
-  double h_foot = 0, h_head = 0, best_up = -1e300;
-  for (int f : a.feet) h_foot = std::max(h_foot, a.chain_length[f]);
+  // h(foot) is the shortest foot chain: the hind leg of a quadruped, whose front paws hang from
+  // the spine and would count the spine twice.
+  // A low-hanging tail reaches the ground too; a limb is long. Keep candidates whose own chain
+  // (from the joint it hangs from, its last bone included) is at least 60 % of the longest.
+  std::vector<double> limb(n, 0.0);
+  for (const Chain& c : a.chains)
+    for (int j : c.joints) limb[j] = through[j] - through[c.start];
+  double longest = 0;
+  for (int f : a.feet) longest = std::max(longest, limb[f]);
+  std::erase_if(a.feet, [&](int f) { return limb[f] < 0.6 * longest; });
+  double h_foot = a.feet.empty() ? 0 : 1e300, h_head = 0, best_up = -1e300;
+  for (int f : a.feet) h_foot = std::min(h_foot, a.chain_length[f]);
   for (int e : a.end_effectors) {
     if (std::find(a.feet.begin(), a.feet.end(), e) != a.feet.end()) continue;
-    if (p0[e][up] > best_up) {
-      best_up = p0[e][up];
+    if (typical_height[e] > best_up) {
+      best_up = typical_height[e];
       h_head = a.chain_length[e];
     }
   }
@@ -114,12 +147,12 @@ SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion) {
   if (!(a.height > 0)) a.height = std::max(vertical_extent, a.rest_extent);
   if (!(a.height > 0)) a.height = 1.0;  // a single point: keep ratios finite
 
-  // Units from the size a creature plausibly has: metres for 5 cm .. 3 m, else cm, else mm.
+  // Units from the size a creature plausibly has: metres below 3 units, cm below 2500, else mm.
   const double size = std::max(a.height, vertical_extent);
   if (size < 3.0) {
     a.units_guess = "m";
     a.metres_per_unit = 1.0;
-  } else if (size < 600.0) {
+  } else if (size < 2500.0) {
     a.units_guess = "cm";
     a.metres_per_unit = 0.01;
   } else {

@@ -4,6 +4,8 @@
 #include <algorithm>
 
 #include "engine/analysis.h"
+#include "engine/bvh_reader.h"
+#include "tests/test_paths.h"
 
 using namespace p2m::engine;
 
@@ -87,7 +89,8 @@ TEST_CASE("feet are the four ground-touching leaves; chain lengths and height by
   CHECK(a.chain_length[sk.find("hl_foot")] == doctest::Approx(7));
   // head is the highest leaf: h = 8 + |(1,3,0)| = 8 + sqrt(10).
   CHECK(a.chain_length[sk.find("head")] == doctest::Approx(8 + std::sqrt(10.0)));
-  CHECK(a.height == doctest::Approx(15 + 8 + std::sqrt(10.0)));
+  // H takes the shortest foot chain (the hind leg), not the front leg that runs along the spine.
+  CHECK(a.height == doctest::Approx(7 + 8 + std::sqrt(10.0)));
 }
 
 TEST_CASE("a Z-up skeleton is detected as Z-up") {
@@ -121,4 +124,27 @@ TEST_CASE("root trajectory drops the up component") {
   CHECK(t[2].x == doctest::Approx(2));
   CHECK(t[2].y == 0);
   CHECK(t[2].z == doctest::Approx(4));
+}
+
+TEST_CASE("every MANN dog clip finds the same four paws and the same height") {
+  const char* clips[] = {"D1_004_KAN01_001", "D1_007_KAN01_001", "D1_008_KAN01_001", "D1_009_KAN01_002",
+                         "D1_010_KAN01_002", "D1_010_KAN01_004", "D1_053_KAN01_002", "D1_ex03_KAN02_012"};
+  // Hind leg h = |LeftUpLeg| + |LeftLeg| + |LeftFoot| from the file's offsets; head h = |Spine1| +
+  // |Neck| + |Head| (Spine is a zero offset): read off the HIERARCHY by hand. The right hip's
+  // offset (5.98425, -7.66598, -4.78879) is the shorter of the two hind legs.
+  const double hind = std::sqrt(5.98425 * 5.98425 + 7.66598 * 7.66598 + 4.78879 * 4.78879) + 16 + 18;
+  const double head = 19 + std::sqrt(22.5 * 22.5 + 0.6 * 0.6) + std::sqrt(14 * 14 + 0.0308777 * 0.0308777);
+  for (const std::string name : clips) {
+    auto clip = read_bvh_file(p2m::test::shared_data("dog/" + name + ".bvh"));
+    REQUIRE_MESSAGE(clip, clip.message());
+    const auto a = analyze_skeleton(clip->skeleton, clip->motion);
+    std::vector<std::string> feet;
+    for (int f : a.feet) feet.push_back(clip->skeleton.name(f));
+    std::sort(feet.begin(), feet.end());
+    const std::vector<std::string> paws = {"LeftFoot_End", "LeftHand_End", "RightFoot_End", "RightHand_End"};
+    CHECK_MESSAGE(feet == paws, name);
+    CHECK_MESSAGE(a.up == UpAxis::Y, name);
+    CHECK_MESSAGE(a.units_guess == "cm", name);
+    CHECK_MESSAGE(a.height == doctest::Approx(hind + head).epsilon(1e-9), name);
+  }
 }

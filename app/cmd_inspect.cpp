@@ -1,0 +1,158 @@
+// `p2m inspect`: what a file holds, as text for people or JSON for programs.
+#include <cstdio>
+
+#include "app/command.h"
+#include "app/json_out.h"
+#include "engine/analysis.h"
+#include "engine/clip_io.h"
+#include "engine/kinematics.h"
+
+namespace p2m::app {
+namespace {
+
+using namespace p2m::engine;
+
+// The file's own joints (End Sites excluded) and a map from skeleton index to that list.
+struct JointLists {
+  std::vector<int> joints, end_sites;
+  std::vector<int> listed_index;  // skeleton index -> index in `joints`, or -1
+};
+
+JointLists split_joints(const Skeleton& sk) {
+  JointLists l;
+  l.listed_index.assign(sk.joint_count(), -1);
+  for (int j = 0; j < sk.joint_count(); ++j) {
+    if (sk.is_end_site(j)) {
+      l.end_sites.push_back(j);
+    } else {
+      l.listed_index[j] = static_cast<int>(l.joints.size());
+      l.joints.push_back(j);
+    }
+  }
+  return l;
+}
+
+std::vector<std::string> names_of(const Skeleton& sk, const std::vector<int>& idx) {
+  std::vector<std::string> out;
+  for (int j : idx) out.push_back(sk.name(j));
+  return out;
+}
+
+void print_tree(const Skeleton& sk, int j, int depth) {
+  std::printf("  %*s%s%s\n", depth * 2, "", sk.name(j).c_str(), sk.is_end_site(j) ? " (end site)" : "");
+  for (int c : sk.children(j)) print_tree(sk, c, depth + 1);
+}
+
+void write_vec(JsonOut& j, Vec3 v) { j.begin_array().value(v.x).value(v.y).value(v.z).end_array(); }
+
+int run_inspect(const Args& args) {
+  if (args.positional.size() != 1) return report_error("inspect: expected one FILE, found " + std::to_string(args.positional.size()) + " (see `p2m inspect --help`)");
+  const std::string path = args.positional[0];
+  LoadOptions lo;
+  if (auto s = parse_double_option(args, "--fps", 1, 1000, &lo.gltf_sample_fps); !s) return report_error(s.message());
+  lo.gltf_animation = args.get("--animation");
+
+  std::vector<Clip> clips;  // all animations of a glTF (for the listing), or the one BVH clip
+  auto loaded = load_pose_sources(path, lo);
+  if (!loaded) return report_error(loaded.message());
+  clips = std::move(*loaded);
+  auto chosen = load_clip(path, lo);
+  if (!chosen) return report_error(chosen.message());
+  const Clip& clip = *chosen;
+  const Skeleton& sk = clip.skeleton;
+  const Motion& m = clip.motion;
+
+  int pos_frame = -1;
+  if (auto s = parse_int_option(args, "--positions", 0, 1 << 30, &pos_frame); !s) return report_error(s.message());
+  if (args.has("--positions") && pos_frame >= m.frame_count())
+    return report_error(format_error(path, 0, "--positions frame out of range",
+                                     "a frame in [0, " + std::to_string(m.frame_count() - 1) + "]", std::to_string(pos_frame)));
+
+  const SkeletonAnalysis a = analyze_skeleton(sk, m);
+  const JointLists lists = split_joints(sk);
+  std::vector<int> parents;
+  for (int j : lists.joints) parents.push_back(sk.parent(j) < 0 ? -1 : lists.listed_index[sk.parent(j)]);
+
+  if (args.has("--json")) {
+    JsonOut j;
+    j.begin_object();
+    j.field("file", path).field("clip", clip.name);
+    j.field("joints", lists.joints.size()).field("end_site_count", lists.end_sites.size());
+    j.field("frames", m.frame_count()).field("frame_time", m.frame_time_s()).field("fps", m.fps());
+    j.field("duration_s", m.frame_time_s() * m.frame_count());
+    j.field("root", sk.name(0));
+    j.field_strings("joint_names", names_of(sk, lists.joints)).field_ints("parents", parents);
+    j.key("end_sites").begin_array();
+    for (int e : lists.end_sites) j.begin_object().field("name", sk.name(e)).field("parent", sk.name(sk.parent(e))).end_object();
+    j.end_array();
+    j.field_strings("end_effectors", names_of(sk, a.end_effectors)).field_strings("feet", names_of(sk, a.feet));
+    j.field("height", a.height).field("up_axis", a.up == UpAxis::Y ? "Y" : "Z");
+    j.field("units_guess", a.units_guess).field("metres_per_unit", a.metres_per_unit);
+    j.key("chains").begin_array();
+    for (const auto& c : a.chains) {
+      j.begin_object().field("from", sk.name(c.start)).field_strings("joints", names_of(sk, c.joints));
+      j.field("ends_at_leaf", c.ends_at_leaf).end_object();
+    }
+    j.end_array();
+    if (clips.size() > 1 || clip.name != clips.front().name) {
+      j.key("animations").begin_array();
+      for (const Clip& c : clips)
+        j.begin_object().field("name", c.name).field("frames", c.motion.frame_count()).end_object();
+      j.end_array();
+    }
+    if (pos_frame >= 0) {
+      const WorldPose p = world_pose(sk, m, pos_frame);
+      j.key("positions").begin_object().field("frame", pos_frame).key("joints").begin_array();
+      for (int jt : lists.joints) write_vec(j, p.positions[jt]);
+      j.end_array().key("end_sites").begin_array();
+      for (int e : lists.end_sites) write_vec(j, p.positions[e]);
+      j.end_array().end_object();
+    }
+    j.end_object();
+    std::printf("%s\n", j.str().c_str());
+    return 0;
+  }
+
+  std::printf("%s%s\n", path.c_str(), clip.name.empty() ? "" : ("  [" + clip.name + "]").c_str());
+  std::printf("  joints      %zu (+%zu end sites), root '%s'\n", lists.joints.size(), lists.end_sites.size(), sk.name(0).c_str());
+  std::printf("  frames      %d at %.6g s (%.3g fps), %.2f s\n", m.frame_count(), m.frame_time_s(), m.fps(),
+              m.frame_time_s() * m.frame_count());
+  std::printf("  units       %s (guess; 1 unit = %g m), up axis %s\n", a.units_guess.c_str(), a.metres_per_unit,
+              a.up == UpAxis::Y ? "Y" : "Z");
+  std::printf("  height H    %.6g (foot chain + head chain)\n", a.height);
+  std::printf("  feet        ");
+  for (int f : a.feet) std::printf("%s ", sk.name(f).c_str());
+  std::printf("\n  end-effectors ");
+  for (int e : a.end_effectors) std::printf("%s ", sk.name(e).c_str());
+  std::printf("\n  chains      %zu\n", a.chains.size());
+  for (const auto& c : a.chains) {
+    std::printf("    from %-18s", sk.name(c.start).c_str());
+    for (int jt : c.joints) std::printf(" %s", sk.name(jt).c_str());
+    std::printf("\n");
+  }
+  if (clips.size() > 1) {
+    std::printf("  animations\n");
+    for (const Clip& c : clips) std::printf("    %-20s %d frames\n", c.name.c_str(), c.motion.frame_count());
+  }
+  std::printf("  hierarchy\n");
+  print_tree(sk, 0, 1);
+  if (pos_frame >= 0) {
+    const WorldPose p = world_pose(sk, m, pos_frame);
+    std::printf("  world positions at frame %d\n", pos_frame);
+    for (int jt = 0; jt < sk.joint_count(); ++jt)
+      std::printf("    %-24s %12.6f %12.6f %12.6f\n", sk.name(jt).c_str(), p.positions[jt].x, p.positions[jt].y, p.positions[jt].z);
+  }
+  return 0;
+}
+
+const CommandRegistrar kRegistrar(Command{
+    "inspect", "show joints, hierarchy, frames, units, chains, end-effectors, feet and height of a file",
+    "p2m inspect FILE [--json] [--positions FRAME] [--animation NAME] [--fps RATE]",
+    {{"--json", false, false, false, "machine-readable output"},
+     {"--positions", true, false, false, "also print the world position of every joint at FRAME"},
+     {"--animation", true, false, false, "glTF: which animation (default: the first)"},
+     {"--fps", true, false, false, "glTF: resampling rate (default 30)"}},
+    run_inspect});
+
+}  // namespace
+}  // namespace p2m::app

@@ -1,0 +1,88 @@
+// File-format dispatch: the one place that maps an extension to a reader or writer.
+#include "engine/clip_io.h"
+
+#include <algorithm>
+
+#include "engine/bvh_reader.h"
+#include "engine/bvh_writer.h"
+#include "engine/gltf_reader.h"
+
+namespace p2m::engine {
+
+namespace {
+
+enum class Format { Bvh, Gltf, Unknown };
+
+Format format_of(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos) return Format::Unknown;
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == "bvh") return Format::Bvh;
+  if (ext == "gltf" || ext == "glb") return Format::Gltf;
+  return Format::Unknown;
+}
+
+Status unknown_format(const std::string& path) {
+  return Status::error(format_error(path, 0, "unsupported file type", "a .bvh, .gltf or .glb file"));
+}
+
+Clip rest_clip(const GltfAsset& asset, const std::string& path) {
+  return Clip{path, "rest pose", asset.skeleton, asset.rest_pose};
+}
+
+}  // namespace
+
+Result<Clip> load_clip(const std::string& path, const LoadOptions& options) {
+  switch (format_of(path)) {
+    case Format::Bvh: {
+      auto r = read_bvh_file(path);
+      return r;
+    }
+    case Format::Gltf: {
+      GltfReadOptions go;
+      go.sample_fps = options.gltf_sample_fps;
+      auto asset = read_gltf_file(path, go);
+      if (!asset) return asset.status();
+      if (options.gltf_animation.empty())
+        return asset->animations.empty() ? rest_clip(*asset, path) : asset->animations.front();
+      for (const Clip& c : asset->animations)
+        if (c.name == options.gltf_animation) return c;
+      std::string names;
+      for (const Clip& c : asset->animations) names += (names.empty() ? "'" : ", '") + c.name + "'";
+      return Status::error(format_error(path, 0, "no animation named '" + options.gltf_animation + "'",
+                                        "one of " + (names.empty() ? std::string("(none)") : names)));
+    }
+    case Format::Unknown: break;
+  }
+  return unknown_format(path);
+}
+
+Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadOptions& options) {
+  switch (format_of(path)) {
+    case Format::Bvh: {
+      auto r = read_bvh_file(path);
+      if (!r) return r.status();
+      return std::vector<Clip>{std::move(*r)};
+    }
+    case Format::Gltf: {
+      GltfReadOptions go;
+      go.sample_fps = options.gltf_sample_fps;
+      auto asset = read_gltf_file(path, go);
+      if (!asset) return asset.status();
+      std::vector<Clip> out = asset->animations;
+      out.push_back(rest_clip(*asset, path));
+      return out;
+    }
+    case Format::Unknown: break;
+  }
+  return unknown_format(path);
+}
+
+Status save_clip(const std::string& path, const Clip& clip) {
+  if (format_of(path) != Format::Bvh)
+    return Status::error(format_error(path, 0, "unsupported output type", "a .bvh file"));
+  return write_bvh_file(path, clip.skeleton, clip.motion);
+}
+
+}  // namespace p2m::engine
