@@ -5,7 +5,7 @@ if(TARGET p2m_nn AND TARGET p2m_retarget)
 else()
   # Until p2m_nn exists, compile the skeleton-side sources (which need no nn) directly.
   set(P2M_SKELETON_SIDE_SOURCES)
-  foreach(name topology pairing features metrics)
+  foreach(name topology pairing pairing_roles features metrics)
     if(EXISTS ${CMAKE_SOURCE_DIR}/retarget/${name}.cpp)
       list(APPEND P2M_SKELETON_SIDE_SOURCES ${CMAKE_SOURCE_DIR}/retarget/${name}.cpp)
     endif()
