@@ -1,6 +1,7 @@
 // Role finding for pairing: feet and limbs from the ground, the spine, chest and head from the
 // structure, forward / left from the rest pose, then the tail and the user's overrides.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "engine/analysis.h"
@@ -96,6 +97,29 @@ engine::UpAxis up_axis_of(const Skeleton& sk, const std::vector<std::vector<Vec3
   }
   if (count[1] == count[2]) return guess;
   return count[1] > count[2] ? engine::UpAxis::Y : engine::UpAxis::Z;
+}
+
+// +1 for a left-side name ("LeftUpLeg", "Bip01_L_Thigh", "arm_joint_L__4_", "hand.l"), -1 for a
+// right-side one, 0 when the name does not say.
+int side_from_name(const std::string& name) {
+  std::string n;
+  for (char c : name) n += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto colon = n.rfind(':');  // namespaced rigs: "mixamorig7:LeftArm"
+  if (colon != std::string::npos) n = n.substr(colon + 1);
+  const bool has_left = n.find("left") != std::string::npos, has_right = n.find("right") != std::string::npos;
+  if (has_left != has_right) return has_left ? 1 : -1;
+  // A lone "l" or "r" token between separators (or at an end).
+  int side = 0;
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (n[i] != 'l' && n[i] != 'r') continue;
+    const bool start = i == 0 || !std::isalnum(static_cast<unsigned char>(n[i - 1]));
+    const bool end = i + 1 == n.size() || !std::isalnum(static_cast<unsigned char>(n[i + 1]));
+    if (!start || !end) continue;
+    const int s = n[i] == 'l' ? 1 : -1;
+    if (side != 0 && side != s) return 0;
+    side = s;
+  }
+  return side;
 }
 
 }  // namespace
@@ -281,24 +305,42 @@ Result<SideRaw> analyse_side(const Skeleton& sk, const engine::Motion& motion, c
   std::vector<int> head_chain;
   if (head_child >= 0) head_chain = g.walk(head_child);
 
-  // Axes: forward from the root toward the head, else from the hind toward the front limbs.
+  // Axes: forward from the root toward the head when the head lies well ahead (quadrupeds,
+  // birds); else from the hind toward the front feet (a quadruped with its head up); else the
+  // way the feet point (upright bipeds: the head stands above the hips).
   const Vec3 r0 = g.p0[root];
-  Vec3 fwd = head_chain.empty() ? Vec3{} : horizontal(g.p0[head_chain.back()] - r0, g.up);
-  if (engine::length(fwd) < 0.2 * g.extent && !arms.empty())
-    fwd = horizontal(g.centroid(arms[0]) + g.centroid(arms[1]) - g.centroid(hind[0]) - g.centroid(hind[1]), g.up);
-  if (engine::length(fwd) < 0.05 * g.extent) {
-    // Upright bipeds: the feet point forward.
-    fwd = Vec3{};
-    for (int t : hind) {
-      const int e = limb_end(t);
-      if (sk.parent(e) >= 0) fwd += horizontal(g.p0[e] - g.p0[sk.parent(e)], g.up);
+  const Vec3 to_head = head_chain.empty() ? Vec3{} : horizontal(g.p0[head_chain.back()] - r0, g.up);
+  Vec3 fwd = to_head;
+  if (engine::length(fwd) < 0.2 * g.extent) {
+    if (raw.front_on_ground) {
+      fwd = horizontal(g.centroid(front[0]) + g.centroid(front[1]) - g.centroid(hind[0]) - g.centroid(hind[1]), g.up);
+    } else {
+      Vec3 toes{};
+      for (int t : hind) {
+        const int e = limb_end(t);
+        toes += horizontal(g.p0[e] - g.p0[sk.parent(e)], g.up);
+      }
+      if (engine::length(toes) > 1e-6 * g.extent) fwd = toes;
     }
   }
   fwd = engine::normalize(fwd);
   Vec3 up_vec{};
   up_vec[g.up] = 1;
   const Vec3 lateral = engine::cross(up_vec, fwd);  // the creature's left
+  // Left / right: when the two chains' names say it plainly (one left, one right), the names
+  // win: a biped's forward from its rest pose is fragile (head over the hips, feet turned).
+  // Otherwise the side along up x forward.
   const auto left_first = [&](std::vector<int> pair) {
+    const auto side_of = [&](int top) {  // the names of the whole limb vote ("RHipJoint > RightUpLeg")
+      int votes = 0;
+      for (int j : g.subtree(top)) votes += side_from_name(sk.name(j));
+      return votes > 0 ? 1 : (votes < 0 ? -1 : 0);
+    };
+    const int s0 = side_of(pair[0]), s1 = side_of(pair[1]);
+    if (s0 != 0 && s1 == -s0) {
+      if (s0 < 0) std::swap(pair[0], pair[1]);
+      return pair;
+    }
     if (engine::dot(g.centroid(pair[0]) - r0, lateral) < engine::dot(g.centroid(pair[1]) - r0, lateral))
       std::swap(pair[0], pair[1]);
     return pair;

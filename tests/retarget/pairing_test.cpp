@@ -194,3 +194,19 @@ TEST_CASE("the paired reduced skeletons plan to equal final slots with their cha
   REQUIRE(plan);
   CHECK(plan->final_slots == p->final_slots);
 }
+
+TEST_CASE("dog pairs with human rigs, left and right kept apart (Mixamo fingers dropped, Xia hips)") {
+  for (const std::string rel : {"human/mixamo_Joe_Walk-In-Circle.bvh", "human/xia_normal.bvh"}) {
+    const Loaded l = load(rel);
+    auto p = pair_with_dog(rel, l);
+    REQUIRE_MESSAGE(p, p.message());
+    INFO(p->description);
+    CHECK(p->final_slots == 8);  // no tail on a human: the dog's is dropped
+    CHECK(ee_name(p->target, Role::kHindLeft).find("Left") != std::string::npos);
+    CHECK(ee_name(p->target, Role::kFrontRight).find("RightHand") != std::string::npos);
+  }
+  const Loaded mixamo = load("human/mixamo_Joe_Walk-In-Circle.bvh");
+  auto p = pair_with_dog("mixamo", mixamo);
+  REQUIRE(p);
+  CHECK(dropped(p->target, "mixamorig7:LeftHandIndex1"));
+}
