@@ -6,28 +6,15 @@
 
 #include <string>
 
-#include "engine/bvh_reader.h"
-#include "engine/gltf_reader.h"
+#include "engine/clip_io.h"
 #include "tests/test_paths.h"
 
 namespace p2m::test {
 
 inline engine::Clip load_shared_clip(const std::string& rel) {
-  const std::string path = shared_data(rel);
-  if (rel.size() > 4 && rel.substr(rel.size() - 4) == ".bvh") {
-    auto clip = engine::read_bvh_file(path);
-    REQUIRE_MESSAGE(clip, clip.message());
-    return std::move(*clip);
-  }
-  auto asset = engine::read_gltf_file(path);
-  REQUIRE_MESSAGE(asset, asset.message());
-  if (!asset->animations.empty()) return std::move(asset->animations.front());
-  engine::Clip rest;
-  rest.source = path;
-  rest.name = "rest";
-  rest.skeleton = asset->skeleton;
-  rest.motion = asset->rest_pose;
-  return rest;
+  auto clip = engine::load_clip(shared_data(rel));
+  REQUIRE_MESSAGE(clip, clip.message());
+  return std::move(*clip);
 }
 
 }  // namespace p2m::test
