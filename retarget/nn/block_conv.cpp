@@ -3,21 +3,15 @@
 // owned by one thread and summed in a fixed order, so results do not depend on the thread count.
 #include "retarget/nn/block_conv.h"
 
-#include <Eigen/Core>
 #include <algorithm>
 
 #include "retarget/nn/autograd.h"
+#include "retarget/nn/conv_kernels.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
 
 namespace p2m::nn {
 namespace {
-
-using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using MapC = Eigen::Map<const RowMat>;
-using MapM = Eigen::Map<RowMat>;
-
-constexpr int kTargetCols = 256;  // im2col columns per GEMM: keeps the panel in L2
 
 // A per-thread scratch buffer that only grows (no allocation in steady state).
 float* scratch(int slot, size_t n) {
@@ -26,7 +20,6 @@ float* scratch(int slot, size_t n) {
   return buffers[slot].data();
 }
 
-int batch_chunk(int batch, int t_out) { return std::clamp(kTargetCols / std::max(1, t_out), 1, std::max(1, batch)); }
 
 // Strided taps become contiguous once each row is split into its stride phases: element p + s*u of a
 // row goes to phase p, position u. Tap k of output t then reads phase k % s at k / s + t.
@@ -38,38 +31,23 @@ struct Phased {
 
 Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
   Phased ph;
-  if (s == 1) {
-    ph.data = x;
-    ph.len = t_in;
-    return ph;
-  }
   ph.len = (t_in + s - 1) / s;
-  ph.own.assign(size_t(rows) * s * ph.len, 0.0f);
+  // Zero padding at the end: tile kernels read whole vectors past the last valid position.
+  ph.own.assign(size_t(rows) * s * ph.len + 8 * kernels::kVL, 0.0f);
   float* dst = ph.own.data();
   int len = ph.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
       const float* a = x + r * t_in;
       float* b = dst + r * s * len;
-      for (int t = 0; t < t_in; ++t) b[(t % s) * len + t / s] = a[t];
+      if (s == 1)
+        std::copy_n(a, t_in, b);
+      else
+        for (int t = 0; t < t_in; ++t) b[(t % s) * len + t / s] = a[t];
     }
   }, 64);
   ph.data = ph.own.data();
   return ph;
-}
-
-// col[(l, ci, k), (bb, t)] = x[b0 + bb, blk_l * c_in + ci, t * s + k], from the phase-split input.
-void im2col(const BlockConvSpec& sp, const std::vector<int>& blocks, const Phased& ph, int t_out, int b0, int nb, float* col) {
-  int cols = nb * t_out, s = sp.stride;
-  int64_t c_total = int64_t(sp.n_in_blocks) * sp.c_in, row_len = int64_t(s) * ph.len;
-  int64_t row = 0;
-  for (int blk : blocks)
-    for (int ci = 0; ci < sp.c_in; ++ci)
-      for (int k = 0; k < sp.kernel; ++k, ++row) {
-        float* dst = col + row * cols;
-        const float* src = ph.data + (int64_t(b0) * c_total + int64_t(blk) * sp.c_in + ci) * row_len + (k % s) * ph.len + k / s;
-        for (int bb = 0; bb < nb; ++bb) std::copy_n(src + bb * c_total * row_len, t_out, dst + bb * t_out);
-      }
 }
 
 void check_input(const char* op, const Tensor& x, const BlockConvPlan& plan, const Tensor& w) {
@@ -87,97 +65,136 @@ std::vector<int64_t> out_block_costs(const BlockConvPlan& plan) {
   return c;
 }
 
+// Per output block, the row offsets of its taps in the phase-split input of one batch element.
+std::vector<int64_t> tap_offsets(const BlockConvSpec& sp, const std::vector<int>& blocks, const Phased& ph) {
+  std::vector<int64_t> off;
+  int64_t row_len = int64_t(sp.stride) * ph.len;
+  for (int blk : blocks)
+    for (int ci = 0; ci < sp.c_in; ++ci)
+      for (int k = 0; k < sp.kernel; ++k)
+        off.push_back((int64_t(blk) * sp.c_in + ci) * row_len + (k % sp.stride) * ph.len + k / sp.stride);
+  return off;
+}
+
 Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& plan) {
   const BlockConvSpec& sp = plan.spec();
   int batch = x.dim(0), t_in = x.dim(2), t_out = plan.out_length(t_in);
   Tensor y = Tensor::empty(Shape{batch, plan.out_channels(), t_out});
-  int bc = batch_chunk(batch, t_out);
-  const float* px = x.data();
   const float* pw = w.data();
   float* py = y.data();
-  Phased ph = split_phases(px, int64_t(batch) * plan.in_channels(), t_in, sp.stride);
+  Phased ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
+  int64_t in_batch_stride = int64_t(plan.in_channels()) * sp.stride * ph.len;
+  int tvecs = (t_out + kernels::kVL - 1) / kernels::kVL;
+  int nv = tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1);
+  int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
+  int tile_t = nv * kernels::kVL;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
+    float* tile = scratch(0, size_t(max_mr) * tile_t);
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
-      MapC wo(pw + plan.weight_offset(o), sp.c_out, n);
-      for (int b0 = 0; b0 < batch; b0 += bc) {
-        int nb = std::min(bc, batch - b0), cols = nb * t_out;
-        float* col = scratch(0, size_t(n) * cols);
-        float* out = scratch(1, size_t(sp.c_out) * cols);
-        im2col(sp, sp.reads[o], ph, t_out, b0, nb, col);
-        MapM(out, sp.c_out, cols).noalias() = wo * MapC(col, n, cols);
-        for (int bb = 0; bb < nb; ++bb)
-          for (int co = 0; co < sp.c_out; ++co)
-            std::copy_n(out + int64_t(co) * cols + bb * t_out, t_out,
-                        py + ((int64_t(b0 + bb) * sp.n_out_blocks + o) * sp.c_out + co) * t_out);
+      std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
+      const float* wo = pw + plan.weight_offset(o);
+      for (int b = 0; b < batch; ++b) {
+        const float* base = ph.data + b * in_batch_stride;
+        for (int co0 = 0; co0 < sp.c_out; co0 += max_mr) {
+          int mr = std::min(max_mr, sp.c_out - co0);
+          auto fn = kernels::tile_gemm_for(mr, nv);
+          for (int t0 = 0; t0 < t_out; t0 += tile_t) {
+            fn(wo + int64_t(co0) * n, n, base + t0, off.data(), n, tile, tile_t);
+            int valid = std::min(tile_t, t_out - t0);
+            for (int m = 0; m < mr; ++m)
+              std::copy_n(tile + m * tile_t, valid, py + ((int64_t(b) * sp.n_out_blocks + o) * sp.c_out + co0 + m) * t_out + t0);
+          }
+        }
       }
     }
   });
   return y;
 }
 
+// d_y copied with rows padded to whole vectors (zeros past t_out): tile kernels read whole vectors.
+struct PaddedRows {
+  std::vector<float> data;
+  int len = 0;
+};
+
+PaddedRows pad_rows(const float* g, int64_t rows, int t_out) {
+  PaddedRows p;
+  p.len = (t_out + kernels::kVL - 1) / kernels::kVL * kernels::kVL;
+  p.data.assign(size_t(rows) * p.len + 8 * kernels::kVL, 0.0f);
+  float* dst = p.data.data();
+  int len = p.len;
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) std::copy_n(g + r * t_out, t_out, dst + r * len);
+  }, 256);
+  return p;
+}
+
 Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
   int batch = d_y.dim(0), t_out = d_y.dim(2);
-  Tensor dx = Tensor::zeros(Shape{batch, plan.in_channels(), t_in});
-  int bc = batch_chunk(batch, t_out);
+  Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
   int rows = sp.c_in * sp.kernel;
-  const float* pg = d_y.data();
   const float* pw = w.data();
   float* pdx = dx.data();
-  int s = sp.stride, len = s == 1 ? t_in : (t_in + s - 1) / s;
+  int s = sp.stride, len = (t_in + s - 1) / s;
   int64_t row_len = int64_t(s) * len;
-  std::vector<float> phased(s == 1 ? 0 : size_t(batch) * plan.in_channels() * row_len, 0.0f);
-  float* acc = s == 1 ? pdx : phased.data();
+  std::vector<float> acc(size_t(batch) * plan.in_channels() * row_len, 0.0f);  // phase-split d_x
+  PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
+  int64_t g_batch = int64_t(plan.out_channels()) * g.len;
+  int tvecs = g.len / kernels::kVL;
+  int nv = tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1);
+  int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
+  int tile_t = nv * kernels::kVL;
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
   parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
+    float* tile = scratch(1, size_t(max_mr) * tile_t);
     for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
       const auto& rd = plan.readers(i);
       if (rd.empty()) continue;
       int inner = static_cast<int>(rd.size()) * sp.c_out;
-      // wt[(ci, k), (r, co)] = W_{o_r}[co, (l_r * c_in + ci) * K + k]: the transposed, stacked weight slices.
+      // wt[(ci, k), (r, co)] = W_{o_r}[co, (l_r * c_in + ci) * K + k]: the transposed, stacked weight slices;
+      // off[(r, co)] = the d_y row of (o_r, co) within a batch element.
       float* wt = scratch(0, size_t(rows) * inner);
+      std::vector<int64_t> off(inner);
       for (size_t r = 0; r < rd.size(); ++r) {
         auto [o, l] = rd[r];
         int n = plan.fan_in(o);
         const float* wo = pw + plan.weight_offset(o);
-        for (int co = 0; co < sp.c_out; ++co)
+        for (int co = 0; co < sp.c_out; ++co) {
+          off[r * sp.c_out + co] = (int64_t(o) * sp.c_out + co) * g.len;
           for (int q = 0; q < rows; ++q) wt[int64_t(q) * inner + r * sp.c_out + co] = wo[int64_t(co) * n + l * rows + q];
+        }
       }
-      for (int b0 = 0; b0 < batch; b0 += bc) {
-        int nb = std::min(bc, batch - b0), cols = nb * t_out;
-        float* gs = scratch(1, size_t(inner) * cols);
-        float* dcol = scratch(2, size_t(rows) * cols);
-        for (size_t r = 0; r < rd.size(); ++r)
-          for (int co = 0; co < sp.c_out; ++co)
-            for (int bb = 0; bb < nb; ++bb)
-              std::copy_n(pg + ((int64_t(b0 + bb) * sp.n_out_blocks + rd[r].first) * sp.c_out + co) * t_out, t_out,
-                          gs + (int64_t(r) * sp.c_out + co) * cols + bb * t_out);
-        MapM(dcol, rows, cols).noalias() = MapC(wt, rows, inner) * MapC(gs, inner, cols);
-        // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
-        for (int ci = 0; ci < sp.c_in; ++ci)
-          for (int bb = 0; bb < nb; ++bb) {
-            float* dst = acc + ((int64_t(b0 + bb) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len;
-            for (int k = 0; k < sp.kernel; ++k) {
-              const float* src = dcol + (int64_t(ci) * sp.kernel + k) * cols + bb * t_out;
-              float* d = dst + (k % s) * len + k / s;
-              for (int t = 0; t < t_out; ++t) d[t] += src[t];
+      for (int b = 0; b < batch; ++b) {
+        const float* base = g.data.data() + b * g_batch;
+        for (int q0 = 0; q0 < rows; q0 += max_mr) {
+          int mr = std::min(max_mr, rows - q0);
+          auto fn = kernels::tile_gemm_for(mr, nv);
+          for (int t0 = 0; t0 < t_out; t0 += tile_t) {
+            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t);
+            int valid = std::min(tile_t, t_out - t0);
+            // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
+            for (int m = 0; m < mr; ++m) {
+              int q = q0 + m, ci = q / sp.kernel, k = q % sp.kernel;
+              float* d = acc.data() + ((int64_t(b) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len + (k % s) * len + k / s + t0;
+              const float* src = tile + m * tile_t;
+              for (int t = 0; t < valid; ++t) d[t] += src[t];
             }
           }
+        }
       }
     }
   });
-  if (s > 1) {
-    int64_t rows_all = int64_t(batch) * plan.in_channels();
-    parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
-      for (int64_t r = r0; r < r1; ++r) {
-        const float* a = acc + r * row_len;
-        float* b = pdx + r * t_in;
-        for (int t = 0; t < t_in; ++t) b[t] = a[(t % s) * len + t / s];
-      }
-    }, 64);
-  }
+  int64_t rows_all = int64_t(batch) * plan.in_channels();
+  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      const float* a = acc.data() + r * row_len;
+      float* b = pdx + r * t_in;
+      for (int t = 0; t < t_in; ++t) b[t] = a[(t % s) * len + t / s];
+    }
+  }, 64);
   return dx;
 }
 
@@ -185,28 +202,25 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   const BlockConvSpec& sp = plan.spec();
   int batch = x.dim(0), t_in = x.dim(2), t_out = d_y.dim(2);
   Tensor dw = Tensor::empty(Shape{static_cast<int>(plan.weight_count())});
-  int bc = batch_chunk(batch, t_out);
-  const float* px = x.data();
-  const float* pg = d_y.data();
   float* pdw = dw.data();
-  Phased ph = split_phases(px, int64_t(batch) * plan.in_channels(), t_in, sp.stride);
+  Phased ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
+  int64_t x_batch = int64_t(plan.in_channels()) * sp.stride * ph.len;
+  PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
+  int64_t g_batch = int64_t(plan.out_channels()) * g.len;
+  int tvecs = g.len / kernels::kVL;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
-      MapM dwo(pdw + plan.weight_offset(o), sp.c_out, n);
-      for (int b0 = 0; b0 < batch; b0 += bc) {
-        int nb = std::min(bc, batch - b0), cols = nb * t_out;
-        float* col = scratch(0, size_t(n) * cols);
-        float* g = scratch(1, size_t(sp.c_out) * cols);
-        im2col(sp, sp.reads[o], ph, t_out, b0, nb, col);
-        for (int co = 0; co < sp.c_out; ++co)
-          for (int bb = 0; bb < nb; ++bb)
-            std::copy_n(pg + ((int64_t(b0 + bb) * sp.n_out_blocks + o) * sp.c_out + co) * t_out, t_out,
-                        g + int64_t(co) * cols + bb * t_out);
-        if (b0 == 0)
-          dwo.noalias() = MapC(g, sp.c_out, cols) * MapC(col, n, cols).transpose();
-        else
-          dwo.noalias() += MapC(g, sp.c_out, cols) * MapC(col, n, cols).transpose();
+      std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
+      float* dwo = pdw + plan.weight_offset(o);
+      for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kDotMR) {
+        int mr = std::min(kernels::kDotMR, sp.c_out - co0);
+        const float* gb = g.data.data() + (int64_t(o) * sp.c_out + co0) * g.len;
+        for (int r0 = 0; r0 < n; r0 += kernels::kDotNR) {
+          int nr = std::min(kernels::kDotNR, n - r0);
+          kernels::tile_dot_for(mr, nr)(gb, g.len, g_batch, ph.data, off.data() + r0, x_batch, batch, tvecs,
+                                        dwo + int64_t(co0) * n + r0, n);
+        }
       }
     }
   });

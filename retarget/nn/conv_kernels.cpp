@@ -1,0 +1,42 @@
+// Instantiations of the block convolution's tile kernels, chosen at run time by tile shape.
+#include "retarget/nn/conv_kernels.h"
+
+#include <utility>
+
+namespace p2m::nn::kernels {
+namespace {
+
+template <int NV, int... MR>
+constexpr TileFn pick(int mr, std::integer_sequence<int, MR...>) {
+  TileFn fns[] = {&tile_gemm<MR + 1, NV>...};
+  return fns[mr - 1];
+}
+
+template <int MR, int... NR>
+constexpr DotFn pick_dot(int nr, std::integer_sequence<int, NR...>) {
+  DotFn fns[] = {&tile_dot<MR, NR + 1>...};
+  return fns[nr - 1];
+}
+
+}  // namespace
+
+DotFn tile_dot_for(int mr, int nr) {
+  auto seq = std::make_integer_sequence<int, kDotNR>{};
+  switch (mr) {
+    case 1: return pick_dot<1>(nr, seq);
+    case 2: return pick_dot<2>(nr, seq);
+    case 3: return pick_dot<3>(nr, seq);
+    default: return pick_dot<4>(nr, seq);
+  }
+}
+
+TileFn tile_gemm_for(int mr, int nv) {
+  auto seq = std::make_integer_sequence<int, kMaxMR>{};
+  switch (nv) {
+    case 1: return pick<1>(mr, seq);
+    case 2: return pick<2>(mr, seq);
+    default: return pick<4>(mr, seq);
+  }
+}
+
+}  // namespace p2m::nn::kernels

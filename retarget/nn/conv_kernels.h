@@ -1,0 +1,111 @@
+// Register-tiled micro-kernels of the block convolution (internal to p2m_nn). Written with GCC/Clang
+// vector extensions, so they compile to AVX-512, AVX2 or SSE as the target allows.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+namespace p2m::nn::kernels {
+
+#if defined(__AVX512F__)
+constexpr int kVL = 16;
+#elif defined(__AVX__)
+constexpr int kVL = 8;
+#else
+constexpr int kVL = 4;
+#endif
+typedef float VecF __attribute__((vector_size(kVL * sizeof(float))));
+
+inline VecF loadu(const float* p) {
+  VecF v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void storeu(float* p, VecF v) { std::memcpy(p, &v, sizeof v); }
+
+// Horizontal sum by halving (a fixed tree, so a fixed rounding order).
+template <int N>
+struct Lanes {
+  typedef float type __attribute__((vector_size(N * sizeof(float))));
+};
+template <int N>
+inline float hsum(typename Lanes<N>::type v) {
+  if constexpr (N == 1) {
+    return v[0];
+  } else {
+    typename Lanes<N / 2>::type lo, hi;
+    std::memcpy(&lo, &v, sizeof lo);
+    std::memcpy(&hi, reinterpret_cast<const char*>(&v) + sizeof lo, sizeof hi);
+    return hsum<N / 2>(lo + hi);
+  }
+}
+
+// out[m][t] = sum_r w[m * w_stride + r] * (base + off[r])[t] for m < MR, t < NV * kVL: an MR x (NV * kVL)
+// output tile held in registers while r runs over the whole reduction. Rows are read NV * kVL wide,
+// so the caller pads them.
+template <int MR, int NV>
+void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_t* off, int n, float* out, int64_t out_stride) {
+  VecF acc[MR][NV];
+#pragma GCC unroll 8
+  for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) acc[m][v] = VecF{};
+  for (int r = 0; r < n; ++r) {
+    const float* xr = base + off[r];
+    VecF xv[NV];
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) xv[v] = loadu(xr + v * kVL);
+#pragma GCC unroll 8
+    for (int m = 0; m < MR; ++m) {
+      VecF wb = VecF{} + w[m * w_stride + r];
+#pragma GCC unroll 4
+      for (int v = 0; v < NV; ++v) acc[m][v] += wb * xv[v];
+    }
+  }
+#pragma GCC unroll 8
+  for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) storeu(out + m * out_stride + v * kVL, acc[m][v]);
+}
+
+using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t);
+constexpr int kMaxMR = 8;
+
+// The tile kernel for mr rows (1..kMaxMR) and nv vectors (1, 2 or 4).
+TileFn tile_gemm_for(int mr, int nv);
+
+// out[m * out_stride + j] = sum_b sum_t g[b][m][t] * x[b][j][t] for m < MR, j < NR, t < tvecs * kVL:
+// g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[j]. g must be zero past the
+// valid length (x may hold anything finite there). Sums run in a fixed order.
+template <int MR, int NR>
+void tile_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x, const int64_t* off, int64_t x_batch,
+              int batch, int tvecs, float* out, int64_t out_stride) {
+  VecF acc[MR][NR];
+#pragma GCC unroll 4
+  for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 4
+    for (int j = 0; j < NR; ++j) acc[m][j] = VecF{};
+  for (int b = 0; b < batch; ++b) {
+    const float* gb = g + b * g_batch;
+    const float* xb = x + b * x_batch;
+    for (int tv = 0; tv < tvecs; ++tv) {
+      VecF gv[MR], xv[NR];
+#pragma GCC unroll 4
+      for (int m = 0; m < MR; ++m) gv[m] = loadu(gb + m * g_row + tv * kVL);
+#pragma GCC unroll 4
+      for (int j = 0; j < NR; ++j) xv[j] = loadu(xb + off[j] + tv * kVL);
+#pragma GCC unroll 4
+      for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 4
+        for (int j = 0; j < NR; ++j) acc[m][j] += gv[m] * xv[j];
+    }
+  }
+  for (int m = 0; m < MR; ++m)
+    for (int j = 0; j < NR; ++j) out[m * out_stride + j] = hsum<kVL>(acc[m][j]);
+}
+
+using DotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64_t*, int64_t, int, int, float*, int64_t);
+constexpr int kDotMR = 4, kDotNR = 4;
+DotFn tile_dot_for(int mr, int nr);  // mr 1..kDotMR, nr 1..kDotNR
+
+}  // namespace p2m::nn::kernels
