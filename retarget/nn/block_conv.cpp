@@ -1,6 +1,7 @@
-// Block-masked conv1d kernels: per output block an im2col of only its listed input blocks and one GEMM;
-// the input gradient works per input block over the output blocks reading it. Every output element is
-// owned by one thread and summed in a fixed order, so results do not depend on the thread count.
+// Block-masked conv1d: the input is split into stride phases so every tap is a contiguous row, and
+// register-tiled kernels (conv_kernels.h) sum over the listed blocks' taps only. The input gradient
+// works per input block over the output blocks that read it. Every output element is owned by one
+// thread and summed in a fixed order, so results do not depend on the thread count.
 #include "retarget/nn/block_conv.h"
 
 #include <algorithm>

@@ -2,6 +2,7 @@
 // stride 2, reflect padding 7) forward + backward of square().mean() w.r.t. weight, bias and input:
 // the configuration of `p2m_reference.py --layer`.
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -89,14 +90,18 @@ int bench_layer(const std::vector<std::string>& args) {
   };
   step();
   double t0 = now_s();
+  std::clock_t c0 = std::clock();
   for (int i = 0; i < iters; ++i) step();
   double ms = (now_s() - t0) * 1000.0 / iters;
+  // Process CPU time (all threads): tells a busy machine apart from a slow kernel.
+  double cpu_ms = double(std::clock() - c0) * 1000.0 / CLOCKS_PER_SEC / iters;
   int t_out = plan->out_length(window + 14);
   double useful_flops = 3.0 * 2.0 * double(plan->forward_macs(batch, t_out));  // forward, input grad, weight grad
   double dense_weights = double(plan->in_channels()) * plan->out_channels() * 15;
   std::printf("{\"layer_ms\": %.3f, \"gflops_useful\": %.2f, \"threads\": %d, \"batch\": %d, \"window\": %d, \"slots\": %d, "
-              "\"density\": %.3f, \"iters\": %d}\n",
-              ms, useful_flops / (ms * 1e6), threads, batch, window, slots, double(plan->weight_count()) / dense_weights, iters);
+              "\"density\": %.3f, \"iters\": %d, \"cpu_ms\": %.3f}\n",
+              ms, useful_flops / (ms * 1e6), threads, batch, window, slots, double(plan->weight_count()) / dense_weights, iters,
+              cpu_ms);
   return 0;
 }
 
