@@ -124,6 +124,13 @@ class Lexer {
     return true;
   }
 
+  // Whether the rest of the current line, past blanks, starts with `c`.
+  bool line_rest_starts_with(char c) const {
+    const char* q = p_;
+    while (q < end_ && is_space(*q)) ++q;
+    return q < end_ && *q == c;
+  }
+
   // Moves to the start of the next line; returns false when the current line holds more.
   bool finish_line() {
     while (p_ < end_ && *p_ != '\n') {
@@ -290,11 +297,13 @@ bool BvhParser::parse_hierarchy() {
     bool has_channels;
   };
   std::vector<Open> stack;
-  // Opens a joint whose keyword was just read: name (unless End Site), then '{'.
+  // Opens a joint whose keyword was just read: name, then '{'. Some exporters put a name
+  // after "End Site" too; like Blender, it is ignored.
   auto open = [&](bool end_site, int line) {
     std::string_view name;
     bool brace = false;
-    if (!end_site && !lex_.rest_of_line(&name, &brace)) return fail_binary();
+    if ((!end_site || !lex_.line_rest_starts_with('{')) && !lex_.rest_of_line(&name, &brace)) return fail_binary();
+    if (end_site) name = {};
     const int parent = stack.empty() ? -1 : stack.back().joint;
     if (!add_joint(name, parent, end_site, line)) return false;
     const int j = static_cast<int>(sk.names.size()) - 1;
@@ -580,6 +589,14 @@ Result<Clip> parse_bvh(std::string_view text, const std::string& source, const B
     return Status::error(format_error(source, 0, "file too large", "at most " + std::to_string(options.max_file_bytes) + " bytes",
                                       std::to_string(text.size()) + " bytes"));
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
+  // Classic Mac line ends (CR only): read them as LF, on a copy, rather than as one long line.
+  std::string lf;
+  if (text.find('\n') == std::string_view::npos && text.find('\r') != std::string_view::npos) {
+    lf.assign(text);
+    for (char& c : lf)
+      if (c == '\r') c = '\n';
+    text = lf;
+  }
   BvhParser parser(text, options);
   if (!parser.parse_hierarchy() || !parser.parse_motion()) {
     const ParseError& e = parser.err;

@@ -295,3 +295,36 @@ TEST_CASE("the default joint cap rejects joint 1025 at its line") {
   // Joint j1024 is the 1025th joint; its JOINT line is 5 + 4 * 1023 + 1.
   CHECK(r.message().find("big.bvh:" + std::to_string(5 + 4 * 1023 + 1) + ": too many joints; expected at most 1024") == 0);
 }
+
+TEST_CASE("CR-only line ends and a name after End Site are tolerated") {
+  std::string v = kTiny;
+  v.replace(v.find("End Site\n"), 9, "End Site ArmTip\n");
+  for (char& c : v)
+    if (c == '\n') c = '\r';
+  auto b = parse_bvh(v, "b.bvh");
+  REQUIRE_MESSAGE(b, b.message());
+  CHECK(b->skeleton.names() == std::vector<std::string>{"Hips", "Arm", "Arm_End", "Tail", "Tail_End"});
+  CHECK(b->motion.frame_count() == 2);
+  CHECK(length(b->motion.translation(0, 3) - Vec3{1, 7, 3}) == 0);
+}
+
+TEST_CASE("rotation channels compose like from_euler_deg in each of the six orders") {
+  const char* orders[6] = {"Xrotation Yrotation Zrotation", "Xrotation Zrotation Yrotation",
+                           "Yrotation Xrotation Zrotation", "Yrotation Zrotation Xrotation",
+                           "Zrotation Xrotation Yrotation", "Zrotation Yrotation Xrotation"};
+  const EulerOrder expected[6] = {EulerOrder::XYZ, EulerOrder::XZY, EulerOrder::YXZ,
+                                  EulerOrder::YZX, EulerOrder::ZXY, EulerOrder::ZYX};
+  std::string v = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 3 " + std::string(orders[0]) + "\n";
+  for (int j = 1; j < 6; ++j) v += "JOINT j" + std::to_string(j) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 " + orders[j] + "\n";
+  v += "End Site\n{\nOFFSET 0 1 0\n}\n";
+  for (int j = 0; j < 6; ++j) v += "}\n";
+  v += "MOTION\nFrames: 1\nFrame Time: 0.1\n";
+  for (int j = 0; j < 6; ++j) v += "30 -45.5 170 ";
+  auto r = parse_bvh(v, "orders.bvh");
+  REQUIRE_MESSAGE(r, r.message());
+  for (int j = 0; j < 6; ++j) {
+    CHECK(r->skeleton.rotation_order(j) == expected[j]);
+    const Quat want = from_euler_deg(expected[j], {30, -45.5, 170});
+    CHECK(quat_gap(r->motion.rotation(0, j), want) < 1e-15);
+  }
+}
