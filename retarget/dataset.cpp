@@ -1,0 +1,133 @@
+// Building a run's dataset from reduced clips, and drawing batches from it.
+#include "retarget/dataset.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/analysis.h"
+
+namespace p2m::retarget {
+
+Status check_same_skeleton(const engine::Skeleton& reference, const engine::Clip& clip, const std::string& what) {
+  const engine::Skeleton& sk = clip.skeleton;
+  const std::string file = clip.source.empty() ? clip.name : clip.source;
+  if (sk.joint_count() != reference.joint_count())
+    return Status::error(format_error(file, 0, "the skeleton is not " + what,
+                                      std::to_string(reference.joint_count()) + " joints",
+                                      std::to_string(sk.joint_count()) + " joints"));
+  for (int j = 0; j < sk.joint_count(); ++j) {
+    if (sk.name(j) != reference.name(j))
+      return Status::error(format_error(file, 0, "the skeleton is not " + what + " (joint " + std::to_string(j) + ")",
+                                        "'" + reference.name(j) + "'", "'" + sk.name(j) + "'"));
+    if (sk.parent(j) != reference.parent(j)) {
+      auto pname = [](const engine::Skeleton& s, int j2) { return s.parent(j2) < 0 ? std::string("none") : "'" + s.name(s.parent(j2)) + "'"; };
+      return Status::error(format_error(file, 0, "the skeleton is not " + what + " (parent of '" + sk.name(j) + "')",
+                                        pname(reference, j), pname(sk, j)));
+    }
+  }
+  return Status::ok();
+}
+
+Status check_finite(const engine::Clip& clip) {
+  const engine::Motion& m = clip.motion;
+  for (int f = 0; f < m.frame_count(); ++f)
+    for (int j = 0; j < m.joint_count(); ++j)
+      if (!engine::is_finite(m.translation(f, j)) || !engine::is_finite(m.rotation(f, j)))
+        return Status::error(format_error(clip.source.empty() ? clip.name : clip.source, 0,
+                                          "non-finite value at frame " + std::to_string(f) + ", joint '" +
+                                              clip.skeleton.name(j) + "'",
+                                          "finite numbers", "NaN or Inf"));
+  return Status::ok();
+}
+
+engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skeleton& original,
+                              const engine::Motion& motion, double fps) {
+  engine::Motion m = reduce_motion(reduced, original, motion);
+  if (fps > 0 && std::fabs(m.fps() - fps) > 1e-6) m = resample(reduced.skeleton, m, fps);
+  return m;
+}
+
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats) {
+  DomainInfo d;
+  const engine::Skeleton& sk = side.reduced.skeleton;
+  d.skeleton.parents = sk.parents();
+  for (int j = 0; j < sk.joint_count(); ++j)
+    for (int c = 0; c < 3; ++c) d.skeleton.offsets.push_back(static_cast<float>(sk.rest_offset(j)[c]));
+  d.skeleton.end_effectors = side.end_effectors;
+  const int channels = static_cast<int>(stats.mean.size());
+  d.mean = nn::Tensor::from(nn::Shape{channels}, stats.mean);
+  d.std = nn::Tensor::from(nn::Shape{channels}, stats.std);
+  d.chain_lengths = chain_lengths(d.skeleton);
+  d.rest_positions = rest_positions(d.skeleton);
+  return d;
+}
+
+Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::Motion>& source_motions,
+                              const std::vector<ClipFeatures>& source_features,
+                              const std::vector<std::string>& source_names,
+                              const std::vector<ClipFeatures>& target_features, const NormStats& source_stats,
+                              const NormStats& target_stats, const TrainConfig& train) {
+  Dataset d;
+  d.window = train.window;
+  d.feet = static_cast<int>(pairing.foot_roles.size());
+  for (Role r : pairing.foot_roles)
+    d.feet_in_ee.push_back(static_cast<int>(std::find(pairing.ee_roles.begin(), pairing.ee_roles.end(), r) -
+                                            pairing.ee_roles.begin()));
+  const engine::Skeleton& sk = pairing.source.reduced.skeleton;
+  std::string too_short;
+  for (size_t i = 0; i < source_features.size(); ++i) {
+    if (source_features[i].frames < train.window) {
+      too_short += (too_short.empty() ? "" : ", ") + source_names[i] + " (" +
+                   std::to_string(source_features[i].frames) + ")";
+      continue;
+    }
+    ClipFeatures f = source_features[i];
+    normalise(source_stats, &f);
+    d.source.push_back(std::move(f));
+    d.contacts.push_back(engine::foot_contacts(sk, source_motions[i], pairing.source.feet, pairing.source.height,
+                                               train.contact_epsilon, train.fps));
+  }
+  if (d.source.empty())
+    return Status::error(format_error(source_names.empty() ? "source" : source_names.front(), 0,
+                                      "no source clip is long enough for one training window",
+                                      "at least " + std::to_string(train.window) + " frames at " +
+                                          std::to_string(static_cast<int>(train.fps)) + " fps",
+                                      too_short.empty() ? "no clips" : too_short));
+  d.source_windows = window_starts(d.source, train.window, 1);
+
+  std::vector<ClipFeatures> poses = target_features;
+  for (ClipFeatures& p : poses) normalise(target_stats, &p);
+  d.target_window_count = shuffled_pose_windows(poses, train.window, train.seed, &d.target_windows);
+  if (d.target_window_count <= 0)
+    return Status::error(format_error("target", 0, "the target files hold no usable poses", "at least one pose",
+                                      "none"));
+  d.source_info = domain_info(pairing.source, source_stats);
+  d.target_info = domain_info(pairing.target, target_stats);
+  return d;
+}
+
+Batch Dataset::sample(int batch, nn::Rng& rng) const {
+  Batch b;
+  const int cs = source.front().channels();
+  const int ct = target_info.mean.dim(0);
+  const int t = window;
+  b.source = nn::Tensor::empty(nn::Shape{batch, cs, t});
+  b.target_poses = nn::Tensor::empty(nn::Shape{batch, ct, t});
+  b.source_contacts = nn::Tensor::empty(nn::Shape{batch, t, feet});
+  for (int i = 0; i < batch; ++i) {
+    const WindowRef& w = source_windows[rng.below(static_cast<uint32_t>(source_windows.size()))];
+    copy_window(source[w.clip], w.start, t, b.source.data() + static_cast<size_t>(i) * cs * t);
+    const std::vector<unsigned char>& c = contacts[w.clip];
+    float* dst = b.source_contacts.data() + static_cast<size_t>(i) * t * feet;
+    for (int k = 0; k < t * feet; ++k) dst[k] = c[static_cast<size_t>(w.start) * feet + k];
+    const uint32_t pick = rng.below(static_cast<uint32_t>(target_window_count));
+    const float* src = target_windows.data() + static_cast<size_t>(pick) * ct * t;
+    std::copy(src, src + static_cast<size_t>(ct) * t, b.target_poses.data() + static_cast<size_t>(i) * ct * t);
+  }
+  b.source_info = source_info;
+  b.target_info = target_info;
+  b.feet = feet_in_ee;
+  return b;
+}
+
+}  // namespace p2m::retarget

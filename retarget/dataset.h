@@ -1,0 +1,58 @@
+// The training data of one run: both sides' reduced, resampled, normalised features, the source's foot
+// contact labels, the windows cut from them, and the batches train_iteration reads.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/clip.h"
+#include "engine/status.h"
+#include "retarget/config.h"
+#include "retarget/features.h"
+#include "retarget/iteration.h"
+#include "retarget/pairing.h"
+
+namespace p2m::retarget {
+
+// `clip` must have the skeleton `reference` describes: the same joint count, names and parents. The
+// message names the clip's file and the first joint that differs.
+Status check_same_skeleton(const engine::Skeleton& reference, const engine::Clip& clip, const std::string& what);
+
+// Every rotation and translation of the clip is finite (readers already check; this guards clips built
+// in code). The message names the clip, the frame and the joint.
+Status check_finite(const engine::Clip& clip);
+
+// A clip's motion on its side's reduced skeleton, resampled at `fps` (fps <= 0 keeps the clip's rate:
+// target poses are unordered, so they are never interpolated).
+engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skeleton& original,
+                              const engine::Motion& motion, double fps);
+
+// The per-side constants of the losses: FK skeleton of the reduced skeleton, end-effectors in role order,
+// statistics as tensors, chain lengths and rest positions.
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats);
+
+struct Dataset {
+  std::vector<ClipFeatures> source;                  // normalised, one per usable clip
+  std::vector<std::vector<unsigned char>> contacts;  // per source clip, [frame * F + f] (F = foot roles)
+  std::vector<WindowRef> source_windows;
+  std::vector<float> target_windows;                 // [N, C_T, T], normalised
+  int target_window_count = 0;
+  int window = kWindowFrames;
+  int feet = 0;
+  DomainInfo source_info, target_info;
+  std::vector<int> feet_in_ee;                       // indices into the end-effector list
+
+  // B source windows and B target pose windows drawn uniformly with `rng`.
+  Batch sample(int batch, nn::Rng& rng) const;
+};
+
+// Features, labels and windows. `source_motions` are reduced and resampled at train.fps (reduced_motion),
+// `source_features` / `target_features` their un-normalised features; `source_names` name the clips
+// in messages. Clips shorter than one window are skipped; none left is an error.
+Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::Motion>& source_motions,
+                              const std::vector<ClipFeatures>& source_features,
+                              const std::vector<std::string>& source_names,
+                              const std::vector<ClipFeatures>& target_features, const NormStats& source_stats,
+                              const NormStats& target_stats, const TrainConfig& train);
+
+}  // namespace p2m::retarget

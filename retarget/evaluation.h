@@ -1,0 +1,38 @@
+// The ground-truth-free metrics of METHOD.md section 6 for a trained model on one source clip: jitter,
+// contact consistency, foot sliding while the source is in contact, and precision / recall of the
+// retargeted poses against the model's own target poses.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/clip.h"
+#include "engine/status.h"
+#include "retarget/metrics.h"
+#include "retarget/trainer.h"
+
+namespace p2m::retarget {
+
+constexpr double kDefaultPoseEpsilon = 0.1;  // precision/recall threshold: mean joint distance / H
+
+struct ClipMetrics {
+  std::string name;
+  int frames = 0;                   // at the model's training rate
+  double jitter = 0;                // x100, positions / H_T
+  double source_jitter = 0;         // the same for the input (a reference point)
+  double contact_consistency = 0;   // 0..1
+  double foot_slide = 0;            // x100, ground-plane foot motion / H_T per frame while the source is in contact
+  double precision = 0, recall = 0; // at `epsilon`
+  std::vector<double> epsilons, precision_curve, recall_curve;
+};
+
+// The model's target poses as a pose set (root-relative, / H_T), computed once per evaluation.
+PoseSet model_pose_set(const Trainer& model);
+
+Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip, const PoseSet& target_poses,
+                                  double epsilon = kDefaultPoseEpsilon);
+
+// Mean of every field over clips (curves averaged pointwise).
+ClipMetrics mean_metrics(const std::vector<ClipMetrics>& clips);
+
+}  // namespace p2m::retarget

@@ -1,0 +1,60 @@
+// The .p2m model file: everything a trained (or half-trained) run needs to retarget, evaluate and resume
+// bit-identically, behind a magic, a version and an FNV-1a checksum; written to a temporary file and
+// renamed into place.
+//
+// Layout (little-endian): "P2M\0MODL", u32 version, then the sections below in order, then u64 FNV-1a of
+// every byte before it. Strings and arrays are u32-length-prefixed; floats are IEEE binary32, doubles
+// binary64.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/skeleton.h"
+#include "engine/status.h"
+#include "retarget/config.h"
+#include "retarget/features.h"
+#include "retarget/pairing.h"
+#include "retarget/trainer.h"
+
+namespace p2m::retarget {
+
+constexpr char kModelMagic[8] = {'P', '2', 'M', '\0', 'M', 'O', 'D', 'L'};
+constexpr uint32_t kModelVersion = 1;
+
+// One ParamStore with its Adam state, as stored: names and shapes check the rebuilt networks.
+struct StoredParams {
+  std::vector<std::string> names;
+  std::vector<std::vector<int>> shapes;
+  std::vector<float> values;
+  int64_t adam_steps = 0;
+  std::vector<float> adam_m, adam_v;  // empty before the first Adam step
+};
+
+struct ModelFile {
+  ModelConfig model;
+  TrainConfig train;
+  PairingOptions pairing_options;
+  engine::Skeleton source_skeleton, target_skeleton;  // the originals, as read from the files
+  Pairing pairing;                                    // stored: the weights belong to these reduced skeletons
+  NormStats source_stats, target_stats;
+  ConstantJoints target_constant;                     // fixed at the generator output (un-normalised 6D)
+  std::vector<ClipFeatures> target_poses;             // un-normalised reduced target poses (for eval)
+  engine::Vec3 target_root_rest;                      // where a retargeted root starts (up component used)
+  StoredParams generator, pose, motion;
+  int step = 0;
+  std::vector<LossRecord> history;
+  std::vector<std::vector<float>> pool_pose, pool_motion;  // history pool windows, in pool order
+};
+
+// Serialises and writes through `path + ".tmp"` renamed into place; a failure leaves no file.
+Status write_model_file(const std::string& path, const ModelFile& file);
+// Reads and checks magic, size, version, checksum and every field; messages name `path`.
+Result<ModelFile> read_model_file(const std::string& path);
+
+// The same on memory (tests corrupt bytes with these).
+std::vector<uint8_t> encode_model(const ModelFile& file);
+Result<ModelFile> decode_model(const std::vector<uint8_t>& bytes, const std::string& name);
+
+}  // namespace p2m::retarget

@@ -1,0 +1,44 @@
+// Reduced -> original skeleton: world rotations carried over joint by joint, parents first.
+#include "retarget/retarget_clip.h"
+
+#include "engine/kinematics.h"
+
+namespace p2m::retarget {
+
+engine::Motion expand_to_original(const ReducedSkeleton& reduced, const engine::Skeleton& original,
+                                  const engine::Motion& motion) {
+  const int n = original.joint_count();
+  engine::MotionDesc d;
+  d.frame_time_s = motion.frame_time_s();
+  d.frame_count = motion.frame_count();
+  d.joint_count = n;
+  d.local_translations.resize(static_cast<size_t>(d.frame_count) * n);
+  d.local_rotations.resize(d.local_translations.size());
+  std::vector<engine::Quat> world_rot(n);
+  std::vector<engine::Vec3> world_pos(n);
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    const engine::WorldPose w = engine::world_pose(reduced.skeleton, motion, f);
+    for (int j = 0; j < n; ++j) {
+      const int p = original.parent(j);
+      const engine::Quat parent_rot = p < 0 ? engine::Quat{} : world_rot[p];
+      const engine::Vec3 parent_pos = p < 0 ? engine::Vec3{} : world_pos[p];
+      const int r = reduced.reduced_of[j];
+      engine::Quat local_rot = original.rest_rotation(j);
+      engine::Vec3 local_pos = original.rest_offset(j);
+      if (r >= 0) {
+        local_rot = engine::normalize(engine::conjugate(parent_rot) * w.rotations[r]);
+        if (r == 0) local_pos = engine::rotate(engine::conjugate(parent_rot), w.positions[0] - parent_pos);
+      }
+      world_rot[j] = engine::normalize(parent_rot * local_rot);
+      world_pos[j] = parent_pos + engine::rotate(parent_rot, local_pos);
+      const size_t i = static_cast<size_t>(f) * n + j;
+      d.local_rotations[i] = local_rot;
+      d.local_translations[i] = local_pos;
+    }
+  }
+  auto built = engine::Motion::build(std::move(d), original, "retarget");
+  // Finite reduced input gives finite output; a failure here would be a programming error.
+  return built ? *built : engine::Motion::rest_pose(original, motion.frame_time_s());
+}
+
+}  // namespace p2m::retarget
