@@ -1,0 +1,94 @@
+// p2m-bench iteration: one full training iteration (G step, pose D and motion D steps with gradient
+// penalties) on the configuration of shared/bench/p2m_reference.py: dog -> T.rex, batch 16, window 64.
+#if P2M_RETARGET_AVAILABLE
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "retarget/iteration.h"
+#include "retarget/nn/parallel.h"
+#include "tests/bench/bench.h"
+
+namespace {
+
+using namespace p2m;
+using namespace p2m::retarget;
+
+// The reference's skeletons; the last entry of each is the velocity node.
+const std::vector<int> kDogParents = {-1, 0, 1, 2,  3,  4, 3,  6,  7,  8,  9, 3,  11, 12,
+                                      13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
+const std::vector<int> kTrexParents = {-1, 0,  1,  2,  3, 4,  5,  6,  3, 8,  9,  10, 3,  12, 13,
+                                       14, 0,  16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 26, 0};
+
+nn::Tensor randn(const nn::Shape& s, nn::Rng& rng, float scale = 1.0f) {
+  nn::Tensor t = nn::Tensor::empty(s);
+  for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = scale * rng.normal();
+  return t;
+}
+
+DomainInfo domain(const std::vector<int>& parents_with_velocity, std::vector<int> ee, nn::Rng& rng) {
+  DomainInfo d;
+  d.skeleton.parents.assign(parents_with_velocity.begin(), parents_with_velocity.end() - 1);
+  const int j = static_cast<int>(d.skeleton.parents.size());
+  for (int k = 0; k < 3 * j; ++k) d.skeleton.offsets.push_back(10.0f * rng.normal());
+  d.skeleton.end_effectors = std::move(ee);
+  const int c = (j + 1) * 6;
+  d.mean = nn::Tensor::zeros(nn::Shape{c});
+  d.std = nn::Tensor::ones(nn::Shape{c});
+  d.chain_lengths = chain_lengths(d.skeleton);
+  d.rest_positions = rest_positions(d.skeleton);
+  return d;
+}
+
+int run(const std::vector<std::string>& args) {
+  int threads = 2, batch = 16, iters = 10, window = 64;
+  for (size_t i = 0; i + 1 < args.size(); i += 2) {
+    const int v = std::atoi(args[i + 1].c_str());
+    if (args[i] == "--threads") threads = v;
+    else if (args[i] == "--batch") batch = v;
+    else if (args[i] == "--iters") iters = v;
+    else if (args[i] == "--window") window = v;
+    else {
+      std::fprintf(stderr, "p2m-bench iteration: unknown option '%s'\n", args[i].c_str());
+      return 2;
+    }
+  }
+  if (threads < 1 || batch < 1 || iters < 1 || window < 16 || window % 4) {
+    std::fprintf(stderr, "p2m-bench iteration: expected --threads/--batch/--iters >= 1 and --window a multiple of 4 >= 16\n");
+    return 2;
+  }
+  nn::set_num_threads(threads);
+  nn::Rng rng(24);
+  auto built = Networks::build(kDogParents, kTrexParents, ModelConfig{}, TrainConfig{}, rng);
+  if (!built) {
+    std::fprintf(stderr, "p2m-bench iteration: %s\n", built.message().c_str());
+    return 1;
+  }
+  Networks& net = **built;
+  Batch b;
+  b.source_info = domain(kDogParents, {19, 23, 5, 10, 15}, rng);
+  b.target_info = domain(kTrexParents, {19, 23, 7, 11, 15}, rng);
+  b.feet = {0, 1};
+  b.source = randn(nn::Shape{batch, static_cast<int>(kDogParents.size()) * 6, window}, rng);
+  b.target_poses = randn(nn::Shape{batch, static_cast<int>(kTrexParents.size()) * 6, window}, rng);
+  b.source_contacts = nn::Tensor::empty(nn::Shape{batch, window, 2});
+  for (int64_t i = 0; i < b.source_contacts.numel(); ++i) b.source_contacts.data()[i] = rng.uniform() < 0.5f ? 1.0f : 0.0f;
+  HistoryPool pool(net.train.history_size, net.train.history_probability);
+  train_iteration(net, b, pool, rng);  // warm-up: scratch buffers, thread pool
+  const double t0 = bench::now_s();
+  float sink = 0;
+  for (int i = 0; i < iters; ++i) sink += train_iteration(net, b, pool, rng).generator_total;
+  const double ms = (bench::now_s() - t0) * 1000.0 / iters;
+  std::printf("{\"ms_per_iter\": %.2f, \"batch\": %d, \"window\": %d, \"threads\": %d, \"params_g\": %lld, "
+              "\"params_dpose\": %lld, \"params_dmotion\": %lld, \"finite\": %s}\n",
+              ms, batch, window, threads, static_cast<long long>(net.generator_params.size()),
+              static_cast<long long>(net.pose_params.size()), static_cast<long long>(net.motion_params.size()),
+              sink == sink ? "true" : "false");
+  return 0;
+}
+
+P2M_BENCH("iteration", "[--threads 2] [--batch 16] [--iters 10] [--window 64]  one training iteration, dog -> T.rex", run);
+
+}  // namespace
+#endif

@@ -1,0 +1,155 @@
+// Skeleton layers and networks: METHOD.md's worked dog shapes, masking, init bounds, the residual.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "retarget/networks.h"
+#include "retarget/nn/ops.h"
+
+using namespace p2m;
+using namespace p2m::retarget;
+
+namespace {
+
+const std::vector<int> kDogParents = {-1, 0, 1, 2,  3,  4, 3,  6,  7,  8,  9, 3,  11, 12,
+                                      13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
+const std::vector<int> kTrexParents = {-1, 0,  1,  2,  3, 4,  5,  6,  3, 8,  9,  10, 3,  12, 13,
+                                       14, 0,  16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 26, 0};
+
+TopologyPlan plan(const std::vector<int>& parents) {
+  auto r = plan_topology(parents);
+  REQUIRE_MESSAGE(r, r.message());
+  return *r;
+}
+
+nn::Tensor randn(const nn::Shape& s, nn::Rng& rng) {
+  nn::Tensor t = nn::Tensor::empty(s);
+  for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = rng.normal();
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("the dog encoder follows METHOD.md's worked shapes layer by layer") {
+  const TopologyPlan p = plan(kDogParents);
+  nn::ParamStore store;
+  nn::Rng rng(1);
+  SkeletonConv c0(store, "c0", p.layers[0].neighbours, 6, 12, 15, 2, rng);
+  SkeletonPool p0(p.layers[0].in_slots, 12, p.layers[0].pool_groups);
+  SkeletonConv c1(store, "c1", p.layers[1].neighbours, 12, 24, 15, 2, rng);
+  SkeletonPool p1(p.layers[1].in_slots, 24, p.layers[1].pool_groups);
+  nn::Tensor x = randn(nn::Shape{2, 168, 64}, rng);
+  nn::Tensor h = c0.forward(x);
+  CHECK(h.shape() == nn::Shape{2, 336, 32});
+  h = p0.forward(h);
+  CHECK(h.shape() == nn::Shape{2, 204, 32});
+  h = c1.forward(h);
+  CHECK(h.shape() == nn::Shape{2, 408, 16});
+  h = p1.forward(h);
+  CHECK(h.shape() == nn::Shape{2, 216, 16});
+}
+
+TEST_CASE("encoder, decoder, generator and both discriminators produce the expected shapes") {
+  const TopologyPlan ps = plan(kDogParents), pt = plan(kTrexParents);
+  nn::ParamStore store;
+  nn::Rng rng(2);
+  ModelConfig cfg;
+  auto enc = std::make_shared<Encoder>(store, "enc", ps, cfg, rng);
+  auto dec = std::make_shared<Decoder>(store, "dec", pt, cfg, rng);
+  nn::Tensor x = randn(nn::Shape{2, 168, 64}, rng);
+  CHECK(enc->forward(x).shape() == nn::Shape{2, 216, 16});
+  CHECK(enc->latent_channels() == 24);
+  Generator g(enc, dec, cfg.residual_scale);
+  nn::Tensor y = g.forward(x);
+  CHECK(y.shape() == nn::Shape{2, 174, 64});
+  PoseDiscriminator dp(store, "dp", 29, cfg, rng);
+  CHECK(dp.forward(y).shape() == nn::Shape{2, 64, 27});
+  MotionDiscriminator dm(store, "dm", ps, cfg, rng);
+  CHECK(dm.forward(x).shape() == nn::Shape{2, 9, 16});
+}
+
+TEST_CASE("a skeleton conv output slot ignores input slots outside its neighbourhood") {
+  const TopologyPlan p = plan(kDogParents);
+  nn::ParamStore store;
+  nn::Rng rng(3);
+  SkeletonConv conv(store, "c", p.layers[0].neighbours, 6, 12, 15, 2, rng);
+  const int out_slot = 5;
+  const auto& nb = p.layers[0].neighbours[out_slot];
+  int outside = -1;
+  for (int s = 0; s < p.layers[0].in_slots && outside < 0; ++s)
+    if (std::find(nb.begin(), nb.end(), s) == nb.end()) outside = s;
+  REQUIRE(outside >= 0);
+  nn::Tensor x = randn(nn::Shape{1, 168, 32}, rng);
+  nn::Tensor x2 = x.clone();
+  for (int c = 0; c < 6; ++c)
+    for (int t = 0; t < 32; ++t) x2.data()[(outside * 6 + c) * 32 + t] += 3.0f;
+  nn::Tensor y = conv.forward(x), y2 = conv.forward(x2);
+  for (int c = 0; c < 12; ++c)
+    for (int t = 0; t < 16; ++t) CHECK(y.data()[(out_slot * 12 + c) * 16 + t] == y2.data()[(out_slot * 12 + c) * 16 + t]);
+  // ...while a neighbour does change it.
+  nn::Tensor x3 = x.clone();
+  x3.data()[(nb.front() * 6) * 32 + 10] += 3.0f;
+  nn::Tensor y3 = conv.forward(x3);
+  double diff = 0;
+  for (int c = 0; c < 12; ++c)
+    for (int t = 0; t < 16; ++t) diff += std::fabs(y3.data()[(out_slot * 12 + c) * 16 + t] - y.data()[(out_slot * 12 + c) * 16 + t]);
+  CHECK(diff > 1e-3);
+}
+
+TEST_CASE("each conv block is initialised within 1/sqrt of its own fan-in and uses most of the range") {
+  const TopologyPlan p = plan(kDogParents);
+  nn::ParamStore store;
+  nn::Rng rng(4);
+  SkeletonConv conv(store, "c", p.layers[0].neighbours, 6, 12, 15, 2, rng);
+  const auto& plan_ = *conv.plan();
+  for (int o = 0; o < conv.slots(); ++o) {
+    const float bound = 1.0f / std::sqrt(float(plan_.fan_in(o)));
+    const float* w = conv.weight().data() + plan_.weight_offset(o);
+    float lo = 1e9f, hi = -1e9f;
+    for (int64_t k = 0; k < int64_t(12) * plan_.fan_in(o); ++k) {
+      lo = std::min(lo, w[k]);
+      hi = std::max(hi, w[k]);
+    }
+    CHECK(lo >= -bound);
+    CHECK(hi <= bound);
+    CHECK(hi - lo > 1.8f * bound);  // thousands of draws span nearly the whole interval
+    for (int c = 0; c < 12; ++c) CHECK(std::fabs(conv.bias().data()[o * 12 + c]) <= bound);
+  }
+}
+
+TEST_CASE("with a zero decoder output the generator's root and velocity slots equal the input's") {
+  const TopologyPlan ps = plan(kDogParents), pt = plan(kTrexParents);
+  nn::ParamStore enc_store, dec_store;
+  nn::Rng rng(5);
+  ModelConfig cfg;
+  auto enc = std::make_shared<Encoder>(enc_store, "enc", ps, cfg, rng);
+  auto dec = std::make_shared<Decoder>(dec_store, "dec", pt, cfg, rng);
+  std::fill_n(dec_store.values(), dec_store.size(), 0.0f);  // every decoder weight and bias: net == 0
+  Generator g(enc, dec, cfg.residual_scale);
+  nn::Tensor x = randn(nn::Shape{2, 168, 16}, rng);
+  nn::Tensor y = g.forward(x);
+  REQUIRE(y.shape() == nn::Shape{2, 174, 16});
+  for (int b = 0; b < 2; ++b)
+    for (int c = 0; c < 6; ++c)
+      for (int t = 0; t < 16; ++t) {
+        CHECK(y.data()[(b * 174 + c) * 16 + t] == x.data()[(b * 168 + c) * 16 + t]);
+        CHECK(y.data()[(b * 174 + 168 + c) * 16 + t] == x.data()[(b * 168 + 162 + c) * 16 + t]);
+      }
+  for (int c = 6; c < 168; ++c) CHECK(y.data()[c * 16 + 3] == 0.0f);
+}
+
+TEST_CASE("the residual adds 0.1 of the network output to the input's root slot") {
+  const TopologyPlan ps = plan(kDogParents);
+  nn::ParamStore store;
+  nn::Rng rng(6);
+  ModelConfig cfg;
+  auto enc = std::make_shared<Encoder>(store, "enc", ps, cfg, rng);
+  auto dec = std::make_shared<Decoder>(store, "dec", ps, cfg, rng);
+  Generator g(enc, dec, 0.1f);
+  nn::Tensor net = nn::Tensor::full(nn::Shape{1, 168, 4}, 2.0f), x = nn::Tensor::full(nn::Shape{1, 168, 4}, 1.0f);
+  nn::Tensor y = g.apply_residual(net, x);
+  CHECK(y.data()[0] == doctest::Approx(1.2f));          // root: 0.1 * 2 + 1
+  CHECK(y.data()[6 * 4] == doctest::Approx(2.0f));      // other slots: the net alone
+  CHECK(y.data()[162 * 4] == doctest::Approx(1.2f));    // velocity slot
+}
