@@ -29,8 +29,10 @@ class Pool {
   }
   int size() const { return n_; }
 
-  // Runs job(i) for i in [0, n_), job(0) on the caller; returns when all are done.
+  // Runs job(i) for i in [0, n_), job(0) on the caller; returns when all are done. Callers from
+  // different threads take turns: the pool runs one job at a time.
   void run(const std::function<void(int)>& job) {
+    std::lock_guard<std::mutex> turn(run_mu_);
     {
       std::lock_guard<std::mutex> lock(mu_);
       job_ = &job;
@@ -69,7 +71,7 @@ class Pool {
 
   int n_;
   std::vector<std::thread> workers_;
-  std::mutex mu_;
+  std::mutex run_mu_, mu_;
   std::condition_variable cv_, done_cv_;
   const std::function<void(int)>* job_ = nullptr;
   int pending_ = 0;
