@@ -74,17 +74,20 @@ int run_train(const Args& args) {
   else if (variant == "no-gan") in.model = ModelConfig::for_variant(Variant::kNoGan);
   else return report_error(format_error("--variant", 0, "unknown variant", "p2m, frame-level or no-gan", "'" + variant + "'"));
   int steps = kDefaultSteps, seed = 1, threads = 0, batch = in.train.batch_size, every = 0, progress_every = 50;
+  int window = in.train.window;
   double fps = in.train.fps;
   if (auto s = parse_int_option(args, "--steps", 1, 100000000, &steps); !s) return report_error(s.message());
   if (auto s = parse_int_option(args, "--seed", 0, 2147483647, &seed); !s) return report_error(s.message());
   if (auto s = parse_int_option(args, "--threads", 0, 64, &threads); !s) return report_error(s.message());
   if (auto s = parse_int_option(args, "--batch", 1, 4096, &batch); !s) return report_error(s.message());
   if (auto s = parse_double_option(args, "--fps", 1, 1000, &fps); !s) return report_error(s.message());
+  if (auto s = parse_int_option(args, "--window", 16, 1024, &window); !s) return report_error(s.message());
   if (auto s = parse_int_option(args, "--checkpoint-every", 0, 100000000, &every); !s) return report_error(s.message());
   if (auto s = parse_int_option(args, "--progress-every", 1, 100000000, &progress_every); !s) return report_error(s.message());
   in.train.seed = static_cast<unsigned long long>(seed);
   in.train.threads = threads;
   in.train.batch_size = batch;
+  in.train.window = window;
   in.train.fps = static_cast<float>(fps);
   in.pairing.source.drop_joints = args.all("--source-drop");
   in.pairing.target.drop_joints = args.all("--target-drop");
@@ -170,6 +173,7 @@ const CommandRegistrar kRegister{Command{
         {"--resume", false, false, false, "continue the run saved in --out"},
         {"--batch", true, false, false, "windows per step (default 16)"},
         {"--fps", true, false, false, "the source is resampled to this rate (default 30)"},
+        {"--window", true, false, false, "frames per training window, a multiple of 4 (default 64)"},
         {"--source-drop", true, true, true, "source joints to drop (with their subtrees)"},
         {"--target-drop", true, true, true, "target joints to drop (with their subtrees)"},
         {"--source-ee", true, true, false, "ROLE=JOINT: the source chain of ROLE ends at JOINT"},

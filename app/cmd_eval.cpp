@@ -1,0 +1,95 @@
+// `p2m eval`: the ground-truth-free metrics of METHOD section 6 for a model on source clips, per clip and
+// averaged, as a table or JSON.
+#include <cstdio>
+
+#include "app/command.h"
+#include "app/json_out.h"
+#include "engine/clip_io.h"
+#include "retarget/evaluation.h"
+
+namespace p2m::app {
+namespace {
+
+using namespace p2m::retarget;
+
+void write_metrics(JsonOut& j, const ClipMetrics& m) {
+  j.begin_object();
+  j.field("clip", m.name).field("frames", m.frames);
+  j.field("jitter", m.jitter).field("source_jitter", m.source_jitter);
+  j.field("contact_consistency", m.contact_consistency).field("foot_slide", m.foot_slide);
+  j.field("precision", m.precision).field("recall", m.recall);
+  j.key("epsilons").begin_array();
+  for (double e : m.epsilons) j.value(e);
+  j.end_array().key("precision_curve").begin_array();
+  for (double e : m.precision_curve) j.value(e);
+  j.end_array().key("recall_curve").begin_array();
+  for (double e : m.recall_curve) j.value(e);
+  j.end_array().end_object();
+}
+
+int run_eval(const Args& args) {
+  if (!args.positional.empty())
+    return report_error("eval: unexpected argument '" + args.positional.front() + "' (see `p2m eval --help`)");
+  const std::string model_path = args.get("--model");
+  const std::vector<std::string>& inputs = args.all("--input");
+  if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
+  double epsilon = kDefaultPoseEpsilon;
+  if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
+  auto model = Trainer::load_model(model_path);
+  if (!model) return report_error(model.message());
+  const PoseSet poses = model_pose_set(**model);
+  std::vector<ClipMetrics> all;
+  for (const std::string& in : inputs) {
+    auto clip = engine::load_clip(in);
+    if (!clip) return report_error(clip.message());
+    auto m = evaluate_clip(**model, *clip, poses, epsilon);
+    if (!m) return report_error(m.message());
+    all.push_back(std::move(*m));
+  }
+  const ClipMetrics mean = mean_metrics(all);
+  if (args.has("--json")) {
+    JsonOut j;
+    j.begin_object().field("model", model_path).field("epsilon", epsilon);
+    j.field("variant", model.value()->model_config().variant == Variant::kP2m
+                           ? "p2m"
+                           : (model.value()->model_config().variant == Variant::kFrameLevel ? "frame-level" : "no-gan"));
+    j.field("step", (*model)->step_count());
+    j.key("clips").begin_array();
+    for (const auto& m : all) write_metrics(j, m);
+    j.end_array();
+    j.key("mean");
+    write_metrics(j, mean);
+    // The averages also at the top level, so scripts read `jitter` etc. directly.
+    j.field("jitter", mean.jitter).field("contact_consistency", mean.contact_consistency);
+    j.field("foot_slide", mean.foot_slide).field("precision", mean.precision).field("recall", mean.recall);
+    j.end_object();
+    std::printf("%s\n", j.str().c_str());
+    return 0;
+  }
+  std::printf("%-44s %7s %9s %8s %9s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide", "precision",
+              "recall");
+  auto row = [](const ClipMetrics& m) {
+    std::printf("%-44s %7d %9.4f %7.1f%% %9.4f %8.1f%% %6.1f%%\n", m.name.c_str(), m.frames, m.jitter,
+                100 * m.contact_consistency, m.foot_slide, 100 * m.precision, 100 * m.recall);
+  };
+  for (const auto& m : all) row(m);
+  if (all.size() > 1) row(mean);
+  std::printf("(jitter and foot_slide x100 in units of the target's height H; precision/recall at epsilon %g H)\n",
+              epsilon);
+  return 0;
+}
+
+const CommandRegistrar kRegister{Command{
+    "eval",
+    "metrics of a trained model on source clips (jitter, contacts, foot sliding, precision/recall)",
+    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E]",
+    {
+        {"--model", true, false, false, "a model written by p2m train"},
+        {"--input", true, true, true, "clips of the model's source skeleton"},
+        {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
+        {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.1)"},
+    },
+    run_eval}};
+
+}  // namespace
+}  // namespace p2m::app
