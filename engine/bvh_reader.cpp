@@ -21,7 +21,9 @@ namespace p2m::engine {
 namespace {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-bool is_control(unsigned char c) { return (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v') || c == 0x7f; }
+bool is_control(unsigned char c) {
+  return (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v') || c == 0x7f;
+}
 
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
@@ -48,7 +50,8 @@ std::string quote(std::string_view s) {
 bool parse_double(std::string_view tok, double* out, std::string* why) {
   const char* b = tok.data();
   const char* e = b + tok.size();
-  if (b != e && *b == '+') ++b;  // from_chars rejects a leading '+', which some exporters write
+  // from_chars rejects a leading '+', which some exporters write; "+-1" stays an error.
+  if (b != e && *b == '+' && (b + 1 == e || b[1] != '-')) ++b;
   const auto r = std::from_chars(b, e, *out);
   if (r.ec == std::errc::result_out_of_range && r.ptr == e) {
     // Overflow is an error; underflow is a tiny number. strtod tells them apart.

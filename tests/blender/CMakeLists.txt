@@ -13,11 +13,13 @@ set_target_properties(p2m_bvh_roundtrip_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 
 set(P2M_BLENDER_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${P2M_BLENDER_OUT})
-# name -> input: a real file per rotation order / channel style, and a glTF-like synthetic one.
+# name -> input: real BVH files of different rotation orders / channel styles, a real glTF
+# animation (channel-less skeleton, childless leaves) and a synthetic glTF-like clip.
 set(P2M_BLENDER_CASES
     "dog=${P2M_SHARED_DATA_DIR}/dog/D1_010_KAN01_002.bvh"
     "chicken=${P2M_SHARED_DATA_DIR}/zoo/truebones_Chicken_Walk.bvh"
     "mixamo=${P2M_SHARED_DATA_DIR}/human/mixamo_Joe_Walk-In-Circle.bvh"
+    "fox_glb=${P2M_SHARED_DATA_DIR}/gltf/Fox.glb"
     "gltf_like=synthetic:gltf-like")
 foreach(entry ${P2M_BLENDER_CASES})
   string(REPLACE "=" ";" parts "${entry}")

@@ -1,5 +1,6 @@
-// p2m_bvh_roundtrip_tool IN OUT EXPECTED_JSON: writes IN (a BVH file, or "synthetic:gltf-like"
-// for a channel-less skeleton with childless leaves) through our BVH writer to OUT, and the
+// p2m_bvh_roundtrip_tool IN OUT EXPECTED_JSON: writes IN (a BVH file, the first animation of a
+// glTF/GLB file, or "synthetic:gltf-like" for a channel-less skeleton with childless leaves)
+// through our BVH writer to OUT, and the
 // bone count, frame range and world head positions we compute to EXPECTED_JSON, for
 // check_bvh_import.py to compare with what Blender's importer makes of OUT.
 #include <algorithm>
@@ -9,6 +10,7 @@
 
 #include "engine/bvh_reader.h"
 #include "engine/bvh_writer.h"
+#include "engine/gltf_reader.h"
 #include "engine/kinematics.h"
 
 using namespace p2m::engine;
@@ -42,6 +44,18 @@ p2m::Result<Clip> synthetic_gltf_like() {
   return Clip{"synthetic", "gltf-like", std::move(*sk), std::move(*mo)};
 }
 
+// The first animation of a glTF/GLB file (its rest pose when it has none).
+p2m::Result<Clip> first_gltf_animation(const std::string& path) {
+  auto asset = read_gltf_file(path);
+  if (!asset) return asset.status();
+  if (asset->animations.empty()) return Clip{path, "rest", asset->skeleton, asset->rest_pose};
+  return std::move(asset->animations.front());
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -55,11 +69,13 @@ std::string json_string(const std::string& s) {
 
 int main(int argc, char** argv) {
   if (argc != 4) {
-    std::fprintf(stderr, "usage: p2m_bvh_roundtrip_tool IN.bvh|synthetic:gltf-like OUT.bvh EXPECTED.json\n");
+    std::fprintf(stderr, "usage: p2m_bvh_roundtrip_tool IN.bvh|IN.glb|synthetic:gltf-like OUT.bvh EXPECTED.json\n");
     return 2;
   }
   const std::string in = argv[1], out = argv[2], json = argv[3];
-  auto clip = in == "synthetic:gltf-like" ? synthetic_gltf_like() : read_bvh_file(in);
+  auto clip = in == "synthetic:gltf-like"                       ? synthetic_gltf_like()
+              : ends_with(in, ".glb") || ends_with(in, ".gltf") ? first_gltf_animation(in)
+                                                                : read_bvh_file(in);
   if (!clip) {
     std::fprintf(stderr, "p2m_bvh_roundtrip_tool: %s\n", clip.message().c_str());
     return 1;

@@ -10,6 +10,7 @@
 
 #include "engine/bvh_reader.h"
 #include "engine/bvh_writer.h"
+#include "engine/gltf_reader.h"
 #include "engine/kinematics.h"
 #include "tests/test_paths.h"
 
@@ -113,6 +114,24 @@ TEST_CASE("BVH -> BVH -> BVH keeps hierarchy, channels, names and world position
     CHECK(worst_gap(a->skeleton, a->motion, b.skeleton, b.motion) < 1e-5 * height);
     CHECK(worst_gap(a->skeleton, a->motion, c.skeleton, c.motion) < 1e-5 * height);
   }
+}
+
+TEST_CASE("every glTF animation in shared/data keeps its joints and world positions through BVH") {
+  int clips = 0;
+  for (const char* file : {"gltf/Fox.glb", "gltf/CesiumMan.glb", "gltf/BrainStem.glb"}) {
+    auto asset = read_gltf_file(p2m::test::shared_data(file));
+    REQUIRE_MESSAGE(asset, asset.message());
+    for (const Clip& a : asset->animations) {
+      INFO(file << " " << a.name);
+      ++clips;
+      const Clip b = reparse(asset->skeleton, a.motion, "b.bvh");
+      CHECK(b.skeleton.joint_count() == asset->skeleton.joint_count());
+      CHECK(b.skeleton.names() == asset->skeleton.names());
+      const double height = frame0_extent(asset->skeleton, a.motion);
+      CHECK(worst_gap(asset->skeleton, a.motion, b.skeleton, b.motion) < 1e-5 * height);
+    }
+  }
+  CHECK(clips >= 5);
 }
 
 TEST_CASE("a channel-less skeleton gets ZXY rotations, root positions, and positions where it moves") {
