@@ -423,6 +423,7 @@ bool BvhParser::read_header_line(std::string_view line, int line_no, long long* 
 
 // q * (cos(a/2) + sin(a/2) e_axis), multiplied out for the three unit axes.
 inline Quat times_axis(Quat q, int axis, double angle_deg) {
+  if (angle_deg == 0) return q;  // common in files that list unused channels; saves a sincos
   const double half = angle_deg * (kPi / 360.0);
   const double c = std::cos(half), s = std::sin(half);
   switch (axis) {

@@ -1,6 +1,8 @@
 // Benchmarks of the BVH reader (parse throughput from memory) and of forward kinematics over a
 // whole clip (joint transforms per second).
+#include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -57,7 +59,9 @@ int bench_bvh(const std::vector<std::string>& args) {
     std::fprintf(stderr, "p2m-bench bvh: %s\n", warm.message().c_str());
     return 1;
   }
+  // Wall time is what a user waits; CPU time of this process is steadier on a busy machine.
   double best = 1e300, total = 0;
+  const std::clock_t cpu0 = std::clock();
   for (int i = 0; i < iters; ++i) {
     const double t0 = bench::now_s();
     auto clip = engine::parse_bvh(text, file);
@@ -66,9 +70,12 @@ int bench_bvh(const std::vector<std::string>& args) {
     best = std::min(best, dt);
     total += dt;
   }
-  std::printf("{\"bench\":\"bvh\",\"file\":%s,\"mb_per_s\":%.1f,\"best_mb_per_s\":%.1f,\"bytes\":%zu,\"iters\":%d}\n",
-              json_string(file).c_str(), text.size() * iters / total / 1e6, text.size() / best / 1e6, text.size(),
-              iters);
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  std::printf(
+      "{\"bench\":\"bvh\",\"file\":%s,\"mb_per_s\":%.1f,\"best_mb_per_s\":%.1f,\"cpu_mb_per_s\":%.1f,\"bytes\":%zu,"
+      "\"iters\":%d}\n",
+      json_string(file).c_str(), text.size() * iters / total / 1e6, text.size() / best / 1e6,
+      text.size() * iters / std::max(cpu, 1e-9) / 1e6, text.size(), iters);
   return 0;
 }
 
