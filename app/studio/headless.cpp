@@ -1,0 +1,102 @@
+// --headless: the whole UI into an OSMesa framebuffer through the same Frontend as the window.
+// With --train-steps the worker trains while frames are drawn; the frame times measured while it
+// runs are printed as `ui_frame_ms mean=... p95=...`.
+#include <chrono>
+#include <cstdio>
+
+#include <imgui.h>
+
+#include "app/studio/frame_stats.h"
+#include "app/studio/frontend.h"
+#include "app/studio/run.h"
+#include "engine/offscreen/offscreen_context.h"
+#include "engine/render/gl_loader.h"
+#include "engine/render/image.h"
+
+namespace p2m::studio {
+
+namespace {
+
+// A run that never ends (a hung worker) must not hang CI.
+constexpr double kMaxHeadlessSeconds = 900;
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "p2m-studio: %s\n", message.c_str());
+  return 1;
+}
+
+void print_log_errors(const Studio& studio) {
+  for (const LogEntry& e : studio.log.entries())
+    if (e.level == LogLevel::kError) std::fprintf(stderr, "p2m-studio: %s\n", e.text.c_str());
+}
+
+}  // namespace
+
+int run_headless(Studio& studio, const StudioOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  // init
+  auto context = offscreen::OffscreenContext::create(options.width, options.height);
+  if (!context) return fail(context.message());
+  if (Status s = render::load_gl(offscreen::OffscreenContext::proc_loader()); !s) return fail(s.message());
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // the layout is fixed; the studio's settings file keeps the sizes
+  io.DisplaySize = ImVec2(static_cast<float>(options.width), static_cast<float>(options.height));
+  int code = 0;
+  {
+    auto frontend = Frontend::create();
+    if (!frontend) {
+      ImGui::DestroyContext();
+      return fail(frontend.message());
+    }
+    const bool files_ok = open_startup_files(studio, options);
+    if (!files_ok) code = 1;
+    const bool training = options.train_steps > 0 && studio.training.busy();
+    if (options.train_steps > 0 && !training) code = 1;
+
+    // loop: a fixed step for the clock (a deterministic picture), wall time for the statistics
+    FrameStats stats;
+    const auto start = Clock::now();
+    auto last = start;
+    for (int frame = 0;; ++frame) {
+      const bool want_more = frame < options.frames || studio.training.busy();
+      if (!want_more) break;
+      if (std::chrono::duration<double>(Clock::now() - start).count() > kMaxHeadlessSeconds) {
+        code = fail("gave up after " + std::to_string(static_cast<int>(kMaxHeadlessSeconds)) + " s (training still " +
+                    session_state_name(studio.training.state()) + ")");
+        break;
+      }
+      io.DeltaTime = 1.0f / 60.0f;
+      const bool measuring = studio.training.state() == SessionState::kRunning;
+      if (Status s = frontend->frame(studio, options.width, options.height); !s) {
+        code = fail(s.message());
+        break;
+      }
+      finish_gl();  // the frame is only done when llvmpipe has drawn it
+      const auto now = Clock::now();
+      if (measuring) stats.add(std::chrono::duration<double, std::milli>(now - last).count());
+      last = now;
+    }
+    // One more frame so the picture shows the final state of the run.
+    io.DeltaTime = 1.0f / 60.0f;
+    if (Status s = frontend->frame(studio, options.width, options.height); !s && code == 0) code = fail(s.message());
+    render::Image image{options.width, options.height, context->read_rgba()};
+    if (Status s = render::write_png(options.screenshot, image); !s) code = fail(s.message());
+    else std::printf("%s\n", options.screenshot.c_str());
+    if (options.train_steps > 0) {
+      std::printf("training: %s at step %d/%d (%s)\n", session_state_name(studio.training.state()), studio.training.step(),
+                  studio.training.total_steps(), studio.training.message().c_str());
+      std::printf("ui_frame_ms mean=%.2f p95=%.2f frames=%d threads=%d\n", stats.mean_ms(), stats.percentile_ms(0.95),
+                  stats.count(), studio.threads_for_training());
+      if (studio.training.state() != SessionState::kFinished) code = 1;
+    }
+    print_log_errors(studio);
+    // shutdown, in reverse
+    studio.shutdown();
+  }
+  ImGui::DestroyContext();
+  return code;
+}
+
+}  // namespace p2m::studio

@@ -1,0 +1,163 @@
+// Our Dear ImGui renderer: one program, one VAO with a streamed vertex and index buffer, the font
+// atlas as a texture, scissored draw commands. GL state it changes is restored to the renderer's
+// defaults each frame, so the 3D viewports and the UI can share one context.
+#include "app/studio/imgui_renderer.h"
+
+#include <cstdint>
+#include <cstring>
+
+#include <glad/gl.h>
+#include <imgui.h>
+
+#include "engine/render/p2m_shaders.h"
+#include "engine/render/shader_program.h"
+
+namespace p2m::studio {
+
+struct ImGuiRenderer::Impl {
+  GLuint program = 0, vao = 0, vbo = 0, ibo = 0, font_texture = 0;
+  GLint u_projection = -1, u_texture = -1;
+  ~Impl() {
+    if (font_texture) glDeleteTextures(1, &font_texture);
+    if (ibo) glDeleteBuffers(1, &ibo);
+    if (vbo) glDeleteBuffers(1, &vbo);
+    if (vao) glDeleteVertexArrays(1, &vao);
+    if (program) glDeleteProgram(program);
+    if (ImGui::GetCurrentContext()) {
+      ImGuiIO& io = ImGui::GetIO();
+      io.Fonts->SetTexID(nullptr);
+      io.BackendRendererName = nullptr;
+    }
+  }
+};
+
+ImGuiRenderer::ImGuiRenderer() : impl_(std::make_unique<Impl>()) {}
+ImGuiRenderer::ImGuiRenderer(ImGuiRenderer&&) noexcept = default;
+ImGuiRenderer& ImGuiRenderer::operator=(ImGuiRenderer&&) noexcept = default;
+ImGuiRenderer::~ImGuiRenderer() = default;
+
+Result<ImGuiRenderer> ImGuiRenderer::create() {
+  IM_ASSERT(ImGui::GetCurrentContext() && "create the ImGui context (ImGui::CreateContext) before the renderer");
+  ImGuiRenderer r;
+  Impl& m = *r.impl_;
+  auto program = render::link_program("imgui", render::shaders::kImguiVert, render::shaders::kImguiFrag);
+  if (!program) return program.status();
+  m.program = *program;
+  m.u_projection = glGetUniformLocation(m.program, "u_projection");
+  m.u_texture = glGetUniformLocation(m.program, "u_texture");
+
+  glGenVertexArrays(1, &m.vao);
+  glGenBuffers(1, &m.vbo);
+  glGenBuffers(1, &m.ibo);
+  glBindVertexArray(m.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  glEnableVertexAttribArray(2);
+  const auto stride = static_cast<GLsizei>(sizeof(ImDrawVert));
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  glBindVertexArray(0);
+
+  // The font atlas: ImGui's embedded default font, RGBA so every texture samples the same way.
+  ImGuiIO& io = ImGui::GetIO();
+  unsigned char* pixels = nullptr;
+  int width = 0, height = 0;
+  io.Fonts->GetTexDataAsRGBA32(&pixels, &width, &height);
+  glGenTextures(1, &m.font_texture);
+  glBindTexture(GL_TEXTURE_2D, m.font_texture);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  io.Fonts->SetTexID(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(m.font_texture)));
+  io.BackendRendererName = "p2m_studio_gl33";
+  io.BackendFlags |= ImGuiBackendFlags_RendererHasVtxOffset;  // glDrawElementsBaseVertex: > 64k vertices
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Status::error(format_error("imgui renderer", 0, "OpenGL error while creating", "GL_NO_ERROR", std::to_string(e)));
+  return r;
+}
+
+Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height) {
+  if (!data || fb_width <= 0 || fb_height <= 0) return Status::ok();
+  Impl& m = *impl_;
+  glViewport(0, 0, fb_width, fb_height);
+  glEnable(GL_BLEND);
+  glBlendEquation(GL_FUNC_ADD);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_SCISSOR_TEST);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+
+  // Pixel space (display_pos at the top left) to clip space, y down.
+  const float l = data->DisplayPos.x, r = data->DisplayPos.x + data->DisplaySize.x;
+  const float t = data->DisplayPos.y, b = data->DisplayPos.y + data->DisplaySize.y;
+  const float projection[4][4] = {{2.0f / (r - l), 0, 0, 0},
+                                  {0, 2.0f / (t - b), 0, 0},
+                                  {0, 0, -1, 0},
+                                  {(r + l) / (l - r), (t + b) / (b - t), 0, 1}};
+  glUseProgram(m.program);
+  glUniformMatrix4fv(m.u_projection, 1, GL_FALSE, &projection[0][0]);
+  glUniform1i(m.u_texture, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(m.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
+
+  const ImVec2 clip_off = data->DisplayPos, clip_scale = data->FramebufferScale;
+  for (int n = 0; n < data->CmdListsCount; ++n) {
+    const ImDrawList* list = data->CmdLists[n];
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(list->VtxBuffer.Size) * static_cast<GLsizeiptr>(sizeof(ImDrawVert)),
+                 list->VtxBuffer.Data, GL_STREAM_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(list->IdxBuffer.Size) * static_cast<GLsizeiptr>(sizeof(ImDrawIdx)),
+                 list->IdxBuffer.Data, GL_STREAM_DRAW);
+    for (int c = 0; c < list->CmdBuffer.Size; ++c) {
+      const ImDrawCmd& cmd = list->CmdBuffer[c];
+      if (cmd.UserCallback) {
+        // ImDrawCallback_ResetRenderState is not used by the studio; other callbacks run as given.
+        if (cmd.UserCallback != ImDrawCallback_ResetRenderState) cmd.UserCallback(list, &cmd);
+        continue;
+      }
+      const float x0 = (cmd.ClipRect.x - clip_off.x) * clip_scale.x, y0 = (cmd.ClipRect.y - clip_off.y) * clip_scale.y;
+      const float x1 = (cmd.ClipRect.z - clip_off.x) * clip_scale.x, y1 = (cmd.ClipRect.w - clip_off.y) * clip_scale.y;
+      if (x1 <= x0 || y1 <= y0) continue;
+      glScissor(static_cast<GLint>(x0), static_cast<GLint>(static_cast<float>(fb_height) - y1),
+                static_cast<GLsizei>(x1 - x0), static_cast<GLsizei>(y1 - y0));
+      glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd.GetTexID())));
+      glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
+                               sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+                               reinterpret_cast<void*>(static_cast<std::intptr_t>(cmd.IdxOffset * sizeof(ImDrawIdx))),
+                               static_cast<GLint>(cmd.VtxOffset));
+    }
+  }
+  glBindVertexArray(0);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_BLEND);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Status::error(format_error("imgui renderer", 0, "OpenGL error while drawing the UI", "GL_NO_ERROR", std::to_string(e)));
+  return Status::ok();
+}
+
+render::Image read_framebuffer(int width, int height) {
+  render::Image image;
+  image.width = width;
+  image.height = height;
+  std::vector<std::uint8_t> bottom_up(static_cast<size_t>(width) * height * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+  image.rgba.resize(bottom_up.size());
+  const size_t row = static_cast<size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&image.rgba[static_cast<size_t>(y) * row], &bottom_up[static_cast<size_t>(height - 1 - y) * row], row);
+  return image;
+}
+
+void finish_gl() { glFinish(); }
+
+}  // namespace p2m::studio

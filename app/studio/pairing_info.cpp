@@ -1,0 +1,64 @@
+// retarget::pair_skeletons turned into names for the pairing panel and the contact strips.
+#include "app/studio/pairing_info.h"
+
+#if P2M_STUDIO_HAVE_PAIRING
+#include "retarget/pairing.h"
+#endif
+
+namespace p2m::studio {
+
+#if P2M_STUDIO_HAVE_PAIRING
+
+bool pairing_available() { return true; }
+
+namespace {
+
+PairingSide side_of(const retarget::SidePairing& s) {
+  PairingSide out;
+  const engine::Skeleton& k = s.reduced.skeleton;
+  for (const retarget::RoleChain& c : s.chains) {
+    PairedChain pc;
+    pc.role = retarget::role_name(c.role);
+    for (int j : c.joints) pc.joints.push_back(k.name(j));
+    out.chains.push_back(std::move(pc));
+  }
+  out.dropped = s.dropped;
+  out.height = s.height;
+  out.leg_length = s.leg_length;
+  return out;
+}
+
+}  // namespace
+
+Result<PairingInfo> compute_pairing(const engine::Clip& source, const engine::Clip& target, const PairingEdits& edits) {
+  retarget::PairingOptions options;
+  options.source.drop_joints = edits.source_drop;
+  options.target.drop_joints = edits.target_drop;
+  auto p = retarget::pair_skeletons(source.skeleton, source.motion, target.skeleton, target.motion, options,
+                                    source.source, target.source);
+  if (!p) return p.status();
+  PairingInfo info;
+  info.source = side_of(p->source);
+  info.target = side_of(p->target);
+  const engine::Skeleton& sk = p->source.reduced.skeleton;
+  const engine::Skeleton& tk = p->target.reduced.skeleton;
+  for (size_t i = 0; i < p->ee_roles.size() && i < p->source.end_effectors.size() && i < p->target.end_effectors.size(); ++i)
+    info.end_effectors.push_back({retarget::role_name(p->ee_roles[i]), sk.name(p->source.end_effectors[i]),
+                                  tk.name(p->target.end_effectors[i])});
+  for (size_t i = 0; i < p->foot_roles.size() && i < p->source.feet.size() && i < p->target.feet.size(); ++i)
+    info.feet.push_back({retarget::role_name(p->foot_roles[i]), sk.name(p->source.feet[i]), tk.name(p->target.feet[i])});
+  info.final_slots = p->final_slots;
+  info.description = p->description;
+  return info;
+}
+
+#else
+
+bool pairing_available() { return false; }
+Result<PairingInfo> compute_pairing(const engine::Clip&, const engine::Clip&, const PairingEdits&) {
+  return Status::error(format_error("pairing", 0, "not available", "a studio built with retarget/pairing.cpp", "none"));
+}
+
+#endif
+
+}  // namespace p2m::studio

@@ -1,0 +1,42 @@
+// The pairing of the source and target skeletons as the studio shows it: chains with roles,
+// dropped joints and end-effector/foot correspondence by joint name (retarget/pairing.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/studio/training_session.h"
+#include "engine/clip.h"
+#include "engine/status.h"
+
+namespace p2m::studio {
+
+struct PairedChain {
+  std::string role;
+  std::vector<std::string> joints;
+};
+
+struct PairingSide {
+  std::vector<PairedChain> chains;
+  std::vector<std::string> dropped;
+  double height = 0, leg_length = 0;
+};
+
+struct Correspondence {
+  std::string role;
+  std::string source_joint, target_joint;
+};
+
+struct PairingInfo {
+  PairingSide source, target;
+  std::vector<Correspondence> end_effectors;  // feet first
+  std::vector<Correspondence> feet;
+  int final_slots = 0;
+  std::string description;
+};
+
+bool pairing_available();
+// Pairs with each clip's motion as the reference; the edits drop joints by name.
+Result<PairingInfo> compute_pairing(const engine::Clip& source, const engine::Clip& target, const PairingEdits& edits);
+
+}  // namespace p2m::studio

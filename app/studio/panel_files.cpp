@@ -1,0 +1,71 @@
+// The Files panel: source and target by path field, recent files, drop hint, export, screenshot.
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <filesystem>
+
+#include "app/studio/ui.h"
+
+namespace p2m::studio {
+
+namespace {
+
+std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+// One row: "Source  [path field] [Open]"; the field remembers what was typed between frames.
+void open_row(const char* label, std::string* field, bool loaded, const std::string& current, bool (Studio::*open)(const std::string&),
+              Studio& studio) {
+  ImGui::PushID(label);
+  ImGui::TextUnformatted(label);
+  ImGui::SameLine(62);
+  if (loaded) ImGui::TextColored(ImVec4(0.55f, 0.8f, 0.55f, 1), "%s", file_name(current).c_str());
+  else ImGui::TextDisabled("none");
+  ImGui::SetNextItemWidth(-52);
+  const bool enter = ImGui::InputTextWithHint("##path", "path to .bvh / .gltf / .glb", field, ImGuiInputTextFlags_EnterReturnsTrue);
+  ImGui::SameLine();
+  if ((ImGui::Button("Open") || enter) && !field->empty()) (studio.*open)(*field);
+  ImGui::PopID();
+}
+
+}  // namespace
+
+void draw_files_panel(Studio& studio, const Rect& r) {
+  std::string& source_field = studio.ui.source_field;
+  std::string& target_field = studio.ui.target_field;
+  if (source_field.empty()) source_field = studio.settings.source_path;
+  if (target_field.empty()) target_field = studio.settings.target_path;
+  if (begin_panel("Files", r)) {
+    open_row("Source", &source_field, studio.source.has_value(), studio.source ? studio.source->path : "", &Studio::open_source, studio);
+    open_row("Target", &target_field, studio.target.has_value(), studio.target ? studio.target->path : "", &Studio::open_target, studio);
+    ImGui::TextDisabled("Drop files: left half = source, right half = target");
+    ImGui::Separator();
+    ImGui::TextUnformatted("Recent");
+    if (ImGui::BeginChild("recent", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 2.2f), true)) {
+      for (const std::string& path : std::vector<std::string>(studio.settings.recent)) {
+        ImGui::PushID(path.c_str());
+        if (ImGui::SmallButton("S")) studio.open_source(path), source_field = path;
+        ImGui::SameLine();
+        if (ImGui::SmallButton("T")) studio.open_target(path), target_field = path;
+        ImGui::SameLine();
+        ImGui::TextUnformatted(file_name(path).c_str());
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", path.c_str());
+        ImGui::PopID();
+      }
+      if (studio.settings.recent.empty()) ImGui::TextDisabled("no recent files");
+    }
+    ImGui::EndChild();
+    ImGui::SetNextItemWidth(-100);
+    ImGui::InputText("##export", &studio.settings.export_path);
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!studio.preview.has_value());
+    if (ImGui::Button("Export BVH", ImVec2(-1, 0))) studio.export_retargeted(studio.settings.export_path);
+    ImGui::EndDisabled();
+    ImGui::SetNextItemWidth(-100);
+    ImGui::InputText("##shot", &studio.settings.screenshot_path);
+    ImGui::SameLine();
+    if (ImGui::Button("Screenshot", ImVec2(-1, 0))) studio.screenshot_request = studio.settings.screenshot_path;
+  }
+  end_panel();
+}
+
+}  // namespace p2m::studio

@@ -1,0 +1,47 @@
+// Scene building for the viewports: each side shows one track on a stage fitted to its whole
+// clip, so the ground does not jump while playing.
+#include "app/studio/scene_views.h"
+
+#include "engine/render/scene_builder.h"
+
+namespace p2m::studio {
+
+Result<SceneViews> SceneViews::create() {
+  // 4x MSAA keeps thin bones smooth; llvmpipe pays ~1 ms for it at viewport sizes.
+  auto r = render::Renderer::create({4});
+  if (!r) return r.status();
+  return SceneViews(std::move(*r));
+}
+
+Status SceneViews::render(Studio& studio, const ViewportRequest requests[2]) {
+  for (int side = 0; side < 2; ++side) {
+    const ViewportRequest& req = requests[side];
+    if (req.width < 1 || req.height < 1) continue;
+    const ClipView* v = studio.view(side == 0 ? Side::kSource : Side::kTarget);
+    render::SceneOptions options;
+    options.background = {0.105f, 0.11f, 0.125f, 1};
+    render::Scene scene;
+    scene.background = options.background;
+    if (v) {
+      const render::ClipTrack& track = v->track;
+      if (laid_out_[side] != &track) {
+        laid_out_[side] = &track;
+        layout_[side] = render::layout_side_by_side({{&track, 0, std::max(0, track.frame_count - 1)}}, options);
+        studio.frame_camera[side] = true;
+      }
+      options.stage = layout_[side].stage;
+      const int frame = side == 0 ? studio.playback.frame() : frame_of(*v, studio.playback.time_s());
+      scene = render::build_scene({{&track, frame, layout_[side].offsets[0], render::track_colour(side)}}, options);
+      if (studio.frame_camera[side]) {
+        studio.camera[side].frame(layout_[side].view, static_cast<float>(req.width) / static_cast<float>(req.height));
+        studio.frame_camera[side] = false;
+      }
+    } else {
+      laid_out_[side] = nullptr;
+    }
+    if (Status s = targets_[side].render(renderer_, scene, studio.camera[side], req.width, req.height); !s) return s;
+  }
+  return Status::ok();
+}
+
+}  // namespace p2m::studio

@@ -1,0 +1,33 @@
+// A 3D viewport of the studio: engine/render's Renderer draws a scene into a texture that the UI
+// shows with ImGui::Image, so the window and --headless use one drawing path.
+#pragma once
+
+#include <memory>
+
+#include "engine/render/camera.h"
+#include "engine/render/renderer.h"
+#include "engine/render/scene.h"
+#include "engine/status.h"
+
+namespace p2m::studio {
+
+class ViewportTarget {
+ public:
+  ViewportTarget();
+  ViewportTarget(ViewportTarget&&) noexcept;
+  ViewportTarget& operator=(ViewportTarget&&) noexcept;
+  ~ViewportTarget();  // with the context current
+
+  // (Re)allocates the texture to width x height, draws, and rebinds the framebuffer bound before.
+  Status render(render::Renderer& renderer, const render::Scene& scene, const render::Camera& camera, int width, int height);
+  // The GL texture name, stable for the viewport's life; row 0 at the bottom (flip UVs to show it).
+  unsigned texture();
+  int width() const;
+  int height() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace p2m::studio

@@ -1,0 +1,86 @@
+// The windowed studio: GLFW window -> GL -> ImGui -> frontend; the loop; shutdown in reverse.
+// --exit-after quits by itself (after the --train-steps run has ended, if one was asked for).
+#include <chrono>
+#include <cstdio>
+
+#include <imgui.h>
+
+#include "app/studio/frontend.h"
+#include "app/studio/platform_glfw.h"
+#include "app/studio/run.h"
+#include "engine/render/gl_loader.h"
+
+namespace p2m::studio {
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "p2m-studio: %s\n", message.c_str());
+  return 1;
+}
+
+// A scripted run waits this long past --exit-after for its training steps before giving up.
+constexpr double kTrainingGraceSeconds = 600;
+
+}  // namespace
+
+int run_windowed(Studio& studio, const StudioOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const int width = options.width != 1280 || options.height != 800 ? options.width : studio.settings.window_width;
+  const int height = options.width != 1280 || options.height != 800 ? options.height : studio.settings.window_height;
+  auto window = Window::create(width, height, "Pose2Motion Studio");
+  if (!window) return fail(window.message());
+  if (Status s = render::load_gl(Window::proc_loader()); !s) return fail(s.message());
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // fixed layout; sizes live in the studio's settings
+  window->init_imgui();
+  int code = 0;
+  {
+    auto frontend = Frontend::create();
+    if (!frontend) {
+      window->shutdown_imgui();
+      ImGui::DestroyContext();
+      return fail(frontend.message());
+    }
+    if (!open_startup_files(studio, options) && options.exit_after_s > 0) code = 1;  // scripted runs must see it
+    const auto start = Clock::now();
+    while (!window->should_close()) {
+      window->poll();
+      for (const DroppedFile& d : window->take_dropped()) studio.open_dropped(d.path, d.x_frac);
+      int fb_w = 0, fb_h = 0;
+      window->get_framebuffer_size(&fb_w, &fb_h);
+      if (fb_w > 0 && fb_h > 0) {
+        if (Status s = frontend->frame(studio, fb_w, fb_h); !s) {
+          code = fail(s.message());
+          break;
+        }
+        if (!studio.screenshot_request.empty()) {
+          const std::string path = studio.screenshot_request;
+          studio.screenshot_request.clear();
+          if (Status s = render::write_png(path, read_framebuffer(fb_w, fb_h)); !s) studio.log.error(s.message());
+          else studio.log.info("screenshot " + path);
+        }
+        window->swap();
+      }
+      if (frontend->quit_requested()) break;
+      if (options.exit_after_s > 0) {
+        const double t = std::chrono::duration<double>(Clock::now() - start).count();
+        const bool training_pending = options.train_steps > 0 && studio.training.busy();
+        if (t >= options.exit_after_s && (!training_pending || t >= options.exit_after_s + kTrainingGraceSeconds)) break;
+      }
+    }
+    window->get_window_size(&studio.settings.window_width, &studio.settings.window_height);
+    if (options.train_steps > 0) {
+      std::printf("training: %s at step %d/%d\n", session_state_name(studio.training.state()), studio.training.step(),
+                  studio.training.total_steps());
+      if (options.exit_after_s > 0 && studio.training.state() != SessionState::kFinished) code = 1;
+    }
+    studio.shutdown();  // the worker is stopped and joined before GL and ImGui go away
+  }
+  window->shutdown_imgui();
+  ImGui::DestroyContext();
+  return code;
+}
+
+}  // namespace p2m::studio
