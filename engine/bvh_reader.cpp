@@ -8,8 +8,8 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -268,7 +268,8 @@ bool BvhParser::read_channels(int joint, int line) {
       return fail(t.line, "bad channel name in " + joint_label(joint),
                   "Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation", quote(t.text));
     for (Channel seen : chans)
-      if (seen == c) return fail(t.line, "channel listed twice in " + joint_label(joint), "each channel once", quote(t.text));
+      if (seen == c)
+        return fail(t.line, "channel listed twice in " + joint_label(joint), "each channel once", quote(t.text));
     chans.push_back(c);
   }
   value_count_ += count;
@@ -343,8 +344,7 @@ bool BvhParser::parse_hierarchy() {
       if (!read_channels(j, t.line)) return false;
     } else if (iequals(t.text, "JOINT") || iequals(t.text, "End")) {
       const bool end_site = iequals(t.text, "End");
-      if (sk.end_site[j])
-        return fail(t.line, "End Site with a child", "only an OFFSET in an End Site", quote(t.text));
+      if (sk.end_site[j]) return fail(t.line, "End Site with a child", "only an OFFSET in an End Site", quote(t.text));
       if (end_site) {
         Token s;
         if (!next(&s)) return false;
@@ -413,7 +413,8 @@ bool BvhParser::read_header_line(std::string_view line, int line_no, long long* 
     if (*frame_time >= 0) return fail(line_no, "a second Frame Time line", "one Frame Time line", quote(line));
     std::string why;
     double t = 0;
-    if (!parse_double(value, &t, &why)) return fail(line_no, "bad Frame Time", "a finite number of seconds", quote(value));
+    if (!parse_double(value, &t, &why))
+      return fail(line_no, "bad Frame Time", "a finite number of seconds", quote(value));
     if (!(t > 0)) return fail(line_no, "Frame Time is not positive", "a time > 0 s", quote(value));
     *frame_time = t;
     return true;
@@ -427,9 +428,12 @@ inline Quat times_axis(Quat q, int axis, double angle_deg) {
   const double half = angle_deg * (kPi / 360.0);
   const double c = std::cos(half), s = std::sin(half);
   switch (axis) {
-    case 0: return {q.w * c - q.x * s, q.x * c + q.w * s, q.y * c + q.z * s, q.z * c - q.y * s};
-    case 1: return {q.w * c - q.y * s, q.x * c - q.z * s, q.y * c + q.w * s, q.z * c + q.x * s};
-    default: return {q.w * c - q.z * s, q.x * c + q.y * s, q.y * c - q.x * s, q.z * c + q.w * s};
+    case 0:
+      return {q.w * c - q.x * s, q.x * c + q.w * s, q.y * c + q.z * s, q.z * c - q.y * s};
+    case 1:
+      return {q.w * c - q.y * s, q.x * c - q.z * s, q.y * c + q.w * s, q.z * c + q.x * s};
+    default:
+      return {q.w * c - q.z * s, q.x * c + q.y * s, q.y * c - q.x * s, q.z * c + q.w * s};
   }
 }
 
@@ -467,7 +471,8 @@ inline bool parse_plain_decimal(const char*& p, const char* end, double* out) {
   if (s < end && (*s == '-' || *s == '+')) negative = *s++ == '-';
   std::uint64_t m = 0;
   int digits = 0, frac = 0;
-  while (s < end && static_cast<unsigned>(*s - '0') < 10 && digits < 19) m = m * 10 + static_cast<unsigned>(*s++ - '0'), ++digits;
+  while (s < end && static_cast<unsigned>(*s - '0') < 10 && digits < 19)
+    m = m * 10 + static_cast<unsigned>(*s++ - '0'), ++digits;
   if (s < end && *s == '.') {
     ++s;
     while (s < end && static_cast<unsigned>(*s - '0') < 10 && digits < 19)
@@ -546,7 +551,8 @@ bool BvhParser::parse_motion() {
         const std::string_view token(tok, static_cast<size_t>(p - tok));
         std::string why;
         if (!parse_double(token, &v, &why))
-          return fail(line, "bad value in frame " + std::to_string(f) + " (" + why + ")", "a finite number", quote(token));
+          return fail(line, "bad value in frame " + std::to_string(f) + " (" + why + ")", "a finite number",
+                      quote(token));
       }
       row[k++] = v;
     }
@@ -582,15 +588,14 @@ bool BvhParser::parse_motion() {
   return true;
 }
 
-std::string clip_name(const std::string& source) {
-  return std::filesystem::path(source).stem().string();
-}
+std::string clip_name(const std::string& source) { return std::filesystem::path(source).stem().string(); }
 
 }  // namespace
 
 Result<Clip> parse_bvh(std::string_view text, const std::string& source, const BvhReadOptions& options) {
   if (text.size() > options.max_file_bytes)
-    return Status::error(format_error(source, 0, "file too large", "at most " + std::to_string(options.max_file_bytes) + " bytes",
+    return Status::error(format_error(source, 0, "file too large",
+                                      "at most " + std::to_string(options.max_file_bytes) + " bytes",
                                       std::to_string(text.size()) + " bytes"));
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
   // Classic Mac line ends (CR only): read them as LF, on a copy, rather than as one long line.
@@ -620,7 +625,8 @@ Result<Clip> read_bvh_file(const std::string& path, const BvhReadOptions& option
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) return Status::error(format_error(path, 0, "cannot read file", "a readable BVH file", ec.message()));
   if (size > options.max_file_bytes)
-    return Status::error(format_error(path, 0, "file too large", "at most " + std::to_string(options.max_file_bytes) + " bytes",
+    return Status::error(format_error(path, 0, "file too large",
+                                      "at most " + std::to_string(options.max_file_bytes) + " bytes",
                                       std::to_string(size) + " bytes"));
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return Status::error(format_error(path, 0, "cannot open file", "a readable BVH file", std::strerror(errno)));
@@ -629,8 +635,8 @@ Result<Clip> read_bvh_file(const std::string& path, const BvhReadOptions& option
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed || got != text.size())
-    return Status::error(format_error(path, 0, "cannot read file", std::to_string(size) + " bytes",
-                                      std::to_string(got) + " bytes"));
+    return Status::error(
+        format_error(path, 0, "cannot read file", std::to_string(size) + " bytes", std::to_string(got) + " bytes"));
   return parse_bvh(text, path, options);
 }
 

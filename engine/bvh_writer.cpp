@@ -28,10 +28,10 @@ struct JointPlan {
 constexpr double kRotationTolerance = 1e-7;  // quaternion distance ~ half the angle in radians
 
 double quat_distance(Quat a, Quat b) {
-  const double d1 = std::sqrt(dot(Quat{a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z},
-                                  Quat{a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z}));
-  const double d2 = std::sqrt(dot(Quat{a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z},
-                                  Quat{a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z}));
+  const double d1 = std::sqrt(
+      dot(Quat{a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z}, Quat{a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z}));
+  const double d2 = std::sqrt(
+      dot(Quat{a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z}, Quat{a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z}));
   return std::min(d1, d2);
 }
 
@@ -145,8 +145,8 @@ void append_number(std::string* out, double v, int digits = 9) {
   out->append(buf, r.ptr);
 }
 
-void write_joint(const Skeleton& sk, const std::vector<JointPlan>& plans, const std::vector<std::string>& names,
-                 int j, int depth, std::string* out, std::vector<int>* order) {
+void write_joint(const Skeleton& sk, const std::vector<JointPlan>& plans, const std::vector<std::string>& names, int j,
+                 int depth, std::string* out, std::vector<int>* order) {
   const std::string ind(static_cast<size_t>(depth), '\t');
   const JointPlan& p = plans[j];
   if (p.end_site) {
@@ -206,7 +206,9 @@ Status write_bvh_file(const std::string& path, const Skeleton& sk, const Motion&
   const std::string text = write_bvh_string(sk, mo);
   std::string tmp = path + ".tmp-XXXXXX";
   const int fd = mkstemp(tmp.data());
-  if (fd < 0) return Status::error(format_error(path, 0, "cannot create a temporary file", "a writable folder", std::strerror(errno)));
+  if (fd < 0)
+    return Status::error(
+        format_error(path, 0, "cannot create a temporary file", "a writable folder", std::strerror(errno)));
   size_t done = 0;
   while (done < text.size()) {
     const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
@@ -215,7 +217,8 @@ Status write_bvh_file(const std::string& path, const Skeleton& sk, const Motion&
       const std::string why = std::strerror(errno);
       ::close(fd);
       std::remove(tmp.c_str());
-      return Status::error(format_error(path, 0, "cannot write file", std::to_string(text.size()) + " bytes written", why));
+      return Status::error(
+          format_error(path, 0, "cannot write file", std::to_string(text.size()) + " bytes written", why));
     }
     done += static_cast<size_t>(w);
   }

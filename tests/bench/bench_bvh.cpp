@@ -25,7 +25,8 @@ bool parse_args(const std::vector<std::string>& args, const char* name, int defa
     } else if (file->empty()) {
       *file = args[i];
     } else {
-      std::fprintf(stderr, "p2m-bench %s: unexpected argument '%s'; expected FILE [--iters N]\n", name, args[i].c_str());
+      std::fprintf(stderr, "p2m-bench %s: unexpected argument '%s'; expected FILE [--iters N]\n", name,
+                   args[i].c_str());
       return false;
     }
   }
@@ -96,9 +97,11 @@ int bench_fk(const std::vector<std::string>& args) {
   }
   const double dt = bench::now_s() - t0;
   const double joints = clip->skeleton.joint_count(), frames = clip->motion.frame_count();
-  std::printf("{\"bench\":\"fk\",\"file\":%s,\"joints_per_s\":%.0f,\"frames\":%d,\"joints\":%d,\"iters\":%d,\"checksum\":%.3f}\n",
-              json_string(file).c_str(), joints * frames * iters / dt, static_cast<int>(frames),
-              static_cast<int>(joints), iters, checksum);
+  std::printf(
+      "{\"bench\":\"fk\",\"file\":%s,\"joints_per_s\":%.0f,\"frames\":%d,\"joints\":%d,\"iters\":%d,\"checksum\":%.3f}"
+      "\n",
+      json_string(file).c_str(), joints * frames * iters / dt, static_cast<int>(frames), static_cast<int>(joints),
+      iters, checksum);
   return 0;
 }
 

@@ -31,10 +31,13 @@ const BadFixture kBad[] = {
     {"bad_duplicate_name.bvh", 6, "duplicate joint name 'Hips' (first at line 2); expected unique joint names"},
     {"bad_no_name.bvh", 6, "joint without a name; expected a name after ROOT/JOINT, found end of line"},
     {"bad_channels_count.bvh", 9, "bad CHANNELS count of joint 'Leg'; expected a count from 0 to 6, found '7'"},
-    {"bad_channels_fewer.bvh", 9, "CHANNELS of joint 'Leg' lists fewer names than its count; expected 4 channel names, found 3"},
-    {"bad_channels_more.bvh", 9, "CHANNELS of joint 'Leg' lists more names than its count; expected 2 channel names, found more"},
-    {"bad_channel_name.bvh", 9, "bad channel name in joint 'Leg'; expected Xposition, Yposition, Zposition, Xrotation, "
-                                "Yrotation or Zrotation, found 'Wrotation'"},
+    {"bad_channels_fewer.bvh", 9,
+     "CHANNELS of joint 'Leg' lists fewer names than its count; expected 4 channel names, found 3"},
+    {"bad_channels_more.bvh", 9,
+     "CHANNELS of joint 'Leg' lists more names than its count; expected 2 channel names, found more"},
+    {"bad_channel_name.bvh", 9,
+     "bad channel name in joint 'Leg'; expected Xposition, Yposition, Zposition, Xrotation, "
+     "Yrotation or Zrotation, found 'Wrotation'"},
     {"bad_channel_repeat.bvh", 9, "channel listed twice in joint 'Leg'; expected each channel once, found 'Zrotation'"},
     {"bad_missing_offset.bvh", 13, "joint 'Leg' has no OFFSET; expected OFFSET before '}'"},
     {"bad_second_offset.bvh", 9, "joint 'Leg' has a second OFFSET; expected one OFFSET"},
@@ -43,8 +46,9 @@ const BadFixture kBad[] = {
     {"bad_end_site_channels.bvh", 13, "End Site with CHANNELS; expected only an OFFSET in an End Site"},
     {"bad_end_not_site.bvh", 10, "'End' not followed by 'Site'; expected End Site, found 'Stie'"},
     {"bad_root_inside.bvh", 6, "ROOT inside joint 'Hips'; expected JOINT, found ROOT"},
-    {"bad_unexpected_token.bvh", 9, "unexpected token in joint 'Leg'; expected OFFSET, CHANNELS, JOINT, End Site or '}', "
-                                    "found 'ROTATION'"},
+    {"bad_unexpected_token.bvh", 9,
+     "unexpected token in joint 'Leg'; expected OFFSET, CHANNELS, JOINT, End Site or '}', "
+     "found 'ROTATION'"},
     {"bad_two_roots.bvh", 16, "a second ROOT; expected one skeleton per file, then MOTION, found ROOT"},
     {"bad_no_motion.bvh", 16, "file ends after the hierarchy; expected MOTION, found end of file"},
     {"bad_frames_missing.bvh", 18, "bad MOTION header; expected 'Frames: N', found '0 10 0 0 0 0 0 0 0'"},
@@ -56,7 +60,8 @@ const BadFixture kBad[] = {
     {"bad_no_channels.bvh", 17, "frames but no channels; expected CHANNELS in the hierarchy, found none"},
     {"bad_row_short.bvh", 20, "wrong number of values in frame 1; expected 9, found 8"},
     {"bad_row_long.bvh", 19, "wrong number of values in frame 0; expected 9, found 10"},
-    {"bad_truncated.bvh", 21, "truncated motion: the file ends after 2 frame rows; expected 3 rows (Frames header), found 2"},
+    {"bad_truncated.bvh", 21,
+     "truncated motion: the file ends after 2 frame rows; expected 3 rows (Frames header), found 2"},
     {"bad_truncated_mid_row.bvh", 20, "wrong number of values in frame 1; expected 9, found 4"},
     {"bad_extra_rows.bvh", 20, "more frame rows than the Frames header declares; expected Frames: 1, found more rows"},
     {"bad_value_nan.bvh", 20, "bad value in frame 1 (not finite); expected a finite number, found 'nan'"},
@@ -124,7 +129,8 @@ TEST_CASE("the file-size cap applies to text handed to parse_bvh too") {
   BvhReadOptions o;
   o.max_file_bytes = 100;
   const std::string text(101, ' ');
-  check_failure(parse_bvh(text, "mem.bvh", o), "mem.bvh", 0, "file too large; expected at most 100 bytes, found 101 bytes");
+  check_failure(parse_bvh(text, "mem.bvh", o), "mem.bvh", 0,
+                "file too large; expected at most 100 bytes, found 101 bytes");
 }
 
 TEST_CASE("the minimal fixture reads as its numbers say") {
@@ -139,7 +145,8 @@ TEST_CASE("the minimal fixture reads as its numbers say") {
   CHECK(angle_between_rad(r->motion.rotation(1, 1), axis_angle({0, 0, 1}, deg_to_rad(10))) < 1e-7);
 }
 
-TEST_CASE("the variants fixture (BOM, CRLF, lowercase, glued brace, spaced name, exponents) reads like the minimal one") {
+TEST_CASE(
+    "the variants fixture (BOM, CRLF, lowercase, glued brace, spaced name, exponents) reads like the minimal one") {
   auto a = read_bvh_file(fixture("good_minimal.bvh"));
   auto b = read_bvh_file(fixture("good_variants.bvh"));
   REQUIRE(a);

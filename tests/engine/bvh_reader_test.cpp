@@ -1,5 +1,7 @@
 // BVH reader: a hand-computed tiny file, every real file in shared/data checked against counts
 // taken from its text independently, and the tolerated variants of the format.
+#include "engine/bvh_reader.h"
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/bvh_reader.h"
 #include "engine/kinematics.h"
 #include "tests/test_paths.h"
 
@@ -293,7 +294,8 @@ TEST_CASE("the default joint cap rejects joint 1025 at its line") {
   auto r = parse_bvh(v, "big.bvh");
   REQUIRE_FALSE(r);
   // Joint j1024 is the 1025th joint; its JOINT line is 5 + 4 * 1023 + 1.
-  CHECK(r.message().find("big.bvh:" + std::to_string(5 + 4 * 1023 + 1) + ": too many joints; expected at most 1024") == 0);
+  CHECK(r.message().find("big.bvh:" + std::to_string(5 + 4 * 1023 + 1) + ": too many joints; expected at most 1024") ==
+        0);
 }
 
 TEST_CASE("CR-only line ends and a name after End Site are tolerated") {

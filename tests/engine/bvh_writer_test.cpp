@@ -1,5 +1,7 @@
 // BVH writer: BVH -> BVH -> BVH round trips of every real file, channel-less (glTF-like)
 // skeletons, partial channel layouts, gimbal lock, names, and the atomic file write.
+#include "engine/bvh_writer.h"
+
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -9,7 +11,6 @@
 #include <sstream>
 
 #include "engine/bvh_reader.h"
-#include "engine/bvh_writer.h"
 #include "engine/gltf_reader.h"
 #include "engine/kinematics.h"
 #include "tests/test_paths.h"

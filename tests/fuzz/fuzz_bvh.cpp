@@ -36,8 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto back = parse_bvh(written, "written.bvh");
   if (!back) die("the writer's output does not read back", back.message());
   if (back->skeleton.joint_count() != clip->skeleton.joint_count() ||
-      back->skeleton.parents() != clip->skeleton.parents() ||
-      back->motion.frame_count() != clip->motion.frame_count())
+      back->skeleton.parents() != clip->skeleton.parents() || back->motion.frame_count() != clip->motion.frame_count())
     die("the writer's output reads back differently", written.substr(0, 2000));
   return 0;
 }
