@@ -25,13 +25,17 @@ nn::AdamOptions adam_options(const TrainConfig& t) {
 
 Result<std::unique_ptr<Networks>> Networks::build(const std::vector<int>& source_parents,
                                                   const std::vector<int>& target_parents, const ModelConfig& model,
-                                                  const TrainConfig& train, nn::Rng& rng) {
+                                                  const TrainConfig& train, nn::Rng& rng,
+                                                  const std::vector<int>& source_chain_continues,
+                                                  const std::vector<int>& target_chain_continues) {
   TopologyOptions options;
   options.global = model.global_neighbourhood;
   options.layers = model.layers;
   options.max_distance = model.neighbour_distance;
+  options.chain_continues = source_chain_continues;
   auto sp = plan_topology(source_parents, options);
   if (!sp) return sp.status();
+  options.chain_continues = target_chain_continues;
   auto tp = plan_topology(target_parents, options);
   if (!tp) return tp.status();
   if (sp->final_slots != tp->final_slots)

@@ -29,10 +29,13 @@ struct Batch {
 // G = Enc_S + Dec_T, F = Enc_T + Dec_S, AE = Enc_S + Dec_S (shared with G and F), D_P, D_M, and Adam
 // for {G, F}, D_P and D_M. Parameters live in three ParamStores (enumerable for checkpoints).
 struct Networks {
-  // `*_parents` include the velocity node as the last joint (see topology.h).
+  // `*_parents` include the velocity node as the last joint (see topology.h); `*_chain_continues` are the
+  // pairing's TopologyOptions::chain_continues of each side.
   static Result<std::unique_ptr<Networks>> build(const std::vector<int>& source_parents,
                                                  const std::vector<int>& target_parents, const ModelConfig& model,
-                                                 const TrainConfig& train, nn::Rng& rng);
+                                                 const TrainConfig& train, nn::Rng& rng,
+                                                 const std::vector<int>& source_chain_continues = {},
+                                                 const std::vector<int>& target_chain_continues = {});
   Networks(const Networks&) = delete;
   Networks& operator=(const Networks&) = delete;
 

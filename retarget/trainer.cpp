@@ -130,7 +130,8 @@ struct Trainer::Impl {
   Status build_networks(const std::string& where) {
     nn::Rng rng = init_rng(m.train.seed);
     auto n = Networks::build(m.pairing.source.reduced.topology_parents(), m.pairing.target.reduced.topology_parents(),
-                             m.model, m.train, rng);
+                             m.model, m.train, rng, m.pairing.source.reduced.chain_continues,
+                             m.pairing.target.reduced.chain_continues);
     if (!n) return Status::error(format_error(where, 0, n.message()));
     net = std::move(*n);
     pool = std::make_unique<HistoryPool>(m.train.history_size, m.train.history_probability);
@@ -241,20 +242,28 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
   if (in.source_clips.empty()) return Status::error(format_error("train", 0, "no source clips", "at least one", "none"));
   if (in.target_poses.empty()) return Status::error(format_error("train", 0, "no target pose files", "at least one", "none"));
   if (auto s = check_config(in.train, "train"); !s) return s;
+  // The pairing reads ground contact and axes from a reference pose: the first clip (in order) whose
+  // first frame pairs, so a clip that starts lying down does not decide the run.
   const engine::Clip& s0 = in.source_clips.front();
-  const engine::Clip* t0 = &in.target_poses.front();
+  if (s0.motion.frame_count() == 0)
+    return Status::error(format_error(clip_label(s0), 0, "the source clip has no frames", "frames", "none"));
+  const engine::Clip* t0 = nullptr;
   for (const engine::Clip& c : in.target_poses)
     if (c.motion.frame_count() > 0) {
       t0 = &c;
       break;
     }
-  if (t0->motion.frame_count() == 0)
-    return Status::error(format_error(clip_label(*t0), 0, "the target files hold no usable poses",
+  if (!t0)
+    return Status::error(format_error(clip_label(in.target_poses.front()), 0, "the target files hold no usable poses",
                                       "at least one frame or keyframe", "none"));
-  if (s0.motion.frame_count() == 0)
-    return Status::error(format_error(clip_label(s0), 0, "the source clip has no frames", "frames", "none"));
-  auto pairing = pair_skeletons(s0.skeleton, s0.motion, t0->skeleton, t0->motion, in.pairing, clip_label(s0),
-                                clip_label(*t0));
+  Result<Pairing> pairing = Status::error("no pairing");
+  for (const engine::Clip& c : in.source_clips) {
+    if (c.motion.frame_count() == 0 || !check_same_skeleton(s0.skeleton, c, "")) continue;  // reported later
+    auto p = pair_skeletons(c.skeleton, c.motion, t0->skeleton, t0->motion, in.pairing, clip_label(c), clip_label(*t0));
+    const bool first = &c == &in.source_clips.front();
+    if (p || first) pairing = std::move(p);
+    if (pairing) break;
+  }
   if (!pairing) return pairing.status();
   auto impl = std::make_unique<Impl>();
   impl->m.model = in.model;
