@@ -52,11 +52,11 @@ int run_inspect(const Args& args) {
   if (auto s = parse_double_option(args, "--fps", 1, 1000, &lo.gltf_sample_fps); !s) return report_error(s.message());
   lo.gltf_animation = args.get("--animation");
 
-  std::vector<Clip> clips;  // all animations of a glTF (for the listing), or the one BVH clip
+  // One read: every clip of the file (all glTF animations plus the rest pose), then the chosen one.
   auto loaded = load_pose_sources(path, lo);
   if (!loaded) return report_error(loaded.message());
-  clips = std::move(*loaded);
-  auto chosen = load_clip(path, lo);
+  const std::vector<Clip> clips = std::move(*loaded);
+  auto chosen = select_clip(clips, path, lo.gltf_animation);
   if (!chosen) return report_error(chosen.message());
   const Clip& clip = *chosen;
   const Skeleton& sk = clip.skeleton;

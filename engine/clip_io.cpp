@@ -33,29 +33,20 @@ Clip rest_clip(const GltfAsset& asset, const std::string& path) {
 
 }  // namespace
 
+Result<Clip> select_clip(const std::vector<Clip>& clips, const std::string& path, const std::string& animation) {
+  if (clips.empty()) return Status::error(format_error(path, 0, "file holds no clip", "a skeleton with poses"));
+  if (animation.empty()) return clips.front();
+  for (const Clip& c : clips)
+    if (c.name == animation) return c;
+  std::string names;
+  for (const Clip& c : clips) names += (names.empty() ? "'" : ", '") + c.name + "'";
+  return Status::error(format_error(path, 0, "no animation named '" + animation + "'", "one of " + names));
+}
+
 Result<Clip> load_clip(const std::string& path, const LoadOptions& options) {
-  switch (format_of(path)) {
-    case Format::Bvh: {
-      auto r = read_bvh_file(path);
-      return r;
-    }
-    case Format::Gltf: {
-      GltfReadOptions go;
-      go.sample_fps = options.gltf_sample_fps;
-      auto asset = read_gltf_file(path, go);
-      if (!asset) return asset.status();
-      if (options.gltf_animation.empty())
-        return asset->animations.empty() ? rest_clip(*asset, path) : asset->animations.front();
-      for (const Clip& c : asset->animations)
-        if (c.name == options.gltf_animation) return c;
-      std::string names;
-      for (const Clip& c : asset->animations) names += (names.empty() ? "'" : ", '") + c.name + "'";
-      return Status::error(format_error(path, 0, "no animation named '" + options.gltf_animation + "'",
-                                        "one of " + (names.empty() ? std::string("(none)") : names)));
-    }
-    case Format::Unknown: break;
-  }
-  return unknown_format(path);
+  auto clips = load_pose_sources(path, options);
+  if (!clips) return clips.status();
+  return select_clip(*clips, path, options.gltf_animation);
 }
 
 Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadOptions& options) {
