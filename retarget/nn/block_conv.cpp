@@ -27,27 +27,32 @@ float* scratch(int slot, size_t n) {
 struct Phased {
   const float* data = nullptr;  // [rows][s][len]
   int len = 0;                  // positions per phase
-  std::vector<float> own;
 };
+
+// Zeroed per-call buffers of the calling thread, kept between calls: no page faults in steady state.
+// Slots: 0 phase-split input, 1 padded output gradient, 2 phase-split input gradient.
+float* workspace(int slot, size_t n) {
+  thread_local std::vector<float> buffers[3];
+  if (buffers[slot].size() < n) buffers[slot].resize(n);
+  std::fill_n(buffers[slot].data(), n, 0.0f);
+  return buffers[slot].data();
+}
 
 Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
   Phased ph;
   ph.len = (t_in + s - 1) / s;
   // Zero padding at the end: tile kernels read whole vectors past the last valid position.
-  ph.own.assign(size_t(rows) * s * ph.len + 8 * kernels::kVL, 0.0f);
-  float* dst = ph.own.data();
+  float* dst = workspace(0, size_t(rows) * s * ph.len + 8 * kernels::kVL);
   int len = ph.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
       const float* a = x + r * t_in;
       float* b = dst + r * s * len;
-      if (s == 1)
-        std::copy_n(a, t_in, b);
-      else
-        for (int t = 0; t < t_in; ++t) b[(t % s) * len + t / s] = a[t];
+      for (int p = 0; p < s; ++p)
+        for (int u = 0, t = p; t < t_in; ++u, t += s) b[p * len + u] = a[t];
     }
   }, 64);
-  ph.data = ph.own.data();
+  ph.data = dst;
   return ph;
 }
 
@@ -115,15 +120,15 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
 
 // d_y copied with rows padded to whole vectors (zeros past t_out): tile kernels read whole vectors.
 struct PaddedRows {
-  std::vector<float> data;
+  const float* data = nullptr;
   int len = 0;
 };
 
 PaddedRows pad_rows(const float* g, int64_t rows, int t_out) {
   PaddedRows p;
   p.len = (t_out + kernels::kVL - 1) / kernels::kVL * kernels::kVL;
-  p.data.assign(size_t(rows) * p.len + 8 * kernels::kVL, 0.0f);
-  float* dst = p.data.data();
+  float* dst = workspace(1, size_t(rows) * p.len + 8 * kernels::kVL);
+  p.data = dst;
   int len = p.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) std::copy_n(g + r * t_out, t_out, dst + r * len);
@@ -140,7 +145,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   float* pdx = dx.data();
   int s = sp.stride, len = (t_in + s - 1) / s;
   int64_t row_len = int64_t(s) * len;
-  std::vector<float> acc(size_t(batch) * plan.in_channels() * row_len, 0.0f);  // phase-split d_x
+  float* acc = workspace(2, size_t(batch) * plan.in_channels() * row_len);  // phase-split d_x
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
   int tvecs = g.len / kernels::kVL;
@@ -169,7 +174,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
         }
       }
       for (int b = 0; b < batch; ++b) {
-        const float* base = g.data.data() + b * g_batch;
+        const float* base = g.data + b * g_batch;
         for (int q0 = 0; q0 < rows; q0 += max_mr) {
           int mr = std::min(max_mr, rows - q0);
           auto fn = kernels::tile_gemm_for(mr, nv);
@@ -179,7 +184,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {
               int q = q0 + m, ci = q / sp.kernel, k = q % sp.kernel;
-              float* d = acc.data() + ((int64_t(b) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len + (k % s) * len + k / s + t0;
+              float* d = acc + ((int64_t(b) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len + (k % s) * len + k / s + t0;
               const float* src = tile + m * tile_t;
               for (int t = 0; t < valid; ++t) d[t] += src[t];
             }
@@ -191,7 +196,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   int64_t rows_all = int64_t(batch) * plan.in_channels();
   parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
-      const float* a = acc.data() + r * row_len;
+      const float* a = acc + r * row_len;
       float* b = pdx + r * t_in;
       for (int t = 0; t < t_in; ++t) b[t] = a[(t % s) * len + t / s];
     }
@@ -216,7 +221,7 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
       float* dwo = pdw + plan.weight_offset(o);
       for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kDotMR) {
         int mr = std::min(kernels::kDotMR, sp.c_out - co0);
-        const float* gb = g.data.data() + (int64_t(o) * sp.c_out + co0) * g.len;
+        const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
         for (int r0 = 0; r0 < n; r0 += kernels::kDotNR) {
           int nr = std::min(kernels::kDotNR, n - r0);
           kernels::tile_dot_for(mr, nr)(gb, g.len, g_batch, ph.data, off.data() + r0, x_batch, batch, tvecs,
