@@ -9,6 +9,7 @@ namespace p2m::studio {
 
 std::string studio_usage() {
   return "usage: p2m-studio [FILES...] [--config PATH] [--train-steps N] [--threads K] [--variant V] [--exit-after S]\n"
+         "                  [--batch N] [--window T]\n"
          "       p2m-studio --headless --screenshot PNG [--frames N] [--size WxH] [FILES...] [--train-steps N]\n\n"
          "FILES: the first is the source clip (.bvh, .gltf, .glb), the second the target pose set.\n"
          "--headless draws the whole UI into an offscreen (OSMesa) framebuffer and writes PNG; with\n"
@@ -28,6 +29,8 @@ Result<StudioOptions> parse_studio_options(const std::vector<std::string>& words
       {"--size", true, false, false, "WxH"},
       {"--threads", true, false, false, "compute threads"},
       {"--variant", true, false, false, "p2m | frame-level | no-gan"},
+      {"--batch", true, false, false, "training batch size"},
+      {"--window", true, false, false, "training window (frames)"},
       {"--help", false, false, false, "usage"},
   };
   auto a = app::parse_args(words, spec, "p2m-studio");
@@ -42,6 +45,8 @@ Result<StudioOptions> parse_studio_options(const std::vector<std::string>& words
   if (Status s = app::parse_int_option(*a, "--frames", 1, 100000, &o.frames); !s) return s;
   if (Status s = app::parse_int_option(*a, "--train-steps", 0, 10000000, &o.train_steps); !s) return s;
   if (Status s = app::parse_int_option(*a, "--threads", 0, 64, &o.threads); !s) return s;
+  if (Status s = app::parse_int_option(*a, "--batch", 0, 4096, &o.batch_size); !s) return s;
+  if (Status s = app::parse_int_option(*a, "--window", 0, 100000, &o.window); !s) return s;
   if (Status s = app::parse_double_option(*a, "--exit-after", 0, 1e6, &o.exit_after_s); !s) return s;
   if (a->has("--size")) {
     const std::string v = a->get("--size");

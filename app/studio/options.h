@@ -19,6 +19,7 @@ struct StudioOptions {
   int width = 1280, height = 800;  // --headless framebuffer; the window's first size
   int threads = 0;                 // compute threads for training (0: cores - 1)
   std::string variant;             // empty: the saved setting
+  int batch_size = 0, window = 0;  // > 0: override the trainer's batch size / window (quick scripted runs)
   bool help = false;
 };
 

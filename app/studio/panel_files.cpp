@@ -37,7 +37,9 @@ void draw_files_panel(Studio& studio, const Rect& r) {
   if (begin_panel("Files", r)) {
     open_row("Source", &source_field, studio.source.has_value(), studio.source ? studio.source->path : "", &Studio::open_source, studio);
     open_row("Target", &target_field, studio.target.has_value(), studio.target ? studio.target->path : "", &Studio::open_target, studio);
-    ImGui::TextDisabled("Drop files: left half = source, right half = target");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("Drop files on the window: left half = source, right half = target.");
+    ImGui::PopStyleColor();
     ImGui::Separator();
     ImGui::TextUnformatted("Recent");
     if (ImGui::BeginChild("recent", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 2.2f), true)) {

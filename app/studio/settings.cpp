@@ -100,6 +100,8 @@ Result<Settings> load_settings(const std::string& path) {
     }
     else if (key == "train_steps") ok = parse_int(value, 1, 10000000, &s.train_steps);
     else if (key == "compute_threads") ok = parse_int(value, 0, 64, &s.compute_threads);
+    else if (key == "batch_size") ok = parse_int(value, 0, 4096, &s.batch_size);
+    else if (key == "window") ok = parse_int(value, 0, 100000, &s.window);
     else if (key == "preview_every") ok = parse_int(value, 1, 100000, &s.preview_every);
     else if (key == "model") s.model_path = value;
     else if (key == "export") s.export_path = value;
@@ -125,7 +127,7 @@ Status save_settings(const std::string& path, const Settings& s) {
   o << "left_width = " << s.left_width << "\nright_width = " << s.right_width << "\nbottom_height = " << s.bottom_height << "\n";
   o << "loop = " << (s.loop ? 1 : 0) << "\nspeed = " << s.speed << "\n";
   o << "variant = " << s.variant << "\ntrain_steps = " << s.train_steps << "\ncompute_threads = " << s.compute_threads
-    << "\npreview_every = " << s.preview_every << "\n";
+    << "\npreview_every = " << s.preview_every << "\nbatch_size = " << s.batch_size << "\nwindow = " << s.window << "\n";
   o << "model = " << s.model_path << "\nexport = " << s.export_path << "\nscreenshot = " << s.screenshot_path << "\n";
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   {

@@ -24,6 +24,8 @@ struct Settings {
   int train_steps = 2000;
   int compute_threads = 0;               // 0: the studio's default (cores - 1, at least 1)
   int preview_every = 25;
+  int batch_size = 0;                    // 0: the trainer's default
+  int window = 0;                        // 0: the trainer's default
   std::string model_path = "model.p2m";
   std::string export_path = "retargeted.bvh";
   std::string screenshot_path = "studio.png";

@@ -109,6 +109,8 @@ bool Studio::start_training() {
   r.steps = settings.train_steps;
   r.threads = threads_for_training();
   r.preview_every = settings.preview_every;
+  r.batch_size = settings.batch_size;
+  r.window = settings.window;
   r.preview_input = source->view.clip;
   if (Status s = training.start(std::move(r)); !s) {
     log.error(s.message());

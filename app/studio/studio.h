@@ -54,6 +54,7 @@ class Studio {
   // Viewport cameras; a flag asks the viewport to frame its content (after a load).
   render::Camera camera[2];
   bool frame_camera[2] = {true, true};
+  bool follow_camera = true;  // keep each skeleton centred as it travels
   // The inspector's selection.
   Side inspect_side = Side::kSource;
   int selected_joint = 0;

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   if (!settings) studio.log.error(settings.message() + " (using defaults)");
   if (options->threads > 0) studio.settings.compute_threads = options->threads;
   if (!options->variant.empty()) studio.settings.variant = options->variant;
+  if (options->batch_size > 0) studio.settings.batch_size = options->batch_size;
+  if (options->window > 0) studio.settings.window = options->window;
 
   const int code = options->headless ? run_headless(studio, *options) : run_windowed(studio, *options);
   // A headless run leaves the user's settings alone unless they named a file for it.

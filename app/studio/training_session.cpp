@@ -93,6 +93,8 @@ Status TrainingSession::start(TrainingRequest request) {
     return Status::error(format_error("training", 0, "unknown variant", "p2m, frame-level or no-gan", "'" + request.variant + "'"));
   inputs.model = retarget::ModelConfig::for_variant(inputs.model.variant);
   inputs.train.threads = std::max(1, request.threads);
+  if (request.batch_size > 0) inputs.train.batch_size = request.batch_size;
+  if (request.window > 0) inputs.train.window = request.window;
   inputs.source_clips = std::move(request.source_clips);
   inputs.target_poses = std::move(request.target_poses);
   inputs.pairing.source = side_options(request.pairing.source_drop);

@@ -26,6 +26,8 @@ struct TrainingRequest {
   int steps = 1000;
   int threads = 1;              // compute threads of the worker (the GUI thread is extra)
   int preview_every = 25;
+  int batch_size = 0;           // 0: the trainer's default
+  int window = 0;               // frames per training window; 0: the trainer's default
   std::shared_ptr<const engine::Clip> preview_input;  // the source clip to retarget for the preview
 };
 

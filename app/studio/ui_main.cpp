@@ -40,6 +40,7 @@ void draw_menu(Studio& studio, UiFrame& frame) {
     ImGui::SliderInt("left column", &studio.settings.left_width, 160, 600);
     ImGui::SliderInt("right column", &studio.settings.right_width, 160, 600);
     ImGui::SliderInt("bottom row", &studio.settings.bottom_height, 120, 600);
+    ImGui::MenuItem("Follow skeletons", nullptr, &studio.follow_camera);
     if (ImGui::MenuItem("Frame both viewports")) studio.frame_camera[0] = studio.frame_camera[1] = true;
     ImGui::EndMenu();
   }

@@ -1,0 +1,96 @@
+// The whole UI drawn headless in this process through the same Frontend as the window: the
+// picture must show both viewports (blue source, orange target) and every panel's title bar
+// where the fixed layout put it.
+#include <doctest/doctest.h>
+
+#include <imgui.h>
+
+#include "app/studio/frontend.h"
+#include "engine/offscreen/offscreen_context.h"
+#include "engine/render/gl_loader.h"
+#include "tests/render/render_check.h"
+#include "tests/test_paths.h"
+
+using namespace p2m;
+using namespace p2m::studio;
+
+namespace {
+
+struct Shot {
+  render::Image image;
+  Layout layout;
+};
+
+// Draws `frames` UI frames of a studio holding `files` into a w x h OSMesa framebuffer.
+Shot draw_studio(const std::vector<std::string>& files, int w, int h, int frames) {
+  auto context = offscreen::OffscreenContext::create(w, h);
+  REQUIRE(context);
+  REQUIRE(render::load_gl(offscreen::OffscreenContext::proc_loader()));
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::GetIO().DisplaySize = ImVec2(static_cast<float>(w), static_cast<float>(h));
+  Shot shot;
+  {
+    Studio studio{Settings{}};
+    if (!files.empty()) REQUIRE(studio.open_source(files[0]));
+    if (files.size() > 1) REQUIRE(studio.open_target(files[1]));
+    auto frontend = Frontend::create();
+    REQUIRE(frontend);
+    for (int i = 0; i < frames; ++i) {
+      ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
+      REQUIRE(frontend->frame(studio, w, h));
+    }
+    shot.image = {w, h, context->read_rgba()};
+    shot.layout = frontend->layout();
+  }
+  ImGui::DestroyContext();
+  return shot;
+}
+
+int count_in(const render::Image& im, const Rect& r, glm::vec4 colour) {
+  int n = 0;
+  for (int y = static_cast<int>(r.y); y < static_cast<int>(r.y + r.h); ++y)
+    for (int x = static_cast<int>(r.x); x < static_cast<int>(r.x + r.w); ++x) n += test::is_shade_of(im.pixel(x, y), colour);
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("headless UI: the source viewport shows the blue skeleton, the target viewport the orange one") {
+  const Shot s = draw_studio({test::shared_data("dog/D1_010_KAN01_002.bvh"), test::source_path("samples/trex_poses.bvh")}, 1280, 800, 3);
+  const Rect& v = s.layout.viewports;
+  // The images sit below a line of text; split the panel in halves.
+  const Rect left{v.x + 4, v.y + 40, v.w / 2 - 8, v.h - 48}, right{v.x + v.w / 2 + 4, v.y + 40, v.w / 2 - 8, v.h - 48};
+  const glm::vec4 blue = render::track_colour(0), orange = render::track_colour(1);
+  const int left_blue = count_in(s.image, left, blue), right_orange = count_in(s.image, right, orange);
+  if (left_blue < 200 || right_orange < 200) MESSAGE("kept: " << test::keep_artifact(s.image, "studio_headless_viewports"));
+  CHECK(left_blue >= 200);
+  CHECK(right_orange >= 200);
+  CHECK(count_in(s.image, right, blue) < left_blue / 10);  // each skeleton in its own viewport
+  CHECK(count_in(s.image, left, orange) < right_orange / 10);
+}
+
+TEST_CASE("headless UI: every panel has its title bar at its layout position") {
+  const Shot s = draw_studio({test::shared_data("dog/D1_010_KAN01_002.bvh")}, 1280, 800, 2);
+  const ImVec4 title = ImVec4(0.09f, 0.095f, 0.105f, 1);  // theme.cpp's TitleBg
+  const Rect panels[] = {s.layout.files, s.layout.pairing, s.layout.log, s.layout.viewports, s.layout.inspector,
+                         s.layout.timeline, s.layout.training};
+  for (const Rect& r : panels) {
+    // The bar's right end is plain title colour; its left end carries the title's bright text.
+    const std::uint8_t* bar = s.image.pixel(static_cast<int>(r.x + r.w - 8), static_cast<int>(r.y + 6));
+    CHECK(test::near_colour(bar, glm::vec4(title.x, title.y, title.z, 1), 3));
+    int bright = 0;
+    for (int x = static_cast<int>(r.x + 4); x < static_cast<int>(r.x + 60); ++x)
+      for (int y = static_cast<int>(r.y + 2); y < static_cast<int>(r.y + 16); ++y) bright += s.image.pixel(x, y)[0] > 150;
+    CHECK(bright > 10);
+  }
+}
+
+TEST_CASE("headless UI: with no files every panel still draws and the viewports are empty") {
+  const Shot s = draw_studio({}, 1024, 700, 2);
+  CHECK(s.layout.viewports.w > 100);
+  const Rect& v = s.layout.viewports;
+  const Rect images{v.x + 4, v.y + 40, v.w - 8, v.h - 48};  // below the SOURCE / TARGET labels
+  CHECK(count_in(s.image, images, render::track_colour(0)) == 0);
+  CHECK(count_in(s.image, images, render::track_colour(1)) == 0);
+}

@@ -1,0 +1,210 @@
+// The studio's pure logic: settings file, playback clock, frame statistics, layout, options.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <algorithm>
+#include <unistd.h>
+
+#include "app/studio/frame_stats.h"
+#include "app/studio/layout.h"
+#include "app/studio/options.h"
+#include "app/studio/playback.h"
+#include "app/studio/settings.h"
+
+using namespace p2m::studio;
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("p2m_studio_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+}  // namespace
+
+TEST_CASE("settings round trip through the file keeps every field") {
+  Settings s;
+  s.source_path = "/data/dog.bvh";
+  s.target_path = "/data/fox.glb";
+  s.add_recent("/a.bvh");
+  s.add_recent("/b.glb");
+  s.left_width = 333;
+  s.bottom_height = 222;
+  s.loop = false;
+  s.speed = 0.5;
+  s.variant = "no-gan";
+  s.train_steps = 77;
+  s.compute_threads = 3;
+  s.batch_size = 4;
+  const std::string path = temp_path("sub/dir/studio.ini");  // the directory is created
+  REQUIRE(save_settings(path, s));
+  auto r = load_settings(path);
+  REQUIRE(r);
+  CHECK(r->source_path == "/data/dog.bvh");
+  CHECK(r->target_path == "/data/fox.glb");
+  CHECK(r->recent == std::vector<std::string>{"/b.glb", "/a.bvh"});
+  CHECK(r->left_width == 333);
+  CHECK(r->bottom_height == 222);
+  CHECK(r->loop == false);
+  CHECK(r->speed == doctest::Approx(0.5));
+  CHECK(r->variant == "no-gan");
+  CHECK(r->train_steps == 77);
+  CHECK(r->compute_threads == 3);
+  CHECK(r->batch_size == 4);
+  CHECK(r.warnings.empty());
+}
+
+TEST_CASE("a missing settings file gives the defaults") {
+  auto r = load_settings(temp_path("never_written.ini"));
+  REQUIRE(r);
+  CHECK(r->source_path.empty());
+  CHECK(r->window_width == Settings{}.window_width);
+}
+
+TEST_CASE("a bad settings value fails with its line") {
+  const std::string path = temp_path("bad.ini");
+  write_text(path, "# comment\nspeed = 1\nleft_width = wide\n");
+  auto r = load_settings(path);
+  REQUIRE_FALSE(r);
+  CHECK(r.message().find("bad.ini:3:") != std::string::npos);
+  CHECK(r.message().find("left_width") != std::string::npos);
+}
+
+TEST_CASE("an unknown settings key is a warning, not a failure") {
+  const std::string path = temp_path("newer.ini");
+  write_text(path, "future_thing = 4\r\nspeed = 2\r\n");  // CRLF too
+  auto r = load_settings(path);
+  REQUIRE(r);
+  CHECK(r->speed == doctest::Approx(2.0));
+  REQUIRE(r.warnings.size() == 1);
+  CHECK(r.warnings[0].find("future_thing") != std::string::npos);
+}
+
+TEST_CASE("recent files: most recent first, no duplicates, capped") {
+  Settings s;
+  for (int i = 0; i < 15; ++i) s.add_recent("/f" + std::to_string(i));
+  s.add_recent("/f10");
+  REQUIRE(s.recent.size() == Settings::kMaxRecent);
+  CHECK(s.recent[0] == "/f10");
+  CHECK(s.recent[1] == "/f14");
+  CHECK(std::count(s.recent.begin(), s.recent.end(), "/f10") == 1);
+}
+
+TEST_CASE("the default settings path follows XDG_CONFIG_HOME") {
+  const char* old = std::getenv("XDG_CONFIG_HOME");
+  const std::string saved = old ? old : "";
+  ::setenv("XDG_CONFIG_HOME", "/tmp/xdg_here", 1);
+  CHECK(default_settings_path() == "/tmp/xdg_here/p2m-studio/studio.ini");
+  if (old) ::setenv("XDG_CONFIG_HOME", saved.c_str(), 1);
+  else ::unsetenv("XDG_CONFIG_HOME");
+}
+
+TEST_CASE("playback advances by speed and wraps when looping") {
+  Playback p;
+  p.set_clip(10, 10.0);  // 1 s
+  p.play();
+  p.speed = 2.0;
+  p.advance(0.26);  // 0.52 s -> frame 5
+  CHECK(p.frame() == 5);
+  p.advance(0.3);   // 1.12 s -> wraps to 0.12 s -> frame 1
+  CHECK(p.frame() == 1);
+  CHECK(p.playing());
+}
+
+TEST_CASE("playback without loop stops on the last frame") {
+  Playback p;
+  p.set_clip(10, 10.0);
+  p.loop = false;
+  p.play();
+  p.advance(5.0);
+  CHECK(p.frame() == 9);
+  CHECK_FALSE(p.playing());
+}
+
+TEST_CASE("frame steps pause and wrap; seeking clamps") {
+  Playback p;
+  p.set_clip(4, 30.0);
+  p.play();
+  p.step(-1);
+  CHECK_FALSE(p.playing());
+  CHECK(p.frame() == 3);
+  p.step(2);
+  CHECK(p.frame() == 1);
+  p.seek_frame(99);
+  CHECK(p.frame() == 3);
+  p.seek_frame(-5);
+  CHECK(p.frame() == 0);
+}
+
+TEST_CASE("a one-frame clip never plays") {
+  Playback p;
+  p.set_clip(1, 30.0);
+  p.play();
+  CHECK_FALSE(p.playing());
+  p.advance(1.0);
+  CHECK(p.frame() == 0);
+}
+
+TEST_CASE("frame statistics: mean and nearest-rank p95") {
+  FrameStats s;
+  for (int i = 1; i <= 20; ++i) s.add(i);  // 1..20 ms
+  CHECK(s.mean_ms() == doctest::Approx(10.5));
+  CHECK(s.percentile_ms(0.95) == doctest::Approx(19.0));  // rank ceil(0.95 * 20) = 19
+  CHECK(s.percentile_ms(1.0) == doctest::Approx(20.0));
+  FrameStats empty;
+  CHECK(empty.percentile_ms(0.95) == 0);
+}
+
+TEST_CASE("the layout tiles the window below the menu without overlaps") {
+  const float W = 1280, H = 800, menu = 19;
+  const Layout l = compute_layout(W, H, menu, 300, 290, 270);
+  const Rect all[] = {l.files, l.pairing, l.log, l.viewports, l.inspector, l.timeline, l.training};
+  float area = 0;
+  for (const Rect& r : all) {
+    CHECK(r.x >= 0);
+    CHECK(r.y >= menu);
+    CHECK(r.x + r.w <= W + 0.01f);
+    CHECK(r.y + r.h <= H + 0.01f);
+    area += r.w * r.h;
+  }
+  CHECK(area == doctest::Approx(W * (H - menu)).epsilon(1e-4));  // no gaps, and with the bounds no overlaps
+  CHECK(l.viewports.x == doctest::Approx(300));
+  CHECK(l.inspector.x + l.inspector.w == doctest::Approx(W));
+  CHECK(l.timeline.y == doctest::Approx(H - 270));
+}
+
+TEST_CASE("the layout clamps panel sizes to the window") {
+  const Layout l = compute_layout(800, 600, 19, 5000, 5000, 5000);
+  CHECK(l.files.w == doctest::Approx(800 * 0.35f));
+  CHECK(l.viewports.w > 100);
+  CHECK(l.timeline.h == doctest::Approx((600 - 19) * 0.5f));
+}
+
+TEST_CASE("studio options: files, headless screenshot, training") {
+  auto o = parse_studio_options({"a.bvh", "--headless", "--screenshot", "x.png", "b.glb", "--train-steps", "3", "--size", "640x480"});
+  REQUIRE(o);
+  CHECK(o->files == std::vector<std::string>{"a.bvh", "b.glb"});
+  CHECK(o->headless);
+  CHECK(o->screenshot == "x.png");
+  CHECK(o->train_steps == 3);
+  CHECK(o->width == 640);
+  CHECK(o->height == 480);
+}
+
+TEST_CASE("studio options: each misuse is an error naming the problem") {
+  CHECK(parse_studio_options({"--headless"}).message().find("--screenshot") != std::string::npos);
+  CHECK(parse_studio_options({"--screenshot", "x.png"}).message().find("--headless") != std::string::npos);
+  CHECK(parse_studio_options({"a", "b", "c"}).message().find("too many files") != std::string::npos);
+  CHECK(parse_studio_options({"--frames", "zero"}).message().find("--frames") != std::string::npos);
+  CHECK(parse_studio_options({"--variant", "best"}).message().find("unknown variant") != std::string::npos);
+  CHECK(parse_studio_options({"--size", "10x10"}).message().find("--size") != std::string::npos);
+  CHECK(parse_studio_options({"--bogus"}).message().find("--bogus") != std::string::npos);
+}
