@@ -11,5 +11,11 @@ if(P2M_NN_NATIVE)
   # GCC 12 (bug 105593) reports false "uninitialized" inside its own AVX-512 intrinsics headers when Eigen inlines them.
   target_compile_options(p2m_nn PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
+# -O3 lets GCC vectorise the elementwise loops; no -ffast-math: results stay IEEE and reproducible.
+# -fno-math-errno: sqrt/exp need not set errno, so they vectorise too (nothing here reads errno).
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(p2m_nn PRIVATE -O3)
+endif()
+target_compile_options(p2m_nn PRIVATE -fno-math-errno)
 # Eigen stays single-threaded: p2m_nn partitions work itself, deterministically.
 target_compile_definitions(p2m_nn PRIVATE EIGEN_DONT_PARALLELIZE)

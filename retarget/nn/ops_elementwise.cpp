@@ -1,4 +1,5 @@
 // Elementwise ops with broadcasting; backward of a broadcast input sums the stretched dimensions away.
+#include <algorithm>
 #include <cmath>
 
 #include "retarget/nn/autograd.h"
@@ -150,7 +151,7 @@ Tensor abs(const Tensor& x) {
   Tensor out = unary_values(x, [](float v) { return std::fabs(v); });
   return record(out, "abs", {x}, [x](const Tensor& g, const std::vector<bool>&) {
     // The sign is piecewise constant: no gradient flows through it (0 at the kink, like PyTorch).
-    Tensor sign = unary_values(x, [](float v) { return v > 0 ? 1.0f : (v < 0 ? -1.0f : 0.0f); });
+    Tensor sign = unary_values(x, [](float v) { return static_cast<float>(v > 0.0f) - static_cast<float>(v < 0.0f); });
     return std::vector<Tensor>{mul(g, sign)};
   });
 }
@@ -182,9 +183,10 @@ Tensor log(const Tensor& x) {
 
 Tensor leaky_relu(const Tensor& x, float negative_slope) {
   float k = negative_slope;
-  Tensor out = unary_values(x, [k](float v) { return v > 0 ? v : k * v; });
+  // Branch-free, so it vectorises (a data-dependent branch mispredicts half the time).
+  Tensor out = unary_values(x, [k](float v) { return std::max(v, 0.0f) + k * std::min(v, 0.0f); });
   return record(out, "leaky_relu", {x}, [x, k](const Tensor& g, const std::vector<bool>&) {
-    Tensor slope = unary_values(x, [k](float v) { return v > 0 ? 1.0f : k; });  // constant: a.e. zero 2nd derivative
+    Tensor slope = unary_values(x, [k](float v) { return k + (1.0f - k) * static_cast<float>(v > 0.0f); });  // constant: a.e. zero 2nd derivative
     return std::vector<Tensor>{mul(g, slope)};
   });
 }

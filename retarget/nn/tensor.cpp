@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <unordered_map>
 
 #include "retarget/nn/autograd.h"
 
@@ -46,9 +48,66 @@ void fail(const char* op, const std::string& what) {
   std::abort();
 }
 
+namespace {
+
+// Large blocks are recycled instead of going back to the OS: a training step allocates the same
+// shapes every iteration, and fresh pages cost a fault and a clear each (measured ~5% of a step).
+// Purely an allocation cache: it never changes what a tensor holds.
+class BlockCache {
+ public:
+  static constexpr size_t kMinFloats = size_t(1) << 15;    // 128 KiB: smaller blocks use the heap
+  static constexpr size_t kGranule = size_t(1) << 14;      // sizes rounded up to 64 KiB
+  static constexpr size_t kMaxCachedFloats = size_t(1) << 28;  // keep at most 1 GiB idle
+
+  float* take(size_t n) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      auto it = free_.find(n);
+      if (it != free_.end() && !it->second.empty()) {
+        float* p = it->second.back();
+        it->second.pop_back();
+        cached_ -= n;
+        return p;
+      }
+    }
+    void* p = std::aligned_alloc(64, n * sizeof(float));
+    P2M_NN_CHECK(p != nullptr, "alloc_floats", "out of memory allocating " + std::to_string(n) + " floats");
+    return static_cast<float*>(p);
+  }
+  void give(float* p, size_t n) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (cached_ + n <= kMaxCachedFloats) {
+        free_[n].push_back(p);
+        cached_ += n;
+        return;
+      }
+    }
+    std::free(p);
+  }
+
+ private:
+  std::mutex mu_;
+  std::unordered_map<size_t, std::vector<float*>> free_;
+  size_t cached_ = 0;
+};
+
+BlockCache& block_cache() {
+  static BlockCache* cache = new BlockCache();  // never destroyed: tensors may outlive static destructors
+  return *cache;
+}
+
+}  // namespace
+
 std::shared_ptr<float> alloc_floats(int64_t n) {
-  std::shared_ptr<float[]> block = std::make_shared_for_overwrite<float[]>(static_cast<size_t>(std::max<int64_t>(n, 1)));
-  return std::shared_ptr<float>(block, block.get());
+  size_t want = static_cast<size_t>(std::max<int64_t>(n, 1));
+  if (want < BlockCache::kMinFloats) {
+    std::shared_ptr<float[]> block = std::make_shared_for_overwrite<float[]>(want);
+    return std::shared_ptr<float>(block, block.get());
+  }
+  size_t rounded = (want + BlockCache::kGranule - 1) / BlockCache::kGranule * BlockCache::kGranule;
+  float* p = block_cache().take(rounded);
+  return std::shared_ptr<float>(p, [rounded](float* q) { block_cache().give(q, rounded); });
 }
 
 Tensor Tensor::empty(const Shape& shape) {
