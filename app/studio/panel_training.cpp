@@ -24,7 +24,7 @@ void loss_plot(const LossHistory& h, std::vector<bool>& shown) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float legend_w = 128;
+  const float legend_w = 158;
   const float w = std::max(40.0f, avail.x - legend_w), hgt = std::max(30.0f, avail.y);
   const ImVec2 p1(p0.x + w, p0.y + hgt);
   dl->AddRectFilled(p0, p1, IM_COL32(22, 23, 27, 255), 2);

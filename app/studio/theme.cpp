@@ -48,6 +48,8 @@ void apply_theme() {
   c[ImGuiCol_Separator] = ImVec4(0.24f, 0.25f, 0.28f, 1);
   c[ImGuiCol_Text] = ImVec4(0.86f, 0.87f, 0.89f, 1);
   c[ImGuiCol_TextDisabled] = ImVec4(0.5f, 0.52f, 0.56f, 1);
+  c[ImGuiCol_PlotHistogram] = accent_dim;  // progress bars
+  c[ImGuiCol_PlotLines] = accent;
   c[ImGuiCol_TableHeaderBg] = ImVec4(0.18f, 0.19f, 0.215f, 1);
   c[ImGuiCol_TableRowBgAlt] = ImVec4(1, 1, 1, 0.03f);
 }
