@@ -64,6 +64,8 @@ Tensor upsample2_linear(const Tensor& x);      // last axis x2, linear, align_co
 // ---- products ----
 // a [..., n, k] x b [..., k, m]; batch dimensions equal, or b is 2-D and shared by every batch.
 Tensor matmul(const Tensor& a, const Tensor& b);
+// op(a) x op(b) for 2-D operands, op = transpose where asked; transposes are read in place.
+Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b);
 // x [N, in] W [out, in] + bias [out] (bias may be undefined): PyTorch's Linear.
 Tensor linear(const Tensor& x, const Tensor& weight, const Tensor& bias);
 Tensor cross(const Tensor& a, const Tensor& b);  // along the last axis (size 3), same shapes

@@ -31,6 +31,42 @@ void gemm(const float* a, const float* b, float* c, int64_t n, int64_t k, int64_
 
 }  // namespace
 
+Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
+  auto mismatch = [&](const char* why) {
+    return std::string(why) + ": " + a.shape().str() + (trans_a ? "^T" : "") + " x " + b.shape().str() + (trans_b ? "^T" : "");
+  };
+  P2M_NN_CHECK(a.rank() == 2 && b.rank() == 2, "matmul_2d", mismatch("both operands must be 2-D"));
+  int64_t n = trans_a ? a.dim(1) : a.dim(0), k = trans_a ? a.dim(0) : a.dim(1);
+  int64_t kb = trans_b ? b.dim(1) : b.dim(0), m = trans_b ? b.dim(0) : b.dim(1);
+  P2M_NN_CHECK(k == kb, "matmul_2d", mismatch("inner dimensions differ"));
+  Tensor y = Tensor::empty(Shape{static_cast<int>(n), static_cast<int>(m)});
+  MapC ma(a.data(), a.dim(0), a.dim(1)), mb(b.data(), b.dim(0), b.dim(1));
+  float* py = y.data();
+  // Rows of the result are split across threads; Eigen reads the transposes in place (no copies).
+  auto rows = [&](int64_t s, int64_t e) {
+    MapM out(py + s * m, e - s, m);
+    if (!trans_a && !trans_b)
+      out.noalias() = ma.middleRows(s, e - s) * mb;
+    else if (!trans_a)
+      out.noalias() = ma.middleRows(s, e - s) * mb.transpose();
+    else if (!trans_b)
+      out.noalias() = ma.transpose().middleRows(s, e - s) * mb;
+    else
+      out.noalias() = ma.transpose().middleRows(s, e - s) * mb.transpose();
+  };
+  if (n * k * m >= (1 << 18))
+    parallel_for(n, rows, 16);
+  else
+    rows(0, n);
+  // C = op(A) op(B): dA = dC op(B)^T (or its transpose), dB = op(A)^T dC (or its transpose).
+  return record(y, "matmul_2d", {a, b}, [a, b, trans_a, trans_b](const Tensor& g, const std::vector<bool>& needs) {
+    Tensor da, db;
+    if (needs[0]) da = trans_a ? matmul_2d(b, g, trans_b, true) : matmul_2d(g, b, false, !trans_b);
+    if (needs[1]) db = trans_b ? matmul_2d(g, a, true, trans_a) : matmul_2d(a, g, !trans_a, false);
+    return std::vector<Tensor>{da, db};
+  });
+}
+
 Tensor matmul(const Tensor& a, const Tensor& b) {
   const Shape& sa = a.shape();
   const Shape& sb = b.shape();
@@ -44,6 +80,12 @@ Tensor matmul(const Tensor& a, const Tensor& b) {
     for (int i = 0; same && i < sa.rank - 2; ++i) same = sa[i] == sb[i];
     P2M_NN_CHECK(same, "matmul", mismatch("batch dimensions must be equal, or b 2-D"));
   }
+  if (sa.rank == 2 && sb.rank == 2) return matmul_2d(a, b, false, false);
+  if (shared_b) {  // one tall product: [batch * n, k] x [k, m]
+    Shape out = sa;
+    out[out.rank - 1] = static_cast<int>(m);
+    return reshape(matmul_2d(reshape(a, Shape{-1, static_cast<int>(k)}), b, false, false), out);
+  }
   int64_t batch = a.numel() / (n * k);
   Shape out = sa;
   out[out.rank - 1] = static_cast<int>(m);
@@ -51,31 +93,15 @@ Tensor matmul(const Tensor& a, const Tensor& b) {
   const float* pa = a.data();
   const float* pb = b.data();
   float* py = y.data();
-  if (shared_b && batch > 1) {
-    // One tall GEMM, cut into row blocks per thread: [batch*n, k] x [k, m].
-    int64_t rows = batch * n;
-    parallel_for(rows, [&](int64_t s, int64_t e) { gemm(pa + s * k, pb, py + s * m, e - s, k, m); },
-                 std::max<int64_t>(1, 32768 / std::max<int64_t>(1, k * m)));
-  } else if (batch == 1) {
-    if (n >= 64 && n * k * m >= (1 << 18))
-      parallel_for(n, [&](int64_t s, int64_t e) { gemm(pa + s * k, pb, py + s * m, e - s, k, m); }, 16);
-    else
-      gemm(pa, pb, py, n, k, m);
-  } else {
+  {
     parallel_for(batch, [&](int64_t s, int64_t e) {
       for (int64_t i = s; i < e; ++i) gemm(pa + i * n * k, pb + i * k * m, py + i * n * m, n, k, m);
     }, std::max<int64_t>(1, 32768 / std::max<int64_t>(1, n * k * m)));
   }
-  bool broadcast_b = shared_b && sa.rank > 2;  // b's gradient sums over a's batch dimensions
-  return record(y, "matmul", {a, b}, [a, b, broadcast_b, k, m](const Tensor& g, const std::vector<bool>& needs) {
+  return record(y, "matmul", {a, b}, [a, b](const Tensor& g, const std::vector<bool>& needs) {
     Tensor da, db;
     if (needs[0]) da = matmul(g, transpose(b, -1, -2));
-    if (needs[1]) {
-      if (broadcast_b)
-        db = matmul(transpose(reshape(a, Shape{-1, static_cast<int>(k)}), 0, 1), reshape(g, Shape{-1, static_cast<int>(m)}));
-      else
-        db = matmul(transpose(a, -1, -2), g);
-    }
+    if (needs[1]) db = matmul(transpose(a, -1, -2), g);
     return std::vector<Tensor>{da, db};
   });
 }
@@ -83,7 +109,9 @@ Tensor matmul(const Tensor& a, const Tensor& b) {
 Tensor linear(const Tensor& x, const Tensor& weight, const Tensor& bias) {
   P2M_NN_CHECK(weight.rank() == 2 && x.rank() >= 2 && x.dim(-1) == weight.dim(1), "linear",
                "input " + x.shape().str() + " does not fit weight " + weight.shape().str() + " [out, in]");
-  Tensor y = matmul(x, transpose(weight, 0, 1));
+  Shape out = x.shape();
+  out[out.rank - 1] = weight.dim(0);
+  Tensor y = reshape(matmul_2d(reshape(x, Shape{-1, weight.dim(1)}), weight, false, true), out);
   if (!bias.defined()) return y;
   P2M_NN_CHECK(bias.rank() == 1 && bias.dim(0) == weight.dim(0), "linear",
                "bias " + bias.shape().str() + " for weight " + weight.shape().str());

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include "retarget/nn/ops.h"
+#include "retarget/nn/parallel.h"
 #include "tests/nn/gradcheck.h"
 
 namespace p2m::nn {
@@ -144,6 +145,29 @@ TEST_CASE("grad: linear x2 upsampling") {
 TEST_CASE("grad: matmul 2-D") {
   Rng r(25);
   check_gradients("matmul", [](const V& x) { return matmul(x[0], x[1]); }, {random_tensor({3, 4}, r), random_tensor({4, 5}, r)});
+}
+
+TEST_CASE("grad: matmul_2d with every transpose combination") {
+  Rng r(30);
+  for (int ta = 0; ta < 2; ++ta)
+    for (int tb = 0; tb < 2; ++tb) {
+      Shape sa = ta ? Shape{4, 3} : Shape{3, 4}, sb = tb ? Shape{5, 4} : Shape{4, 5};
+      check_gradients("matmul_2d", [ta, tb](const V& x) { return matmul_2d(x[0], x[1], ta, tb); },
+                      {random_tensor(sa, r), random_tensor(sb, r)});
+    }
+}
+
+TEST_CASE("matmul_2d transposes agree with explicit transposes") {
+  Rng r(31);
+  Tensor a = random_tensor({70, 48}, r), b = random_tensor({90, 48}, r);  // large enough for the threaded path
+  Tensor want = matmul(a, transpose(b, 0, 1));
+  set_num_threads(2);
+  Tensor got = matmul_2d(a, b, false, true);
+  set_num_threads(1);
+  for (int64_t i = 0; i < want.numel(); ++i) REQUIRE(got.data()[i] == doctest::Approx(want.data()[i]).epsilon(1e-5));
+  Tensor got_t = matmul_2d(b, a, false, true);  // (a b^T)^T = b a^T
+  for (int i = 0; i < 70; ++i)
+    for (int j = 0; j < 90; ++j) REQUIRE(got_t.data()[j * 70 + i] == doctest::Approx(want.data()[i * 90 + j]).epsilon(1e-5));
 }
 
 TEST_CASE("grad: batched 3x3 matmul (forward kinematics)") {
