@@ -71,9 +71,11 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   // ---- G step ----
   set_trainable(net.pose_params, false);
   set_trainable(net.motion_params, false);
-  nn::Tensor y = net.g->forward(x);
+  // G and AE share Enc_S: one encoding of x serves both (same values, half the encoder work).
+  nn::Tensor z = net.g->encoder().forward(x);
+  nn::Tensor y = net.g->decode(z, x);
   nn::Tensor x_cycle = net.f->forward(y);
-  nn::Tensor x_auto = net.ae->forward(x);
+  nn::Tensor x_auto = &net.ae->encoder() == &net.g->encoder() ? net.ae->decode(z, x) : net.ae->forward(x);
   EndEffectorPositions ee_s;
   {
     nn::NoGradGuard constant;  // the source side is data

@@ -50,6 +50,9 @@ class Generator {
   Generator(std::shared_ptr<const Encoder> encoder, std::shared_ptr<const Decoder> decoder, float residual_scale)
       : encoder_(std::move(encoder)), decoder_(std::move(decoder)), scale_(residual_scale) {}
   nn::Tensor forward(const nn::Tensor& x) const;
+  // The decoder half on a latent z = encoder().forward(x): generators sharing an encoder (G and AE both
+  // start with Enc_S) encode x once, and its weight gradients are taken once for both.
+  nn::Tensor decode(const nn::Tensor& z, const nn::Tensor& x) const { return apply_residual(decoder_->forward(z), x); }
   // The residual step alone, on a decoder output `net` (exposed so it can be checked in isolation).
   nn::Tensor apply_residual(const nn::Tensor& net, const nn::Tensor& x) const;
   const Encoder& encoder() const { return *encoder_; }

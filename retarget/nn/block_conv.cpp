@@ -219,11 +219,14 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
       int n = plan.fan_in(o);
       std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
       float* dwo = pdw + plan.weight_offset(o);
-      for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kDotMR) {
-        int mr = std::min(kernels::kDotMR, sp.c_out - co0);
-        const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
-        for (int r0 = 0; r0 < n; r0 += kernels::kDotNR) {
-          int nr = std::min(kernels::kDotNR, n - r0);
+      // Input rows outside, output channels inside: one tile's input rows (NR x batch x len) stay in L1
+      // while every output channel of the block reads them, instead of streaming the block's whole input
+      // once per channel tile. Each element still sums over (b, t) in the same order.
+      for (int r0 = 0; r0 < n; r0 += kernels::kDotNR) {
+        int nr = std::min(kernels::kDotNR, n - r0);
+        for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kDotMR) {
+          int mr = std::min(kernels::kDotMR, sp.c_out - co0);
+          const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
           kernels::tile_dot_for(mr, nr)(gb, g.len, g_batch, ph.data, off.data() + r0, x_batch, batch, tvecs,
                                         dwo + int64_t(co0) * n + r0, n);
         }
