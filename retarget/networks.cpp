@@ -101,12 +101,13 @@ nn::Tensor PoseDiscriminator::forward(const nn::Tensor& x) const {
   // Frames become rows: [B, J_d, c, T] -> [B, T, J_d, c] -> [B T J_d, c].
   nn::Tensor p = nn::reshape(nn::slice(x, 1, c, (slots_ - 1) * c), nn::Shape{b, j, c, t});
   p = nn::reshape(nn::permute(p, {0, 3, 1, 2}), nn::Shape{b * t * j, c});
-  nn::Tensor feat = nn::leaky_relu(nn::linear(p, f1_w_, f1_b_), slope_);
-  feat = nn::leaky_relu(nn::linear(feat, f2_w_, f2_b_), slope_);
-  nn::Tensor per_joint = nn::reshape(feat, nn::Shape{b * t, j, f});
-  nn::Tensor each = nn::add(nn::sum(nn::mul(per_joint, heads_), 2), head_bias_);  // [B T, J_d]
-  nn::Tensor whole = nn::leaky_relu(nn::linear(nn::reshape(feat, nn::Shape{b * t, j * f}), w1_w_, w1_b_), slope_);
-  whole = nn::leaky_relu(nn::linear(whole, w2_w_, w2_b_), slope_);
+  // Fused Linear + bias + LeakyReLU (one pass, one tape node) and the per-joint heads as one dot per
+  // (frame, joint) instead of a broadcast multiply and a sum.
+  nn::Tensor feat = nn::linear_leaky_relu(p, f1_w_, f1_b_, slope_);
+  feat = nn::linear_leaky_relu(feat, f2_w_, f2_b_, slope_);
+  nn::Tensor each = nn::add(nn::group_dot(nn::reshape(feat, nn::Shape{b * t, j, f}), heads_), head_bias_);  // [B T, J_d]
+  nn::Tensor whole = nn::linear_leaky_relu(nn::reshape(feat, nn::Shape{b * t, j * f}), w1_w_, w1_b_, slope_);
+  whole = nn::linear_leaky_relu(whole, w2_w_, w2_b_, slope_);
   whole = nn::linear(whole, w3_w_, w3_b_);  // [B T, 1]
   return nn::reshape(nn::add(nn::mul_scalar(each, head_scale_), whole), nn::Shape{b, t, j});
 }

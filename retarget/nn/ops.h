@@ -70,4 +70,16 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b);
 Tensor linear(const Tensor& x, const Tensor& weight, const Tensor& bias);
 Tensor cross(const Tensor& a, const Tensor& b);  // along the last axis (size 3), same shapes
 
+// ---- fused (ops_fused.cpp): fewer passes and tape nodes for per-row networks ----
+// leaky_relu(linear(x, weight, bias)) for x [N, in], one pass over the product; slope >= 0.
+Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bias, float negative_slope);
+// g * leaky_relu'(y) with the mask read from the activation's output y (slope >= 0 keeps signs).
+Tensor leaky_relu_grad(const Tensor& g, const Tensor& y, float negative_slope);
+// rows [N, G, F], weight [G, F] -> [N, G]: one dot product per group (a Linear(F -> 1) head per group).
+Tensor group_dot(const Tensor& rows, const Tensor& weight);
+// per_group [N, G], weight [G, F] -> [N, G, F] = per_group[n, g] weight[g, f] (group_dot's row gradient).
+Tensor group_scale(const Tensor& per_group, const Tensor& weight);
+// per_group [N, G], rows [N, G, F] -> [G, F] = sum_n per_group[n, g] rows[n, g, f] (group_dot's weight gradient).
+Tensor group_dot_weight_grad(const Tensor& per_group, const Tensor& rows);
+
 }  // namespace p2m::nn

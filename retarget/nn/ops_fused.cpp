@@ -1,0 +1,170 @@
+// Fused ops for per-row networks: Linear + bias + LeakyReLU in one pass over the product, the
+// LeakyReLU mask applied to a gradient, and per-group dot products (one weight row per group).
+// Each backward is written with ops (these and matmul_2d / sum_to), so all are twice differentiable.
+#include <Eigen/Core>
+
+#include <algorithm>
+
+#include "retarget/nn/autograd.h"
+#include "retarget/nn/ops.h"
+#include "retarget/nn/parallel.h"
+
+namespace p2m::nn {
+namespace {
+
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using MapC = Eigen::Map<const RowMat>;
+using MapM = Eigen::Map<RowMat>;
+
+constexpr int64_t kGrain = 1 << 15;
+
+// The LeakyReLU slope of an element from its output: the activation keeps signs (slope >= 0), so
+// y > 0 exactly where the input was.
+inline float slope_of(float y, float k) { return k + (1.0f - k) * static_cast<float>(y > 0.0f); }
+
+void check_rows(const char* op, const Tensor& x, const Tensor& w, const Tensor& b) {
+  P2M_NN_CHECK(x.rank() == 2 && w.rank() == 2 && x.dim(1) == w.dim(1), op,
+               "input " + x.shape().str() + " does not fit weight " + w.shape().str() + " [out, in]");
+  P2M_NN_CHECK(b.rank() == 1 && b.dim(0) == w.dim(0), op, "bias " + b.shape().str() + " for weight " + w.shape().str());
+}
+
+// Raw kernels: out [N, G] = sum_f x[n, g, f] w[g, f]; out [N, G, F] = s[n, g] w[g, f];
+// out [G, F] = sum_n s[n, g] x[n, g, f] (n ascending).
+void group_dot_values(const float* x, const float* w, float* out, int64_t n, int groups, int f) {
+  parallel_for(n, [&](int64_t s, int64_t e) {
+    for (int64_t r = s; r < e; ++r)
+      for (int g = 0; g < groups; ++g) {
+        const float* xr = x + (r * groups + g) * f;
+        const float* wr = w + int64_t(g) * f;
+        float acc = 0.0f;
+        for (int k = 0; k < f; ++k) acc += xr[k] * wr[k];
+        out[r * groups + g] = acc;
+      }
+  }, std::max<int64_t>(1, kGrain / (int64_t(groups) * f)));
+}
+
+void group_scale_values(const float* s, const float* w, float* out, int64_t n, int groups, int f) {
+  parallel_for(n, [&](int64_t b, int64_t e) {
+    for (int64_t r = b; r < e; ++r)
+      for (int g = 0; g < groups; ++g) {
+        const float v = s[r * groups + g];
+        const float* wr = w + int64_t(g) * f;
+        float* o = out + (r * groups + g) * f;
+        for (int k = 0; k < f; ++k) o[k] = v * wr[k];
+      }
+  }, std::max<int64_t>(1, kGrain / (int64_t(groups) * f)));
+}
+
+void group_weight_grad_values(const float* s, const float* x, float* out, int64_t n, int groups, int f) {
+  parallel_for(groups, [&](int64_t g0, int64_t g1) {
+    for (int64_t g = g0; g < g1; ++g) {
+      float* o = out + g * f;
+      std::fill_n(o, f, 0.0f);
+      for (int64_t r = 0; r < n; ++r) {
+        const float v = s[r * groups + g];
+        const float* xr = x + (r * groups + g) * f;
+        for (int k = 0; k < f; ++k) o[k] += v * xr[k];
+      }
+    }
+  });
+}
+
+}  // namespace
+
+Tensor leaky_relu_grad(const Tensor& g, const Tensor& y, float negative_slope) {
+  P2M_NN_CHECK(g.shape() == y.shape(), "leaky_relu_grad", "gradient " + g.shape().str() + " for output " + y.shape().str());
+  P2M_NN_CHECK(negative_slope >= 0.0f, "leaky_relu_grad", "needs a slope >= 0 (the mask is read from the output's sign)");
+  const float k = negative_slope;
+  Tensor out = Tensor::empty(g.shape());
+  const float* pg = g.data();
+  const float* py = y.data();
+  float* po = out.data();
+  parallel_for(g.numel(), [&](int64_t s, int64_t e) {
+    for (int64_t i = s; i < e; ++i) po[i] = pg[i] * slope_of(py[i], k);
+  }, kGrain);
+  // Linear in g with a piecewise-constant coefficient: its backward is itself; y only selects the mask.
+  Tensor mask = y.detach();
+  return record(out, "leaky_relu_grad", {g}, [mask, k](const Tensor& gg, const std::vector<bool>&) {
+    return std::vector<Tensor>{leaky_relu_grad(gg, mask, k)};
+  });
+}
+
+Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bias, float negative_slope) {
+  check_rows("linear_leaky_relu", x, weight, bias);
+  P2M_NN_CHECK(negative_slope >= 0.0f, "linear_leaky_relu", "needs a slope >= 0");
+  const int64_t n = x.dim(0), k = x.dim(1), m = weight.dim(0);
+  const float slope = negative_slope;
+  Tensor y = Tensor::empty(Shape{static_cast<int>(n), static_cast<int>(m)});
+  MapC mx(x.data(), n, k), mw(weight.data(), m, k);
+  const float* pb = bias.data();
+  float* py = y.data();
+  // Per block of rows: the product, then bias and activation while the block is still in cache.
+  auto rows = [&](int64_t s, int64_t e) {
+    MapM out(py + s * m, e - s, m);
+    out.noalias() = mx.middleRows(s, e - s) * mw.transpose();
+    for (int64_t r = s; r < e; ++r) {
+      float* yr = py + r * m;
+      for (int64_t j = 0; j < m; ++j) {
+        const float v = yr[j] + pb[j];
+        yr[j] = std::max(v, 0.0f) + slope * std::min(v, 0.0f);
+      }
+    }
+  };
+  if (n * k * m >= (1 << 18))
+    parallel_for(n, rows, 16);
+  else
+    rows(0, n);
+  Tensor y_values = y.detach();  // the mask source; a detached view, so the node does not own itself
+  const int out_features = static_cast<int>(m);
+  return record(y, "linear_leaky_relu", {x, weight, bias},
+                [x, weight, y_values, slope, out_features](const Tensor& g, const std::vector<bool>& needs) {
+                  Tensor d_pre = leaky_relu_grad(g, y_values, slope);
+                  return std::vector<Tensor>{needs[0] ? matmul_2d(d_pre, weight, false, false) : Tensor(),
+                                             needs[1] ? matmul_2d(d_pre, x, true, false) : Tensor(),
+                                             needs[2] ? sum_to(d_pre, Shape{out_features}) : Tensor()};
+                });
+}
+
+Tensor group_dot(const Tensor& rows, const Tensor& weight) {
+  P2M_NN_CHECK(rows.rank() == 3 && weight.rank() == 2 && rows.dim(1) == weight.dim(0) && rows.dim(2) == weight.dim(1),
+               "group_dot", "rows " + rows.shape().str() + " do not fit weights " + weight.shape().str() + " [groups, features]");
+  const int64_t n = rows.dim(0);
+  const int groups = rows.dim(1), f = rows.dim(2);
+  Tensor out = Tensor::empty(Shape{static_cast<int>(n), groups});
+  group_dot_values(rows.data(), weight.data(), out.data(), n, groups, f);
+  return record(out, "group_dot", {rows, weight}, [rows, weight](const Tensor& g, const std::vector<bool>& needs) {
+    return std::vector<Tensor>{needs[0] ? group_scale(g, weight) : Tensor(),
+                               needs[1] ? group_dot_weight_grad(g, rows) : Tensor()};
+  });
+}
+
+Tensor group_scale(const Tensor& per_group, const Tensor& weight) {
+  P2M_NN_CHECK(per_group.rank() == 2 && weight.rank() == 2 && per_group.dim(1) == weight.dim(0), "group_scale",
+               "per-group values " + per_group.shape().str() + " do not fit weights " + weight.shape().str());
+  const int64_t n = per_group.dim(0);
+  const int groups = weight.dim(0), f = weight.dim(1);
+  Tensor out = Tensor::empty(Shape{static_cast<int>(n), groups, f});
+  group_scale_values(per_group.data(), weight.data(), out.data(), n, groups, f);
+  return record(out, "group_scale", {per_group, weight},
+                [per_group, weight](const Tensor& g, const std::vector<bool>& needs) {
+                  return std::vector<Tensor>{needs[0] ? group_dot(g, weight) : Tensor(),
+                                             needs[1] ? group_dot_weight_grad(per_group, g) : Tensor()};
+                });
+}
+
+Tensor group_dot_weight_grad(const Tensor& per_group, const Tensor& rows) {
+  P2M_NN_CHECK(rows.rank() == 3, "group_dot_weight_grad", "rows must be [N, groups, features]; found " + rows.shape().str());
+  const int64_t n = rows.dim(0);
+  const int groups = rows.dim(1), f = rows.dim(2);
+  P2M_NN_CHECK(per_group.rank() == 2 && per_group.dim(0) == n && per_group.dim(1) == groups, "group_dot_weight_grad",
+               "per-group values " + per_group.shape().str() + " for rows " + rows.shape().str());
+  Tensor out = Tensor::empty(Shape{groups, f});
+  group_weight_grad_values(per_group.data(), rows.data(), out.data(), n, groups, f);
+  return record(out, "group_dot_weight_grad", {per_group, rows},
+                [per_group, rows](const Tensor& g, const std::vector<bool>& needs) {
+                  return std::vector<Tensor>{needs[0] ? group_dot(rows, g) : Tensor(),
+                                             needs[1] ? group_scale(per_group, g) : Tensor()};
+                });
+}
+
+}  // namespace p2m::nn

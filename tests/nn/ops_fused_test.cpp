@@ -1,0 +1,112 @@
+// The fused ops against their unfused compositions, and finite-difference gradient checks (first and
+// second order: the pose discriminator runs them under the gradient penalty's double backward).
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "retarget/nn/ops.h"
+#include "retarget/nn/parallel.h"
+#include "tests/nn/gradcheck.h"
+
+namespace p2m::nn {
+namespace {
+
+using test::away_from_zero;
+using test::check_gradients;
+using test::leaves;
+using test::random_tensor;
+using V = std::vector<Tensor>;
+
+double max_abs_diff(const Tensor& a, const Tensor& b) {
+  REQUIRE(a.shape() == b.shape());
+  double m = 0;
+  for (int64_t i = 0; i < a.numel(); ++i) m = std::max(m, std::fabs(double(a.data()[i]) - b.data()[i]));
+  return m;
+}
+
+TEST_CASE("linear_leaky_relu equals leaky_relu of linear, values and gradients") {
+  Rng r(31);
+  Tensor x = random_tensor({37, 9}, r), w = random_tensor({5, 9}, r), b = random_tensor({5}, r);
+  Tensor g = random_tensor({37, 5}, r);
+  V fused = leaves({x, w, b}), plain = leaves({x, w, b});
+  Tensor yf = linear_leaky_relu(fused[0], fused[1], fused[2], 0.2f);
+  Tensor yp = leaky_relu(linear(plain[0], plain[1], plain[2]), 0.2f);
+  CHECK(max_abs_diff(yf, yp) < 1e-6);
+  V gf = grad({yf}, fused, false, {g}), gp = grad({yp}, plain, false, {g});
+  for (int i = 0; i < 3; ++i) CHECK(max_abs_diff(gf[i], gp[i]) < 1e-5);
+}
+
+TEST_CASE("linear_leaky_relu on a product large enough to split across threads matches one thread") {
+  Rng r(32);
+  Tensor x = random_tensor({300, 64}, r), w = random_tensor({64, 64}, r), b = random_tensor({64}, r);
+  set_num_threads(1);
+  Tensor one = linear_leaky_relu(x, w, b, 0.2f);
+  set_num_threads(2);
+  Tensor two = linear_leaky_relu(x, w, b, 0.2f);
+  set_num_threads(1);
+  CHECK(max_abs_diff(one, two) < 1e-5);
+  CHECK(max_abs_diff(one, leaky_relu(linear(x, w, b), 0.2f)) < 1e-5);
+}
+
+TEST_CASE("grad: linear_leaky_relu with pre-activations away from the kink") {
+  Rng r(33);
+  // Small weights and biases of magnitude >= 0.5 keep |x W^T + b| >= 0.25: no finite difference crosses 0.
+  check_gradients("linear_leaky_relu", [](const V& v) { return linear_leaky_relu(v[0], v[1], v[2], 0.2f); },
+                  {random_tensor({6, 5}, r), random_tensor({4, 5}, r, -0.05f, 0.05f), away_from_zero({4}, r, 0.5f, 1.0f)});
+}
+
+TEST_CASE("grad: two stacked linear_leaky_relu layers (mixed second derivatives across layers)") {
+  Rng r(34);
+  check_gradients("linear_leaky_relu x2",
+                  [](const V& v) { return linear_leaky_relu(linear_leaky_relu(v[0], v[1], v[2], 0.2f), v[3], v[4], 0.2f); },
+                  {random_tensor({5, 4}, r), random_tensor({3, 4}, r, -0.05f, 0.05f), away_from_zero({3}, r, 0.5f, 1.0f),
+                   random_tensor({2, 3}, r, -0.05f, 0.05f), away_from_zero({2}, r, 0.5f, 1.0f)});
+}
+
+TEST_CASE("leaky_relu_grad scales by 1 where the output is positive and by the slope elsewhere") {
+  Tensor g = Tensor::from({4}, {1.0f, 2.0f, -3.0f, 4.0f});
+  Tensor y = Tensor::from({4}, {0.5f, -0.1f, 2.0f, 0.0f});
+  CHECK(leaky_relu_grad(g, y, 0.2f).to_vector() == std::vector<float>{1.0f, 0.4f, -3.0f, 0.8f});
+}
+
+TEST_CASE("grad: leaky_relu_grad is linear in the gradient") {
+  Rng r(35);
+  Tensor y = away_from_zero({3, 6}, r);
+  check_gradients("leaky_relu_grad", [y](const V& v) { return leaky_relu_grad(v[0], y, 0.2f); }, {random_tensor({3, 6}, r)});
+}
+
+TEST_CASE("group_dot equals the broadcast multiply and sum it replaces") {
+  Rng r(36);
+  Tensor rows = random_tensor({7, 3, 5}, r), w = random_tensor({3, 5}, r);
+  CHECK(max_abs_diff(group_dot(rows, w), sum(mul(rows, w), 2)) < 1e-6);
+  Tensor s = random_tensor({7, 3}, r);
+  CHECK(max_abs_diff(group_scale(s, w), mul(reshape(s, {7, 3, 1}), w)) < 1e-6);
+  CHECK(max_abs_diff(group_dot_weight_grad(s, rows), sum(mul(reshape(s, {7, 3, 1}), rows), 0)) < 1e-5);
+}
+
+TEST_CASE("grad: group_dot") {
+  Rng r(37);
+  check_gradients("group_dot", [](const V& v) { return group_dot(v[0], v[1]); }, {random_tensor({4, 3, 5}, r), random_tensor({3, 5}, r)});
+}
+
+TEST_CASE("grad: group_scale") {
+  Rng r(38);
+  check_gradients("group_scale", [](const V& v) { return group_scale(v[0], v[1]); }, {random_tensor({4, 3}, r), random_tensor({3, 5}, r)});
+}
+
+TEST_CASE("grad: group_dot_weight_grad") {
+  Rng r(39);
+  check_gradients("group_dot_weight_grad", [](const V& v) { return group_dot_weight_grad(v[0], v[1]); },
+                  {random_tensor({4, 3}, r), random_tensor({4, 3, 5}, r)});
+}
+
+TEST_CASE("grad: group_dot heads on leaky features (the pose discriminator's per-joint score)") {
+  Rng r(40);
+  check_gradients("group_dot(linear_leaky_relu)",
+                  [](const V& v) { return group_dot(reshape(linear_leaky_relu(v[0], v[1], v[2], 0.2f), {3, 2, 4}), v[3]); },
+                  {random_tensor({6, 3}, r), random_tensor({4, 3}, r, -0.05f, 0.05f), away_from_zero({4}, r, 0.5f, 1.0f),
+                   random_tensor({2, 4}, r)});
+}
+
+}  // namespace
+}  // namespace p2m::nn
