@@ -56,9 +56,9 @@ int run_inspect(const Args& args) {
   auto loaded = load_pose_sources(path, lo);
   if (!loaded) return report_error(loaded.message());
   const std::vector<Clip> clips = std::move(*loaded);
-  auto chosen = select_clip(clips, path, lo.gltf_animation);
+  auto chosen = find_clip(clips, path, lo.gltf_animation);
   if (!chosen) return report_error(chosen.message());
-  const Clip& clip = *chosen;
+  const Clip& clip = clips[*chosen];
   const Skeleton& sk = clip.skeleton;
   const Motion& m = clip.motion;
 

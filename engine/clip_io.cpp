@@ -33,11 +33,11 @@ Clip rest_clip(const GltfAsset& asset, const std::string& path) {
 
 }  // namespace
 
-Result<Clip> select_clip(const std::vector<Clip>& clips, const std::string& path, const std::string& animation) {
+Result<size_t> find_clip(const std::vector<Clip>& clips, const std::string& path, const std::string& animation) {
   if (clips.empty()) return Status::error(format_error(path, 0, "file holds no clip", "a skeleton with poses"));
-  if (animation.empty()) return clips.front();
-  for (const Clip& c : clips)
-    if (c.name == animation) return c;
+  if (animation.empty()) return size_t{0};
+  for (size_t i = 0; i < clips.size(); ++i)
+    if (clips[i].name == animation) return i;
   std::string names;
   for (const Clip& c : clips) names += (names.empty() ? "'" : ", '") + c.name + "'";
   return Status::error(format_error(path, 0, "no animation named '" + animation + "'", "one of " + names));
@@ -46,7 +46,9 @@ Result<Clip> select_clip(const std::vector<Clip>& clips, const std::string& path
 Result<Clip> load_clip(const std::string& path, const LoadOptions& options) {
   auto clips = load_pose_sources(path, options);
   if (!clips) return clips.status();
-  return select_clip(*clips, path, options.gltf_animation);
+  auto index = find_clip(*clips, path, options.gltf_animation);
+  if (!index) return index.status();
+  return std::move((*clips)[*index]);
 }
 
 Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadOptions& options) {
@@ -54,7 +56,9 @@ Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadO
     case Format::Bvh: {
       auto r = read_bvh_file(path);
       if (!r) return r.status();
-      return std::vector<Clip>{std::move(*r)};
+      std::vector<Clip> one;  // not an initializer list: that would copy the whole motion
+      one.push_back(std::move(*r));
+      return one;
     }
     case Format::Gltf: {
       GltfReadOptions go;

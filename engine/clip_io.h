@@ -19,8 +19,8 @@ Result<Clip> load_clip(const std::string& path, const LoadOptions& options = {})
 // Every pose a file offers as unordered poses: all BVH frames, or every glTF animation plus
 // the rest pose, each as a separate clip on the same skeleton.
 Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadOptions& options = {});
-// The clip named `animation` (empty: the first) of what load_pose_sources returned.
-Result<Clip> select_clip(const std::vector<Clip>& clips, const std::string& path, const std::string& animation);
+// The index of the clip named `animation` (empty: the first) in what load_pose_sources returned.
+Result<size_t> find_clip(const std::vector<Clip>& clips, const std::string& path, const std::string& animation);
 // Writes a clip as BVH through a temporary file renamed into place.
 Status save_clip(const std::string& path, const Clip& clip);
 
