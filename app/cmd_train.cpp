@@ -17,7 +17,7 @@ using namespace p2m::retarget;
 
 // The default budget: measured so that the MANN dog -> Fox / elephant runs finish within 15 minutes on
 // 2 cores (see the README's training section for the numbers).
-constexpr int kDefaultSteps = 1500;
+constexpr int kDefaultSteps = 1200;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""End-to-end checks of p2m train / retarget / eval on the project's samples: plain progress lines when
+piped, --resume byte-identical to an uninterrupted run, a retargeted BVH on the target's skeleton, eval
+JSON keys, and for every bad input one stderr line, a non-zero exit and no output file."""
+import json, pathlib, re, subprocess, sys, tempfile
+
+p2m, samples = sys.argv[1], pathlib.Path(sys.argv[2])
+failures, passed = [], 0
+tmp = pathlib.Path(tempfile.mkdtemp(prefix='p2m_train_'))
+source, target = samples / 'dog_walk_short.bvh', samples / 'trex_poses.bvh'
+TINY = ['--batch', '2', '--window', '16', '--threads', '1', '--seed', '3']
+
+
+def run(*args):
+    return subprocess.run([p2m, *map(str, args)], capture_output=True, text=True, timeout=300)
+
+
+def check(name, cond, detail=''):
+    global passed
+    if cond:
+        passed += 1
+    else:
+        failures.append(name)
+        print(f'FAIL {name}: {detail}')
+
+
+def expect_error(name, args, substring, out):
+    r = run(*args)
+    lines = r.stderr.strip().splitlines()
+    check(name + ' exits non-zero', r.returncode != 0, f'exit {r.returncode}')
+    check(name + ' prints one stderr line', len(lines) == 1 and lines[0].startswith('p2m: '), repr(r.stderr))
+    check(name + ' names the problem', substring in r.stderr, f'{substring!r} not in {r.stderr!r}')
+    check(name + ' leaves no output', not pathlib.Path(out).exists() and not pathlib.Path(str(out) + '.tmp').exists(),
+          f'{out} exists')
+
+
+def bvh_joints(text):
+    return re.findall(r'^\s*(?:ROOT|JOINT)\s+(\S+)', text, re.M)
+
+
+def bvh_frames(text):
+    return int(re.search(r'^Frames:\s*(\d+)', text, re.M).group(1))
+
+
+# Training, piped: plain lines every --progress-every steps and at the end, no carriage returns.
+model = tmp / 'm.p2m'
+r = run('train', '--source', source, '--target', target, '--out', model, '--steps', 4, '--progress-every', 2, *TINY)
+check('train exits 0', r.returncode == 0, r.stderr)
+check('train writes the model', model.exists() and not (tmp / 'm.p2m.tmp').exists())
+lines = [l for l in r.stdout.splitlines() if l.startswith('step ')]
+check('piped progress is plain periodic lines', [l.split()[1] for l in lines] == ['2/4', '4/4'] and '\r' not in r.stdout,
+      r.stdout)
+check('a progress line has losses, steps/s and ETA',
+      bool(lines) and all(k in lines[0] for k in ('G ', 'cyc', 'D_P', 'steps/s', 'ETA')), lines[:1])
+check('the model file starts with its magic', model.read_bytes()[:8] == b'P2M\0MODL')
+
+# --resume continues to the same file, byte for byte, as the uninterrupted run.
+half = tmp / 'half.p2m'
+r = run('train', '--source', source, '--target', target, '--out', half, '--steps', 2, *TINY)
+check('first half trains', r.returncode == 0, r.stderr)
+r = run('train', '--source', source, '--target', target, '--out', half, '--steps', 4, '--resume', *TINY)
+check('resume exits 0', r.returncode == 0, r.stderr)
+check('resume reports where it continues', 'from step 2' in r.stdout, r.stdout)
+check('resumed model is byte-identical to the straight run', half.read_bytes() == model.read_bytes())
+
+# Retarget: any clip of the source skeleton, written on the target's skeleton.
+out = tmp / 'out.bvh'
+r = run('retarget', '--model', model, '--input', samples / 'dog_gaits.bvh', '--out', out)
+check('retarget exits 0', r.returncode == 0, r.stderr)
+text = out.read_text() if out.exists() else ''
+check('retarget keeps the target joints', bvh_joints(text) == bvh_joints(target.read_text()),
+      (bvh_joints(text)[:5], bvh_joints(target.read_text())[:5]))
+gaits = (samples / 'dog_gaits.bvh').read_text()
+src_frames = bvh_frames(gaits)
+src_dt = float(re.search(r'^Frame Time:\s*(\S+)', gaits, re.M).group(1))
+expected = int((src_frames - 1) * src_dt * 30 + 1e-6) + 1
+check('retarget writes the whole clip at 30 fps', text and bvh_frames(text) == expected, (text and bvh_frames(text), expected))
+
+# Eval: the metrics as JSON, per clip and averaged.
+r = run('eval', '--model', model, '--input', samples / 'dog_gaits.bvh', source, '--json')
+check('eval exits 0', r.returncode == 0, r.stderr)
+try:
+    j = json.loads(r.stdout)
+except ValueError:
+    j = {}
+keys = ('jitter', 'contact_consistency', 'foot_slide', 'precision', 'recall')
+check('eval JSON has the metric keys', all(k in j for k in keys) and len(j.get('clips', [])) == 2, r.stdout[:300])
+check('eval shares are in [0, 1]', all(0 <= j.get(k, -1) <= 1 for k in ('contact_consistency', 'precision', 'recall')))
+check('eval mean is the clips average',
+      abs(j.get('jitter', 0) - sum(c['jitter'] for c in j.get('clips', [])) / max(1, len(j.get('clips', [])))) < 1e-9)
+
+# Bad input: one line, non-zero exit, no output file.
+expect_error('retarget a clip of another skeleton', ['retarget', '--model', model, '--input', target, '--out', tmp / 'x.bvh'],
+             "not the model's source skeleton", tmp / 'x.bvh')
+data = bytearray(model.read_bytes())
+corrupt, truncated, version = tmp / 'corrupt.p2m', tmp / 'truncated.p2m', tmp / 'v3.p2m'
+data_c = bytearray(data)
+data_c[len(data) // 2] ^= 0x55
+corrupt.write_bytes(bytes(data_c))
+truncated.write_bytes(bytes(data[:len(data) // 3]))
+data_v = bytearray(data)
+data_v[8:12] = (3).to_bytes(4, 'little')
+version.write_bytes(bytes(data_v))
+expect_error('corrupted model', ['retarget', '--model', corrupt, '--input', source, '--out', tmp / 'c.bvh'],
+             'checksum mismatch', tmp / 'c.bvh')
+expect_error('truncated model', ['retarget', '--model', truncated, '--input', source, '--out', tmp / 't.bvh'],
+             'truncated', tmp / 't.bvh')
+expect_error('model of another version', ['eval', '--model', version, '--input', source],
+             'version 3 not supported; expected 1, found 3', tmp / 'none')
+expect_error('eval a clip of another skeleton', ['eval', '--model', model, '--input', target],
+             "not the model's source skeleton", tmp / 'none')
+
+nan_bvh = tmp / 'nan.bvh'
+lines = source.read_text().splitlines()
+motion_at = next(i for i, l in enumerate(lines) if l.startswith('Frame Time'))
+values = lines[motion_at + 3].split()
+values[4] = 'nan'
+lines[motion_at + 3] = ' '.join(values)
+nan_bvh.write_text('\n'.join(lines) + '\n')
+expect_error('NaN in a source clip', ['train', '--source', nan_bvh, '--target', target, '--out', tmp / 'n.p2m', *TINY],
+             'nan.bvh', tmp / 'n.p2m')
+nan_target = tmp / 'nan_target.bvh'
+tl = target.read_text().splitlines()
+t_at = next(i for i, l in enumerate(tl) if l.startswith('Frame Time'))
+tv = tl[t_at + 2].split()
+tv[5] = 'inf'
+tl[t_at + 2] = ' '.join(tv)
+nan_target.write_text('\n'.join(tl) + '\n')
+expect_error('Inf in a target file', ['train', '--source', source, '--target', nan_target, '--out', tmp / 'n2.p2m', *TINY],
+             'nan_target.bvh', tmp / 'n2.p2m')
+stick = tmp / 'stick.bvh'
+stick.write_text('HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zposition\n'
+                 '  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\nFrames: 0\nFrame Time: 0.033333\n')
+expect_error('target with no usable poses', ['train', '--source', source, '--target', stick, '--out', tmp / 's.p2m', *TINY],
+             'stick.bvh', tmp / 's.p2m')
+expect_error('source clip of the target skeleton',
+             ['train', '--source', source, target, '--target', target, '--out', tmp / 'w.p2m', *TINY],
+             "not the model's source skeleton", tmp / 'w.p2m')
+expect_error('unknown variant', ['train', '--source', source, '--target', target, '--out', tmp / 'v.p2m', '--variant', 'x'],
+             'unknown variant', tmp / 'v.p2m')
+expect_error('resume without a model', ['train', '--source', source, '--target', target, '--out', tmp / 'r.p2m', '--resume'],
+             'no model file to continue', tmp / 'r.p2m')
+expect_error('window longer than the clips',
+             ['train', '--source', source, '--target', target, '--out', tmp / 'l.p2m', '--window', 1000, *TINY[4:]],
+             'no source clip is long enough', tmp / 'l.p2m')
+
+print(f'{passed} passed, {len(failures)} failed')
+sys.exit(1 if failures else 0)

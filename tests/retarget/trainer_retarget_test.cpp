@@ -1,0 +1,150 @@
+// Retargeting with a (briefly) trained model: any clip length, output on the target's original skeleton,
+// dropped joints at rest, and clear refusals of clips and poses that do not fit the model.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+
+#include "engine/kinematics.h"
+#include "retarget/evaluation.h"
+#include "retarget/retarget_clip.h"
+#include "trainer_fixture.h"
+
+using namespace p2m;
+using namespace p2m::retarget;
+
+namespace {
+
+Trainer& trained() {
+  static std::unique_ptr<Trainer> t = [] {
+    auto x = test::make_trainer(test::tiny_inputs());
+    REQUIRE(x->step());
+    return x;
+  }();
+  return *t;
+}
+
+engine::Clip first_frames(const engine::Clip& c, int n) {
+  engine::MotionDesc d = c.motion.desc();
+  const int j = d.joint_count;
+  d.frame_count = n;
+  d.local_translations.resize(static_cast<size_t>(n) * j);
+  d.local_rotations.resize(static_cast<size_t>(n) * j);
+  auto m = engine::Motion::build(d, c.skeleton);
+  REQUIRE(m);
+  engine::Clip out = c;
+  out.motion = *m;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("retarget writes the target's original skeleton at the training rate") {
+  const engine::Clip dog = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  auto out = trained().retarget(dog);
+  REQUIRE_MESSAGE(out, out.message());
+  const engine::Clip trex = test::sample_clip("trex_poses.bvh");
+  CHECK(out->skeleton.names() == trex.skeleton.names());
+  CHECK(out->skeleton.parents() == trex.skeleton.parents());
+  CHECK(out->motion.fps() == doctest::Approx(30.0));
+  CHECK(out->motion.frame_count() == 78);  // 154 frame times at 60 fps = 2.5667 s -> floor(77.0) + 1
+  for (int j = 1; j < out->skeleton.joint_count(); ++j) {  // rest offsets kept on every non-root joint
+    const engine::Vec3 d = out->motion.translation(10, j) - trex.skeleton.rest_offset(j);
+    CHECK(engine::length(d) < 1e-9);
+  }
+}
+
+TEST_CASE("retarget takes clips of any length, shorter or longer than a window, odd or even") {
+  const engine::Clip dog = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  for (int n : {3, 17, 40, 155}) {
+    CAPTURE(n);
+    auto out = trained().retarget(first_frames(dog, n));
+    REQUIRE_MESSAGE(out, out.message());
+    const int expected = static_cast<int>((n - 1) / 60.0 * 30.0 + 1e-6) + 1;
+    CHECK(out->motion.frame_count() == expected);
+  }
+}
+
+TEST_CASE("retarget refuses a clip whose skeleton is not the model's source and names the joint") {
+  const engine::Clip trex = test::sample_clip("trex_poses.bvh");
+  auto out = trained().retarget(trex);
+  REQUIRE_FALSE(out);
+  CHECK(out.message().find("the skeleton is not the model's source skeleton") != std::string::npos);
+  CHECK(out.message().find(trex.source) == 0);
+}
+
+TEST_CASE("expanding a reduced motion keeps the kept joints' world positions and drops the rest to rest") {
+  // The Fox loses its two armature joints above the hip; its reduced motion must land on them unchanged.
+  const engine::Clip dog = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  const engine::Clip fox = test::load_shared_clip("gltf/Fox.glb");
+  auto p = pair_skeletons(dog.skeleton, dog.motion, fox.skeleton, fox.motion);
+  REQUIRE_MESSAGE(p, p.message());
+  const ReducedSkeleton& red = p->target.reduced;
+  const engine::Motion reduced = reduce_motion(red, fox.skeleton, fox.motion);
+  const engine::Motion full = expand_to_original(red, fox.skeleton, reduced);
+  const auto a = engine::clip_world_positions(red.skeleton, reduced);
+  const auto b = engine::clip_world_positions(fox.skeleton, full);
+  const int rn = red.skeleton.joint_count(), n = fox.skeleton.joint_count();
+  double worst = 0;
+  for (int f = 0; f < reduced.frame_count(); ++f)
+    for (int r = 0; r < rn; ++r) worst = std::max(worst, engine::length(a[f * rn + r] - b[f * n + red.original_of[r]]));
+  CHECK(worst < 1e-6 * p->target.height);
+  for (int j = 0; j < n; ++j)
+    if (red.reduced_of[j] < 0) {
+      const engine::Quat q = full.rotation(5, j), rest = fox.skeleton.rest_rotation(j);
+      CHECK(std::fabs(engine::dot(q, rest)) == doctest::Approx(1.0));
+    }
+}
+
+TEST_CASE("training refuses a source clip of another skeleton, naming the file") {
+  TrainerInputs in = test::tiny_inputs();
+  in.source_clips.push_back(test::sample_clip("hamster_poses.bvh"));
+  auto t = Trainer::create(in);
+  REQUIRE_FALSE(t);
+  CHECK(t.message().find("hamster_poses.bvh") != std::string::npos);
+  CHECK(t.message().find("not the model's source skeleton") != std::string::npos);
+}
+
+TEST_CASE("training refuses an empty list of target pose files") {
+  TrainerInputs in = test::tiny_inputs();
+  in.target_poses.clear();
+  auto t = Trainer::create(in);
+  REQUIRE_FALSE(t);
+  CHECK(t.message().find("no target pose files") != std::string::npos);
+}
+
+TEST_CASE("training refuses source clips too short for one window") {
+  TrainerInputs in = test::tiny_inputs();
+  in.train.window = 128;  // the gallop clip has 78 frames at 30 fps
+  auto t = Trainer::create(in);
+  REQUIRE_FALSE(t);
+  CHECK(t.message().find("no source clip is long enough") != std::string::npos);
+  CHECK(t.message().find("(78)") != std::string::npos);
+}
+
+TEST_CASE("a resume refuses inputs of other skeletons than the model's") {
+  auto t = test::make_trainer(test::tiny_inputs());
+  const std::string path = test::temp_path("trainer_resume_refuse.p2m");
+  REQUIRE(t->save(path));
+  TrainerInputs in = test::tiny_inputs();
+  in.target_poses = {test::sample_clip("hamster_poses.bvh")};
+  auto r = Trainer::resume(path, in);
+  REQUIRE_FALSE(r);
+  CHECK(r.message().find("not the model's target skeleton") != std::string::npos);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("evaluation reports bounded metrics for a clip") {
+  const PoseSet poses = model_pose_set(trained());
+  CHECK(poses.count == 40);  // every frame of trex_poses.bvh
+  auto m = evaluate_clip(trained(), test::load_shared_clip("dog/D1_010_KAN01_002.bvh"), poses);
+  REQUIRE_MESSAGE(m, m.message());
+  CHECK(m->frames == 78);
+  CHECK(m->jitter >= 0);
+  CHECK(m->contact_consistency >= 0);
+  CHECK(m->contact_consistency <= 1);
+  CHECK(m->precision >= 0);
+  CHECK(m->recall <= 1);
+  CHECK(m->precision_curve.size() == m->epsilons.size());
+  // Precision grows with the threshold.
+  for (size_t i = 1; i < m->precision_curve.size(); ++i) CHECK(m->precision_curve[i] >= m->precision_curve[i - 1]);
+}
