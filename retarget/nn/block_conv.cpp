@@ -214,9 +214,28 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
   int tvecs = g.len / kernels::kVL;
+  // Stride 1 with K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column.
+  const bool taps_in_lanes = sp.stride == 1 && sp.kernel <= kernels::kVL;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
+      if (taps_in_lanes) {
+        const int rows = static_cast<int>(sp.reads[o].size()) * sp.c_in;
+        std::vector<int64_t> row_off(rows);
+        for (int l = 0, q = 0; l < static_cast<int>(sp.reads[o].size()); ++l)
+          for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = (int64_t(sp.reads[o][l]) * sp.c_in + ci) * ph.len;
+        float* dwo = pdw + plan.weight_offset(o);
+        for (int c0 = 0; c0 < rows; c0 += kernels::kTapNC) {
+          int nc = std::min(kernels::kTapNC, rows - c0);
+          for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kTapMR) {
+            int mr = std::min(kernels::kTapMR, sp.c_out - co0);
+            const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
+            kernels::tile_tap_dot_for(mr, nc)(gb, g.len, g_batch, ph.data, row_off.data() + c0, x_batch, batch, t_out,
+                                              sp.kernel, dwo + int64_t(co0) * n + int64_t(c0) * sp.kernel, n);
+          }
+        }
+        continue;
+      }
       std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
       float* dwo = pdw + plan.weight_offset(o);
       // Input rows outside, output channels inside: one tile's input rows (NR x batch x len) stay in L1

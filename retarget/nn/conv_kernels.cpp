@@ -18,7 +18,23 @@ constexpr DotFn pick_dot(int nr, std::integer_sequence<int, NR...>) {
   return fns[nr - 1];
 }
 
+template <int MR, int... NC>
+constexpr TapDotFn pick_tap(int nc, std::integer_sequence<int, NC...>) {
+  TapDotFn fns[] = {&tile_tap_dot<MR, NC + 1>...};
+  return fns[nc - 1];
+}
+
 }  // namespace
+
+TapDotFn tile_tap_dot_for(int mr, int nc) {
+  auto seq = std::make_integer_sequence<int, kTapNC>{};
+  switch (mr) {
+    case 1: return pick_tap<1>(nc, seq);
+    case 2: return pick_tap<2>(nc, seq);
+    case 3: return pick_tap<3>(nc, seq);
+    default: return pick_tap<4>(nc, seq);
+  }
+}
 
 DotFn tile_dot_for(int mr, int nr) {
   auto seq = std::make_integer_sequence<int, kDotNR>{};
