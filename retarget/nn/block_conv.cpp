@@ -38,6 +38,13 @@ float* workspace(int slot, size_t n) {
   return buffers[slot].data();
 }
 
+// The caller's im2col rows for the strided weight gradient (fully overwritten, so never cleared).
+float* im2col_buffer(size_t n) {
+  thread_local std::vector<float> buffer;
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.data();
+}
+
 Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
   Phased ph;
   ph.len = (t_in + s - 1) / s;
@@ -198,7 +205,12 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
     for (int64_t r = r0; r < r1; ++r) {
       const float* a = acc + r * row_len;
       float* b = pdx + r * t_in;
-      for (int t = 0; t < t_in; ++t) b[t] = a[(t % s) * len + t / s];
+      if (s == 1) {
+        std::copy_n(a, t_in, b);  // one phase: the layout already is the row
+        continue;
+      }
+      for (int p = 0; p < s; ++p)
+        for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[p * len + u];
     }
   }, 64);
   return dx;
@@ -209,13 +221,37 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   int batch = x.dim(0), t_in = x.dim(2), t_out = d_y.dim(2);
   Tensor dw = Tensor::empty(Shape{static_cast<int>(plan.weight_count())});
   float* pdw = dw.data();
-  Phased ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
-  int64_t x_batch = int64_t(plan.in_channels()) * sp.stride * ph.len;
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
   int tvecs = g.len / kernels::kVL;
-  // Stride 1 with K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column.
-  const bool taps_in_lanes = sp.stride == 1 && sp.kernel <= kernels::kVL;
+  // K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column. Stride 1 reads the
+  // (padded copy of the) input rows; larger strides read an im2col copy with one tap vector per output position.
+  const bool taps_in_lanes = sp.kernel <= kernels::kVL;
+  Phased ph;
+  if (!taps_in_lanes || sp.stride == 1) ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
+  int64_t x_batch = int64_t(plan.in_channels()) * sp.stride * ph.len;
+  const float* tap_rows = ph.data;
+  int64_t tap_batch = x_batch, tap_row_len = ph.len, tap_step = 1;
+  if (taps_in_lanes && sp.stride > 1) {
+    const int64_t rows_all = int64_t(batch) * plan.in_channels();
+    tap_row_len = int64_t(t_out) * kernels::kVL;
+    tap_batch = int64_t(plan.in_channels()) * tap_row_len;
+    tap_step = kernels::kVL;
+    float* col = im2col_buffer(size_t(rows_all) * tap_row_len);
+    const float* px = x.data();
+    const int k_taps = sp.kernel, s = sp.stride;
+    parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
+      for (int64_t r = r0; r < r1; ++r) {
+        const float* a = px + r * t_in;
+        float* c = col + r * tap_row_len;
+        for (int t = 0; t < t_out; ++t, c += kernels::kVL) {
+          std::copy_n(a + int64_t(t) * s, k_taps, c);
+          std::fill(c + k_taps, c + kernels::kVL, 0.0f);
+        }
+      }
+    }, 16);
+    tap_rows = col;
+  }
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
@@ -223,15 +259,15 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
         const int rows = static_cast<int>(sp.reads[o].size()) * sp.c_in;
         std::vector<int64_t> row_off(rows);
         for (int l = 0, q = 0; l < static_cast<int>(sp.reads[o].size()); ++l)
-          for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = (int64_t(sp.reads[o][l]) * sp.c_in + ci) * ph.len;
+          for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = (int64_t(sp.reads[o][l]) * sp.c_in + ci) * tap_row_len;
         float* dwo = pdw + plan.weight_offset(o);
         for (int c0 = 0; c0 < rows; c0 += kernels::kTapNC) {
           int nc = std::min(kernels::kTapNC, rows - c0);
           for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kTapMR) {
             int mr = std::min(kernels::kTapMR, sp.c_out - co0);
             const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
-            kernels::tile_tap_dot_for(mr, nc)(gb, g.len, g_batch, ph.data, row_off.data() + c0, x_batch, batch, t_out,
-                                              sp.kernel, dwo + int64_t(co0) * n + int64_t(c0) * sp.kernel, n);
+            kernels::tile_tap_dot_for(mr, nc)(gb, g.len, g_batch, tap_rows, row_off.data() + c0, tap_batch, tap_step, batch,
+                                              t_out, sp.kernel, dwo + int64_t(co0) * n + int64_t(c0) * sp.kernel, n);
           }
         }
         continue;

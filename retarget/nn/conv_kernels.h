@@ -108,14 +108,15 @@ using DotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64
 constexpr int kDotMR = 4, kDotNR = 4;
 DotFn tile_dot_for(int mr, int nr);  // mr 1..kDotMR, nr 1..kDotNR
 
-// Stride-1 weight gradient with the taps in the vector lanes (needs K <= kVL), so no horizontal sums:
-// out[m * out_stride + c * K + k] = sum_b sum_t g[b][m][t] * x[b][c][t + k] for m < MR, c < NC, k < K,
-// g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[c]. A row is read kVL floats
-// from every t < t_out, i.e. up to kVL - K floats past t_out + K - 1: the caller pads the buffer (those
-// lanes are dropped). Every element sums over b, then t, ascending.
+// Weight gradient with the taps in the vector lanes (needs K <= kVL), so no horizontal sums:
+// out[m * out_stride + c * K + k] = sum_b sum_t g[b][m][t] * lane k of (x row c of batch b + t * x_tstride),
+// g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[c]. With x_tstride 1 the rows are
+// the (stride-1) input itself and lane k is x[t + k]; a row is then read up to kVL - K floats past its end,
+// so the caller pads the buffer (those lanes are dropped). With x_tstride kVL the rows hold one tap vector
+// per output position (im2col, any stride). Every element sums over b, then t, ascending.
 template <int MR, int NC>
 void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x, const int64_t* off, int64_t x_batch,
-                  int batch, int t_out, int k_taps, float* out, int64_t out_stride) {
+                  int64_t x_tstride, int batch, int t_out, int k_taps, float* out, int64_t out_stride) {
   VecF acc[MR][NC];
 #pragma GCC unroll 4
   for (int m = 0; m < MR; ++m)
@@ -129,7 +130,7 @@ void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x
     for (int t = 0; t < t_out; ++t) {
       VecF xv[NC];
 #pragma GCC unroll 8
-      for (int c = 0; c < NC; ++c) xv[c] = loadu(xr[c] + t);
+      for (int c = 0; c < NC; ++c) xv[c] = loadu(xr[c] + t * x_tstride);
 #pragma GCC unroll 4
       for (int m = 0; m < MR; ++m) {
         VecF gv = VecF{} + gb[m * g_row + t];
@@ -146,8 +147,8 @@ void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x
     }
 }
 
-using TapDotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64_t*, int64_t, int, int, int, float*,
-                          int64_t);
+using TapDotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64_t*, int64_t, int64_t, int, int, int,
+                          float*, int64_t);
 constexpr int kTapMR = 4, kTapNC = 6;
 TapDotFn tile_tap_dot_for(int mr, int nc);  // mr 1..kTapMR, nc 1..kTapNC
 

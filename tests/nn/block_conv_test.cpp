@@ -125,32 +125,34 @@ TEST_CASE("grad: block conv weight-gradient form, stride 1 (taps in the vector l
                   {random_tensor({2, 9, t_out}, r), random_tensor({2, 8, t_in}, r)});
 }
 
-TEST_CASE("stride-1 weight gradient at a decoder layer's size (K 15) equals the definition") {
-  // 9 slots, 24 -> 12 channels, K = 15, stride 1: several channel tiles and row tiles, partial ones too.
-  BlockConvSpec sp{9, 5, 9, 7, 15, 1, {}};
-  for (int o = 0; o < 9; ++o) {
-    std::vector<int> reads;
-    for (int i = std::max(0, o - 2); i <= std::min(8, o + 1); ++i) reads.push_back(i);
-    sp.reads.push_back(reads);
+TEST_CASE("weight gradient at a layer's size (K 15, stride 1 and 2) equals the definition") {
+  // 9 slots, 5 -> 7 channels, K = 15: several channel tiles and row tiles, partial ones too.
+  for (int stride : {1, 2}) {
+    BlockConvSpec sp{9, 5, 9, 7, 15, stride, {}};
+    for (int o = 0; o < 9; ++o) {
+      std::vector<int> reads;
+      for (int i = std::max(0, o - 2); i <= std::min(8, o + 1); ++i) reads.push_back(i);
+      sp.reads.push_back(reads);
+    }
+    auto plan = BlockConvPlan::make(sp);
+    Rng r(18);
+    const int b = 3, t_in = 46, t_out = plan->out_length(t_in);
+    Tensor x = random_tensor({b, 45, t_in}, r), g = random_tensor({b, 63, t_out}, r);
+    Tensor dw = block_conv1d_weight_grad(g, x, plan);
+    for (int o = 0; o < 9; ++o)
+      for (int co = 0; co < sp.c_out; ++co)
+        for (size_t l = 0; l < sp.reads[o].size(); ++l)
+          for (int ci = 0; ci < sp.c_in; ++ci)
+            for (int k = 0; k < 15; ++k) {
+              double want = 0;
+              for (int bi = 0; bi < b; ++bi)
+                for (int t = 0; t < t_out; ++t)
+                  want += double(g.data()[(size_t(bi) * 63 + o * 7 + co) * t_out + t]) *
+                          x.data()[(size_t(bi) * 45 + sp.reads[o][l] * 5 + ci) * t_in + t * stride + k];
+              float got = dw.data()[plan->weight_offset(o) + (int64_t(co) * sp.reads[o].size() + l) * 5 * 15 + ci * 15 + k];
+              REQUIRE(got == doctest::Approx(want).epsilon(1e-4).scale(1.0));
+            }
   }
-  auto plan = BlockConvPlan::make(sp);
-  Rng r(18);
-  const int b = 3, t_in = 46, t_out = plan->out_length(t_in);
-  Tensor x = random_tensor({b, 45, t_in}, r), g = random_tensor({b, 63, t_out}, r);
-  Tensor dw = block_conv1d_weight_grad(g, x, plan);
-  for (int o = 0; o < 9; ++o)
-    for (int co = 0; co < sp.c_out; ++co)
-      for (size_t l = 0; l < sp.reads[o].size(); ++l)
-        for (int ci = 0; ci < sp.c_in; ++ci)
-          for (int k = 0; k < 15; ++k) {
-            double want = 0;
-            for (int bi = 0; bi < b; ++bi)
-              for (int t = 0; t < t_out; ++t)
-                want += double(g.data()[(size_t(bi) * 63 + o * 7 + co) * t_out + t]) *
-                        x.data()[(size_t(bi) * 45 + sp.reads[o][l] * 5 + ci) * t_in + t + k];
-            float got = dw.data()[plan->weight_offset(o) + (int64_t(co) * sp.reads[o].size() + l) * 5 * 15 + ci * 15 + k];
-            REQUIRE(got == doctest::Approx(want).epsilon(1e-4).scale(1.0));
-          }
 }
 
 TEST_CASE("grad: skeleton conv (pad + block conv + bias) through a nonlinearity") {
