@@ -31,12 +31,15 @@ struct Phased {
 
 // Zeroed per-call buffers of the calling thread, kept between calls: no page faults in steady state.
 // Slots: 0 phase-split input, 1 padded output gradient, 2 phase-split input gradient.
-float* workspace(int slot, size_t n) {
+float* workspace(int slot, size_t n, bool clear = true) {
   thread_local std::vector<float> buffers[3];
   if (buffers[slot].size() < n) buffers[slot].resize(n);
-  std::fill_n(buffers[slot].data(), n, 0.0f);
+  if (clear) std::fill_n(buffers[slot].data(), n, 0.0f);
   return buffers[slot].data();
 }
+
+// The vector width of the register tiles over time for rows of `tvecs` whole vectors.
+int tile_vectors(int tvecs) { return tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1); }
 
 // The caller's im2col rows for the strided weight gradient (fully overwritten, so never cleared).
 float* im2col_buffer(size_t n) {
@@ -48,15 +51,22 @@ float* im2col_buffer(size_t n) {
 Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
   Phased ph;
   ph.len = (t_in + s - 1) / s;
-  // Zero padding at the end: tile kernels read whole vectors past the last valid position.
-  float* dst = workspace(0, size_t(rows) * s * ph.len + 8 * kernels::kVL);
+  // Tile kernels read whole vectors past the last valid position, into lanes that are dropped; the
+  // tail and the phases' unfilled last places are zeroed so that those reads stay finite. Everything
+  // else is overwritten, so the buffer is not cleared as a whole.
+  const size_t total = size_t(rows) * s * ph.len;
+  float* dst = workspace(0, total + 8 * kernels::kVL, false);
+  std::fill_n(dst + total, 8 * kernels::kVL, 0.0f);
   int len = ph.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
       const float* a = x + r * t_in;
       float* b = dst + r * s * len;
-      for (int p = 0; p < s; ++p)
-        for (int u = 0, t = p; t < t_in; ++u, t += s) b[p * len + u] = a[t];
+      for (int p = 0; p < s; ++p) {
+        int u = 0;
+        for (int t = p; t < t_in; ++u, t += s) b[p * len + u] = a[t];
+        for (; u < len; ++u) b[p * len + u] = 0.0f;
+      }
     }
   }, 64);
   ph.data = dst;
@@ -98,7 +108,7 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   Phased ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
   int64_t in_batch_stride = int64_t(plan.in_channels()) * sp.stride * ph.len;
   int tvecs = (t_out + kernels::kVL - 1) / kernels::kVL;
-  int nv = tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1);
+  int nv = tile_vectors(tvecs);
   int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
   int tile_t = nv * kernels::kVL;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
@@ -134,11 +144,20 @@ struct PaddedRows {
 PaddedRows pad_rows(const float* g, int64_t rows, int t_out) {
   PaddedRows p;
   p.len = (t_out + kernels::kVL - 1) / kernels::kVL * kernels::kVL;
-  float* dst = workspace(1, size_t(rows) * p.len + 8 * kernels::kVL);
+  const int tvecs = p.len / kernels::kVL;
+  if (p.len == t_out && tvecs % tile_vectors(tvecs) == 0) {
+    p.data = g;  // rows already whole vectors and whole tiles: nothing is read past a row
+    return p;
+  }
+  float* dst = workspace(1, size_t(rows) * p.len + 8 * kernels::kVL, false);
+  std::fill_n(dst + size_t(rows) * p.len, 8 * kernels::kVL, 0.0f);
   p.data = dst;
   int len = p.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
-    for (int64_t r = r0; r < r1; ++r) std::copy_n(g + r * t_out, t_out, dst + r * len);
+    for (int64_t r = r0; r < r1; ++r) {
+      std::copy_n(g + r * t_out, t_out, dst + r * len);
+      std::fill(dst + r * len + t_out, dst + (r + 1) * len, 0.0f);
+    }
   }, 256);
   return p;
 }
@@ -156,7 +175,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
   int tvecs = g.len / kernels::kVL;
-  int nv = tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1);
+  int nv = tile_vectors(tvecs);
   int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
   int tile_t = nv * kernels::kVL;
   std::vector<int64_t> cost(sp.n_in_blocks);
