@@ -99,7 +99,8 @@ std::vector<int64_t> tap_offsets(const BlockConvSpec& sp, const std::vector<int>
   return off;
 }
 
-Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& plan) {
+// bias (one per output channel) is added as tiles are written out; null for none.
+Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& plan, const float* bias = nullptr) {
   const BlockConvSpec& sp = plan.spec();
   int batch = x.dim(0), t_in = x.dim(2), t_out = plan.out_length(t_in);
   Tensor y = Tensor::empty(Shape{batch, plan.out_channels(), t_out});
@@ -125,8 +126,16 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
           for (int t0 = 0; t0 < t_out; t0 += tile_t) {
             fn(wo + int64_t(co0) * n, n, base + t0, off.data(), n, tile, tile_t);
             int valid = std::min(tile_t, t_out - t0);
-            for (int m = 0; m < mr; ++m)
-              std::copy_n(tile + m * tile_t, valid, py + ((int64_t(b) * sp.n_out_blocks + o) * sp.c_out + co0 + m) * t_out + t0);
+            for (int m = 0; m < mr; ++m) {
+              float* dst = py + ((int64_t(b) * sp.n_out_blocks + o) * sp.c_out + co0 + m) * t_out + t0;
+              const float* src = tile + m * tile_t;
+              if (bias) {
+                const float bv = bias[o * sp.c_out + co0 + m];
+                for (int t = 0; t < valid; ++t) dst[t] = src[t] + bv;
+              } else {
+                std::copy_n(src, valid, dst);
+              }
+            }
           }
         }
       }
@@ -389,11 +398,20 @@ Tensor block_conv1d_weight_grad(const Tensor& d_y, const Tensor& x, const BlockC
 }
 
 Tensor skeleton_conv(const Tensor& x, const Tensor& w, const Tensor& bias, const BlockConvPlanPtr& plan, int pad) {
-  Tensor y = block_conv1d(pad_reflect(x, pad), w, plan);
-  if (!bias.defined()) return y;
-  P2M_NN_CHECK(bias.rank() == 1 && bias.dim(0) == plan->out_channels(), "skeleton_conv",
-               "bias " + bias.shape().str() + " for " + std::to_string(plan->out_channels()) + " output channels");
-  return add(y, reshape(bias, Shape{1, plan->out_channels(), 1}));
+  Tensor xp = pad_reflect(x, pad);
+  if (!bias.defined()) return block_conv1d(xp, w, plan);
+  const int c_out = plan->out_channels();
+  P2M_NN_CHECK(bias.rank() == 1 && bias.dim(0) == c_out, "skeleton_conv",
+               "bias " + bias.shape().str() + " for " + std::to_string(c_out) + " output channels");
+  check_input("skeleton_conv", xp, *plan, w);
+  // The bias is added while the conv writes its output (no extra pass); its gradient sums over batch and time.
+  Tensor y = forward_values(xp, w, *plan, bias.data());
+  const int t_in = xp.dim(2);
+  return record(y, "skeleton_conv", {xp, w, bias}, [xp, w, plan, t_in, c_out](const Tensor& g, const std::vector<bool>& needs) {
+    return std::vector<Tensor>{needs[0] ? block_conv1d_input_grad(g, w, plan, t_in) : Tensor(),
+                               needs[1] ? block_conv1d_weight_grad(g, xp, plan) : Tensor(),
+                               needs[2] ? reshape(sum_to(g, Shape{1, c_out, 1}), Shape{c_out}) : Tensor()};
+  });
 }
 
 Tensor conv1d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, int pad) {

@@ -185,6 +185,13 @@ Tensor leaky_relu(const Tensor& x, float negative_slope) {
   float k = negative_slope;
   // Branch-free, so it vectorises (a data-dependent branch mispredicts half the time).
   Tensor out = unary_values(x, [k](float v) { return std::max(v, 0.0f) + k * std::min(v, 0.0f); });
+  if (k >= 0.0f) {
+    // The output keeps the input's signs, so the mask is read from it in one pass (leaky_relu_grad).
+    Tensor y_values = out.detach();  // a view without history: the node does not own itself
+    return record(out, "leaky_relu", {x}, [y_values, k](const Tensor& g, const std::vector<bool>&) {
+      return std::vector<Tensor>{leaky_relu_grad(g, y_values, k)};
+    });
+  }
   return record(out, "leaky_relu", {x}, [x, k](const Tensor& g, const std::vector<bool>&) {
     Tensor slope = unary_values(x, [k](float v) { return k + (1.0f - k) * static_cast<float>(v > 0.0f); });  // constant: a.e. zero 2nd derivative
     return std::vector<Tensor>{mul(g, slope)};
