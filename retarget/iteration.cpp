@@ -12,6 +12,15 @@ void set_trainable(nn::ParamStore& store, bool on) {
   for (const nn::Tensor& p : store.params()) nn::Tensor(p).set_requires_grad(on);
 }
 
+// A critic's scores of real and fake batches from one pass over both (samples are scored independently):
+// half the calls, and one weight-gradient product per layer instead of two.
+template <class Critic>
+std::pair<nn::Tensor, nn::Tensor> score_both(const Critic& d, const nn::Tensor& real, const nn::Tensor& fake) {
+  const int b = real.dim(0);
+  nn::Tensor both = d.forward(nn::concat({real, fake}, 0));
+  return {nn::slice(both, 0, 0, b), nn::slice(both, 0, b, b + fake.dim(0))};
+}
+
 nn::AdamOptions adam_options(const TrainConfig& t) {
   nn::AdamOptions o;
   o.lr = t.learning_rate;
@@ -121,7 +130,8 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   {
     nn::Tensor fake = pool.pose.query(y.detach(), rng);
     const PoseDiscriminator& d = *net.d_pose;
-    nn::Tensor critic = critic_loss(d.forward(batch.target_poses), d.forward(fake), w.critic_scale);
+    auto [real_score, fake_score] = score_both(d, batch.target_poses, fake);
+    nn::Tensor critic = critic_loss(real_score, fake_score, w.critic_scale);
     nn::Tensor penalty = gradient_penalty([&d](const nn::Tensor& v) { return d.forward(v); }, batch.target_poses, fake,
                                           net.train.gradient_penalty_form, PenaltyUnit::kFrame, rng,
                                           net.train.gradient_penalty_eps);
@@ -139,7 +149,8 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   {
     nn::Tensor fake = pool.motion.query(x_cycle.detach(), rng);
     const MotionDiscriminator& d = *net.d_motion;
-    nn::Tensor critic = critic_loss(d.forward(x), d.forward(fake), w.critic_scale);
+    auto [real_score, fake_score] = score_both(d, x, fake);
+    nn::Tensor critic = critic_loss(real_score, fake_score, w.critic_scale);
     nn::Tensor penalty = gradient_penalty([&d](const nn::Tensor& v) { return d.forward(v); }, x, fake,
                                           net.train.gradient_penalty_form, PenaltyUnit::kWindow, rng,
                                           net.train.gradient_penalty_eps);
