@@ -153,3 +153,36 @@ TEST_CASE("the residual adds 0.1 of the network output to the input's root slot"
   CHECK(y.data()[6 * 4] == doctest::Approx(2.0f));      // other slots: the net alone
   CHECK(y.data()[162 * 4] == doctest::Approx(1.2f));    // velocity slot
 }
+
+TEST_CASE("decoding a shared encoding gives what each generator's forward gives, values and weight gradients") {
+  // G = Enc_S + Dec_T and AE = Enc_S + Dec_S: the iteration encodes x once for both.
+  const TopologyPlan ps = plan(kDogParents), pt = plan(kTrexParents);
+  nn::ParamStore store;
+  nn::Rng rng(7);
+  ModelConfig cfg;
+  auto enc = std::make_shared<Encoder>(store, "enc", ps, cfg, rng);
+  auto dec_t = std::make_shared<Decoder>(store, "dec_t", pt, cfg, rng);
+  auto dec_s = std::make_shared<Decoder>(store, "dec_s", ps, cfg, rng);
+  Generator g(enc, dec_t, cfg.residual_scale), ae(enc, dec_s, cfg.residual_scale);
+  nn::Tensor x = randn(nn::Shape{2, 168, 16}, rng);
+  auto weight_grads = [&](const nn::Tensor& loss) {
+    store.zero_grad();
+    loss.backward();
+    return nn::Tensor(store.params()[0]).grad().to_vector();  // enc.conv0.weight: reached through both paths
+  };
+  nn::Tensor z = enc->forward(x);
+  nn::Tensor y_shared = g.decode(z, x), a_shared = ae.decode(z, x);
+  nn::Tensor y_own = g.forward(x), a_own = ae.forward(x);
+  CHECK(y_shared.to_vector() == y_own.to_vector());
+  CHECK(a_shared.to_vector() == a_own.to_vector());
+  const std::vector<float> shared = weight_grads(nn::add(nn::sum(nn::square(y_shared)), nn::sum(nn::square(a_shared))));
+  const std::vector<float> own = weight_grads(nn::add(nn::sum(nn::square(y_own)), nn::sum(nn::square(a_own))));
+  REQUIRE(shared.size() == own.size());
+  double worst = 0, scale = 0;
+  for (size_t i = 0; i < own.size(); ++i) {
+    worst = std::max(worst, std::fabs(double(shared[i]) - own[i]));
+    scale = std::max(scale, std::fabs(double(own[i])));
+  }
+  CHECK(scale > 0);
+  CHECK(worst <= 1e-5 * scale);  // the same sum, added up in another order
+}
