@@ -4,10 +4,12 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <vector>
 
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/small_gemm.h"
 
 namespace p2m::nn {
 namespace {
@@ -110,10 +112,27 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
       }
     }
   };
-  if (n * k * m >= (1 << 18))
+  if (detail::small_gemm_fits(k, m)) {
+    // Many rows times a small weight: tile kernels on the transposed weight, then bias and activation.
+    std::vector<float> wt(size_t(k) * m);
+    const float* pw = weight.data();
+    for (int64_t r = 0; r < m; ++r)
+      for (int64_t c = 0; c < k; ++c) wt[c * m + r] = pw[r * k + c];
+    detail::small_gemm(x.data(), n, k, wt.data(), m, py);
+    parallel_for(n, [&](int64_t s, int64_t e) {
+      for (int64_t r = s; r < e; ++r) {
+        float* yr = py + r * m;
+        for (int64_t j = 0; j < m; ++j) {
+          const float v = yr[j] + pb[j];
+          yr[j] = std::max(v, 0.0f) + slope * std::min(v, 0.0f);
+        }
+      }
+    }, std::max<int64_t>(1, kGrain / m));
+  } else if (n * k * m >= (1 << 18)) {
     parallel_for(n, rows, 16);
-  else
+  } else {
     rows(0, n);
+  }
   Tensor y_values = y.detach();  // the mask source; a detached view, so the node does not own itself
   const int out_features = static_cast<int>(m);
   return record(y, "linear_leaky_relu", {x, weight, bias},

@@ -4,6 +4,7 @@
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/small_gemm.h"
 
 namespace p2m::nn {
 namespace {
@@ -42,22 +43,35 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
   Tensor y = Tensor::empty(Shape{static_cast<int>(n), static_cast<int>(m)});
   MapC ma(a.data(), a.dim(0), a.dim(1)), mb(b.data(), b.dim(0), b.dim(1));
   float* py = y.data();
-  // Rows of the result are split across threads; Eigen reads the transposes in place (no copies).
-  auto rows = [&](int64_t s, int64_t e) {
-    MapM out(py + s * m, e - s, m);
-    if (!trans_a && !trans_b)
-      out.noalias() = ma.middleRows(s, e - s) * mb;
-    else if (!trans_a)
-      out.noalias() = ma.middleRows(s, e - s) * mb.transpose();
-    else if (!trans_b)
-      out.noalias() = ma.transpose().middleRows(s, e - s) * mb;
+  if (!trans_a && detail::small_gemm_fits(k, m)) {
+    // Many rows times a small matrix: the tile kernels read both in place (Eigen would pack a and clear y).
+    std::vector<float> bt;
+    const float* pb = b.data();
+    if (trans_b) {
+      bt.resize(size_t(k) * m);
+      for (int64_t r = 0; r < m; ++r)
+        for (int64_t c = 0; c < k; ++c) bt[c * m + r] = pb[r * k + c];
+      pb = bt.data();
+    }
+    detail::small_gemm(a.data(), n, k, pb, m, py);
+  } else {
+    // Rows of the result are split across threads; Eigen reads the transposes in place (no copies).
+    auto rows = [&](int64_t s, int64_t e) {
+      MapM out(py + s * m, e - s, m);
+      if (!trans_a && !trans_b)
+        out.noalias() = ma.middleRows(s, e - s) * mb;
+      else if (!trans_a)
+        out.noalias() = ma.middleRows(s, e - s) * mb.transpose();
+      else if (!trans_b)
+        out.noalias() = ma.transpose().middleRows(s, e - s) * mb;
+      else
+        out.noalias() = ma.transpose().middleRows(s, e - s) * mb.transpose();
+    };
+    if (n * k * m >= (1 << 18))
+      parallel_for(n, rows, 16);
     else
-      out.noalias() = ma.transpose().middleRows(s, e - s) * mb.transpose();
-  };
-  if (n * k * m >= (1 << 18))
-    parallel_for(n, rows, 16);
-  else
-    rows(0, n);
+      rows(0, n);
+  }
   // C = op(A) op(B): dA = dC op(B)^T (or its transpose), dB = op(A)^T dC (or its transpose).
   return record(y, "matmul_2d", {a, b}, [a, b, trans_a, trans_b](const Tensor& g, const std::vector<bool>& needs) {
     Tensor da, db;

@@ -110,3 +110,51 @@ TEST_CASE("grad: group_dot heads on leaky features (the pose discriminator's per
 
 }  // namespace
 }  // namespace p2m::nn
+
+namespace p2m::nn {
+namespace {
+
+// Many rows times a small right operand takes the tile-kernel path (output width a whole number of tiles).
+TEST_CASE("matmul_2d with a small right operand equals the definition, both layouts of b") {
+  Rng r(41);
+  for (int m : {32, 64, 128})
+    for (bool trans_b : {false, true}) {
+      const int n = 37, k = 7;
+      Tensor a = random_tensor({n, k}, r);
+      Tensor b = trans_b ? random_tensor({m, k}, r) : random_tensor({k, m}, r);
+      Tensor y = matmul_2d(a, b, false, trans_b);
+      REQUIRE(y.shape() == Shape{n, m});
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < m; ++j) {
+          double want = 0;
+          for (int p = 0; p < k; ++p) want += double(a.data()[i * k + p]) * b.data()[trans_b ? j * k + p : p * m + j];
+          REQUIRE(y.data()[i * m + j] == doctest::Approx(want).epsilon(1e-5));
+        }
+    }
+}
+
+TEST_CASE("grad: matmul_2d with a small right operand (tile-kernel path)") {
+  Rng r(42);
+  check_gradients("matmul_2d small", [](const V& v) { return matmul_2d(v[0], v[1], false, true); },
+                  {random_tensor({5, 3}, r), random_tensor({32, 3}, r)});
+}
+
+TEST_CASE("grad: linear_leaky_relu on the tile-kernel path (32 outputs)") {
+  Rng r(43);
+  check_gradients("linear_leaky_relu 32", [](const V& v) { return linear_leaky_relu(v[0], v[1], v[2], 0.2f); },
+                  {random_tensor({6, 4}, r), random_tensor({32, 4}, r, -0.05f, 0.05f), away_from_zero({32}, r, 0.5f, 1.0f)});
+}
+
+TEST_CASE("small-operand products do not depend on the thread count") {
+  Rng r(44);
+  Tensor a = random_tensor({4000, 64}, r), b = random_tensor({64, 64}, r);
+  set_num_threads(1);
+  std::vector<float> one = matmul_2d(a, b, false, true).to_vector();
+  set_num_threads(2);
+  std::vector<float> two = matmul_2d(a, b, false, true).to_vector();
+  set_num_threads(1);
+  CHECK(one == two);
+}
+
+}  // namespace
+}  // namespace p2m::nn

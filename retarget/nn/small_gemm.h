@@ -1,0 +1,15 @@
+// Row-block products with a small right operand (internal to p2m_nn): y[n, m] = a[n, k] b[k, m] on the
+// register-tiled conv kernels, reading a and b in place (no packing, no clearing of y).
+#pragma once
+
+#include <cstdint>
+
+namespace p2m::nn::detail {
+
+// Whether small_gemm serves these sizes: m a whole number of tiles and b small enough to stay in cache.
+bool small_gemm_fits(int64_t k, int64_t m);
+// y = a b, all row-major; rows are split across the pool. Each element sums over k in order, whatever
+// the thread count. Needs small_gemm_fits(k, m).
+void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y);
+
+}  // namespace p2m::nn::detail
