@@ -11,14 +11,15 @@
 namespace p2m::nn::detail {
 namespace {
 
-constexpr int64_t kMaxRightFloats = int64_t(1) << 14;  // 64 KiB: b stays in L1/L2 while every row block reads it
+// One column panel of b (k x tile floats) stays in L1/L2 while a thread's row blocks stream past it.
+constexpr int64_t kMaxDepth = 256;
 
 int vectors_for(int64_t m) { return m % (4 * kernels::kVL) == 0 ? 4 : 2; }
 
 }  // namespace
 
 bool small_gemm_fits(int64_t k, int64_t m) {
-  return k >= 1 && m % (2 * kernels::kVL) == 0 && k * m <= kMaxRightFloats;
+  return k >= 1 && k <= kMaxDepth && m % (2 * kernels::kVL) == 0;
 }
 
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
@@ -29,13 +30,12 @@ void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m,
   for (int64_t r = 0; r < k; ++r) off[r] = r * m;
   const int64_t blocks = (n + mr - 1) / mr;
   parallel_for(blocks, [&](int64_t s, int64_t e) {
-    for (int64_t blk = s; blk < e; ++blk) {
-      const int64_t r0 = blk * mr;
-      const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
-      auto fn = kernels::tile_gemm_for(rows, nv);
-      for (int64_t c0 = 0; c0 < m; c0 += tile)
-        fn(a + r0 * k, k, b + c0, off.data(), static_cast<int>(k), y + r0 * m + c0, m);
-    }
+    for (int64_t c0 = 0; c0 < m; c0 += tile)  // panels outside: each is read from cache by every row block
+      for (int64_t blk = s; blk < e; ++blk) {
+        const int64_t r0 = blk * mr;
+        const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
+        kernels::tile_gemm_for(rows, nv)(a + r0 * k, k, b + c0, off.data(), static_cast<int>(k), y + r0 * m + c0, m);
+      }
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * k * m)));
 }
 
