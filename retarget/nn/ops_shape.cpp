@@ -83,12 +83,13 @@ class SumToMap final : public LinearMap {
           for (int64_t i2 = lo[2]; i2 < hi[2]; ++i2) {
             const float* row = x + i0 * xs0 + i1 * xs1 + i2 * xs2;
             double* out = acc.data() + i0 * ost_[0] + i1 * ost_[1] + i2 * ost_[2];
+            // The last axis may be the split one (x [N, C] summed to [C]): honour its range.
             if (ost_[3] == 0) {
               double s3 = 0;
-              for (int64_t i3 = 0; i3 < xd_[3]; ++i3) s3 += row[i3];
+              for (int64_t i3 = lo[3]; i3 < hi[3]; ++i3) s3 += row[i3];
               out[0] += s3;
             } else {
-              for (int64_t i3 = 0; i3 < xd_[3]; ++i3) out[i3] += row[i3];
+              for (int64_t i3 = lo[3]; i3 < hi[3]; ++i3) out[i3] += row[i3];
             }
           }
     };
