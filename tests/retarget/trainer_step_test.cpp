@@ -84,10 +84,7 @@ void check_resume(int threads) {
 
 TEST_CASE("the same seed on one thread gives identical losses and weights") { check_same_runs(1); }
 
-// With 2 compute threads, p2m_nn's results are occasionally not bit-identical between two runs of one
-// process (seen after other tests ran: a dependence on recycled memory or a race inside p2m_nn, not on the
-// trainer, which passes on 1 thread). Reported; kept visible here until p2m_nn is fixed.
-TEST_CASE("the same seed on two threads gives identical losses and weights" * doctest::may_fail()) { check_same_runs(2); }
+TEST_CASE("the same seed on two threads gives identical losses and weights") { check_same_runs(2); }
 
 TEST_CASE("a different seed gives different losses") {
   TrainerInputs in = test::tiny_inputs();
@@ -99,7 +96,7 @@ TEST_CASE("a different seed gives different losses") {
 
 TEST_CASE("resume on one thread continues bit-identically to an uninterrupted run") { check_resume(1); }
 
-TEST_CASE("resume on two threads continues bit-identically to an uninterrupted run" * doctest::may_fail()) {
+TEST_CASE("resume on two threads continues bit-identically to an uninterrupted run") {
   check_resume(2);
 }
 
