@@ -15,8 +15,8 @@ namespace {
 
 using namespace p2m::retarget;
 
-// The default budget: measured so that the MANN dog -> Fox / elephant runs finish within 15 minutes on
-// 2 cores (see the README's training section for the numbers).
+// The default budget (batch 16): 6 MANN dog clips -> Fox took 871 s, -> elephant 896 s with --threads 2 on
+// the shared 2-core machine (tests/eval/run_acceptance.sh); the no-GAN and frame-level runs are faster.
 constexpr int kDefaultSteps = 1200;
 
 double now_s() {
