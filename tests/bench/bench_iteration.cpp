@@ -11,6 +11,7 @@
 #include "retarget/iteration.h"
 #include "retarget/nn/parallel.h"
 #include "tests/bench/bench.h"
+#include "tests/reference_skeletons.h"
 
 namespace {
 
@@ -25,10 +26,8 @@ double cpu_s() {
 using namespace p2m::retarget;
 
 // The reference's skeletons; the last entry of each is the velocity node.
-const std::vector<int> kDogParents = {-1, 0, 1, 2,  3,  4, 3,  6,  7,  8,  9, 3,  11, 12,
-                                      13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
-const std::vector<int> kTrexParents = {-1, 0,  1,  2,  3, 4,  5,  6,  3, 8,  9,  10, 3,  12, 13,
-                                       14, 0,  16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 26, 0};
+using p2m::test::kDogParents;
+using p2m::test::kTrexParents;
 
 nn::Tensor randn(const nn::Shape& s, nn::Rng& rng, float scale = 1.0f) {
   nn::Tensor t = nn::Tensor::empty(s);

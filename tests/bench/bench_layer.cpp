@@ -14,12 +14,12 @@
 #include "retarget/nn/init.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "tests/reference_skeletons.h"
 
 namespace p2m::bench {
 namespace {
 
-// The reference's MANN dog: 27 joints plus the root-velocity node (index 27, parent 0).
-const std::vector<int> kDogParents = {-1, 0, 1, 2, 3, 4, 3, 6, 7, 8, 9, 3, 11, 12, 13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
+using p2m::test::kDogParents;
 
 // Edge neighbourhoods within distance 2, plus the global slot, by the reference's own rule (the global
 // slot reads edge 0's neighbourhood and those edges read it).

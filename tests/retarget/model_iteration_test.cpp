@@ -7,16 +7,15 @@
 
 #include "retarget/iteration.h"
 #include "retarget/nn/parallel.h"
+#include "tests/reference_skeletons.h"
 
 using namespace p2m;
 using namespace p2m::retarget;
 
 namespace {
 
-const std::vector<int> kDogParents = {-1, 0, 1, 2,  3,  4, 3,  6,  7,  8,  9, 3,  11, 12,
-                                      13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
-const std::vector<int> kTrexParents = {-1, 0,  1,  2,  3, 4,  5,  6,  3, 8,  9,  10, 3,  12, 13,
-                                       14, 0,  16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 26, 0};
+using p2m::test::kDogParents;
+using p2m::test::kTrexParents;
 // A small quadruped: spine of 2, two legs of 2 + foot; the last joint is the velocity node.
 const std::vector<int> kSmallParents = {-1, 0, 1, 0, 3, 4, 0, 6, 7, 0};
 

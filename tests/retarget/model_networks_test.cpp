@@ -6,16 +6,15 @@
 
 #include "retarget/networks.h"
 #include "retarget/nn/ops.h"
+#include "tests/reference_skeletons.h"
 
 using namespace p2m;
 using namespace p2m::retarget;
 
 namespace {
 
-const std::vector<int> kDogParents = {-1, 0, 1, 2,  3,  4, 3,  6,  7,  8,  9, 3,  11, 12,
-                                      13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
-const std::vector<int> kTrexParents = {-1, 0,  1,  2,  3, 4,  5,  6,  3, 8,  9,  10, 3,  12, 13,
-                                       14, 0,  16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 26, 0};
+using p2m::test::kDogParents;
+using p2m::test::kTrexParents;
 
 TopologyPlan plan(const std::vector<int>& parents) {
   auto r = plan_topology(parents);

@@ -4,17 +4,14 @@
 #include <algorithm>
 
 #include "retarget/topology.h"
+#include "tests/reference_skeletons.h"
 
 using namespace p2m::retarget;
 
 namespace {
 
-// The reference's MANN dog (shared/bench/p2m_reference.py): 27 joints, index 27 the velocity node.
-const std::vector<int> kDogParents = {-1, 0, 1, 2,  3,  4, 3,  6,  7,  8,  9, 3,  11, 12,
-                                      13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
-// The reference's T.rex-like target (28 joints + velocity).
-const std::vector<int> kTrexParents = {-1, 0,  1,  2,  3, 4,  5,  6,  3, 8,  9,  10, 3,  12, 13,
-                                       14, 0,  16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 26, 0};
+using p2m::test::kDogParents;
+using p2m::test::kTrexParents;
 // The real MANN dog file's order (the shoulders hang from Spine1, joint 2) + velocity node.
 const std::vector<int> kDogFileParents = {-1, 0, 1, 2,  3,  4,  2,  6,  7,  8,  9,  2,  11, 12,
                                           13, 14, 0, 16, 17, 18, 0, 20, 21, 22, 0, 24, 25, 0};
