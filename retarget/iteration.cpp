@@ -21,6 +21,27 @@ std::pair<nn::Tensor, nn::Tensor> score_both(const Critic& d, const nn::Tensor& 
   return {nn::slice(both, 0, 0, b), nn::slice(both, 0, b, b + fake.dim(0))};
 }
 
+struct CriticLosses {
+  float critic = 0, penalty = 0, total = 0;
+};
+
+// One critic step: WGAN critic loss on real against (pooled) fake plus the gradient penalty on
+// their interpolates, then one Adam step of that critic's parameters.
+template <class Critic>
+CriticLosses critic_step(const Critic& d, const nn::Tensor& real, const nn::Tensor& fake, PenaltyUnit unit,
+                         const TrainConfig& train, nn::ParamStore& params, nn::Adam& opt, nn::Rng& rng) {
+  auto [real_score, fake_score] = score_both(d, real, fake);
+  nn::Tensor critic = critic_loss(real_score, fake_score, train.weights.critic_scale);
+  nn::Tensor penalty = gradient_penalty([&d](const nn::Tensor& v) { return d.forward(v); }, real, fake,
+                                        train.gradient_penalty_form, unit, rng, train.gradient_penalty_eps);
+  nn::Tensor loss = nn::add(critic, nn::mul_scalar(penalty, train.weights.gradient_penalty));
+  CriticLosses out{critic.item(), penalty.item(), loss.item()};
+  params.zero_grad();
+  loss.backward();
+  opt.step();
+  return out;
+}
+
 nn::AdamOptions adam_options(const TrainConfig& t) {
   nn::AdamOptions o;
   o.lr = t.learning_rate;
@@ -127,41 +148,21 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   if (!gan) return out;
 
   // ---- pose D step: target poses against generated ones ----
-  {
-    nn::Tensor fake = pool.pose.query(y.detach(), rng);
-    const PoseDiscriminator& d = *net.d_pose;
-    auto [real_score, fake_score] = score_both(d, batch.target_poses, fake);
-    nn::Tensor critic = critic_loss(real_score, fake_score, w.critic_scale);
-    nn::Tensor penalty = gradient_penalty([&d](const nn::Tensor& v) { return d.forward(v); }, batch.target_poses, fake,
-                                          net.train.gradient_penalty_form, PenaltyUnit::kFrame, rng,
-                                          net.train.gradient_penalty_eps);
-    nn::Tensor loss = nn::add(critic, nn::mul_scalar(penalty, w.gradient_penalty));
-    out.critic_pose = critic.item();
-    out.penalty_pose = penalty.item();
-    out.discriminator_pose_total = loss.item();
-    net.pose_params.zero_grad();
-    loss.backward();
-    net.opt_pose->step();
-  }
+  const nn::Tensor fake_poses = pool.pose.query(y.detach(), rng);
+  const CriticLosses pose = critic_step(*net.d_pose, batch.target_poses, fake_poses, PenaltyUnit::kFrame, net.train,
+                                        net.pose_params, *net.opt_pose, rng);
+  out.critic_pose = pose.critic;
+  out.penalty_pose = pose.penalty;
+  out.discriminator_pose_total = pose.total;
   if (!motion) return out;
 
   // ---- motion D step: source windows against cycled ones ----
-  {
-    nn::Tensor fake = pool.motion.query(x_cycle.detach(), rng);
-    const MotionDiscriminator& d = *net.d_motion;
-    auto [real_score, fake_score] = score_both(d, x, fake);
-    nn::Tensor critic = critic_loss(real_score, fake_score, w.critic_scale);
-    nn::Tensor penalty = gradient_penalty([&d](const nn::Tensor& v) { return d.forward(v); }, x, fake,
-                                          net.train.gradient_penalty_form, PenaltyUnit::kWindow, rng,
-                                          net.train.gradient_penalty_eps);
-    nn::Tensor loss = nn::add(critic, nn::mul_scalar(penalty, w.gradient_penalty));
-    out.critic_motion = critic.item();
-    out.penalty_motion = penalty.item();
-    out.discriminator_motion_total = loss.item();
-    net.motion_params.zero_grad();
-    loss.backward();
-    net.opt_motion->step();
-  }
+  const nn::Tensor fake_windows = pool.motion.query(x_cycle.detach(), rng);
+  const CriticLosses mot = critic_step(*net.d_motion, x, fake_windows, PenaltyUnit::kWindow, net.train,
+                                       net.motion_params, *net.opt_motion, rng);
+  out.critic_motion = mot.critic;
+  out.penalty_motion = mot.penalty;
+  out.discriminator_motion_total = mot.total;
   return out;
 }
 
