@@ -15,18 +15,8 @@ add_library(p2m_studio_core STATIC ${P2M_STUDIO_CORE_SOURCES})
 # The embedded shaders (shaders/imgui.*) come from engine/render's generated header.
 add_dependencies(p2m_studio_core p2m_render)
 target_include_directories(p2m_studio_core PRIVATE ${CMAKE_BINARY_DIR}/engine/render/generated)
-target_link_libraries(p2m_studio_core PUBLIC p2m_offscreen p2m_render p2m_engine PkgConfig::IMGUI Threads::Threads
-                      PRIVATE p2m_warnings)
-
-# The trainer and the pairing are optional until their sources land (the panels say so).
-if(TARGET p2m_retarget AND EXISTS ${CMAKE_SOURCE_DIR}/retarget/pairing.cpp)
-  target_compile_definitions(p2m_studio_core PRIVATE P2M_STUDIO_HAVE_PAIRING=1)
-  target_link_libraries(p2m_studio_core PUBLIC p2m_retarget)
-endif()
-if(TARGET p2m_retarget AND EXISTS ${CMAKE_SOURCE_DIR}/retarget/trainer.cpp)
-  target_compile_definitions(p2m_studio_core PRIVATE P2M_STUDIO_HAVE_TRAINER=1)
-  target_link_libraries(p2m_studio_core PUBLIC p2m_retarget)
-endif()
+target_link_libraries(p2m_studio_core PUBLIC p2m_retarget p2m_offscreen p2m_render p2m_engine PkgConfig::IMGUI
+                      Threads::Threads PRIVATE p2m_warnings)
 
 add_executable(p2m-studio studio_main.cpp windowed.cpp platform_glfw.cpp)
 target_link_libraries(p2m-studio PRIVATE p2m_studio_core PkgConfig::GLFW3 p2m_warnings)

@@ -1,15 +1,9 @@
 // retarget::pair_skeletons turned into names for the pairing panel and the contact strips.
 #include "app/studio/pairing_info.h"
 
-#if P2M_STUDIO_HAVE_PAIRING
 #include "retarget/pairing.h"
-#endif
 
 namespace p2m::studio {
-
-#if P2M_STUDIO_HAVE_PAIRING
-
-bool pairing_available() { return true; }
 
 namespace {
 
@@ -52,13 +46,5 @@ Result<PairingInfo> compute_pairing(const engine::Clip& source, const engine::Cl
   return info;
 }
 
-#else
-
-bool pairing_available() { return false; }
-Result<PairingInfo> compute_pairing(const engine::Clip&, const engine::Clip&, const PairingEdits&) {
-  return Status::error(format_error("pairing", 0, "not available", "a studio built with retarget/pairing.cpp", "none"));
-}
-
-#endif
 
 }  // namespace p2m::studio

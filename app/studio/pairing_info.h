@@ -35,7 +35,6 @@ struct PairingInfo {
   std::string description;
 };
 
-bool pairing_available();
 // Pairs with each clip's motion as the reference; the edits drop joints by name.
 Result<PairingInfo> compute_pairing(const engine::Clip& source, const engine::Clip& target, const PairingEdits& edits);
 

@@ -82,7 +82,6 @@ void draw_training_panel(Studio& studio, const Rect& r) {
   if (begin_panel("Training", r)) {
     TrainingSession& t = studio.training;
     Settings& s = studio.settings;
-    if (!TrainingSession::available()) ImGui::TextColored(ImVec4(1, 0.6f, 0.4f, 1), "built without the trainer");
     const bool busy = t.busy();
     ImGui::BeginDisabled(busy);
     static const char* const kVariants[] = {"p2m", "frame-level", "no-gan"};

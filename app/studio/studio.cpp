@@ -75,9 +75,7 @@ void Studio::repair() {
   pairing.reset();
   pairing_error.clear();
   if (source && target) {
-    if (!pairing_available()) {
-      pairing_error = "pairing is not built into this studio";
-    } else {
+    {
       auto p = compute_pairing(*source->view.clip, *target->view.clip, pairing_edits);
       if (p) {
         pairing = std::move(*p);

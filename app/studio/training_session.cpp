@@ -6,9 +6,7 @@
 #include <chrono>
 #include <future>
 
-#if P2M_STUDIO_HAVE_TRAINER
 #include "retarget/trainer.h"
-#endif
 
 namespace p2m::studio {
 
@@ -31,8 +29,6 @@ bool TrainingSession::busy() const {
   return state_ == SessionState::kPreparing || state_ == SessionState::kRunning || state_ == SessionState::kPaused ||
          state_ == SessionState::kStopping;
 }
-
-#if P2M_STUDIO_HAVE_TRAINER
 
 using retarget::Trainer;
 using retarget::TrainingState;
@@ -81,8 +77,6 @@ TrainingSession::TrainingSession() : impl_(std::make_unique<Impl>()) {
   losses_.values.resize(kTerms);
 }
 TrainingSession::~TrainingSession() { shutdown(); }
-
-bool TrainingSession::available() { return true; }
 
 Status TrainingSession::start(TrainingRequest request) {
   if (busy()) return Status::error(format_error("training", 0, "a run is already active", "stop it first"));
@@ -255,27 +249,5 @@ Result<engine::Clip> TrainingSession::retarget(const engine::Clip& source) const
   if (!impl_->trainer) return Status::error(format_error("retarget", 0, "no model", "a finished run or a loaded model", "none"));
   return impl_->trainer->retarget(source);
 }
-
-#else  // built without retarget/trainer.cpp: the panel says so and nothing runs
-
-struct TrainingSession::Impl {};
-TrainingSession::TrainingSession() : impl_(std::make_unique<Impl>()) {}
-TrainingSession::~TrainingSession() = default;
-bool TrainingSession::available() { return false; }
-static Status unavailable() {
-  return Status::error(format_error("training", 0, "not available", "a studio built with retarget/trainer.cpp", "none"));
-}
-Status TrainingSession::start(TrainingRequest) { return unavailable(); }
-void TrainingSession::pause() {}
-void TrainingSession::resume() {}
-void TrainingSession::stop() {}
-bool TrainingSession::poll() { return false; }
-void TrainingSession::shutdown() {}
-bool TrainingSession::has_trainer() const { return false; }
-Status TrainingSession::save_model(const std::string&) const { return unavailable(); }
-Status TrainingSession::load_model(const std::string&) { return unavailable(); }
-Result<engine::Clip> TrainingSession::retarget(const engine::Clip&) const { return unavailable(); }
-
-#endif
 
 }  // namespace p2m::studio

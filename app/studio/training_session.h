@@ -48,7 +48,6 @@ class TrainingSession {
   TrainingSession(const TrainingSession&) = delete;
   TrainingSession& operator=(const TrainingSession&) = delete;
 
-  static bool available();  // false when this studio was built without the trainer
 
   Status start(TrainingRequest request);  // fails at once on a bad request; otherwise prepares in the background
   void pause();

@@ -5,14 +5,11 @@ if(TARGET p2m_studio_core)
   file(GLOB P2M_STUDIO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   list(FILTER P2M_STUDIO_TEST_SOURCES EXCLUDE REGEX "worker_test\\.cpp$")
   p2m_add_unit_tests(p2m_studio_tests SOURCES ${P2M_STUDIO_TEST_SOURCES} LIBS p2m_studio_core)
-  if(TARGET p2m_retarget AND EXISTS ${CMAKE_SOURCE_DIR}/retarget/trainer.cpp)
-    target_compile_definitions(p2m_studio_tests PRIVATE P2M_STUDIO_HAVE_TRAINER=1)
-  endif()
   add_dependencies(p2m_studio_tests p2m-studio)
 endif()
 
 # The worker test needs only the trainer, so the ThreadSanitizer build (GUI off) runs it.
-if(TARGET p2m_retarget AND EXISTS ${CMAKE_SOURCE_DIR}/retarget/training_worker.cpp)
+if(TARGET p2m_retarget)
   p2m_add_unit_tests(p2m_studio_worker_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/worker_test.cpp LIBS p2m_retarget)
 endif()
 
@@ -31,15 +28,13 @@ if(TARGET p2m-studio)
   add_test(NAME studio:bad_option COMMAND p2m-studio --headless --frames nope --screenshot ${P2M_STUDIO_TMP}/x.png)
   set_tests_properties(studio:bad_option PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(studio:headless_screenshot studio:headless_bad_file studio:bad_option PROPERTIES LABELS studio)
-  if(TARGET p2m_retarget AND EXISTS ${CMAKE_SOURCE_DIR}/retarget/trainer.cpp)
-    add_test(NAME studio:headless_training
-             COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/train.ini --screenshot ${P2M_STUDIO_TMP}/train.png
-                     --train-steps 3 --batch 4 --window 32 ${P2M_STUDIO_SOURCE} ${P2M_STUDIO_TARGET})
-    set_tests_properties(studio:headless_training PROPERTIES LABELS studio PASS_REGULAR_EXPRESSION "ui_frame_ms mean=[0-9.]+ p95=[0-9.]+")
-  endif()
+  add_test(NAME studio:headless_training
+           COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/train.ini --screenshot ${P2M_STUDIO_TMP}/train.png
+                   --train-steps 3 --batch 4 --window 32 ${P2M_STUDIO_SOURCE} ${P2M_STUDIO_TARGET})
+  set_tests_properties(studio:headless_training PROPERTIES LABELS studio PASS_REGULAR_EXPRESSION "ui_frame_ms mean=[0-9.]+ p95=[0-9.]+")
   # The real window: GLX on Xvfb (Mesa llvmpipe), training a few steps, quitting by itself.
   find_program(P2M_XVFB_RUN xvfb-run)
-  if(P2M_XVFB_RUN AND TARGET p2m_retarget AND EXISTS ${CMAKE_SOURCE_DIR}/retarget/trainer.cpp)
+  if(P2M_XVFB_RUN)
     add_test(NAME studio:xvfb_window
              COMMAND ${P2M_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:p2m-studio> --config ${P2M_STUDIO_TMP}/xvfb.ini
                      --exit-after 5 ${P2M_STUDIO_SOURCE} ${P2M_STUDIO_TARGET} --train-steps 3 --batch 4 --window 32)

@@ -54,7 +54,6 @@ TEST_CASE("a glTF target opens as a pose set") {
 }
 
 TEST_CASE("source and target are paired; a dropped joint disappears from the pairing") {
-  REQUIRE(pairing_available());
   Studio s{Settings{}};
   REQUIRE(s.open_source(kDog));
   REQUIRE(s.open_target(shared_data("gltf/Fox.glb")));

@@ -38,8 +38,6 @@ bool run_until_idle(Studio& s, double limit_s = 600) {
 
 }  // namespace
 
-#if P2M_STUDIO_HAVE_TRAINER
-
 TEST_CASE("a short run finishes with one loss record per step and a retargeted preview") {
   Studio s{quick_settings(3)};
   REQUIRE(s.open_source(p2m::test::shared_data("dog/D1_010_KAN01_002.bvh")));
@@ -109,7 +107,6 @@ TEST_CASE("shutdown during preparation joins cleanly") {
   CHECK_FALSE(s.training.busy());
 }
 
-#endif
 
 TEST_CASE("training without a target is a log error") {
   Studio s{quick_settings(3)};
