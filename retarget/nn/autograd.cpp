@@ -2,6 +2,9 @@
 #include "retarget/nn/autograd.h"
 
 #include <algorithm>
+#include <chrono>
+#include <map>
+#include <string>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -11,6 +14,26 @@ namespace p2m::nn {
 namespace {
 
 thread_local bool g_grad_enabled = true;
+
+bool g_profiling = false;
+thread_local double g_last_record_ms = 0;
+thread_local int g_backward_depth = 0;
+std::map<std::string, OpProfile> g_profile;
+
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void charge_forward(const char* name) {
+  const double t = now_ms();
+  if (g_backward_depth == 0) {
+    OpProfile& p = g_profile[name];
+    p.name = name;
+    p.forward_calls += 1;
+    p.forward_ms += g_last_record_ms > 0 ? t - g_last_record_ms : 0;
+  }
+  g_last_record_ms = t;
+}
 
 struct Walk {
   std::vector<TensorImpl*> order;                    // post-order: inputs before the tensors using them
@@ -97,7 +120,17 @@ std::unordered_map<TensorImpl*, Tensor> run(const std::vector<Tensor>& outputs, 
       any = any || needs[k];
     }
     if (!any) continue;
+    const double t0 = g_profiling ? now_ms() : 0;
+    if (g_profiling) ++g_backward_depth;
     std::vector<Tensor> in_grads = node.backward(g, needs);
+    if (g_profiling) {
+      --g_backward_depth;
+      OpProfile& p = g_profile[node.name];
+      p.name = node.name;
+      p.backward_calls += 1;
+      p.backward_ms += now_ms() - t0;
+      g_last_record_ms = now_ms();
+    }
     for (size_t k = 0; k < node.inputs.size(); ++k) {
       if (!needs[k] || k >= in_grads.size() || !in_grads[k].defined()) continue;
       P2M_NN_CHECK(in_grads[k].shape() == node.inputs[k].shape(), node.name,
@@ -127,7 +160,23 @@ bool grad_enabled() { return g_grad_enabled; }
 NoGradGuard::NoGradGuard() : previous_(g_grad_enabled) { g_grad_enabled = false; }
 NoGradGuard::~NoGradGuard() { g_grad_enabled = previous_; }
 
+void set_op_profiling(bool on) {
+  g_profiling = on;
+  g_last_record_ms = 0;
+}
+
+std::vector<OpProfile> op_profile() {
+  std::vector<OpProfile> out;
+  for (auto& [name, p] : g_profile) out.push_back(p);
+  g_profile.clear();
+  std::sort(out.begin(), out.end(), [](const OpProfile& a, const OpProfile& b) {
+    return a.forward_ms + a.backward_ms > b.forward_ms + b.backward_ms;
+  });
+  return out;
+}
+
 Tensor record(Tensor out, const char* name, std::vector<Tensor> inputs, BackwardFn backward) {
+  if (g_profiling) charge_forward(name);
   if (!g_grad_enabled) return out;
   bool any = false;
   for (const Tensor& in : inputs) any = any || (in.defined() && in.requires_grad());

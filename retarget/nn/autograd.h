@@ -42,4 +42,16 @@ Tensor record(Tensor out, const char* name, std::vector<Tensor> inputs, Backward
 std::vector<Tensor> grad(const std::vector<Tensor>& outputs, const std::vector<Tensor>& inputs,
                          bool create_graph = false, const std::vector<Tensor>& grad_outputs = {});
 
+// Where a step's time goes, per op name (a development tool for p2m-bench; off unless switched on).
+// Forward time of an op = wall time since the previous op recorded on this thread, so code between ops
+// is charged to the next op; backward time = the op's backward function, the gradient graph it builds
+// included. Only the calling thread's ops are seen (workers run inside ops).
+struct OpProfile {
+  const char* name = "";
+  long long forward_calls = 0, backward_calls = 0;
+  double forward_ms = 0, backward_ms = 0;
+};
+void set_op_profiling(bool on);
+std::vector<OpProfile> op_profile();  // sorted by total time, largest first; clears the counts
+
 }  // namespace p2m::nn

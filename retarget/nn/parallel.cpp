@@ -1,6 +1,8 @@
 // The compute pool: N-1 workers plus the calling thread, one contiguous range each, no work stealing.
 #include "retarget/nn/parallel.h"
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -13,6 +15,32 @@ namespace {
 
 thread_local bool t_inside_pool = false;
 
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+// Hand-offs happen a thousand times per training step, often for well under a millisecond of work, so
+// both sides spin briefly before sleeping: a condition-variable wake-up alone costs tens of
+// microseconds in a VM (measured: the 2-thread step lost ~15 % to it). Spinning is bounded (kSpin), so
+// an idle pool sleeps and leaves the cores to the GUI.
+constexpr auto kSpin = std::chrono::microseconds(60);
+
+template <class Ready>
+bool spin_until(Ready ready) {
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (ready()) return true;
+      cpu_relax();
+    }
+    if (std::chrono::steady_clock::now() >= until) return ready();
+  }
+}
+
 class Pool {
  public:
   explicit Pool(int n) : n_(n) {
@@ -21,8 +49,8 @@ class Pool {
   ~Pool() {
     {
       std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
-      ++generation_;
+      stop_.store(true, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
     }
     cv_.notify_all();
     for (auto& w : workers_) w.join();
@@ -33,18 +61,22 @@ class Pool {
   // different threads take turns: the pool runs one job at a time.
   void run(const std::function<void(int)>& job) {
     std::lock_guard<std::mutex> turn(run_mu_);
+    job_ = &job;
+    pending_.store(n_ - 1, std::memory_order_relaxed);
     {
+      // Under mu_ so that a worker deciding to sleep cannot miss the new generation.
       std::lock_guard<std::mutex> lock(mu_);
-      job_ = &job;
-      pending_ = n_ - 1;
-      ++generation_;
+      generation_.fetch_add(1, std::memory_order_release);
     }
     cv_.notify_all();
     t_inside_pool = true;
     job(0);
     t_inside_pool = false;
-    std::unique_lock<std::mutex> lock(mu_);
-    done_cv_.wait(lock, [this] { return pending_ == 0; });
+    auto all_done = [this] { return pending_.load(std::memory_order_acquire) == 0; };
+    if (!spin_until(all_done)) {
+      std::unique_lock<std::mutex> lock(mu_);
+      done_cv_.wait(lock, all_done);
+    }
     job_ = nullptr;
   }
 
@@ -53,18 +85,17 @@ class Pool {
     t_inside_pool = true;
     uint64_t seen = 0;
     for (;;) {
-      const std::function<void(int)>* job;
-      {
+      auto fresh = [&] { return generation_.load(std::memory_order_acquire) != seen; };
+      if (!spin_until(fresh)) {
         std::unique_lock<std::mutex> lock(mu_);
-        cv_.wait(lock, [&] { return generation_ != seen; });
-        seen = generation_;
-        if (stop_) return;
-        job = job_;
+        cv_.wait(lock, fresh);
       }
-      (*job)(index);
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        if (--pending_ == 0) done_cv_.notify_one();
+      seen = generation_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_relaxed)) return;
+      (*job_)(index);
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(mu_);  // pairs with the caller's predicate check under mu_
+        done_cv_.notify_one();
       }
     }
   }
@@ -73,10 +104,10 @@ class Pool {
   std::vector<std::thread> workers_;
   std::mutex run_mu_, mu_;
   std::condition_variable cv_, done_cv_;
-  const std::function<void(int)>* job_ = nullptr;
-  int pending_ = 0;
-  uint64_t generation_ = 0;
-  bool stop_ = false;
+  const std::function<void(int)>* job_ = nullptr;  // published by the generation's release store
+  std::atomic<int> pending_{0};
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<bool> stop_{false};
 };
 
 int g_threads = 1;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "retarget/iteration.h"
+#include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
 #include "tests/bench/bench.h"
 #include "tests/reference_skeletons.h"
@@ -51,9 +52,23 @@ DomainInfo domain(const std::vector<int>& parents_with_velocity, std::vector<int
 
 int run(const std::vector<std::string>& args) {
   int threads = 2, batch = 16, iters = 10, window = 64;
+  bool profile = false;
+  TrainConfig train;
   for (size_t i = 0; i + 1 < args.size(); i += 2) {
     const int v = std::atoi(args[i + 1].c_str());
-    if (args[i] == "--threads") threads = v;
+    if (args[i] == "--profile") {
+      profile = v != 0;
+    } else if (args[i] == "--config") {
+      if (args[i + 1] == "reference") {
+        // What shared/bench/p2m_reference.py computes: the released code's choices (no D_M term in
+        // the G step, one alpha per batch and the joint-axis norm in the penalty).
+        train.motion_adversarial_for_g = false;
+        train.gradient_penalty_form = GradientPenaltyForm::kReleased;
+      } else if (args[i + 1] != "default") {
+        std::fprintf(stderr, "p2m-bench iteration: --config expects reference or default, got '%s'\n", args[i + 1].c_str());
+        return 2;
+      }
+    } else if (args[i] == "--threads") threads = v;
     else if (args[i] == "--batch") batch = v;
     else if (args[i] == "--iters") iters = v;
     else if (args[i] == "--window") window = v;
@@ -68,7 +83,7 @@ int run(const std::vector<std::string>& args) {
   }
   nn::set_num_threads(threads);
   nn::Rng rng(24);
-  auto built = Networks::build(kDogParents, kTrexParents, ModelConfig{}, TrainConfig{}, rng);
+  auto built = Networks::build(kDogParents, kTrexParents, ModelConfig{}, train, rng);
   if (!built) {
     std::fprintf(stderr, "p2m-bench iteration: %s\n", built.message().c_str());
     return 1;
@@ -84,6 +99,7 @@ int run(const std::vector<std::string>& args) {
   for (int64_t i = 0; i < b.source_contacts.numel(); ++i) b.source_contacts.data()[i] = rng.uniform() < 0.5f ? 1.0f : 0.0f;
   HistoryPool pool(net.train.history_size, net.train.history_probability);
   train_iteration(net, b, pool, rng);  // warm-up: scratch buffers, thread pool
+  nn::set_op_profiling(profile);
   const double t0 = bench::now_s(), c0 = cpu_s();
   float sink = 0;
   for (int i = 0; i < iters; ++i) sink += train_iteration(net, b, pool, rng).generator_total;
@@ -94,6 +110,13 @@ int run(const std::vector<std::string>& args) {
               ms, cpu_ms, batch, window, threads, static_cast<long long>(net.generator_params.size()),
               static_cast<long long>(net.pose_params.size()), static_cast<long long>(net.motion_params.size()),
               sink == sink ? "true" : "false");
+  if (profile) {
+    nn::set_op_profiling(false);
+    std::fprintf(stderr, "%-28s %8s %10s %8s %10s   (ms per iteration)\n", "op", "fwd n", "fwd ms", "bwd n", "bwd ms");
+    for (const nn::OpProfile& p : nn::op_profile())
+      std::fprintf(stderr, "%-28s %8.1f %10.2f %8.1f %10.2f\n", p.name, double(p.forward_calls) / iters,
+                   p.forward_ms / iters, double(p.backward_calls) / iters, p.backward_ms / iters);
+  }
   return 0;
 }
 
