@@ -27,7 +27,7 @@ inline void cpu_relax() {
 // both sides spin briefly before sleeping: a condition-variable wake-up alone costs tens of
 // microseconds in a VM (measured: the 2-thread step lost ~15 % to it). Spinning is bounded (kSpin), so
 // an idle pool sleeps and leaves the cores to the GUI.
-constexpr auto kSpin = std::chrono::microseconds(60);
+constexpr auto kSpin = std::chrono::microseconds(100);
 
 template <class Ready>
 bool spin_until(Ready ready) {

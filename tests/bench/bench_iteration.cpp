@@ -120,7 +120,7 @@ int run(const std::vector<std::string>& args) {
   return 0;
 }
 
-P2M_BENCH("iteration", "[--threads 2] [--batch 16] [--iters 10] [--window 64]  one training iteration, dog -> T.rex", run);
+P2M_BENCH("iteration", "[--threads 2] [--batch 16] [--iters 10] [--window 64] [--config default|reference] [--profile 1]  one training iteration, dog -> T.rex", run);
 
 }  // namespace
 #endif

@@ -4,6 +4,11 @@
 # Prints every JSON line, each round's ratios, and the median ratios of wall and process CPU time.
 #
 #   tests/bench/compare_iteration.sh [BUILD_DIR] [--threads N] [--rounds N] [--iters N] [--batch B] [--window T]
+#                                    [--config reference|default]
+#
+# --config reference (the default here) runs our iteration with the choices the reference script makes
+# (the released code's: no D_M term in the G step, one alpha per batch in the penalty): the same work.
+# --config default runs our training default, which also back-propagates D_M into G (more work).
 #
 # The reference is run through a small wrapper that reads the process CPU time (getrusage) at the same
 # two perf_counter() calls that bracket its timed loop, so both programs report CPU ms per iteration
@@ -14,7 +19,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="$root/build"
 if [[ $# -gt 0 && "$1" != --* ]]; then build="$1"; shift; fi
-threads=2 rounds=3 iters=10 batch=16 window=64
+threads=2 rounds=3 iters=10 batch=16 window=64 config=reference
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --threads) threads="$2" ;;
@@ -22,6 +27,7 @@ while [[ $# -gt 0 ]]; do
     --iters) iters="$2" ;;
     --batch) batch="$2" ;;
     --window) window="$2" ;;
+    --config) config="$2" ;;
     *) echo "compare_iteration.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift 2
@@ -63,14 +69,14 @@ ours_lines=() ref_lines=()
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for ((r = 1; r <= rounds; ++r)); do
   ref="$(run_reference)"
-  ours="$("$bench" iteration --threads "$threads" --iters "$iters" --batch "$batch" --window "$window")"
+  ours="$("$bench" iteration --threads "$threads" --iters "$iters" --batch "$batch" --window "$window" --config "$config")"
   echo "reference: $ref"
   echo "ours:      $ours"
   ref_lines+=("$ref") ours_lines+=("$ours")
 done
 
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
-"$python" - "${#ref_lines[@]}" "${ref_lines[@]}" "${ours_lines[@]}" <<'EOF'
+"$python" - "${#ref_lines[@]}" "${ref_lines[@]}" "${ours_lines[@]}" "$config" <<'EOF'
 import json, statistics, sys
 n = int(sys.argv[1])
 refs = [json.loads(s) for s in sys.argv[2:2 + n]]
@@ -79,7 +85,7 @@ wall = [r["ms_per_iter"] / o["ms_per_iter"] for r, o in zip(refs, ours)]
 cpu = [r["cpu_ms_per_iter"] / o["cpu_ms_per_iter"] for r, o in zip(refs, ours)]
 for i, (w, c) in enumerate(zip(wall, cpu), 1):
     print(f"round {i}: wall ratio {w:.2f}x, cpu ratio {c:.2f}x")
-print(json.dumps({"threads": ours[0]["threads"], "batch": ours[0]["batch"], "window": ours[0]["window"],
+print(json.dumps({"config": sys.argv[-1], "threads": ours[0]["threads"], "batch": ours[0]["batch"], "window": ours[0]["window"],
                   "median_wall_ratio": round(statistics.median(wall), 2),
                   "median_cpu_ratio": round(statistics.median(cpu), 2),
                   "ours_ms_median": statistics.median(o["ms_per_iter"] for o in ours),
