@@ -16,6 +16,7 @@ void write_metrics(JsonOut& j, const ClipMetrics& m) {
   j.begin_object();
   j.field("clip", m.name).field("frames", m.frames);
   j.field("jitter", m.jitter).field("source_jitter", m.source_jitter);
+  j.field("jitter_root", m.jitter_root).field("jitter_root_relative", m.jitter_root_relative);
   j.field("contact_consistency", m.contact_consistency).field("foot_slide", m.foot_slide);
   j.field("precision", m.precision).field("recall", m.recall);
   j.key("epsilons").begin_array();

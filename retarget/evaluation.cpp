@@ -28,6 +28,9 @@ Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip
   m.frames = d->target_reduced.frame_count();
   const PositionTrack target = world_track(tsk, d->target_reduced);
   m.jitter = mean_jitter(target, p.target.height);
+  const JitterSplit split = jitter_split(target, p.target.height);
+  m.jitter_root = split.root;
+  m.jitter_root_relative = split.root_relative;
   m.source_jitter = mean_jitter(world_track(ssk, d->source_reduced), p.source.height);
   const auto source_labels = engine::foot_contacts(ssk, d->source_reduced, p.source.feet, p.source.height, eps, fps);
   const auto target_labels = engine::foot_contacts(tsk, d->target_reduced, p.target.feet, p.target.height, eps, fps);
@@ -58,6 +61,8 @@ ClipMetrics mean_metrics(const std::vector<ClipMetrics>& clips) {
     m.frames += c.frames;
     m.jitter += c.jitter / n;
     m.source_jitter += c.source_jitter / n;
+    m.jitter_root += c.jitter_root / n;
+    m.jitter_root_relative += c.jitter_root_relative / n;
     m.contact_consistency += c.contact_consistency / n;
     m.foot_slide += c.foot_slide / n;
     m.precision += c.precision / n;

@@ -20,6 +20,8 @@ struct ClipMetrics {
   int frames = 0;                   // at the model's training rate
   double jitter = 0;                // x100, positions / H_T
   double source_jitter = 0;         // the same for the input (a reference point)
+  double jitter_root = 0;           // the part of `jitter` of the root's own path (jitter_split)
+  double jitter_root_relative = 0;  // the jitter of the positions relative to the root
   double contact_consistency = 0;   // 0..1
   double foot_slide = 0;            // x100, ground-plane foot motion / H_T per frame while the source is in contact
   double precision = 0, recall = 0; // at `epsilon`

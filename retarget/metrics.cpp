@@ -26,6 +26,24 @@ double mean_jitter(const PositionTrack& tr, double height) {
   return 100.0 * sum / (static_cast<double>(tr.frames - 3) * tr.joints * height);
 }
 
+JitterSplit jitter_split(const PositionTrack& tr, double height) {
+  JitterSplit out;
+  if (tr.frames < 4 || tr.joints == 0) return out;
+  double root = 0, relative = 0;
+  for (int t = 0; t + 3 < tr.frames; ++t) {
+    const Vec3 r = tr.at(t + 3, 0) - 3.0 * tr.at(t + 2, 0) + 3.0 * tr.at(t + 1, 0) - tr.at(t, 0);
+    root += engine::length(r);
+    for (int j = 0; j < tr.joints; ++j) {
+      const Vec3 d = tr.at(t + 3, j) - 3.0 * tr.at(t + 2, j) + 3.0 * tr.at(t + 1, j) - tr.at(t, j);
+      relative += engine::length(d - r);
+    }
+  }
+  const double frames = static_cast<double>(tr.frames - 3);
+  out.root = 100.0 * root / (frames * height);
+  out.root_relative = 100.0 * relative / (frames * tr.joints * height);
+  return out;
+}
+
 double contact_consistency(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
   assert(a.size() == b.size() && "contact labels of both sides need the same frames and feet count");
   if (a.empty()) return 1.0;

@@ -24,6 +24,15 @@ PositionTrack world_track(const engine::Skeleton& skeleton, const engine::Motion
 // rate (no per-second scaling). 0 for fewer than 4 frames. A constant-acceleration motion gives 0.
 double mean_jitter(const PositionTrack& track, double height);
 
+// The same jitter split in two: of the root joint's own path alone, and of every joint's position
+// relative to the root (root translation removed, rotation kept). A retarget that copies the source's
+// root path inherits the root's part whatever its poses do, so the second tells the poses apart.
+struct JitterSplit {
+  double root = 0;           // the root joint only
+  double root_relative = 0;  // all joints, positions minus the root's
+};
+JitterSplit jitter_split(const PositionTrack& track, double height);
+
 // Share (0..1) of (frame, foot) entries where two label sets agree; both are
 // engine::foot_contacts outputs with the same feet count and frame count, each side computed with
 // its own H. Frame 0 (always 0 on both sides) counts as agreement, as in the paper's detector.

@@ -60,6 +60,24 @@ TEST_CASE("a zig-zag of amplitude a has jitter 8a / H x 100") {
   CHECK(mean_jitter(one_joint(p), h) == doctest::Approx(100.0 * 8 * a / h));
 }
 
+TEST_CASE("the jitter split charges a shaking root to the root and a shaking limb to the poses") {
+  // Two joints: the root zig-zags with amplitude a along x, the second joint rides on it at +1 in y and
+  // zig-zags by b along z of its own. Third differences: root +-8a, child (+-8a, 0, +-8b).
+  const double a = 0.25, b = 0.5, h = 2.0;
+  PositionTrack tr{9, 2, {}};
+  for (int t = 0; t < 9; ++t) {
+    const double s = t % 2 == 0 ? 1.0 : -1.0;
+    tr.p.push_back({s * a, 0, 0});
+    tr.p.push_back({s * a, 1, s * b});
+  }
+  const JitterSplit split = jitter_split(tr, h);
+  CHECK(split.root == doctest::Approx(100.0 * 8 * a / h));
+  // Relative to the root: the root itself contributes 0, the child 8b; averaged over the 2 joints.
+  CHECK(split.root_relative == doctest::Approx(100.0 * 8 * b / h / 2));
+  // The whole: root 8a and child 8 sqrt(a^2 + b^2), averaged.
+  CHECK(mean_jitter(tr, h) == doctest::Approx(100.0 * (8 * a + 8 * std::sqrt(a * a + b * b)) / h / 2));
+}
+
 TEST_CASE("jitter of fewer than four frames is 0") { CHECK(mean_jitter(one_joint({{}, {1, 0, 0}, {5, 0, 0}}), 1) == 0); }
 
 TEST_CASE("contact consistency is the share of agreeing labels") {
