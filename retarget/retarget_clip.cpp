@@ -1,4 +1,5 @@
-// Reduced -> original skeleton: world rotations carried over joint by joint, parents first.
+// Reduced -> original skeleton: world rotations carried over joint by joint, parents first; the travel
+// on the file's root joint.
 #include "retarget/retarget_clip.h"
 
 #include "engine/kinematics.h"
@@ -16,6 +17,22 @@ engine::Motion expand_to_original(const ReducedSkeleton& reduced, const engine::
   d.local_rotations.resize(d.local_translations.size());
   std::vector<engine::Quat> world_rot(n);
   std::vector<engine::Vec3> world_pos(n);
+  // Joints folded above the reduced root (Truebones' Hips over Bip01_Pelvis, glTF armature nodes) stay
+  // at rest, and the travel goes on the file's own root, where such files keep it: the reduced root's
+  // world position minus where its rest chain puts it relative to that root.
+  const int kept_root = reduced.original_of[0];
+  int file_root = kept_root;
+  while (original.parent(file_root) >= 0) file_root = original.parent(file_root);
+  engine::Vec3 chain_offset{};  // the kept root's rest position relative to the file root, in world axes
+  {
+    std::vector<int> chain;
+    for (int j = kept_root; j != file_root; j = original.parent(j)) chain.push_back(j);
+    engine::Quat rot = original.rest_rotation(file_root);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      chain_offset = chain_offset + engine::rotate(rot, original.rest_offset(*it));
+      rot = engine::normalize(rot * original.rest_rotation(*it));
+    }
+  }
   for (int f = 0; f < motion.frame_count(); ++f) {
     const engine::WorldPose w = engine::world_pose(reduced.skeleton, motion, f);
     for (int j = 0; j < n; ++j) {
@@ -25,9 +42,10 @@ engine::Motion expand_to_original(const ReducedSkeleton& reduced, const engine::
       const int r = reduced.reduced_of[j];
       engine::Quat local_rot = original.rest_rotation(j);
       engine::Vec3 local_pos = original.rest_offset(j);
+      if (j == file_root && r != 0) local_pos = w.positions[0] - chain_offset;
       if (r >= 0) {
         local_rot = engine::normalize(engine::conjugate(parent_rot) * w.rotations[r]);
-        if (r == 0) local_pos = engine::rotate(engine::conjugate(parent_rot), w.positions[0] - parent_pos);
+        if (r == 0 && j == file_root) local_pos = w.positions[0];
       }
       world_rot[j] = engine::normalize(parent_rot * local_rot);
       world_pos[j] = parent_pos + engine::rotate(parent_rot, local_pos);

@@ -95,6 +95,48 @@ TEST_CASE("expanding a reduced motion keeps the kept joints' world positions and
     }
 }
 
+TEST_CASE("expanding puts the travel on the file's root joint and keeps the joints below it at their offsets") {
+  // The Truebones elephant: Hips (the file's root, which carries the travel in Truebones files) over
+  // Bip01_Pelvis (the reduced root). A reduced motion that travels must come back with Hips moving and
+  // the pelvis at its rest offset, and every kept joint where the reduced motion puts it.
+  const engine::Clip dog = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  const engine::Clip elephant = test::load_shared_clip("zoo/ganimator_Elephant_idle1.bvh");
+  auto p = pair_skeletons(dog.skeleton, dog.motion, elephant.skeleton, elephant.motion);
+  REQUIRE_MESSAGE(p, p.message());
+  const ReducedSkeleton& red = p->target.reduced;
+  const engine::Skeleton& sk = elephant.skeleton;
+  const int kept_root = red.original_of[0];
+  REQUIRE(sk.parent(kept_root) >= 0);  // the case under test: a folded joint above the reduced root
+  const engine::Motion still = reduce_motion(red, sk, elephant.motion);
+  engine::MotionDesc d;
+  d.frame_time_s = still.frame_time_s();
+  d.frame_count = still.frame_count();
+  d.joint_count = red.skeleton.joint_count();
+  for (int f = 0; f < d.frame_count; ++f)
+    for (int j = 0; j < d.joint_count; ++j) {
+      // Bones at their rest lengths, as a generator's output is (the file animates its translations).
+      engine::Vec3 t = j == 0 ? still.translation(f, 0) + engine::Vec3{0.05 * f, 0, 0.02 * f}  // walk along x and z
+                              : red.skeleton.rest_offset(j);
+      d.local_translations.push_back(t);
+      d.local_rotations.push_back(still.rotation(f, j));
+    }
+  auto travelling = engine::Motion::build(d, red.skeleton, "test");
+  REQUIRE_MESSAGE(travelling, travelling.message());
+  const engine::Motion full = expand_to_original(red, sk, *travelling);
+  const auto a = engine::clip_world_positions(red.skeleton, *travelling);
+  const auto b = engine::clip_world_positions(sk, full);
+  const int rn = red.skeleton.joint_count(), n = sk.joint_count();
+  double worst = 0, worst_pelvis = 0;
+  for (int f = 0; f < full.frame_count(); ++f) {
+    for (int r = 0; r < rn; ++r) worst = std::max(worst, engine::length(a[f * rn + r] - b[f * n + red.original_of[r]]));
+    worst_pelvis = std::max(worst_pelvis, engine::length(full.translation(f, kept_root) - sk.rest_offset(kept_root)));
+  }
+  CHECK(worst < 1e-5 * p->target.height);
+  CHECK(worst_pelvis < 1e-6 * p->target.height);
+  const engine::Vec3 moved = full.translation(full.frame_count() - 1, 0) - full.translation(0, 0);
+  CHECK(moved[0] == doctest::Approx(0.05 * (full.frame_count() - 1)).epsilon(0.01));
+}
+
 TEST_CASE("training refuses a source clip of another skeleton, naming the file") {
   TrainerInputs in = test::tiny_inputs();
   in.source_clips.push_back(test::sample_clip("hamster_poses.bvh"));
