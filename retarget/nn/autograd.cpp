@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "retarget/nn/ops.h"
+#include "retarget/nn/parallel.h"
 
 namespace p2m::nn {
 namespace {
@@ -75,12 +76,27 @@ Walk walk(const std::vector<Tensor>& outputs, const std::function<bool(TensorImp
   return w;
 }
 
+// Whether `sum` may be added to in place: a plain value (no graph) that nothing else holds or views.
+bool sole_plain_value(const Tensor& sum) {
+  const TensorImpl* impl = sum.impl();
+  return !g_grad_enabled && !impl->grad_fn && !impl->requires_grad && sum.impl_use_count() == 1 &&
+         impl->data.use_count() == 1;
+}
+
 void accumulate(std::unordered_map<TensorImpl*, Tensor>& grads, TensorImpl* t, const Tensor& g) {
   auto it = grads.find(t);
-  if (it == grads.end())
+  if (it == grads.end()) {
     grads.emplace(t, g);
-  else
+  } else if (sole_plain_value(it->second) && it->second.shape() == g.shape()) {
+    // Without create_graph the running sum is nobody else's: add into it instead of allocating a new one.
+    float* dst = it->second.data();
+    const float* src = g.data();
+    parallel_for(g.numel(), [&](int64_t s, int64_t e) {
+      for (int64_t k = s; k < e; ++k) dst[k] += src[k];
+    }, 1 << 14);
+  } else {
     it->second = add(it->second, g);
+  }
 }
 
 // Runs the backward pass; returns the accumulated gradient of every tensor in `keep`.
