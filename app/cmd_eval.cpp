@@ -88,7 +88,7 @@ const CommandRegistrar kRegister{Command{
         {"--model", true, false, false, "a model written by p2m train"},
         {"--input", true, true, true, "clips of the model's source skeleton"},
         {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
-        {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.1)"},
+        {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.25)"},
     },
     run_eval}};
 

@@ -36,7 +36,7 @@ Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip
   const auto target_labels = engine::foot_contacts(tsk, d->target_reduced, p.target.feet, p.target.height, eps, fps);
   m.contact_consistency = contact_consistency(source_labels, target_labels);
   m.foot_slide = foot_sliding(target, p.target.feet, source_labels, p.target.height, engine::up_index(p.target.up));
-  m.epsilons = {0.05, 0.1, 0.15, 0.2};
+  m.epsilons = kPoseEpsilons;
   if (std::find(m.epsilons.begin(), m.epsilons.end(), epsilon) == m.epsilons.end()) m.epsilons.push_back(epsilon);
   std::sort(m.epsilons.begin(), m.epsilons.end());
   const PoseSet retargeted = root_relative_poses(tsk, d->target_reduced, p.target.height);

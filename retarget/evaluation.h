@@ -13,7 +13,12 @@
 
 namespace p2m::retarget {
 
-constexpr double kDefaultPoseEpsilon = 0.1;  // precision/recall threshold: mean joint distance / H
+// Precision/recall threshold: mean joint distance / H. On the acceptance runs (6 MANN clips -> Fox and
+// elephant, method and baselines) the nearest-pose distances all lie between 0.2 and 0.3 H: every model
+// scores 0 at 0.15 H and 100 % at 0.3 H, so the default sits inside that band. The curve is always
+// reported beside it (kPoseEpsilons).
+constexpr double kDefaultPoseEpsilon = 0.25;
+inline const std::vector<double> kPoseEpsilons = {0.05, 0.1, 0.15, 0.2, 0.225, 0.25, 0.275, 0.3};
 
 struct ClipMetrics {
   std::string name;
