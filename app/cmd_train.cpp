@@ -15,8 +15,9 @@ namespace {
 
 using namespace p2m::retarget;
 
-// The default budget (batch 16): 6 MANN dog clips -> Fox took 871 s, -> elephant 896 s with --threads 2 on
-// the shared 2-core machine (tests/eval/run_acceptance.sh); the no-GAN and frame-level runs are faster.
+// The default budget (batch 16): 6 MANN dog clips -> Fox took 369 s, -> elephant 323 s with --threads 2 on
+// the 2-core machine (tests/eval/run_acceptance.sh); the frame-level and no-GAN runs are faster. The
+// issue's limit is 15 minutes, so a longer default is possible; it has not been evaluated yet.
 constexpr int kDefaultSteps = 1200;
 
 double now_s() {

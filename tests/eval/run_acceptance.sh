@@ -40,19 +40,4 @@ for target in fox elephant; do
   done
 done
 
-python3 - "$OUT" <<'PY'
-import json, sys, os
-out = sys.argv[1]
-print(f"{'target':9} {'variant':12} {'train s':>8} {'jitter':>8} {'contact %':>9} {'slide':>7} "
-      f"{'prec@.05':>8} {'prec@.1':>8} {'prec@.2':>8} {'rec@.1':>7}")
-for target in ("fox", "elephant"):
-    for variant in ("p2m", "frame-level", "no-gan"):
-        name = f"{target}-{variant}"
-        j = json.load(open(os.path.join(out, name + ".json")))
-        m = j["mean"]
-        curve = dict(zip(m["epsilons"], m["precision_curve"]))
-        secs = open(os.path.join(out, name + ".seconds")).read().strip()
-        print(f"{target:9} {variant:12} {secs:>8} {j['jitter']:8.4f} {100*j['contact_consistency']:9.1f} "
-              f"{j['foot_slide']:7.3f} {100*curve[0.05]:8.1f} {100*curve[0.1]:8.1f} {100*curve[0.2]:8.1f} "
-              f"{100*j['recall']:7.1f}")
-PY
+python3 "$HERE/acceptance_table.py" "$OUT"
