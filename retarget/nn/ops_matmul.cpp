@@ -54,6 +54,16 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
       pb = bt.data();
     }
     detail::small_gemm(a.data(), n, k, pb, m, py);
+  } else if (trans_a && !trans_b && detail::tall_gemm_tn_fits(k, n, m)) {
+    // A weight gradient over many rows into a narrow result: register tiles, no packing (Eigen packs
+    // both operands, which costs as much as the products at these shapes).
+    detail::tall_gemm_tn(a.data(), k, n, b.data(), m, py);
+  } else if (trans_a && !trans_b && detail::tall_gemm_tn_fits(k, m, n)) {
+    // The same with the narrow side first (e.g. a 6-wide input layer): b^T a, then transposed.
+    std::vector<float> yt(size_t(m) * n);
+    detail::tall_gemm_tn(b.data(), k, m, a.data(), n, yt.data());
+    for (int64_t i = 0; i < n; ++i)
+      for (int64_t j = 0; j < m; ++j) py[i * m + j] = yt[j * n + i];
   } else {
     // Rows of the result are split across threads; Eigen reads the transposes in place (no copies).
     auto rows = [&](int64_t s, int64_t e) {

@@ -39,4 +39,72 @@ void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m,
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * k * m)));
 }
 
+namespace {
+
+constexpr int64_t kTallChunk = 512;  // rows per partial product: a chunk of b (<= 128 KiB) stays in L2
+constexpr int kTallMR = 6;  // 6 x 4 accumulators + 4 row vectors + 1 broadcast fit the 32 AVX-512 registers
+
+// out[i][j] (+)= sum_r a[r * lda + i] b[r * ldb + j] for i < MR, j < NV * kVL, r < rows: the result tile in
+// registers, one row of b loaded per r and MR entries of a's row broadcast against it.
+template <int MR, int NV>
+void tall_tile(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t rows, float* out, int64_t ldo) {
+  using kernels::VecF;
+  VecF acc[MR][NV];
+  for (int i = 0; i < MR; ++i)
+    for (int v = 0; v < NV; ++v) acc[i][v] = VecF{};
+  for (int64_t r = 0; r < rows; ++r) {
+    VecF bv[NV];
+    for (int v = 0; v < NV; ++v) bv[v] = kernels::loadu(b + r * ldb + v * kernels::kVL);
+    for (int i = 0; i < MR; ++i) {
+      const VecF ab = VecF{} + a[r * lda + i];
+      for (int v = 0; v < NV; ++v) acc[i][v] += ab * bv[v];
+    }
+  }
+  for (int i = 0; i < MR; ++i)
+    for (int v = 0; v < NV; ++v) kernels::storeu(out + i * ldo + v * kernels::kVL, acc[i][v]);
+}
+
+template <int NV>
+void tall_chunk(const float* a, int64_t n, const float* b, int64_t rows, float* out) {
+  constexpr int64_t m = int64_t(NV) * kernels::kVL;
+  int64_t i = 0;
+  for (; i + kTallMR <= n; i += kTallMR) tall_tile<kTallMR, NV>(a + i, n, b, m, rows, out + i * m, m);
+  for (; i < n; ++i) tall_tile<1, NV>(a + i, n, b, m, rows, out + i * m, m);
+}
+
+}  // namespace
+
+bool tall_gemm_tn_fits(int64_t rows, int64_t n, int64_t m) {
+  return rows >= 4 * kTallChunk && n >= 1 && n <= 256 && m % kernels::kVL == 0 && m >= kernels::kVL &&
+         m <= 4 * kernels::kVL;
+}
+
+void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64_t m, float* y) {
+  const int64_t chunks = (rows + kTallChunk - 1) / kTallChunk;
+  const int nv = static_cast<int>(m / kernels::kVL);
+  std::vector<float> partial(size_t(chunks) * n * m);
+  parallel_for(chunks, [&](int64_t s, int64_t e) {
+    for (int64_t c = s; c < e; ++c) {
+      const int64_t r0 = c * kTallChunk, len = std::min(kTallChunk, rows - r0);
+      float* out = partial.data() + size_t(c) * n * m;
+      const float* ac = a + r0 * n;
+      const float* bc = b + r0 * m;
+      switch (nv) {
+        case 1: tall_chunk<1>(ac, n, bc, len, out); break;
+        case 2: tall_chunk<2>(ac, n, bc, len, out); break;
+        case 3: tall_chunk<3>(ac, n, bc, len, out); break;
+        default: tall_chunk<4>(ac, n, bc, len, out); break;
+      }
+    }
+  });
+  // Chunks added in order: element k's sum is the same whichever thread computed which chunk.
+  parallel_for(n * m, [&](int64_t s, int64_t e) {
+    for (int64_t k = s; k < e; ++k) {
+      float v = partial[k];
+      for (int64_t c = 1; c < chunks; ++c) v += partial[size_t(c) * n * m + k];
+      y[k] = v;
+    }
+  }, 256);
+}
+
 }  // namespace p2m::nn::detail

@@ -158,3 +158,48 @@ TEST_CASE("small-operand products do not depend on the thread count") {
 
 }  // namespace
 }  // namespace p2m::nn
+
+namespace p2m::nn {
+namespace {
+
+// a^T b over many rows into a narrow result (weight gradients) takes the register-tile path; so does
+// the narrow-first case (a 6-wide input), computed as b^T a and transposed.
+TEST_CASE("matmul_2d of a transposed tall operand equals the definition, wide and narrow results") {
+  Rng r(45);
+  struct Case { int rows, n, m; };
+  for (Case c : {Case{2048, 64, 64}, Case{2100, 13, 16}, Case{3000, 7, 48}, Case{2050, 64, 6}, Case{2048, 1, 32}}) {
+    CAPTURE(c.rows);
+    CAPTURE(c.n);
+    CAPTURE(c.m);
+    Tensor a = random_tensor({c.rows, c.n}, r), b = random_tensor({c.rows, c.m}, r);
+    Tensor y = matmul_2d(a, b, true, false);
+    REQUIRE(y.shape() == Shape{c.n, c.m});
+    double worst = 0;
+    for (int i = 0; i < c.n; ++i)
+      for (int j = 0; j < c.m; ++j) {
+        double want = 0, scale = 0;
+        for (int p = 0; p < c.rows; ++p) {
+          const double t = double(a.data()[p * c.n + i]) * b.data()[p * c.m + j];
+          want += t;
+          scale += std::fabs(t);
+        }
+        worst = std::max(worst, std::fabs(y.data()[i * c.m + j] - want) / scale);
+      }
+    CHECK(worst < 1e-6);
+  }
+}
+
+TEST_CASE("tall transposed products do not depend on the thread count") {
+  Rng r(46);
+  Tensor a = random_tensor({5000, 64}, r), b = random_tensor({5000, 64}, r), c = random_tensor({5000, 6}, r);
+  set_num_threads(1);
+  std::vector<float> one = matmul_2d(a, b, true, false).to_vector(), one_narrow = matmul_2d(a, c, true, false).to_vector();
+  set_num_threads(2);
+  std::vector<float> two = matmul_2d(a, b, true, false).to_vector(), two_narrow = matmul_2d(a, c, true, false).to_vector();
+  set_num_threads(1);
+  CHECK(one == two);
+  CHECK(one_narrow == two_narrow);
+}
+
+}  // namespace
+}  // namespace p2m::nn
