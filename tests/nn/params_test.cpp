@@ -1,6 +1,7 @@
 // ParamStore's contiguous buffers, Adam against PyTorch's numbers, and the parameter file format:
 // round trips and one failure per way a file can be wrong, each with its message.
 #include <doctest/doctest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -15,7 +16,10 @@
 namespace p2m::nn {
 namespace {
 
-std::string temp_path(const std::string& name) { return std::string(P2M_BINARY_DIR) + "/nn_test_" + name; }
+// CTest runs test cases as separate processes in parallel: the process id keeps their files apart.
+std::string temp_path(const std::string& name) {
+  return std::string(P2M_BINARY_DIR) + "/nn_test_" + std::to_string(::getpid()) + "_" + name;
+}
 
 std::vector<char> read_all(const std::string& p) {
   std::ifstream f(p, std::ios::binary);

@@ -5,6 +5,9 @@
 #include <doctest/doctest.h>
 
 #include <memory>
+#include <string>
+
+#include <unistd.h>
 
 #include "clip_loading.h"
 #include "engine/clip_io.h"
@@ -37,6 +40,9 @@ inline std::unique_ptr<retarget::Trainer> make_trainer(retarget::TrainerInputs i
   return std::move(*t);
 }
 
-inline std::string temp_path(const std::string& name) { return binary("") + "../" + name; }
+// CTest runs every test case as its own process, two at a time: the process id keeps their files apart.
+inline std::string temp_path(const std::string& name) {
+  return binary("") + "../" + std::to_string(::getpid()) + "_" + name;
+}
 
 }  // namespace p2m::test

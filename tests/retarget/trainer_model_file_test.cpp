@@ -29,6 +29,7 @@ const std::vector<uint8_t>& saved_model() {
     REQUIRE(t->save(path));
     auto b = read_bytes(path);
     std::remove(path.c_str());
+    REQUIRE(b.size() > 64);  // the tests below patch bytes at fixed places
     return b;
   }();
   return bytes;
