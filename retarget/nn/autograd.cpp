@@ -124,7 +124,9 @@ std::unordered_map<TensorImpl*, Tensor> run(const std::vector<Tensor>& outputs, 
         }
         float* dst = t->grad.get();
         const float* src = g.data();
-        for (int64_t k = 0, n = t->shape.numel(); k < n; ++k) dst[k] += src[k];
+        parallel_for(t->shape.numel(), [&](int64_t s, int64_t e) {
+          for (int64_t k = s; k < e; ++k) dst[k] += src[k];
+        }, 1 << 14);
       }
       continue;
     }

@@ -6,9 +6,9 @@
 namespace p2m::nn::kernels {
 namespace {
 
-template <int NV, int... MR>
+template <int NV, bool Acc, int... MR>
 constexpr TileFn pick(int mr, std::integer_sequence<int, MR...>) {
-  TileFn fns[] = {&tile_gemm<MR + 1, NV>...};
+  TileFn fns[] = {&tile_gemm<MR + 1, NV, Acc>...};
   return fns[mr - 1];
 }
 
@@ -49,9 +49,18 @@ DotFn tile_dot_for(int mr, int nr) {
 TileFn tile_gemm_for(int mr, int nv) {
   auto seq = std::make_integer_sequence<int, kMaxMR>{};
   switch (nv) {
-    case 1: return pick<1>(mr, seq);
-    case 2: return pick<2>(mr, seq);
-    default: return pick<4>(mr, seq);
+    case 1: return pick<1, false>(mr, seq);
+    case 2: return pick<2, false>(mr, seq);
+    default: return pick<4, false>(mr, seq);
+  }
+}
+
+TileFn tile_gemm_accumulate_for(int mr, int nv) {
+  auto seq = std::make_integer_sequence<int, kMaxMR>{};
+  switch (nv) {
+    case 1: return pick<1, true>(mr, seq);
+    case 2: return pick<2, true>(mr, seq);
+    default: return pick<4, true>(mr, seq);
   }
 }
 

@@ -43,13 +43,14 @@ inline float hsum(typename Lanes<N>::type v) {
 // out[m][t] = sum_r w[m * w_stride + r] * (base + off[r])[t] for m < MR, t < NV * kVL: an MR x (NV * kVL)
 // output tile held in registers while r runs over the whole reduction. Rows are read NV * kVL wide,
 // so the caller pads them.
-template <int MR, int NV>
+// With Accumulate the tile is added to what out holds (a product split over several depth panels).
+template <int MR, int NV, bool Accumulate = false>
 void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_t* off, int n, float* out, int64_t out_stride) {
   VecF acc[MR][NV];
 #pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
 #pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) acc[m][v] = VecF{};
+    for (int v = 0; v < NV; ++v) acc[m][v] = Accumulate ? loadu(out + m * out_stride + v * kVL) : VecF{};
   for (int r = 0; r < n; ++r) {
     const float* xr = base + off[r];
     VecF xv[NV];
@@ -71,8 +72,9 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
 using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t);
 constexpr int kMaxMR = 8;
 
-// The tile kernel for mr rows (1..kMaxMR) and nv vectors (1, 2 or 4).
+// The tile kernel for mr rows (1..kMaxMR) and nv vectors (1, 2 or 4); the accumulating form adds to out.
 TileFn tile_gemm_for(int mr, int nv);
+TileFn tile_gemm_accumulate_for(int mr, int nv);
 
 // out[m * out_stride + j] = sum_b sum_t g[b][m][t] * x[b][j][t] for m < MR, j < NR, t < tvecs * kVL:
 // g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[j]. g must be zero past the

@@ -46,7 +46,9 @@ Tensor ParamStore::add(const std::string& name, const Shape& shape) {
 }
 
 void ParamStore::zero_grad() {
-  if (size_) std::fill_n(grads_.get(), size_, 0.0f);
+  float* g = grads_.get();
+  // Millions of floats every step: split across the pool like Adam's update.
+  parallel_for(size_, [&](int64_t s, int64_t e) { std::fill(g + s, g + e, 0.0f); }, 1 << 15);
 }
 
 Adam::Adam(ParamStore& store, AdamOptions options) : store_(store), opt_(options) {}

@@ -18,30 +18,35 @@ int vectors_for(int64_t m) { return m % (4 * kernels::kVL) == 0 ? 4 : 2; }
 
 }  // namespace
 
-bool small_gemm_fits(int64_t k, int64_t m) {
-  return k >= 1 && k <= kMaxDepth && m % (2 * kernels::kVL) == 0;
-}
+bool small_gemm_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * kernels::kVL) == 0; }
 
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
   const int nv = vectors_for(m);
   const int mr = nv == 4 ? 4 : kernels::kMaxMR;
   const int64_t tile = int64_t(nv) * kernels::kVL;
-  std::vector<int64_t> off(k);
-  for (int64_t r = 0; r < k; ++r) off[r] = r * m;
+  const int64_t depth = std::min(k, kMaxDepth);
+  std::vector<int64_t> off(depth);
+  for (int64_t r = 0; r < depth; ++r) off[r] = r * m;
   const int64_t blocks = (n + mr - 1) / mr;
   parallel_for(blocks, [&](int64_t s, int64_t e) {
-    for (int64_t c0 = 0; c0 < m; c0 += tile)  // panels outside: each is read from cache by every row block
-      for (int64_t blk = s; blk < e; ++blk) {
-        const int64_t r0 = blk * mr;
-        const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
-        kernels::tile_gemm_for(rows, nv)(a + r0 * k, k, b + c0, off.data(), static_cast<int>(k), y + r0 * m + c0, m);
+    // Panels outside: each (depth x tile) panel of b is read from cache by every row block. A deep k is
+    // split into panels of kMaxDepth whose products are added in order (so sums keep a fixed order).
+    for (int64_t c0 = 0; c0 < m; c0 += tile)
+      for (int64_t k0 = 0; k0 < k; k0 += kMaxDepth) {
+        const int kc = static_cast<int>(std::min(kMaxDepth, k - k0));
+        for (int64_t blk = s; blk < e; ++blk) {
+          const int64_t r0 = blk * mr;
+          const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
+          const kernels::TileFn fn = k0 == 0 ? kernels::tile_gemm_for(rows, nv) : kernels::tile_gemm_accumulate_for(rows, nv);
+          fn(a + r0 * k + k0, k, b + k0 * m + c0, off.data(), kc, y + r0 * m + c0, m);
+        }
       }
-  }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * k * m)));
+  }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));
 }
 
 namespace {
 
-constexpr int64_t kTallChunk = 512;  // rows per partial product: a chunk of b (<= 128 KiB) stays in L2
+constexpr int64_t kTallChunk = 2048;  // rows per partial product: a chunk of b (<= 512 KiB) stays in L2
 constexpr int kTallMR = 6;  // 6 x 4 accumulators + 4 row vectors + 1 broadcast fit the 32 AVX-512 registers
 
 // out[i][j] (+)= sum_r a[r * lda + i] b[r * ldb + j] for i < MR, j < NV * kVL, r < rows: the result tile in
@@ -75,7 +80,7 @@ void tall_chunk(const float* a, int64_t n, const float* b, int64_t rows, float* 
 }  // namespace
 
 bool tall_gemm_tn_fits(int64_t rows, int64_t n, int64_t m) {
-  return rows >= 4 * kTallChunk && n >= 1 && n <= 256 && m % kernels::kVL == 0 && m >= kernels::kVL &&
+  return rows >= kTallChunk && n >= 1 && n <= 256 && m % kernels::kVL == 0 && m >= kernels::kVL &&
          m <= 4 * kernels::kVL;
 }
 

@@ -6,8 +6,8 @@
 
 namespace p2m::nn::detail {
 
-// Whether small_gemm serves these sizes: m a whole number of tiles, k small enough for one column panel
-// of b (k x 64 floats) to stay in cache.
+// Whether small_gemm serves these sizes: m a whole number of tiles (any depth k: a deep product is
+// taken in panels of b that stay in cache).
 bool small_gemm_fits(int64_t k, int64_t m);
 // y = a b, all row-major; rows are split across the pool. Each element sums over k in order, whatever
 // the thread count. Needs small_gemm_fits(k, m).

@@ -203,3 +203,39 @@ TEST_CASE("tall transposed products do not depend on the thread count") {
 
 }  // namespace
 }  // namespace p2m::nn
+
+namespace p2m::nn {
+namespace {
+
+// A deep product (k beyond one cached panel) is taken in panels whose partial tiles are added in order.
+TEST_CASE("matmul_2d with a deep small right operand equals the definition and ignores the thread count") {
+  Rng r(47);
+  const int n = 45, k = 700, m = 64;
+  Tensor a = random_tensor({n, k}, r), b = random_tensor({k, m}, r), bt = random_tensor({m, k}, r);
+  set_num_threads(1);
+  std::vector<float> one = matmul_2d(a, b, false, false).to_vector();
+  std::vector<float> one_t = matmul_2d(a, bt, false, true).to_vector();
+  set_num_threads(2);
+  std::vector<float> two = matmul_2d(a, b, false, false).to_vector();
+  std::vector<float> two_t = matmul_2d(a, bt, false, true).to_vector();
+  set_num_threads(1);
+  CHECK(one == two);
+  CHECK(one_t == two_t);
+  double worst = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      double want = 0, want_t = 0, scale = 0, scale_t = 0;
+      for (int p = 0; p < k; ++p) {
+        want += double(a.data()[i * k + p]) * b.data()[p * m + j];
+        scale += std::fabs(double(a.data()[i * k + p]) * b.data()[p * m + j]);
+        want_t += double(a.data()[i * k + p]) * bt.data()[j * k + p];
+        scale_t += std::fabs(double(a.data()[i * k + p]) * bt.data()[j * k + p]);
+      }
+      worst = std::max(worst, std::fabs(one[i * m + j] - want) / scale);
+      worst = std::max(worst, std::fabs(one_t[i * m + j] - want_t) / scale_t);
+    }
+  CHECK(worst < 1e-6);
+}
+
+}  // namespace
+}  // namespace p2m::nn
