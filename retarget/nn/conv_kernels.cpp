@@ -46,21 +46,12 @@ DotFn tile_dot_for(int mr, int nr) {
   }
 }
 
-TileFn tile_gemm_for(int mr, int nv) {
+TileFn tile_gemm_for(int mr, int nv, bool accumulate) {
   auto seq = std::make_integer_sequence<int, kMaxMR>{};
   switch (nv) {
-    case 1: return pick<1, false>(mr, seq);
-    case 2: return pick<2, false>(mr, seq);
-    default: return pick<4, false>(mr, seq);
-  }
-}
-
-TileFn tile_gemm_accumulate_for(int mr, int nv) {
-  auto seq = std::make_integer_sequence<int, kMaxMR>{};
-  switch (nv) {
-    case 1: return pick<1, true>(mr, seq);
-    case 2: return pick<2, true>(mr, seq);
-    default: return pick<4, true>(mr, seq);
+    case 1: return accumulate ? pick<1, true>(mr, seq) : pick<1, false>(mr, seq);
+    case 2: return accumulate ? pick<2, true>(mr, seq) : pick<2, false>(mr, seq);
+    default: return accumulate ? pick<4, true>(mr, seq) : pick<4, false>(mr, seq);
   }
 }
 

@@ -72,9 +72,8 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
 using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t);
 constexpr int kMaxMR = 8;
 
-// The tile kernel for mr rows (1..kMaxMR) and nv vectors (1, 2 or 4); the accumulating form adds to out.
-TileFn tile_gemm_for(int mr, int nv);
-TileFn tile_gemm_accumulate_for(int mr, int nv);
+// The tile kernel for mr rows (1..kMaxMR) and nv vectors (1, 2 or 4); with accumulate it adds to out.
+TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);
 
 // out[m * out_stride + j] = sum_b sum_t g[b][m][t] * x[b][j][t] for m < MR, j < NR, t < tvecs * kVL:
 // g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[j]. g must be zero past the
