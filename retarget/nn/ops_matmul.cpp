@@ -58,8 +58,9 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
     // A weight gradient over many rows into a narrow result: register tiles, no packing (Eigen packs
     // both operands, which costs as much as the products at these shapes).
     detail::tall_gemm_tn(a.data(), k, n, b.data(), m, py);
-  } else if (trans_a && !trans_b && detail::tall_gemm_tn_fits(k, m, n)) {
-    // The same with the narrow side first (e.g. a 6-wide input layer): b^T a, then transposed.
+  } else if (trans_a && !trans_b && n * m <= 4096 && detail::tall_gemm_tn_fits(k, m, n)) {
+    // The same with the narrow side first (e.g. a 6-wide input layer): b^T a, then transposed (only for
+    // small results: a large transpose costs more than Eigen's product).
     std::vector<float> yt(size_t(m) * n);
     detail::tall_gemm_tn(b.data(), k, m, a.data(), n, yt.data());
     for (int64_t i = 0; i < n; ++i)

@@ -68,9 +68,9 @@ void tall_tile(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t
     for (int v = 0; v < NV; ++v) kernels::storeu(out + i * ldo + v * kernels::kVL, acc[i][v]);
 }
 
+// One column panel (NV vectors wide, starting at column c0) of one chunk's a^T b, into out (ldo = m).
 template <int NV>
-void tall_chunk(const float* a, int64_t n, const float* b, int64_t rows, float* out) {
-  constexpr int64_t m = int64_t(NV) * kernels::kVL;
+void tall_panel(const float* a, int64_t n, const float* b, int64_t m, int64_t rows, float* out) {
   int64_t i = 0;
   for (; i + kTallMR <= n; i += kTallMR) tall_tile<kTallMR, NV>(a + i, n, b, m, rows, out + i * m, m);
   for (; i < n; ++i) tall_tile<1, NV>(a + i, n, b, m, rows, out + i * m, m);
@@ -79,29 +79,34 @@ void tall_chunk(const float* a, int64_t n, const float* b, int64_t rows, float* 
 }  // namespace
 
 bool tall_gemm_tn_fits(int64_t rows, int64_t n, int64_t m) {
-  return rows >= kTallChunk && n >= 1 && n <= 256 && m % kernels::kVL == 0 && m >= kernels::kVL &&
-         m <= 4 * kernels::kVL;
+  return rows >= 1024 && n >= 1 && n <= 256 && m % kernels::kVL == 0 && m >= kernels::kVL;
 }
 
 void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64_t m, float* y) {
-  const int64_t chunks = (rows + kTallChunk - 1) / kTallChunk;
-  const int nv = static_cast<int>(m / kernels::kVL);
+  constexpr int64_t panel = 4 * kernels::kVL;
+  const int64_t chunks = (rows + kTallChunk - 1) / kTallChunk, panels = (m + panel - 1) / panel;
   std::vector<float> partial(size_t(chunks) * n * m);
-  parallel_for(chunks, [&](int64_t s, int64_t e) {
-    for (int64_t c = s; c < e; ++c) {
+  // Work items are (chunk, column panel) pairs: enough of them for every thread even with one chunk.
+  parallel_for(chunks * panels, [&](int64_t s, int64_t e) {
+    for (int64_t item = s; item < e; ++item) {
+      const int64_t c = item / panels, c0 = (item % panels) * panel;
       const int64_t r0 = c * kTallChunk, len = std::min(kTallChunk, rows - r0);
-      float* out = partial.data() + size_t(c) * n * m;
+      float* out = partial.data() + size_t(c) * n * m + c0;
       const float* ac = a + r0 * n;
-      const float* bc = b + r0 * m;
-      switch (nv) {
-        case 1: tall_chunk<1>(ac, n, bc, len, out); break;
-        case 2: tall_chunk<2>(ac, n, bc, len, out); break;
-        case 3: tall_chunk<3>(ac, n, bc, len, out); break;
-        default: tall_chunk<4>(ac, n, bc, len, out); break;
+      const float* bc = b + r0 * m + c0;
+      switch (std::min<int64_t>(4, (m - c0) / kernels::kVL)) {
+        case 1: tall_panel<1>(ac, n, bc, m, len, out); break;
+        case 2: tall_panel<2>(ac, n, bc, m, len, out); break;
+        case 3: tall_panel<3>(ac, n, bc, m, len, out); break;
+        default: tall_panel<4>(ac, n, bc, m, len, out); break;
       }
     }
   });
   // Chunks added in order: element k's sum is the same whichever thread computed which chunk.
+  if (chunks == 1) {
+    std::copy(partial.begin(), partial.end(), y);
+    return;
+  }
   parallel_for(n * m, [&](int64_t s, int64_t e) {
     for (int64_t k = s; k < e; ++k) {
       float v = partial[k];

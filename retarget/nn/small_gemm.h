@@ -13,8 +13,8 @@ bool small_gemm_fits(int64_t k, int64_t m);
 // the thread count. Needs small_gemm_fits(k, m).
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y);
 
-// Whether tall_gemm_tn serves a^T b for a [rows, n] and b [rows, m]: many rows reduced into a small
-// result whose width m is a whole number of vectors (at most 4).
+// Whether tall_gemm_tn serves a^T b for a [rows, n] and b [rows, m]: many rows reduced into a result
+// with few rows (n <= 256) and a width m of whole vectors.
 bool tall_gemm_tn_fits(int64_t rows, int64_t n, int64_t m);
 // y[n, m] = a^T b (a weight gradient: x^T g over every row of a batch). Rows are cut into fixed chunks
 // whose partial products are added in chunk order, so the result does not depend on the thread count.
