@@ -79,8 +79,15 @@ Walk walk(const std::vector<Tensor>& outputs, const std::function<bool(TensorImp
 // Whether `sum` may be added to in place: a plain value (no graph) that nothing else holds or views.
 bool sole_plain_value(const Tensor& sum) {
   const TensorImpl* impl = sum.impl();
-  return !g_grad_enabled && !impl->grad_fn && !impl->requires_grad && sum.impl_use_count() == 1 &&
+  return !g_grad_enabled && !impl->grad_fn && !impl->requires_grad && sum.impl_ptr().use_count() == 1 &&
          impl->data.use_count() == 1;
+}
+
+// dst += src over n floats, split across the pool.
+void add_into(float* dst, const float* src, int64_t n) {
+  parallel_for(n, [&](int64_t s, int64_t e) {
+    for (int64_t k = s; k < e; ++k) dst[k] += src[k];
+  }, 1 << 14);
 }
 
 void accumulate(std::unordered_map<TensorImpl*, Tensor>& grads, TensorImpl* t, const Tensor& g) {
@@ -89,11 +96,7 @@ void accumulate(std::unordered_map<TensorImpl*, Tensor>& grads, TensorImpl* t, c
     grads.emplace(t, g);
   } else if (sole_plain_value(it->second) && it->second.shape() == g.shape()) {
     // Without create_graph the running sum is nobody else's: add into it instead of allocating a new one.
-    float* dst = it->second.data();
-    const float* src = g.data();
-    parallel_for(g.numel(), [&](int64_t s, int64_t e) {
-      for (int64_t k = s; k < e; ++k) dst[k] += src[k];
-    }, 1 << 14);
+    add_into(it->second.data(), g.data(), g.numel());
   } else {
     it->second = add(it->second, g);
   }
@@ -122,11 +125,7 @@ std::unordered_map<TensorImpl*, Tensor> run(const std::vector<Tensor>& outputs, 
           t->grad = alloc_floats(t->shape.numel());
           std::fill_n(t->grad.get(), t->shape.numel(), 0.0f);
         }
-        float* dst = t->grad.get();
-        const float* src = g.data();
-        parallel_for(t->shape.numel(), [&](int64_t s, int64_t e) {
-          for (int64_t k = s; k < e; ++k) dst[k] += src[k];
-        }, 1 << 14);
+        add_into(t->grad.get(), g.data(), t->shape.numel());
       }
       continue;
     }
@@ -146,8 +145,8 @@ std::unordered_map<TensorImpl*, Tensor> run(const std::vector<Tensor>& outputs, 
       OpProfile& p = g_profile[node.name];
       p.name = node.name;
       p.backward_calls += 1;
-      p.backward_ms += now_ms() - t0;
       g_last_record_ms = now_ms();
+      p.backward_ms += g_last_record_ms - t0;
     }
     for (size_t k = 0; k < node.inputs.size(); ++k) {
       if (!needs[k] || k >= in_grads.size() || !in_grads[k].defined()) continue;

@@ -84,7 +84,6 @@ class Tensor {
   void backward() const;
 
   TensorImpl* impl() const { return impl_.get(); }
-  long impl_use_count() const { return impl_.use_count(); }  // handles sharing this tensor (autograd)
   const std::shared_ptr<TensorImpl>& impl_ptr() const { return impl_; }
 
  private:
