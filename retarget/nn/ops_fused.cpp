@@ -100,10 +100,8 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
   MapC mx(x.data(), n, k), mw(weight.data(), m, k);
   const float* pb = bias.data();
   float* py = y.data();
-  // Per block of rows: the product, then bias and activation while the block is still in cache.
-  auto rows = [&](int64_t s, int64_t e) {
-    MapM out(py + s * m, e - s, m);
-    out.noalias() = mx.middleRows(s, e - s) * mw.transpose();
+  // Bias and activation on rows [s, e) of the product.
+  auto activate = [&](int64_t s, int64_t e) {
     for (int64_t r = s; r < e; ++r) {
       float* yr = py + r * m;
       for (int64_t j = 0; j < m; ++j) {
@@ -112,22 +110,17 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
       }
     }
   };
+  // Per block of rows: the product, then bias and activation while the block is still in cache.
+  auto rows = [&](int64_t s, int64_t e) {
+    MapM out(py + s * m, e - s, m);
+    out.noalias() = mx.middleRows(s, e - s) * mw.transpose();
+    activate(s, e);
+  };
   if (detail::small_gemm_fits(k, m)) {
     // Many rows times a small weight: tile kernels on the transposed weight, then bias and activation.
-    std::vector<float> wt(size_t(k) * m);
-    const float* pw = weight.data();
-    for (int64_t r = 0; r < m; ++r)
-      for (int64_t c = 0; c < k; ++c) wt[c * m + r] = pw[r * k + c];
+    const std::vector<float> wt = detail::transposed(weight.data(), m, k);
     detail::small_gemm(x.data(), n, k, wt.data(), m, py);
-    parallel_for(n, [&](int64_t s, int64_t e) {
-      for (int64_t r = s; r < e; ++r) {
-        float* yr = py + r * m;
-        for (int64_t j = 0; j < m; ++j) {
-          const float v = yr[j] + pb[j];
-          yr[j] = std::max(v, 0.0f) + slope * std::min(v, 0.0f);
-        }
-      }
-    }, std::max<int64_t>(1, kGrain / m));
+    parallel_for(n, activate, std::max<int64_t>(1, kGrain / m));
   } else if (n * k * m >= (1 << 18)) {
     parallel_for(n, rows, 16);
   } else {

@@ -45,15 +45,8 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
   float* py = y.data();
   if (!trans_a && detail::small_gemm_fits(k, m)) {
     // Many rows times a small matrix: the tile kernels read both in place (Eigen would pack a and clear y).
-    std::vector<float> bt;
-    const float* pb = b.data();
-    if (trans_b) {
-      bt.resize(size_t(k) * m);
-      for (int64_t r = 0; r < m; ++r)
-        for (int64_t c = 0; c < k; ++c) bt[c * m + r] = pb[r * k + c];
-      pb = bt.data();
-    }
-    detail::small_gemm(a.data(), n, k, pb, m, py);
+    const std::vector<float> bt = trans_b ? detail::transposed(b.data(), m, k) : std::vector<float>{};
+    detail::small_gemm(a.data(), n, k, trans_b ? bt.data() : b.data(), m, py);
   } else if (trans_a && !trans_b && detail::tall_gemm_tn_fits(k, n, m)) {
     // A weight gradient over many rows into a narrow result: register tiles, no packing (Eigen packs
     // both operands, which costs as much as the products at these shapes).
@@ -63,8 +56,7 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
     // small results: a large transpose costs more than Eigen's product).
     std::vector<float> yt(size_t(m) * n);
     detail::tall_gemm_tn(b.data(), k, m, a.data(), n, yt.data());
-    for (int64_t i = 0; i < n; ++i)
-      for (int64_t j = 0; j < m; ++j) py[i * m + j] = yt[j * n + i];
+    detail::transpose_into(yt.data(), m, n, py);
   } else {
     // Rows of the result are split across threads; Eigen reads the transposes in place (no copies).
     auto rows = [&](int64_t s, int64_t e) {

@@ -2,9 +2,22 @@
 // register-tiled conv kernels, reading a and b in place (no packing, no clearing of y).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace p2m::nn::detail {
+
+// src [rows, cols] row-major written transposed into dst [cols, rows].
+inline void transpose_into(const float* src, int64_t rows, int64_t cols, float* dst) {
+  for (int64_t r = 0; r < rows; ++r)
+    for (int64_t c = 0; c < cols; ++c) dst[c * rows + r] = src[r * cols + c];
+}
+inline std::vector<float> transposed(const float* src, int64_t rows, int64_t cols) {
+  std::vector<float> t(static_cast<std::size_t>(rows * cols));
+  transpose_into(src, rows, cols, t.data());
+  return t;
+}
 
 // Whether small_gemm serves these sizes: m a whole number of tiles (any depth k: a deep product is
 // taken in panels of b that stay in cache).
