@@ -46,13 +46,22 @@ DotFn tile_dot_for(int mr, int nr) {
   }
 }
 
-TileFn tile_gemm_for(int mr, int nv, bool accumulate) {
+namespace {
+
+template <bool Acc>
+TileFn pick_gemm(int mr, int nv) {
   auto seq = std::make_integer_sequence<int, kMaxMR>{};
   switch (nv) {
-    case 1: return accumulate ? pick<1, true>(mr, seq) : pick<1, false>(mr, seq);
-    case 2: return accumulate ? pick<2, true>(mr, seq) : pick<2, false>(mr, seq);
-    default: return accumulate ? pick<4, true>(mr, seq) : pick<4, false>(mr, seq);
+    case 1: return pick<1, Acc>(mr, seq);
+    case 2: return pick<2, Acc>(mr, seq);
+    default: return pick<4, Acc>(mr, seq);
   }
+}
+
+}  // namespace
+
+TileFn tile_gemm_for(int mr, int nv, bool accumulate) {
+  return accumulate ? pick_gemm<true>(mr, nv) : pick_gemm<false>(mr, nv);
 }
 
 }  // namespace p2m::nn::kernels
