@@ -15,14 +15,20 @@ PositionTrack world_track(const engine::Skeleton& skeleton, const engine::Motion
   return {motion.frame_count(), skeleton.joint_count(), engine::clip_world_positions(skeleton, motion)};
 }
 
+namespace {
+
+// p[t+3] - 3 p[t+2] + 3 p[t+1] - p[t] of one joint (METHOD section 6's jitter term).
+Vec3 third_difference(const PositionTrack& tr, int t, int j) {
+  return tr.at(t + 3, j) - 3.0 * tr.at(t + 2, j) + 3.0 * tr.at(t + 1, j) - tr.at(t, j);
+}
+
+}  // namespace
+
 double mean_jitter(const PositionTrack& tr, double height) {
   if (tr.frames < 4 || tr.joints == 0) return 0;
   double sum = 0;
   for (int t = 0; t + 3 < tr.frames; ++t)
-    for (int j = 0; j < tr.joints; ++j) {
-      const Vec3 d = tr.at(t + 3, j) - 3.0 * tr.at(t + 2, j) + 3.0 * tr.at(t + 1, j) - tr.at(t, j);
-      sum += engine::length(d);
-    }
+    for (int j = 0; j < tr.joints; ++j) sum += engine::length(third_difference(tr, t, j));
   return 100.0 * sum / (static_cast<double>(tr.frames - 3) * tr.joints * height);
 }
 
@@ -31,12 +37,9 @@ JitterSplit jitter_split(const PositionTrack& tr, double height) {
   if (tr.frames < 4 || tr.joints == 0) return out;
   double root = 0, relative = 0;
   for (int t = 0; t + 3 < tr.frames; ++t) {
-    const Vec3 r = tr.at(t + 3, 0) - 3.0 * tr.at(t + 2, 0) + 3.0 * tr.at(t + 1, 0) - tr.at(t, 0);
+    const Vec3 r = third_difference(tr, t, 0);
     root += engine::length(r);
-    for (int j = 0; j < tr.joints; ++j) {
-      const Vec3 d = tr.at(t + 3, j) - 3.0 * tr.at(t + 2, j) + 3.0 * tr.at(t + 1, j) - tr.at(t, j);
-      relative += engine::length(d - r);
-    }
+    for (int j = 0; j < tr.joints; ++j) relative += engine::length(third_difference(tr, t, j) - r);
   }
   const double frames = static_cast<double>(tr.frames - 3);
   out.root = 100.0 * root / (frames * height);
