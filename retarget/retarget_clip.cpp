@@ -23,16 +23,9 @@ engine::Motion expand_to_original(const ReducedSkeleton& reduced, const engine::
   const int kept_root = reduced.original_of[0];
   int file_root = kept_root;
   while (original.parent(file_root) >= 0) file_root = original.parent(file_root);
-  engine::Vec3 chain_offset{};  // the kept root's rest position relative to the file root, in world axes
-  {
-    std::vector<int> chain;
-    for (int j = kept_root; j != file_root; j = original.parent(j)) chain.push_back(j);
-    engine::Quat rot = original.rest_rotation(file_root);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-      chain_offset = chain_offset + engine::rotate(rot, original.rest_offset(*it));
-      rot = engine::normalize(rot * original.rest_rotation(*it));
-    }
-  }
+  // The kept root's rest position relative to the file root, in world axes (zero when they are one joint).
+  const engine::WorldPose rest = engine::world_pose(original, engine::Motion::rest_pose(original), 0);
+  const engine::Vec3 chain_offset = rest.positions[kept_root] - rest.positions[file_root];
   for (int f = 0; f < motion.frame_count(); ++f) {
     const engine::WorldPose w = engine::world_pose(reduced.skeleton, motion, f);
     for (int j = 0; j < n; ++j) {
@@ -42,11 +35,8 @@ engine::Motion expand_to_original(const ReducedSkeleton& reduced, const engine::
       const int r = reduced.reduced_of[j];
       engine::Quat local_rot = original.rest_rotation(j);
       engine::Vec3 local_pos = original.rest_offset(j);
-      if (j == file_root && r != 0) local_pos = w.positions[0] - chain_offset;
-      if (r >= 0) {
-        local_rot = engine::normalize(engine::conjugate(parent_rot) * w.rotations[r]);
-        if (r == 0 && j == file_root) local_pos = w.positions[0];
-      }
+      if (j == file_root) local_pos = w.positions[0] - chain_offset;
+      if (r >= 0) local_rot = engine::normalize(engine::conjugate(parent_rot) * w.rotations[r]);
       world_rot[j] = engine::normalize(parent_rot * local_rot);
       world_pos[j] = parent_pos + engine::rotate(parent_rot, local_pos);
       const size_t i = static_cast<size_t>(f) * n + j;
