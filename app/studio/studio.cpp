@@ -75,14 +75,12 @@ void Studio::repair() {
   pairing.reset();
   pairing_error.clear();
   if (source && target) {
-    {
-      auto p = compute_pairing(*source->view.clip, *target->view.clip, pairing_edits);
-      if (p) {
-        pairing = std::move(*p);
-      } else {
-        pairing_error = p.message();
-        log.error(p.message());
-      }
+    auto p = compute_pairing(*source->view.clip, *target->view.clip, pairing_edits);
+    if (p) {
+      pairing = std::move(*p);
+    } else {
+      pairing_error = p.message();
+      log.error(p.message());
     }
   }
   rebuild_strips();

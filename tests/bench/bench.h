@@ -2,6 +2,8 @@
 // A benchmark file registers itself with P2M_BENCH(name, usage, function).
 #pragma once
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <string>
 #include <vector>
@@ -23,6 +25,13 @@ struct BenchRegistrar {
 
 inline double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Process CPU time (user + system, all threads), seconds: on a shared machine it tells load apart from work.
+inline double cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 }  // namespace p2m::bench

@@ -1,8 +1,6 @@
 // p2m-bench iteration: one full training iteration (G step, pose D and motion D steps with gradient
 // penalties) on the configuration of shared/bench/p2m_reference.py: dog -> T.rex, batch 16, window 64.
 #if P2M_RETARGET_AVAILABLE
-#include <sys/resource.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -17,13 +15,6 @@
 namespace {
 
 using namespace p2m;
-
-// Process CPU time (user + system, all threads), seconds: on a shared machine it tells load apart from work.
-double cpu_s() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
 using namespace p2m::retarget;
 
 // The reference's skeletons; the last entry of each is the velocity node.
@@ -100,11 +91,11 @@ int run(const std::vector<std::string>& args) {
   HistoryPool pool(net.train.history_size, net.train.history_probability);
   train_iteration(net, b, pool, rng);  // warm-up: scratch buffers, thread pool
   nn::set_op_profiling(profile);
-  const double t0 = bench::now_s(), c0 = cpu_s();
+  const double t0 = bench::now_s(), c0 = bench::cpu_s();
   float sink = 0;
   for (int i = 0; i < iters; ++i) sink += train_iteration(net, b, pool, rng).generator_total;
   const double ms = (bench::now_s() - t0) * 1000.0 / iters;
-  const double cpu_ms = (cpu_s() - c0) * 1000.0 / iters;
+  const double cpu_ms = (bench::cpu_s() - c0) * 1000.0 / iters;
   std::printf("{\"ms_per_iter\": %.2f, \"cpu_ms_per_iter\": %.2f, \"batch\": %d, \"window\": %d, \"threads\": %d, \"params_g\": %lld, "
               "\"params_dpose\": %lld, \"params_dmotion\": %lld, \"finite\": %s}\n",
               ms, cpu_ms, batch, window, threads, static_cast<long long>(net.generator_params.size()),
