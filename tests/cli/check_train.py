@@ -110,22 +110,22 @@ expect_error('model of another version', ['eval', '--model', version, '--input',
 expect_error('eval a clip of another skeleton', ['eval', '--model', model, '--input', target],
              "not the model's source skeleton", tmp / 'none')
 
+def poisoned_copy(src, dst, frame, column, value):
+    """Writes src to dst with one value of one motion frame (0 = the first) replaced."""
+    lines = src.read_text().splitlines()
+    at = next(i for i, l in enumerate(lines) if l.startswith('Frame Time')) + 1 + frame
+    values = lines[at].split()
+    values[column] = value
+    lines[at] = ' '.join(values)
+    dst.write_text('\n'.join(lines) + '\n')
+
+
 nan_bvh = tmp / 'nan.bvh'
-lines = source.read_text().splitlines()
-motion_at = next(i for i, l in enumerate(lines) if l.startswith('Frame Time'))
-values = lines[motion_at + 3].split()
-values[4] = 'nan'
-lines[motion_at + 3] = ' '.join(values)
-nan_bvh.write_text('\n'.join(lines) + '\n')
+poisoned_copy(source, nan_bvh, 2, 4, 'nan')
 expect_error('NaN in a source clip', ['train', '--source', nan_bvh, '--target', target, '--out', tmp / 'n.p2m', *TINY],
              'nan.bvh', tmp / 'n.p2m')
 nan_target = tmp / 'nan_target.bvh'
-tl = target.read_text().splitlines()
-t_at = next(i for i, l in enumerate(tl) if l.startswith('Frame Time'))
-tv = tl[t_at + 2].split()
-tv[5] = 'inf'
-tl[t_at + 2] = ' '.join(tv)
-nan_target.write_text('\n'.join(tl) + '\n')
+poisoned_copy(target, nan_target, 1, 5, 'inf')
 expect_error('Inf in a target file', ['train', '--source', source, '--target', nan_target, '--out', tmp / 'n2.p2m', *TINY],
              'nan_target.bvh', tmp / 'n2.p2m')
 stick = tmp / 'stick.bvh'

@@ -23,6 +23,19 @@ Trainer& trained() {
   return *t;
 }
 
+// The largest distance, over frames, between a kept joint in the reduced motion and the same joint in
+// its expansion onto the original skeleton.
+double worst_kept_joint_gap(const ReducedSkeleton& red, const engine::Motion& reduced, const engine::Skeleton& original,
+                            const engine::Motion& full) {
+  const auto a = engine::clip_world_positions(red.skeleton, reduced);
+  const auto b = engine::clip_world_positions(original, full);
+  const int rn = red.skeleton.joint_count(), n = original.joint_count();
+  double worst = 0;
+  for (int f = 0; f < reduced.frame_count(); ++f)
+    for (int r = 0; r < rn; ++r) worst = std::max(worst, engine::length(a[f * rn + r] - b[f * n + red.original_of[r]]));
+  return worst;
+}
+
 engine::Clip first_frames(const engine::Clip& c, int n) {
   engine::MotionDesc d = c.motion.desc();
   const int j = d.joint_count;
@@ -81,14 +94,8 @@ TEST_CASE("expanding a reduced motion keeps the kept joints' world positions and
   const ReducedSkeleton& red = p->target.reduced;
   const engine::Motion reduced = reduce_motion(red, fox.skeleton, fox.motion);
   const engine::Motion full = expand_to_original(red, fox.skeleton, reduced);
-  const auto a = engine::clip_world_positions(red.skeleton, reduced);
-  const auto b = engine::clip_world_positions(fox.skeleton, full);
-  const int rn = red.skeleton.joint_count(), n = fox.skeleton.joint_count();
-  double worst = 0;
-  for (int f = 0; f < reduced.frame_count(); ++f)
-    for (int r = 0; r < rn; ++r) worst = std::max(worst, engine::length(a[f * rn + r] - b[f * n + red.original_of[r]]));
-  CHECK(worst < 1e-6 * p->target.height);
-  for (int j = 0; j < n; ++j)
+  CHECK(worst_kept_joint_gap(red, reduced, fox.skeleton, full) < 1e-6 * p->target.height);
+  for (int j = 0; j < fox.skeleton.joint_count(); ++j)
     if (red.reduced_of[j] < 0) {
       const engine::Quat q = full.rotation(5, j), rest = fox.skeleton.rest_rotation(j);
       CHECK(std::fabs(engine::dot(q, rest)) == doctest::Approx(1.0));
@@ -123,15 +130,10 @@ TEST_CASE("expanding puts the travel on the file's root joint and keeps the join
   auto travelling = engine::Motion::build(d, red.skeleton, "test");
   REQUIRE_MESSAGE(travelling, travelling.message());
   const engine::Motion full = expand_to_original(red, sk, *travelling);
-  const auto a = engine::clip_world_positions(red.skeleton, *travelling);
-  const auto b = engine::clip_world_positions(sk, full);
-  const int rn = red.skeleton.joint_count(), n = sk.joint_count();
-  double worst = 0, worst_pelvis = 0;
-  for (int f = 0; f < full.frame_count(); ++f) {
-    for (int r = 0; r < rn; ++r) worst = std::max(worst, engine::length(a[f * rn + r] - b[f * n + red.original_of[r]]));
+  CHECK(worst_kept_joint_gap(red, *travelling, sk, full) < 1e-5 * p->target.height);
+  double worst_pelvis = 0;
+  for (int f = 0; f < full.frame_count(); ++f)
     worst_pelvis = std::max(worst_pelvis, engine::length(full.translation(f, kept_root) - sk.rest_offset(kept_root)));
-  }
-  CHECK(worst < 1e-5 * p->target.height);
   CHECK(worst_pelvis < 1e-6 * p->target.height);
   const engine::Vec3 moved = full.translation(full.frame_count() - 1, 0) - full.translation(0, 0);
   CHECK(moved[0] == doctest::Approx(0.05 * (full.frame_count() - 1)).epsilon(0.01));
