@@ -23,9 +23,9 @@ inline void cpu_relax() {
 #endif
 }
 
-// Hand-offs happen a thousand times per training step, often for well under a millisecond of work, so
-// both sides spin briefly before sleeping: a condition-variable wake-up alone costs tens of
-// microseconds in a VM (measured: the 2-thread step lost ~15 % to it). Spinning is bounded (kSpin), so
+// Hand-offs happen ~400 times per training step (counted), often for well under a millisecond of work,
+// so both sides spin briefly before sleeping: waking a sleeping worker is slow in a VM (measured: the
+// 2-thread step lost ~15 % to it). Spinning is bounded (kSpin), so
 // an idle pool sleeps and leaves the cores to the GUI.
 constexpr auto kSpin = std::chrono::microseconds(100);
 
