@@ -85,13 +85,15 @@ bool tall_gemm_tn_fits(int64_t rows, int64_t n, int64_t m) {
 void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64_t m, float* y) {
   constexpr int64_t panel = 4 * kernels::kVL;
   const int64_t chunks = (rows + kTallChunk - 1) / kTallChunk, panels = (m + panel - 1) / panel;
-  std::vector<float> partial(size_t(chunks) * n * m);
+  // One chunk writes the result directly; several write partial products, added below.
+  std::vector<float> partial(chunks > 1 ? size_t(chunks) * n * m : 0);
+  float* const sums = chunks > 1 ? partial.data() : y;
   // Work items are (chunk, column panel) pairs: enough of them for every thread even with one chunk.
   parallel_for(chunks * panels, [&](int64_t s, int64_t e) {
     for (int64_t item = s; item < e; ++item) {
       const int64_t c = item / panels, c0 = (item % panels) * panel;
       const int64_t r0 = c * kTallChunk, len = std::min(kTallChunk, rows - r0);
-      float* out = partial.data() + size_t(c) * n * m + c0;
+      float* out = sums + size_t(c) * n * m + c0;
       const float* ac = a + r0 * n;
       const float* bc = b + r0 * m + c0;
       switch (std::min<int64_t>(4, (m - c0) / kernels::kVL)) {
@@ -102,11 +104,8 @@ void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64
       }
     }
   });
+  if (chunks == 1) return;
   // Chunks added in order: element k's sum is the same whichever thread computed which chunk.
-  if (chunks == 1) {
-    std::copy(partial.begin(), partial.end(), y);
-    return;
-  }
   parallel_for(n * m, [&](int64_t s, int64_t e) {
     for (int64_t k = s; k < e; ++k) {
       float v = partial[k];
