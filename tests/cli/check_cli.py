@@ -1,35 +1,14 @@
 #!/usr/bin/env python3
 """The CLI contract (DESIGN.md): help and version, options before or after files, and for every
 bad input one line on stderr, a non-zero exit and no output file left behind."""
-import os, pathlib, subprocess, sys, tempfile
+import pathlib, sys, tempfile
+
+from cli_checks import Checks
 
 p2m, fixtures, shared = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
-failures, passed = [], 0
 
-
-def run(*args):
-    return subprocess.run([p2m, *map(str, args)], capture_output=True, text=True, timeout=120)
-
-
-def check(name, cond, detail=''):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(f'{name}: {detail}')
-        print(f'FAIL {name}: {detail}')
-
-
-def expect_error(name, args, substring='', out=None):
-    r = run(*args)
-    lines = r.stderr.strip().splitlines()
-    check(name + ' exits non-zero', r.returncode != 0, f'exit {r.returncode}')
-    check(name + ' prints one stderr line', len(lines) == 1 and lines[0].startswith('p2m: '), repr(r.stderr))
-    if substring:
-        check(name + ' names the problem', substring in r.stderr, f'{substring!r} not in {r.stderr!r}')
-    if out is not None:
-        check(name + ' leaves no output', not pathlib.Path(out).exists(), f'{out} exists')
-
+checks = Checks(p2m, timeout=120)
+run, check, expect_error = checks.run, checks.check, checks.expect_error
 
 tmp = pathlib.Path(tempfile.mkdtemp())
 dog = shared / 'dog' / 'D1_010_KAN01_002.bvh'
@@ -71,5 +50,4 @@ expect_error('missing glTF animation', ['convert', shared / 'gltf' / 'Fox.glb', 
 leftovers = [p.name for p in tmp.iterdir() if p.name not in ('dog.bvh', 'fox.bvh')]
 check('no temporary files left', not leftovers, str(leftovers))
 
-print(f'{passed} passed, {len(failures)} failed')
-sys.exit(1 if failures else 0)
+sys.exit(checks.finish())

@@ -2,36 +2,17 @@
 """End-to-end checks of p2m train / retarget / eval on the project's samples: plain progress lines when
 piped, --resume byte-identical to an uninterrupted run, a retargeted BVH on the target's skeleton, eval
 JSON keys, and for every bad input one stderr line, a non-zero exit and no output file."""
-import json, pathlib, re, subprocess, sys, tempfile
+import json, pathlib, re, sys, tempfile
+
+from cli_checks import Checks
 
 p2m, samples = sys.argv[1], pathlib.Path(sys.argv[2])
-failures, passed = [], 0
 tmp = pathlib.Path(tempfile.mkdtemp(prefix='p2m_train_'))
 source, target = samples / 'dog_walk_short.bvh', samples / 'trex_poses.bvh'
 TINY = ['--batch', '2', '--window', '16', '--threads', '1', '--seed', '3']
 
-
-def run(*args):
-    return subprocess.run([p2m, *map(str, args)], capture_output=True, text=True, timeout=300)
-
-
-def check(name, cond, detail=''):
-    global passed
-    if cond:
-        passed += 1
-    else:
-        failures.append(name)
-        print(f'FAIL {name}: {detail}')
-
-
-def expect_error(name, args, substring, out):
-    r = run(*args)
-    lines = r.stderr.strip().splitlines()
-    check(name + ' exits non-zero', r.returncode != 0, f'exit {r.returncode}')
-    check(name + ' prints one stderr line', len(lines) == 1 and lines[0].startswith('p2m: '), repr(r.stderr))
-    check(name + ' names the problem', substring in r.stderr, f'{substring!r} not in {r.stderr!r}')
-    check(name + ' leaves no output', not pathlib.Path(out).exists() and not pathlib.Path(str(out) + '.tmp').exists(),
-          f'{out} exists')
+checks = Checks(p2m, timeout=300)
+run, check, expect_error = checks.run, checks.check, checks.expect_error
 
 
 def bvh_joints(text):
@@ -144,5 +125,4 @@ expect_error('window longer than the clips',
              ['train', '--source', source, '--target', target, '--out', tmp / 'l.p2m', '--window', 1000, *TINY[4:]],
              'no source clip is long enough', tmp / 'l.p2m')
 
-print(f'{passed} passed, {len(failures)} failed')
-sys.exit(1 if failures else 0)
+sys.exit(checks.finish())
