@@ -1,11 +1,15 @@
-// Differentiable FK built from p2m::nn ops. Only the joints on a path to a listed end-effector are
-// chained, and all joints' rotations come from one batched Gram-Schmidt.
+// Differentiable FK: the chain is one op over all frames (fk_frame.h: only the joints on a path to a
+// listed end-effector are visited); the root translation and the rest are p2m::nn ops.
 #include "retarget/fk_torch.h"
 
 #include <cassert>
 #include <cmath>
+#include <memory>
 
+#include "retarget/fk_frame.h"
+#include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
+#include "retarget/nn/parallel.h"
 
 namespace p2m::retarget {
 
@@ -23,43 +27,63 @@ nn::Tensor rotation_from_6d(const nn::Tensor& six) {
   return nn::stack({b1, b2, b3}, six.rank() - 1);
 }
 
-EndEffectorPositions end_effector_positions(const nn::Tensor& features, const FkSkeleton& sk) {
-  const int b = features.dim(0), t = features.dim(2), j = static_cast<int>(sk.parents.size()), n = b * t;
-  assert(features.dim(1) == (j + 1) * 6 && "end_effector_positions: features must hold (J + 1) * 6 channels");
-  // [B, S, 6, T] -> [B, T, S, 6]: one row of 6 per (frame, slot).
-  nn::Tensor m = nn::permute(nn::reshape(features, nn::Shape{b, j + 1, 6, t}), {0, 3, 1, 2});
-  nn::Tensor rot = rotation_from_6d(nn::reshape(nn::slice(m, 2, 0, j), nn::Shape{n, j, 6}));  // [N, J, 3, 3]
-  nn::Tensor vel = nn::reshape(nn::slice(nn::slice(m, 2, j, j + 1), 3, 0, 3), nn::Shape{b, t, 3});
+namespace {
 
-  std::vector<bool> needed(j, false);
-  for (int e : sk.end_effectors)
-    for (int k = e; k >= 0 && !needed[k]; k = sk.parents[k]) needed[k] = true;
-  auto offset = [&](int k) {
-    return nn::Tensor::from(nn::Shape{3, 1}, {sk.offsets[3 * k], sk.offsets[3 * k + 1], sk.offsets[3 * k + 2]});
-  };
-  // Root frame: the root's rotation is identity, so joints hanging from the root need no product.
-  std::vector<nn::Tensor> g(j), q(j);  // g undefined = identity; q [N, 3, 1] or a constant [3, 1]
-  q[0] = offset(0);
-  for (int k = 1; k < j; ++k) {
-    if (!needed[k]) continue;
-    const int p = sk.parents[k];
-    nn::Tensor r = nn::reshape(nn::slice(rot, 1, k, k + 1), nn::Shape{n, 3, 3});
-    nn::Tensor step = g[p].defined() ? nn::matmul(g[p], offset(k)) : offset(k);
-    q[k] = nn::add(q[p], step);
-    g[k] = g[p].defined() ? nn::matmul(g[p], r) : r;
-  }
-  std::vector<nn::Tensor> picked;
-  for (int e : sk.end_effectors) picked.push_back(nn::expand(q[e], nn::Shape{n, 3, 1}));
-  nn::Tensor local = nn::reshape(nn::concat(picked, 2), nn::Shape{n, 3, static_cast<int>(picked.size())});  // [N, 3, E]
-  // Global: p = offset_0 + R_0 (q - offset_0) + root translation (exclusive cumulative sum of v).
-  nn::Tensor r0 = nn::reshape(nn::slice(rot, 1, 0, 1), nn::Shape{n, 3, 3});
-  nn::Tensor rel = nn::sub(local, offset(0));
-  nn::Tensor root = nn::reshape(nn::sub(nn::cumsum(vel, 1), vel), nn::Shape{n, 3, 1});
-  nn::Tensor global = nn::add(nn::add(nn::matmul(r0, rel), offset(0)), root);
-  const int e = static_cast<int>(picked.size());
+// [B, (J+1)*6, T] -> [B, T, 2E, 3]: per frame the end-effectors in the root frame (rows 0..E-1), then
+// rotated by the root about offset_0 (rows E..2E-1). One op over all frames (fk_frame.h); its backward
+// is computed directly, so it has no second derivative (the losses need none).
+nn::Tensor chain_positions(const nn::Tensor& features, const FkSkeleton& sk) {
+  const int b = features.dim(0), c = features.dim(1), t = features.dim(2);
+  const int j = static_cast<int>(sk.parents.size()), e = static_cast<int>(sk.end_effectors.size());
+  auto skeleton = std::make_shared<const FkSkeleton>(sk);
+  auto on_chain = std::make_shared<const std::vector<char>>(joints_on_chains(sk));
+  nn::Tensor out = nn::Tensor::empty(nn::Shape{b, t, 2 * e, 3});
+  const float* pf = features.data();
+  float* po = out.data();
+  // A frame's 6D values are strided by T in the features: gathered into a small row first.
+  nn::parallel_for(int64_t(b) * t, [&](int64_t f0, int64_t f1) {
+    std::vector<float> six(6 * size_t(j));
+    for (int64_t f = f0; f < f1; ++f) {
+      const float* src = pf + (f / t) * c * t + f % t;
+      for (int k = 0; k < 6 * j; ++k) six[k] = src[int64_t(k) * t];
+      float* dst = po + f * 6 * e;
+      fk_frame(*skeleton, *on_chain, six.data(), FkFrameOutput{dst, dst + 3 * e});
+    }
+  }, 16);
+  nn::Tensor values = features.detach();
+  return nn::record(out, "fk_chain", {features}, [values, skeleton, on_chain, b, c, t, j, e](const nn::Tensor& g, const std::vector<bool>&) {
+    P2M_NN_CHECK(!nn::grad_enabled(), "fk_chain", "has no second derivative (a graph of its gradient was asked for)");
+    nn::Tensor d = nn::Tensor::zeros(values.shape());  // the velocity slot gets no gradient from here
+    const float* pv = values.data();
+    const float* pg = g.data();
+    float* pd = d.data();
+    nn::parallel_for(int64_t(b) * t, [&](int64_t f0, int64_t f1) {
+      std::vector<float> six(6 * size_t(j)), d_six(6 * size_t(j));
+      for (int64_t f = f0; f < f1; ++f) {
+        const int64_t base = (f / t) * c * t + f % t;
+        for (int k = 0; k < 6 * j; ++k) six[k] = pv[base + int64_t(k) * t];
+        const float* gf = pg + f * 6 * e;
+        fk_frame_adjoint(*skeleton, *on_chain, six.data(), gf, gf + 3 * e, d_six.data());
+        for (int k = 0; k < 6 * j; ++k) pd[base + int64_t(k) * t] = d_six[k];
+      }
+    }, 16);
+    return std::vector<nn::Tensor>{d};
+  });
+}
+
+}  // namespace
+
+EndEffectorPositions end_effector_positions(const nn::Tensor& features, const FkSkeleton& sk) {
+  const int b = features.dim(0), t = features.dim(2), j = static_cast<int>(sk.parents.size());
+  const int e = static_cast<int>(sk.end_effectors.size());
+  assert(features.dim(1) == (j + 1) * 6 && "end_effector_positions: features must hold (J + 1) * 6 channels");
+  nn::Tensor both = chain_positions(features, sk);
+  // Root translation at frame t: the velocity slot summed over frames before t.
+  nn::Tensor vel = nn::permute(nn::slice(features, 1, 6 * j, 6 * j + 3), {0, 2, 1});  // [B, T, 3]
+  nn::Tensor root = nn::reshape(nn::sub(nn::cumsum(vel, 1), vel), nn::Shape{b, t, 1, 3});
   EndEffectorPositions out;
-  out.root_frame = nn::reshape(nn::transpose(local, 1, 2), nn::Shape{b, t, e, 3});
-  out.global = nn::reshape(nn::transpose(global, 1, 2), nn::Shape{b, t, e, 3});
+  out.root_frame = nn::slice(both, 2, 0, e);
+  out.global = nn::add(nn::slice(both, 2, e, 2 * e), root);
   return out;
 }
 

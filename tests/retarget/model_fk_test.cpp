@@ -6,7 +6,10 @@
 #include "engine/bvh_reader.h"
 #include "engine/kinematics.h"
 #include "retarget/fk_torch.h"
+#include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
+#include "tests/nn/gradcheck.h"
+#include "tests/reference_skeletons.h"
 #include "tests/test_paths.h"
 
 using namespace p2m;
@@ -37,7 +40,92 @@ FkSkeleton fk_skeleton(const engine::Skeleton& s) {
   return k;
 }
 
+// The same FK as a composition of tape ops, joint by joint (what the fused op replaced): an
+// independent implementation of values and gradients.
+EndEffectorPositions composed_fk(const nn::Tensor& features, const FkSkeleton& sk) {
+  const int b = features.dim(0), t = features.dim(2), j = static_cast<int>(sk.parents.size()), n = b * t;
+  nn::Tensor m = nn::permute(nn::reshape(features, nn::Shape{b, j + 1, 6, t}), {0, 3, 1, 2});
+  nn::Tensor rot = rotation_from_6d(nn::reshape(nn::slice(m, 2, 0, j), nn::Shape{n, j, 6}));
+  nn::Tensor vel = nn::reshape(nn::slice(nn::slice(m, 2, j, j + 1), 3, 0, 3), nn::Shape{b, t, 3});
+  auto offset = [&](int k) {
+    return nn::Tensor::from(nn::Shape{3, 1}, {sk.offsets[3 * k], sk.offsets[3 * k + 1], sk.offsets[3 * k + 2]});
+  };
+  std::vector<nn::Tensor> g(j), q(j);
+  q[0] = nn::expand(offset(0), nn::Shape{n, 3, 1});
+  for (int k = 1; k < j; ++k) {
+    const int p = sk.parents[k];
+    nn::Tensor r = nn::reshape(nn::slice(rot, 1, k, k + 1), nn::Shape{n, 3, 3});
+    q[k] = nn::add(q[p], g[p].defined() ? nn::matmul(g[p], offset(k)) : offset(k));
+    g[k] = g[p].defined() ? nn::matmul(g[p], r) : r;
+  }
+  std::vector<nn::Tensor> picked;
+  for (int e : sk.end_effectors) picked.push_back(q[e]);
+  const int e = static_cast<int>(picked.size());
+  nn::Tensor local = nn::concat(picked, 2);  // [N, 3, E]
+  nn::Tensor r0 = nn::reshape(nn::slice(rot, 1, 0, 1), nn::Shape{n, 3, 3});
+  nn::Tensor root = nn::reshape(nn::sub(nn::cumsum(vel, 1), vel), nn::Shape{n, 3, 1});
+  nn::Tensor global = nn::add(nn::add(nn::matmul(r0, nn::sub(local, offset(0))), offset(0)), root);
+  EndEffectorPositions out;
+  out.root_frame = nn::reshape(nn::transpose(local, 1, 2), nn::Shape{b, t, e, 3});
+  out.global = nn::reshape(nn::transpose(global, 1, 2), nn::Shape{b, t, e, 3});
+  return out;
+}
+
+nn::Tensor both_outputs(const EndEffectorPositions& p) {
+  return nn::concat({nn::reshape(p.root_frame, nn::Shape{static_cast<int>(p.root_frame.numel())}),
+                     nn::reshape(p.global, nn::Shape{static_cast<int>(p.global.numel())})}, 0);
+}
+
+// A branching skeleton with an end-effector in the middle of a chain and one on the root's child.
+FkSkeleton branching_skeleton(nn::Rng& rng) {
+  FkSkeleton sk;
+  sk.parents = {-1, 0, 1, 2, 1, 4, 0, 6};
+  for (size_t k = 0; k < 3 * sk.parents.size(); ++k) sk.offsets.push_back(rng.uniform(-2.0f, 2.0f));
+  sk.end_effectors = {3, 5, 2, 6};  // joint 7 is on no chain
+  return sk;
+}
+
 }  // namespace
+
+TEST_CASE("fused FK: gradient matches finite differences (branching chains, root rotation, velocity slot)") {
+  nn::Rng rng(41);
+  const FkSkeleton sk = branching_skeleton(rng);
+  const int c = (static_cast<int>(sk.parents.size()) + 1) * 6;
+  nn::test::CheckOptions o;
+  o.second_order = false;
+  o.max_elements = 200;
+  o.h = 1e-3f;
+  o.rtol = 1e-2;
+  o.atol = 1e-3;
+  nn::test::check_gradients("end_effector_positions", [&sk](const std::vector<nn::Tensor>& x) {
+    return both_outputs(end_effector_positions(x[0], sk));
+  }, {nn::test::random_tensor(nn::Shape{2, c, 3}, rng)}, o);
+}
+
+TEST_CASE("fused FK equals the joint-by-joint composition of tape ops, values and gradients (T.rex-like skeleton)") {
+  nn::Rng rng(43);
+  FkSkeleton sk;
+  sk.parents.assign(test::kTrexParents.begin(), test::kTrexParents.end() - 1);  // without the velocity node
+  for (size_t k = 0; k < 3 * sk.parents.size(); ++k) sk.offsets.push_back(10.0f * rng.normal());
+  sk.end_effectors = {7, 11, 15, 19, 23};
+  const int c = (static_cast<int>(sk.parents.size()) + 1) * 6;
+  nn::Tensor x = nn::test::random_tensor(nn::Shape{3, c, 20}, rng);
+  x.set_requires_grad(true);
+  nn::Tensor fused = both_outputs(end_effector_positions(x, sk));
+  nn::Tensor composed = both_outputs(composed_fk(x, sk));
+  REQUIRE(fused.shape() == composed.shape());
+  double scale = 0;
+  for (int64_t i = 0; i < composed.numel(); ++i) scale = std::max(scale, double(std::fabs(composed.data()[i])));
+  for (int64_t i = 0; i < fused.numel(); ++i) REQUIRE(fused.data()[i] == doctest::Approx(composed.data()[i]).scale(scale).epsilon(1e-5));
+  nn::Tensor w = nn::test::random_tensor(fused.shape(), rng);
+  nn::Tensor g_fused = nn::grad({fused}, {x}, false, {w})[0];
+  nn::Tensor g_composed = nn::grad({composed}, {x}, false, {w})[0];
+  double gscale = 0;
+  for (int64_t i = 0; i < g_composed.numel(); ++i) gscale = std::max(gscale, double(std::fabs(g_composed.data()[i])));
+  REQUIRE(gscale > 0);
+  for (int64_t i = 0; i < g_fused.numel(); ++i)
+    REQUIRE(g_fused.data()[i] == doctest::Approx(g_composed.data()[i]).scale(gscale).epsilon(1e-4));
+}
 
 TEST_CASE("differentiable FK matches engine FK on a real dog frame (root-relative, global rotation)") {
   auto clip = engine::read_bvh_file(test::shared_data("dog/D1_010_KAN01_002.bvh"));
