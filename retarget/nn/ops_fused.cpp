@@ -71,6 +71,38 @@ void group_weight_grad_values(const float* s, const float* x, float* out, int64_
   });
 }
 
+// Without a graph: d_pre = g * slope(y) over [n, m] rows and its column sums (a bias gradient) in the
+// same pass, instead of a second pass over d_pre. Rows go in fixed blocks, each block sums in double,
+// and blocks are added in order: the result does not depend on the thread count.
+Tensor masked_grad_and_column_sums(const Tensor& g, const Tensor& y, float k, Tensor* column_sums) {
+  const int64_t n = g.dim(0), m = g.dim(1);
+  constexpr int64_t kBlockRows = 256;
+  const int64_t blocks = (n + kBlockRows - 1) / kBlockRows;
+  Tensor out = Tensor::empty(g.shape());
+  std::vector<double> partial(size_t(blocks * m), 0.0);
+  const float* pg = g.data();
+  const float* py = y.data();
+  float* po = out.data();
+  parallel_for(blocks, [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) {
+      double* acc = partial.data() + b * m;
+      for (int64_t r = b * kBlockRows; r < std::min(n, (b + 1) * kBlockRows); ++r)
+        for (int64_t j = 0; j < m; ++j) {
+          const float v = pg[r * m + j] * slope_of(py[r * m + j], k);
+          po[r * m + j] = v;
+          acc[j] += v;
+        }
+    }
+  }, std::max<int64_t>(1, kGrain / (kBlockRows * m)));
+  *column_sums = Tensor::empty(Shape{static_cast<int>(m)});
+  for (int64_t j = 0; j < m; ++j) {
+    double s = 0;
+    for (int64_t b = 0; b < blocks; ++b) s += partial[b * m + j];
+    column_sums->data()[j] = static_cast<float>(s);
+  }
+  return out;
+}
+
 }  // namespace
 
 Tensor leaky_relu_grad(const Tensor& g, const Tensor& y, float negative_slope) {
@@ -130,10 +162,16 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
   const int out_features = static_cast<int>(m);
   return record(y, "linear_leaky_relu", {x, weight, bias},
                 [x, weight, y_values, slope, out_features](const Tensor& g, const std::vector<bool>& needs) {
-                  Tensor d_pre = leaky_relu_grad(g, y_values, slope);
+                  Tensor d_pre, d_bias;
+                  if (needs[2] && !grad_enabled()) {
+                    d_pre = masked_grad_and_column_sums(g, y_values, slope, &d_bias);
+                  } else {
+                    d_pre = leaky_relu_grad(g, y_values, slope);
+                    if (needs[2]) d_bias = sum_to(d_pre, Shape{out_features});
+                  }
                   return std::vector<Tensor>{needs[0] ? matmul_2d(d_pre, weight, false, false) : Tensor(),
                                              needs[1] ? matmul_2d(d_pre, x, true, false) : Tensor(),
-                                             needs[2] ? sum_to(d_pre, Shape{out_features}) : Tensor()};
+                                             d_bias};
                 });
 }
 

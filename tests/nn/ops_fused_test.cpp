@@ -48,6 +48,28 @@ TEST_CASE("linear_leaky_relu on a product large enough to split across threads m
   CHECK(max_abs_diff(one, leaky_relu(linear(x, w, b), 0.2f)) < 1e-5);
 }
 
+TEST_CASE("linear_leaky_relu's bias gradient over many row blocks equals the column sums, at any thread count") {
+  // 1000 rows: several of the fused pass's row blocks and a partial last one.
+  Rng r(34);
+  Tensor x = random_tensor({1000, 7}, r), w = random_tensor({11, 7}, r), b = random_tensor({11}, r);
+  Tensor g = random_tensor({1000, 11}, r);
+  auto bias_grad = [&] {
+    V p = leaves({x, w, b});
+    return grad({linear_leaky_relu(p[0], p[1], p[2], 0.2f)}, p, false, {g})[2];
+  };
+  Tensor y = leaky_relu(linear(x, w, b), 0.2f);
+  std::vector<double> want(11, 0.0);
+  for (int i = 0; i < 1000; ++i)
+    for (int j = 0; j < 11; ++j) want[j] += g.data()[i * 11 + j] * (y.data()[i * 11 + j] > 0 ? 1.0 : 0.2);
+  set_num_threads(1);
+  Tensor one = bias_grad();
+  set_num_threads(2);
+  Tensor two = bias_grad();
+  set_num_threads(1);
+  CHECK(one.to_vector() == two.to_vector());
+  for (int j = 0; j < 11; ++j) CHECK(one.data()[j] == doctest::Approx(want[j]).epsilon(1e-5));
+}
+
 TEST_CASE("grad: linear_leaky_relu with pre-activations away from the kink") {
   Rng r(33);
   // Small weights and biases of magnitude >= 0.5 keep |x W^T + b| >= 0.25: no finite difference crosses 0.
