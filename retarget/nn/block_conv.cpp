@@ -253,14 +253,17 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
   int tvecs = g.len / kernels::kVL;
   // K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column. Stride 1 reads the
-  // (padded copy of the) input rows; larger strides read an im2col copy with one tap vector per output position.
+  // (padded copy of the) input rows, stride 2 its two phases in the two halves of the lanes (when each
+  // phase's taps fit a half); other strides read an im2col copy with one tap vector per output position.
   const bool taps_in_lanes = sp.kernel <= kernels::kVL;
+  const bool halves = taps_in_lanes && sp.stride == 2 && (sp.kernel + 1) / 2 <= kernels::kVL / 2;
   Phased ph;
-  if (!taps_in_lanes || sp.stride == 1) ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
+  if (!taps_in_lanes || sp.stride == 1 || halves)
+    ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
   int64_t x_batch = int64_t(plan.in_channels()) * sp.stride * ph.len;
   const float* tap_rows = ph.data;
-  int64_t tap_batch = x_batch, tap_row_len = ph.len, tap_step = 1;
-  if (taps_in_lanes && sp.stride > 1) {
+  int64_t tap_batch = x_batch, tap_row_len = int64_t(sp.stride) * ph.len, tap_step = halves ? ph.len : 1;
+  if (taps_in_lanes && sp.stride > 1 && !halves) {
     const int64_t rows_all = int64_t(batch) * plan.in_channels();
     tap_row_len = int64_t(t_out) * kernels::kVL;
     tap_batch = int64_t(plan.in_channels()) * tap_row_len;
@@ -294,7 +297,7 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
           for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kTapMR) {
             int mr = std::min(kernels::kTapMR, sp.c_out - co0);
             const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
-            kernels::tile_tap_dot_for(mr, nc)(gb, g.len, g_batch, tap_rows, row_off.data() + c0, tap_batch, tap_step, batch,
+            kernels::tile_tap_dot_for(mr, nc, halves)(gb, g.len, g_batch, tap_rows, row_off.data() + c0, tap_batch, tap_step, batch,
                                               t_out, sp.kernel, dwo + int64_t(co0) * n + int64_t(c0) * sp.kernel, n);
           }
         }

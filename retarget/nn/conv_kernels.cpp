@@ -18,22 +18,27 @@ constexpr DotFn pick_dot(int nr, std::integer_sequence<int, NR...>) {
   return fns[nr - 1];
 }
 
-template <int MR, int... NC>
+template <int MR, bool Halves, int... NC>
 constexpr TapDotFn pick_tap(int nc, std::integer_sequence<int, NC...>) {
-  TapDotFn fns[] = {&tile_tap_dot<MR, NC + 1>...};
+  TapDotFn fns[] = {&tile_tap_dot<MR, NC + 1, Halves>...};
   return fns[nc - 1];
+}
+
+template <bool Halves>
+TapDotFn pick_tap_rows(int mr, int nc) {
+  auto seq = std::make_integer_sequence<int, kTapNC>{};
+  switch (mr) {
+    case 1: return pick_tap<1, Halves>(nc, seq);
+    case 2: return pick_tap<2, Halves>(nc, seq);
+    case 3: return pick_tap<3, Halves>(nc, seq);
+    default: return pick_tap<4, Halves>(nc, seq);
+  }
 }
 
 }  // namespace
 
-TapDotFn tile_tap_dot_for(int mr, int nc) {
-  auto seq = std::make_integer_sequence<int, kTapNC>{};
-  switch (mr) {
-    case 1: return pick_tap<1>(nc, seq);
-    case 2: return pick_tap<2>(nc, seq);
-    case 3: return pick_tap<3>(nc, seq);
-    default: return pick_tap<4>(nc, seq);
-  }
+TapDotFn tile_tap_dot_for(int mr, int nc, bool halves) {
+  return halves ? pick_tap_rows<true>(mr, nc) : pick_tap_rows<false>(mr, nc);
 }
 
 DotFn tile_dot_for(int mr, int nr) {

@@ -5,6 +5,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace p2m::nn::kernels {
 
 #if defined(__AVX512F__)
@@ -22,6 +26,20 @@ inline VecF loadu(const float* p) {
   return v;
 }
 inline void storeu(float* p, VecF v) { std::memcpy(p, &v, sizeof v); }
+// kVL/2 floats from lo, then kVL/2 from hi (one load and one insert on AVX-512).
+inline VecF load_halves(const float* lo, const float* hi) {
+#if defined(__AVX512F__)
+  __m512 v = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(lo)), _mm256_loadu_ps(hi), 1);
+  VecF r;
+  std::memcpy(&r, &v, sizeof r);
+  return r;
+#else
+  VecF r;
+  std::memcpy(&r, lo, sizeof(float) * kVL / 2);
+  std::memcpy(reinterpret_cast<char*>(&r) + sizeof(float) * kVL / 2, hi, sizeof(float) * kVL / 2);
+  return r;
+#endif
+}
 
 // Horizontal sum by halving (a fixed tree, so a fixed rounding order).
 template <int N>
@@ -110,14 +128,19 @@ constexpr int kDotMR = 4, kDotNR = 4;
 DotFn tile_dot_for(int mr, int nr);  // mr 1..kDotMR, nr 1..kDotNR
 
 // Weight gradient with the taps in the vector lanes (needs K <= kVL), so no horizontal sums:
-// out[m * out_stride + c * K + k] = sum_b sum_t g[b][m][t] * lane k of (x row c of batch b + t * x_tstride),
-// g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[c]. With x_tstride 1 the rows are
-// the (stride-1) input itself and lane k is x[t + k]; a row is then read up to kVL - K floats past its end,
-// so the caller pads the buffer (those lanes are dropped). With x_tstride kVL the rows hold one tap vector
-// per output position (im2col, any stride). Every element sums over b, then t, ascending.
-template <int MR, int NC>
+// out[m * out_stride + c * K + k] = sum_b sum_t g[b][m][t] * (tap k of x row c of batch b at output t),
+// g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[c]. Every element sums over b,
+// then t, ascending. Three ways to read a row's taps at t:
+// - x_tstride 1, not Halves: the (stride-1) input itself, lane k = x[t + k]; a row is read up to kVL - K
+//   floats past its end, so the caller pads the buffer (those lanes are dropped);
+// - x_tstride kVL, not Halves: an im2col copy with one tap vector per output position (any stride);
+// - Halves (stride 2, K <= kVL): the row split into its two stride phases, the second x_tstride floats
+//   after the first; the low half of the lanes reads phase 0 at t (taps 0, 2, 4, ...), the high half
+//   phase 1 at t (taps 1, 3, ...): the even and odd taps without an im2col copy.
+template <int MR, int NC, bool Halves = false>
 void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x, const int64_t* off, int64_t x_batch,
                   int64_t x_tstride, int batch, int t_out, int k_taps, float* out, int64_t out_stride) {
+  constexpr int kHalf = kVL / 2;
   VecF acc[MR][NC];
 #pragma GCC unroll 4
   for (int m = 0; m < MR; ++m)
@@ -131,7 +154,13 @@ void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x
     for (int t = 0; t < t_out; ++t) {
       VecF xv[NC];
 #pragma GCC unroll 8
-      for (int c = 0; c < NC; ++c) xv[c] = loadu(xr[c] + t * x_tstride);
+      for (int c = 0; c < NC; ++c) {
+        if constexpr (Halves) {
+          xv[c] = load_halves(xr[c] + t, xr[c] + x_tstride + t);
+        } else {
+          xv[c] = loadu(xr[c] + t * x_tstride);
+        }
+      }
 #pragma GCC unroll 4
       for (int m = 0; m < MR; ++m) {
         VecF gv = VecF{} + gb[m * g_row + t];
@@ -144,13 +173,21 @@ void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x
     for (int c = 0; c < NC; ++c) {
       float lanes[kVL];
       storeu(lanes, acc[m][c]);
-      std::memcpy(out + m * out_stride + c * k_taps, lanes, sizeof(float) * k_taps);
+      float* o = out + m * out_stride + c * k_taps;
+      if constexpr (Halves) {
+        for (int l = 0; l < kVL; ++l) {
+          const int k = l < kHalf ? 2 * l : 2 * (l - kHalf) + 1;
+          if (k < k_taps) o[k] = lanes[l];
+        }
+      } else {
+        std::memcpy(o, lanes, sizeof(float) * k_taps);
+      }
     }
 }
 
 using TapDotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64_t*, int64_t, int64_t, int, int, int,
                           float*, int64_t);
 constexpr int kTapMR = 4, kTapNC = 6;
-TapDotFn tile_tap_dot_for(int mr, int nc);  // mr 1..kTapMR, nc 1..kTapNC
+TapDotFn tile_tap_dot_for(int mr, int nc, bool halves = false);  // mr 1..kTapMR, nc 1..kTapNC
 
 }  // namespace p2m::nn::kernels
