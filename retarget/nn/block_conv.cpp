@@ -108,34 +108,41 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   float* py = y.data();
   Phased ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
   int64_t in_batch_stride = int64_t(plan.in_channels()) * sp.stride * ph.len;
-  int tvecs = (t_out + kernels::kVL - 1) / kernels::kVL;
-  int nv = tile_vectors(tvecs);
-  int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
-  int tile_t = nv * kernels::kVL;
+  const int tvecs = (t_out + kernels::kVL - 1) / kernels::kVL;
+  // Rows of a single vector (t_out <= kVL, the stride-2 layers at the coarse level): the tile's vectors
+  // are consecutive batch elements instead of consecutive times, so the tile is as wide as elsewhere.
+  const bool batch_tiles = tvecs == 1 && batch % 2 == 0;
+  const int nv = batch_tiles ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
+  const int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
+  const int tile_t = nv * kernels::kVL;
+  const int b_step = batch_tiles ? nv : 1, pieces = batch_tiles ? nv : 1;  // a piece: one batch element's part
+  const int piece_t = batch_tiles ? kernels::kVL : tile_t;
+  const int64_t v_stride = batch_tiles ? in_batch_stride : kernels::kVL;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     float* tile = scratch(0, size_t(max_mr) * tile_t);
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
       std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
       const float* wo = pw + plan.weight_offset(o);
-      for (int b = 0; b < batch; ++b) {
+      for (int b = 0; b < batch; b += b_step) {
         const float* base = ph.data + b * in_batch_stride;
         for (int co0 = 0; co0 < sp.c_out; co0 += max_mr) {
           int mr = std::min(max_mr, sp.c_out - co0);
           auto fn = kernels::tile_gemm_for(mr, nv);
-          for (int t0 = 0; t0 < t_out; t0 += tile_t) {
-            fn(wo + int64_t(co0) * n, n, base + t0, off.data(), n, tile, tile_t);
-            int valid = std::min(tile_t, t_out - t0);
-            for (int m = 0; m < mr; ++m) {
-              float* dst = py + ((int64_t(b) * sp.n_out_blocks + o) * sp.c_out + co0 + m) * t_out + t0;
-              const float* src = tile + m * tile_t;
-              if (bias) {
-                const float bv = bias[o * sp.c_out + co0 + m];
-                for (int t = 0; t < valid; ++t) dst[t] = src[t] + bv;
-              } else {
-                std::copy_n(src, valid, dst);
+          for (int t0 = 0; t0 < t_out; t0 += piece_t) {
+            fn(wo + int64_t(co0) * n, n, base + t0, off.data(), n, tile, tile_t, v_stride);
+            const int valid = std::min(piece_t, t_out - t0);
+            for (int m = 0; m < mr; ++m)
+              for (int pc = 0; pc < pieces; ++pc) {
+                float* dst = py + ((int64_t(b + pc) * sp.n_out_blocks + o) * sp.c_out + co0 + m) * t_out + t0;
+                const float* src = tile + m * tile_t + pc * piece_t;
+                if (bias) {
+                  const float bv = bias[o * sp.c_out + co0 + m];
+                  for (int t = 0; t < valid; ++t) dst[t] = src[t] + bv;
+                } else {
+                  std::copy_n(src, valid, dst);
+                }
               }
-            }
           }
         }
       }
@@ -214,7 +221,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
           int mr = std::min(max_mr, rows - q0);
           auto fn = kernels::tile_gemm_for(mr, nv);
           for (int t0 = 0; t0 < t_out; t0 += tile_t) {
-            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t);
+            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t, kernels::kVL);
             int valid = std::min(tile_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {

@@ -58,12 +58,14 @@ inline float hsum(typename Lanes<N>::type v) {
   }
 }
 
-// out[m][t] = sum_r w[m * w_stride + r] * (base + off[r])[t] for m < MR, t < NV * kVL: an MR x (NV * kVL)
-// output tile held in registers while r runs over the whole reduction. Rows are read NV * kVL wide,
-// so the caller pads them.
+// out[m][v * kVL + l] = sum_r w[m * w_stride + r] * (base + off[r] + v * v_stride)[l] for m < MR, v < NV,
+// l < kVL: an MR x (NV * kVL) output tile held in registers while r runs over the whole reduction.
+// With v_stride = kVL the tile's vectors are one row read NV * kVL wide (the caller pads rows); a larger
+// v_stride takes each vector from another place (the next batch element when rows are a single vector).
 // With Accumulate the tile is added to what out holds (a product split over several depth panels).
 template <int MR, int NV, bool Accumulate = false>
-void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_t* off, int n, float* out, int64_t out_stride) {
+void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_t* off, int n, float* out, int64_t out_stride,
+               int64_t v_stride) {
   VecF acc[MR][NV];
 #pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
@@ -73,7 +75,7 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
     const float* xr = base + off[r];
     VecF xv[NV];
 #pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) xv[v] = loadu(xr + v * kVL);
+    for (int v = 0; v < NV; ++v) xv[v] = loadu(xr + v * v_stride);
 #pragma GCC unroll 8
     for (int m = 0; m < MR; ++m) {
       VecF wb = VecF{} + w[m * w_stride + r];
@@ -87,7 +89,7 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
     for (int v = 0; v < NV; ++v) storeu(out + m * out_stride + v * kVL, acc[m][v]);
 }
 
-using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t);
+using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t, int64_t);
 constexpr int kMaxMR = 8;
 
 // The tile kernel for mr rows (1..kMaxMR) and nv vectors (1, 2 or 4); with accumulate it adds to out.

@@ -37,7 +37,8 @@ void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m,
         for (int64_t blk = s; blk < e; ++blk) {
           const int64_t r0 = blk * mr;
           const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
-          kernels::tile_gemm_for(rows, nv, k0 > 0)(a + r0 * k + k0, k, b + k0 * m + c0, off.data(), kc, y + r0 * m + c0, m);
+          kernels::tile_gemm_for(rows, nv, k0 > 0)(a + r0 * k + k0, k, b + k0 * m + c0, off.data(), kc, y + r0 * m + c0, m,
+                                                  kernels::kVL);
         }
       }
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));

@@ -78,6 +78,27 @@ TEST_CASE("block conv at the dog layer's size equals the dense masked oracle") {
   for (int64_t i = 0; i < y.numel(); ++i) REQUIRE(y.data()[i] == doctest::Approx(want[i]).epsilon(1e-4).scale(1.0));
 }
 
+TEST_CASE("block conv with outputs of at most one vector (tiles across batch elements) equals the oracle") {
+  // K 15, stride 2, 46 inputs -> 16 outputs: one vector per row with AVX-512, so the tile's vectors are
+  // batch elements: batches of 4 (4 per tile), 6 (2 per tile) and 5 (one per tile), a bias too.
+  BlockConvSpec sp{6, 3, 6, 5, 15, 2, {}};
+  for (int o = 0; o < 6; ++o) sp.reads.push_back(o == 0 ? std::vector<int>{0, 1, 2, 3, 4, 5} : std::vector<int>{o - 1, o});
+  auto plan = BlockConvPlan::make(sp);
+  for (int batch : {4, 6, 5}) {
+    Rng r(40 + batch);
+    Tensor x = random_tensor({batch, 18, 46}, r), w = random_tensor({static_cast<int>(plan->weight_count())}, r);
+    Tensor bias = random_tensor({30}, r);
+    Tensor y = block_conv1d(x, w, plan);
+    Tensor yb = skeleton_conv(x, w, bias, plan, 0);
+    std::vector<double> want = naive_conv(dense_masked_weight(*plan, w), x, 30, 15, 2);
+    REQUIRE(y.shape() == Shape{batch, 30, 16});
+    for (int64_t i = 0; i < y.numel(); ++i) {
+      REQUIRE(y.data()[i] == doctest::Approx(want[i]).epsilon(1e-5).scale(1.0));
+      REQUIRE(yb.data()[i] == doctest::Approx(want[i] + bias.data()[(i / 16) % 30]).epsilon(1e-5).scale(1.0));
+    }
+  }
+}
+
 TEST_CASE("conv1d matches a hand-computed PyTorch Conv1d with reflect padding") {
   // One channel, K = 3, pad 1: x = [1 2 3 4] -> reflect [2 1 2 3 4 3]; w = [1 0 -1], bias 0.5.
   Tensor x = Tensor::from({1, 1, 4}, {1, 2, 3, 4});
