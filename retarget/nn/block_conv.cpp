@@ -190,10 +190,15 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   float* acc = workspace(2, size_t(batch) * plan.in_channels() * row_len);  // phase-split d_x
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
-  int tvecs = g.len / kernels::kVL;
-  int nv = tile_vectors(tvecs);
-  int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
-  int tile_t = nv * kernels::kVL;
+  const int tvecs = g.len / kernels::kVL;
+  // As in the forward pass: rows of one vector tile across batch elements.
+  const bool batch_tiles = tvecs == 1 && batch % 2 == 0;
+  const int nv = batch_tiles ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
+  const int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
+  const int tile_t = nv * kernels::kVL;
+  const int b_step = batch_tiles ? nv : 1, pieces = batch_tiles ? nv : 1;
+  const int piece_t = batch_tiles ? kernels::kVL : tile_t;
+  const int64_t v_stride = batch_tiles ? g_batch : kernels::kVL;
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
   parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
@@ -215,20 +220,22 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
           for (int q = 0; q < rows; ++q) wt[int64_t(q) * inner + r * sp.c_out + co] = wo[int64_t(co) * n + l * rows + q];
         }
       }
-      for (int b = 0; b < batch; ++b) {
+      for (int b = 0; b < batch; b += b_step) {
         const float* base = g.data + b * g_batch;
         for (int q0 = 0; q0 < rows; q0 += max_mr) {
           int mr = std::min(max_mr, rows - q0);
           auto fn = kernels::tile_gemm_for(mr, nv);
-          for (int t0 = 0; t0 < t_out; t0 += tile_t) {
-            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t, kernels::kVL);
-            int valid = std::min(tile_t, t_out - t0);
+          for (int t0 = 0; t0 < t_out; t0 += piece_t) {
+            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t, v_stride);
+            const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {
               int q = q0 + m, ci = q / sp.kernel, k = q % sp.kernel;
-              float* d = acc + ((int64_t(b) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len + (k % s) * len + k / s + t0;
-              const float* src = tile + m * tile_t;
-              for (int t = 0; t < valid; ++t) d[t] += src[t];
+              for (int pc = 0; pc < pieces; ++pc) {
+                float* d = acc + ((int64_t(b + pc) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len + (k % s) * len + k / s + t0;
+                const float* src = tile + m * tile_t + pc * piece_t;
+                for (int t = 0; t < valid; ++t) d[t] += src[t];
+              }
             }
           }
         }

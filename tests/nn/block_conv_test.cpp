@@ -176,6 +176,34 @@ TEST_CASE("weight gradient at a layer's size (K 15, stride 1 and 2) equals the d
   }
 }
 
+TEST_CASE("input gradient at a layer's size (K 15, stride 1 and 2, batch-wide tiles too) equals the definition") {
+  // dx[b][i][t] = sum over (o, k, u) with t = s*u + k of W[o][i][k] g[b][o][u], from the dense masked weight.
+  BlockConvSpec base{7, 4, 7, 5, 15, 1, {}};
+  for (int o = 0; o < 7; ++o)
+    base.reads.push_back(o == 3 ? std::vector<int>{0, 1, 2, 3, 4, 5, 6} : (o == 0 ? std::vector<int>{0} : std::vector<int>{o - 1, o}));
+  for (int stride : {1, 2})
+    for (int batch : {4, 5}) {
+      BlockConvSpec sp = base;
+      sp.stride = stride;
+      auto plan = BlockConvPlan::make(sp);
+      Rng r(50 + stride * 10 + batch);
+      const int t_in = 46, t_out = plan->out_length(t_in);
+      Tensor w = random_tensor({static_cast<int>(plan->weight_count())}, r), g = random_tensor({batch, 35, t_out}, r);
+      Tensor dx = block_conv1d_input_grad(g, w, plan, t_in);
+      const std::vector<float> dense = dense_masked_weight(*plan, w);
+      for (int bi = 0; bi < batch; ++bi)
+        for (int i = 0; i < 28; ++i)
+          for (int t = 0; t < t_in; ++t) {
+            double want = 0;
+            for (int o = 0; o < 35; ++o)
+              for (int k = 0; k < 15; ++k)
+                if ((t - k) >= 0 && (t - k) % stride == 0 && (t - k) / stride < t_out)
+                  want += double(dense[(size_t(o) * 28 + i) * 15 + k]) * g.data()[(size_t(bi) * 35 + o) * t_out + (t - k) / stride];
+            REQUIRE(dx.data()[(size_t(bi) * 28 + i) * t_in + t] == doctest::Approx(want).epsilon(1e-4).scale(1.0));
+          }
+    }
+}
+
 TEST_CASE("grad: skeleton conv (pad + block conv + bias) through a nonlinearity") {
   auto plan = small_plan(2);
   Rng r(8);
