@@ -69,7 +69,8 @@ void Adam::step() {
   const float* g = store_.grads();
   float* m = m_.data();
   float* v = v_.data();
-  parallel_for(n, [&](int64_t s, int64_t e) {
+  // Captured by value: the loop then vectorises (by reference, GCC reloads the pointers every iteration).
+  parallel_for(n, [=](int64_t s, int64_t e) {
     for (int64_t i = s; i < e; ++i) {
       m[i] = b1 * m[i] + (1.0f - b1) * g[i];
       v[i] = b2 * v[i] + (1.0f - b2) * g[i] * g[i];
