@@ -211,14 +211,19 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
       // off[(r, co)] = the d_y row of (o_r, co) within a batch element.
       float* wt = scratch(0, size_t(rows) * inner);
       std::vector<int64_t> off(inner);
+      std::vector<const float*> column(inner);  // where column (r, co) of wt starts in the stored weights
       for (size_t r = 0; r < rd.size(); ++r) {
         auto [o, l] = rd[r];
-        int n = plan.fan_in(o);
-        const float* wo = pw + plan.weight_offset(o);
         for (int co = 0; co < sp.c_out; ++co) {
           off[r * sp.c_out + co] = (int64_t(o) * sp.c_out + co) * g.len;
-          for (int q = 0; q < rows; ++q) wt[int64_t(q) * inner + r * sp.c_out + co] = wo[int64_t(co) * n + l * rows + q];
+          column[r * sp.c_out + co] = pw + plan.weight_offset(o) + int64_t(co) * plan.fan_in(o) + int64_t(l) * rows;
         }
+      }
+      // Row by row of wt: its writes are sequential, and the reads (one float from each of `inner` weight
+      // rows) walk those rows in step, so they stay in L1 (column by column, the writes were strided).
+      for (int q = 0; q < rows; ++q) {
+        float* dst = wt + int64_t(q) * inner;
+        for (int e = 0; e < inner; ++e) dst[e] = column[e][q];
       }
       for (int b = 0; b < batch; b += b_step) {
         const float* base = g.data + b * g_batch;
