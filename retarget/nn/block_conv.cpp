@@ -29,12 +29,11 @@ struct Phased {
   int len = 0;                  // positions per phase
 };
 
-// Zeroed per-call buffers of the calling thread, kept between calls: no page faults in steady state.
-// Slots: 0 phase-split input, 1 padded output gradient, 2 phase-split input gradient.
-float* workspace(int slot, size_t n, bool clear = true) {
+// Per-call buffers of the calling thread, kept between calls (no page faults in steady state); callers
+// write what they read. Slots: 0 phase-split input, 1 padded output gradient, 2 phase-split input gradient.
+float* workspace(int slot, size_t n) {
   thread_local std::vector<float> buffers[3];
   if (buffers[slot].size() < n) buffers[slot].resize(n);
-  if (clear) std::fill_n(buffers[slot].data(), n, 0.0f);
   return buffers[slot].data();
 }
 
@@ -55,7 +54,7 @@ Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
   // tail and the phases' unfilled last places are zeroed so that those reads stay finite. Everything
   // else is overwritten, so the buffer is not cleared as a whole.
   const size_t total = size_t(rows) * s * ph.len;
-  float* dst = workspace(0, total + 8 * kernels::kVL, false);
+  float* dst = workspace(0, total + 8 * kernels::kVL);
   std::fill_n(dst + total, 8 * kernels::kVL, 0.0f);
   int len = ph.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
@@ -165,7 +164,7 @@ PaddedRows pad_rows(const float* g, int64_t rows, int t_out) {
     p.data = g;  // rows already whole vectors and whole tiles: nothing is read past a row
     return p;
   }
-  float* dst = workspace(1, size_t(rows) * p.len + 8 * kernels::kVL, false);
+  float* dst = workspace(1, size_t(rows) * p.len + 8 * kernels::kVL);
   std::fill_n(dst + size_t(rows) * p.len, 8 * kernels::kVL, 0.0f);
   p.data = dst;
   int len = p.len;
@@ -187,7 +186,10 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   float* pdx = dx.data();
   int s = sp.stride, len = (t_in + s - 1) / s;
   int64_t row_len = int64_t(s) * len;
-  float* acc = workspace(2, size_t(batch) * plan.in_channels() * row_len);  // phase-split d_x
+  // The phase-split d_x; with one phase that layout is d_x itself, accumulated in place.
+  const int64_t rows_all = int64_t(batch) * plan.in_channels();
+  float* acc = s == 1 ? pdx : workspace(2, size_t(rows_all) * row_len);
+  parallel_for(rows_all, [&](int64_t r0, int64_t r1) { std::fill(acc + r0 * row_len, acc + r1 * row_len, 0.0f); }, 64);
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
   const int tvecs = g.len / kernels::kVL;
@@ -247,15 +249,11 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
       }
     }
   });
-  int64_t rows_all = int64_t(batch) * plan.in_channels();
+  if (s == 1) return dx;
   parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
       const float* a = acc + r * row_len;
       float* b = pdx + r * t_in;
-      if (s == 1) {
-        std::copy_n(a, t_in, b);  // one phase: the layout already is the row
-        continue;
-      }
       for (int p = 0; p < s; ++p)
         for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[p * len + u];
     }
