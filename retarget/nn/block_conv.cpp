@@ -40,6 +40,27 @@ float* workspace(int slot, size_t n) {
 // The vector width of the register tiles over time for rows of `tvecs` whole vectors.
 int tile_vectors(int tvecs) { return tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1); }
 
+// How rows of `tvecs` vectors become register tiles of nv vectors x up to max_mr rows. Rows of a single
+// vector (t_out <= kVL: the stride-2 layers at the coarse level) take the tile's vectors from
+// consecutive batch elements instead of consecutive times, so the tile is as wide as elsewhere. A
+// tile then covers `pieces` batch elements of piece_t positions each (otherwise one of tile_t).
+struct TileShape {
+  int nv, max_mr, tile_t;
+  int pieces, piece_t;
+  int64_t v_stride;  // distance between the tile's vectors in the rows read
+};
+TileShape tile_shape(int tvecs, int batch, int64_t batch_stride) {
+  const bool across_batch = tvecs == 1 && batch % 2 == 0;
+  TileShape ts;
+  ts.nv = across_batch ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
+  ts.max_mr = ts.nv == 4 ? 4 : kernels::kMaxMR;
+  ts.tile_t = ts.nv * kernels::kVL;
+  ts.pieces = across_batch ? ts.nv : 1;
+  ts.piece_t = across_batch ? kernels::kVL : ts.tile_t;
+  ts.v_stride = across_batch ? batch_stride : kernels::kVL;
+  return ts;
+}
+
 // The caller's im2col rows for the strided weight gradient (fully overwritten, so never cleared).
 float* im2col_buffer(size_t n) {
   thread_local std::vector<float> buffer;
@@ -107,29 +128,21 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   float* py = y.data();
   Phased ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
   int64_t in_batch_stride = int64_t(plan.in_channels()) * sp.stride * ph.len;
-  const int tvecs = (t_out + kernels::kVL - 1) / kernels::kVL;
-  // Rows of a single vector (t_out <= kVL, the stride-2 layers at the coarse level): the tile's vectors
-  // are consecutive batch elements instead of consecutive times, so the tile is as wide as elsewhere.
-  const bool batch_tiles = tvecs == 1 && batch % 2 == 0;
-  const int nv = batch_tiles ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
-  const int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
-  const int tile_t = nv * kernels::kVL;
-  const int b_step = batch_tiles ? nv : 1, pieces = batch_tiles ? nv : 1;  // a piece: one batch element's part
-  const int piece_t = batch_tiles ? kernels::kVL : tile_t;
-  const int64_t v_stride = batch_tiles ? in_batch_stride : kernels::kVL;
+  const TileShape ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, in_batch_stride);
+  const int nv = ts.nv, max_mr = ts.max_mr, tile_t = ts.tile_t, pieces = ts.pieces, piece_t = ts.piece_t;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     float* tile = scratch(0, size_t(max_mr) * tile_t);
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
       std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
       const float* wo = pw + plan.weight_offset(o);
-      for (int b = 0; b < batch; b += b_step) {
+      for (int b = 0; b < batch; b += pieces) {
         const float* base = ph.data + b * in_batch_stride;
         for (int co0 = 0; co0 < sp.c_out; co0 += max_mr) {
           int mr = std::min(max_mr, sp.c_out - co0);
           auto fn = kernels::tile_gemm_for(mr, nv);
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            fn(wo + int64_t(co0) * n, n, base + t0, off.data(), n, tile, tile_t, v_stride);
+            fn(wo + int64_t(co0) * n, n, base + t0, off.data(), n, tile, tile_t, ts.v_stride);
             const int valid = std::min(piece_t, t_out - t0);
             for (int m = 0; m < mr; ++m)
               for (int pc = 0; pc < pieces; ++pc) {
@@ -192,15 +205,8 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   parallel_for(rows_all, [&](int64_t r0, int64_t r1) { std::fill(acc + r0 * row_len, acc + r1 * row_len, 0.0f); }, 64);
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
-  const int tvecs = g.len / kernels::kVL;
-  // As in the forward pass: rows of one vector tile across batch elements.
-  const bool batch_tiles = tvecs == 1 && batch % 2 == 0;
-  const int nv = batch_tiles ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
-  const int max_mr = nv == 4 ? 4 : kernels::kMaxMR;
-  const int tile_t = nv * kernels::kVL;
-  const int b_step = batch_tiles ? nv : 1, pieces = batch_tiles ? nv : 1;
-  const int piece_t = batch_tiles ? kernels::kVL : tile_t;
-  const int64_t v_stride = batch_tiles ? g_batch : kernels::kVL;
+  const TileShape ts = tile_shape(g.len / kernels::kVL, batch, g_batch);
+  const int nv = ts.nv, max_mr = ts.max_mr, tile_t = ts.tile_t, pieces = ts.pieces, piece_t = ts.piece_t;
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
   parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
@@ -227,13 +233,13 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
         float* dst = wt + int64_t(q) * inner;
         for (int e = 0; e < inner; ++e) dst[e] = column[e][q];
       }
-      for (int b = 0; b < batch; b += b_step) {
+      for (int b = 0; b < batch; b += pieces) {
         const float* base = g.data + b * g_batch;
         for (int q0 = 0; q0 < rows; q0 += max_mr) {
           int mr = std::min(max_mr, rows - q0);
           auto fn = kernels::tile_gemm_for(mr, nv);
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t, v_stride);
+            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t, ts.v_stride);
             const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {
