@@ -1,4 +1,4 @@
-// The compute pool: N-1 workers plus the calling thread, sharing a fixed set of chunks per loop.
+// The compute pool: N-1 workers plus the calling thread, one contiguous range each, no work stealing.
 #include "retarget/nn/parallel.h"
 
 #include <atomic>
@@ -111,7 +111,6 @@ class Pool {
 };
 
 int g_threads = 1;
-constexpr int kChunksPerThread = 4;
 std::unique_ptr<Pool> g_pool;
 
 }  // namespace
@@ -134,16 +133,9 @@ void parallel_for(int64_t n, const std::function<void(int64_t, int64_t)>& fn, in
     fn(0, n);
     return;
   }
-  // A fixed set of chunks (a function of n, grain and the thread count only), taken first come first
-  // served: when the host deschedules one vCPU, the other takes the chunks it has not started instead
-  // of waiting for a whole half. Which thread runs a chunk never changes what the chunk computes.
-  const int64_t chunks = std::max<int64_t>(parts, std::min<int64_t>(int64_t(parts) * kChunksPerThread, n / std::max<int64_t>(1, grain)));
-  std::atomic<int64_t> next{0};
-  g_pool->run([&](int) {
-    for (int64_t c = next.fetch_add(1, std::memory_order_relaxed); c < chunks; c = next.fetch_add(1, std::memory_order_relaxed)) {
-      const int64_t begin = n * c / chunks, end = n * (c + 1) / chunks;
-      if (begin < end) fn(begin, end);
-    }
+  g_pool->run([&](int i) {
+    int64_t begin = n * i / parts, end = n * (i + 1) / parts;
+    if (begin < end) fn(begin, end);
   });
 }
 
@@ -155,23 +147,19 @@ void parallel_for_cost(const std::vector<int64_t>& cost, const std::function<voi
     fn(0, n);
     return;
   }
-  // Cut where the prefix cost crosses c/chunks of the total: a fixed function of the costs; chunks are
-  // taken first come first served as in parallel_for.
-  const int chunks = static_cast<int>(std::min<int64_t>(int64_t(parts) * kChunksPerThread, n));
-  std::vector<int64_t> cut(chunks + 1, n);
+  // Cut where the prefix cost crosses i/parts of the total: a fixed function of the costs.
+  std::vector<int64_t> cut(parts + 1, n);
   cut[0] = 0;
   int64_t total = 0;
   for (int64_t c : cost) total += c;
   int64_t acc = 0;
-  int k = 1;
-  for (int64_t i = 0; i < n && k < chunks; ++i) {
+  int next = 1;
+  for (int64_t i = 0; i < n && next < parts; ++i) {
     acc += cost[i];
-    while (k < chunks && acc * chunks >= total * k) cut[k++] = i + 1;
+    while (next < parts && acc * parts >= total * next) cut[next++] = i + 1;
   }
-  std::atomic<int> next{0};
-  g_pool->run([&](int) {
-    for (int c = next.fetch_add(1, std::memory_order_relaxed); c < chunks; c = next.fetch_add(1, std::memory_order_relaxed))
-      if (cut[c] < cut[c + 1]) fn(cut[c], cut[c + 1]);
+  g_pool->run([&](int i) {
+    if (cut[i] < cut[i + 1]) fn(cut[i], cut[i + 1]);
   });
 }
 
