@@ -123,7 +123,6 @@ std::vector<char> joints_on_chains(const FkSkeleton& sk) {
   std::vector<char> on(sk.parents.size(), 0);
   for (int e : sk.end_effectors)
     for (int k = e; k >= 0 && !on[k]; k = sk.parents[k]) on[k] = 1;
-  if (!on.empty()) on[0] = 1;
   return on;
 }
 

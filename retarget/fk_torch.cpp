@@ -29,6 +29,9 @@ nn::Tensor rotation_from_6d(const nn::Tensor& six) {
 
 namespace {
 
+// Frame f = (batch b, time u) of features [B, C, T] starts at b * C * T + u; its channels are T apart.
+inline int64_t frame_start(int64_t f, int c, int t) { return (f / t) * c * t + f % t; }
+
 // [B, (J+1)*6, T] -> [B, T, 2E, 3]: per frame the end-effectors in the root frame (rows 0..E-1), then
 // rotated by the root about offset_0 (rows E..2E-1). One op over all frames (fk_frame.h); its backward
 // is computed directly, so it has no second derivative (the losses need none).
@@ -44,7 +47,7 @@ nn::Tensor chain_positions(const nn::Tensor& features, const FkSkeleton& sk) {
   nn::parallel_for(int64_t(b) * t, [&](int64_t f0, int64_t f1) {
     std::vector<float> six(6 * size_t(j));
     for (int64_t f = f0; f < f1; ++f) {
-      const float* src = pf + (f / t) * c * t + f % t;
+      const float* src = pf + frame_start(f, c, t);
       for (int k = 0; k < 6 * j; ++k) six[k] = src[int64_t(k) * t];
       float* dst = po + f * 6 * e;
       fk_frame(*skeleton, *on_chain, six.data(), FkFrameOutput{dst, dst + 3 * e});
@@ -60,7 +63,7 @@ nn::Tensor chain_positions(const nn::Tensor& features, const FkSkeleton& sk) {
     nn::parallel_for(int64_t(b) * t, [&](int64_t f0, int64_t f1) {
       std::vector<float> six(6 * size_t(j)), d_six(6 * size_t(j));
       for (int64_t f = f0; f < f1; ++f) {
-        const int64_t base = (f / t) * c * t + f % t;
+        const int64_t base = frame_start(f, c, t);
         for (int k = 0; k < 6 * j; ++k) six[k] = pv[base + int64_t(k) * t];
         const float* gf = pg + f * 6 * e;
         fk_frame_adjoint(*skeleton, *on_chain, six.data(), gf, gf + 3 * e, d_six.data());
