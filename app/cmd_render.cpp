@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "app/command.h"
+#include "engine/atomic_file.h"
 #include "engine/clip_io.h"
 #include "engine/offscreen/offscreen_renderer.h"
 #include "engine/render/scene_builder.h"
@@ -112,37 +113,34 @@ int run_png(const Job& job, offscreen::OffscreenRenderer& r, const std::string& 
 
 int run_mp4(const Job& job, offscreen::OffscreenRenderer& r, const std::string& out) {
   if (!have_ffmpeg()) return report_error(format_error(out, 0, "cannot write MP4", "ffmpeg on the PATH", "none"));
-  const std::string tmp = out + ".tmp-" + std::to_string(::getpid()) + ".mp4";
   char fps[32];
   // 1 / 0.016667 s is 60 fps, not 59.9988: near-integer rates are written as integers.
   const double rounded = std::round(job.fps);
   std::snprintf(fps, sizeof fps, "%.6g", std::abs(job.fps - rounded) < 1e-2 ? rounded : job.fps);
-  const std::string cmd = "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s " + std::to_string(r.width()) + "x" +
-                          std::to_string(r.height()) + " -r " + fps +
-                          " -i - -vf " + shell_quote("pad=ceil(iw/2)*2:ceil(ih/2)*2") + " -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 " +
-                          shell_quote(tmp);
-  std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg must give an error, not kill us
-  FILE* pipe = ::popen(cmd.c_str(), "w");
-  if (!pipe) return report_error(format_error(out, 0, "cannot start ffmpeg", "a runnable ffmpeg", cmd));
-  Status status;
-  for (int f = job.first; f <= job.last && status; ++f) {
-    auto image = r.render(scene_at(job, f), job.camera);
-    if (!image) {
-      status = image.status();
-      break;
+  const Status status = engine::write_file_atomically(out, [&](const std::string& tmp) {
+    // `-f mp4` names the container, since the temporary file's name does not end in .mp4.
+    const std::string cmd = "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s " + std::to_string(r.width()) + "x" +
+                            std::to_string(r.height()) + " -r " + fps +
+                            " -i - -vf " + shell_quote("pad=ceil(iw/2)*2:ceil(ih/2)*2") + " -c:v libx264 -pix_fmt yuv420p -movflags +faststart -f mp4 " +
+                            shell_quote(tmp);
+    std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg must give an error, not kill us
+    FILE* pipe = ::popen(cmd.c_str(), "w");
+    if (!pipe) return Status::error(format_error(out, 0, "cannot start ffmpeg", "a runnable ffmpeg", cmd));
+    Status s;
+    for (int f = job.first; f <= job.last && s; ++f) {
+      auto image = r.render(scene_at(job, f), job.camera);
+      if (!image) {
+        s = image.status();
+        break;
+      }
+      if (std::fwrite(image->rgba.data(), 1, image->rgba.size(), pipe) != image->rgba.size())
+        s = Status::error(format_error(out, 0, "ffmpeg stopped reading frames", "an MP4 encoder", "a broken pipe at frame " + std::to_string(f)));
     }
-    if (std::fwrite(image->rgba.data(), 1, image->rgba.size(), pipe) != image->rgba.size())
-      status = Status::error(format_error(out, 0, "ffmpeg stopped reading frames", "an MP4 encoder", "a broken pipe at frame " + std::to_string(f)));
-  }
-  const int rc = ::pclose(pipe);
-  if (status && rc != 0) status = Status::error(format_error(out, 0, "ffmpeg failed", "exit status 0", std::to_string(rc)));
-  std::error_code ec;
-  if (status) std::filesystem::rename(tmp, out, ec);
-  if (status && ec) status = Status::error(format_error(out, 0, "cannot write MP4", "a writable path", ec.message()));
-  if (!status) {
-    std::remove(tmp.c_str());
-    return report_error(status.message());
-  }
+    const int rc = ::pclose(pipe);
+    if (s && rc != 0) s = Status::error(format_error(out, 0, "ffmpeg failed", "exit status 0", std::to_string(rc)));
+    return s;
+  });
+  if (!status) return report_error(status.message());
   std::printf("%s\n", out.c_str());
   return 0;
 }

@@ -2,6 +2,8 @@
 // bytes left and every index against its range before anything is built.
 #include "retarget/model_file.h"
 
+#include "engine/atomic_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -631,23 +633,8 @@ Result<ModelFile> decode_model(const std::vector<uint8_t>& buf, const std::strin
 
 Status write_model_file(const std::string& path, const ModelFile& file) {
   const std::vector<uint8_t> bytes = encode_model(file);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return Status::error(format_error(path, 0, "cannot open for writing (temporary file " + tmp + ")"));
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      return Status::error(format_error(path, 0, "write failed"));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status::error(format_error(path, 0, "cannot rename the temporary file into place"));
-  }
-  return Status::ok();
+  return engine::write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Result<ModelFile> read_model_file(const std::string& path) {

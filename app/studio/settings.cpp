@@ -1,6 +1,8 @@
 // The settings file: one `key = value` per line, `#` comments, `recent` repeated in order.
 #include "app/studio/settings.h"
 
+#include "engine/atomic_file.h"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -129,22 +131,7 @@ Status save_settings(const std::string& path, const Settings& s) {
   o << "variant = " << s.variant << "\ntrain_steps = " << s.train_steps << "\ncompute_threads = " << s.compute_threads
     << "\npreview_every = " << s.preview_every << "\nbatch_size = " << s.batch_size << "\nwindow = " << s.window << "\n";
   o << "model = " << s.model_path << "\nexport = " << s.export_path << "\nscreenshot = " << s.screenshot_path << "\n";
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << o.str();
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return Status::error(format_error(path, 0, "cannot write the settings file", "a writable path", "write failed"));
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return Status::error(format_error(path, 0, "cannot write the settings file", "a writable path", ec.message()));
-  }
-  return Status::ok();
+  return engine::write_file_atomically(path, o.str());
 }
 
 }  // namespace p2m::studio

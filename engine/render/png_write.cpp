@@ -1,9 +1,5 @@
 // PNG output through stb_image_write; the one translation unit holding its implementation.
-#include <unistd.h>
-
-#include <cstdio>
-#include <filesystem>
-
+#include "engine/atomic_file.h"
 #include "engine/render/image.h"
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
@@ -17,18 +13,11 @@ Status write_png(const std::string& path, int width, int height, const std::vect
     return Status::error(format_error(path, 0, "bad image for PNG", "width*height*4 bytes",
                                       std::to_string(rgba.size()) + " bytes for " + std::to_string(width) + "x" +
                                           std::to_string(height)));
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  if (!stbi_write_png(tmp.c_str(), width, height, 4, rgba.data(), width * 4)) {
-    std::remove(tmp.c_str());
-    return Status::error(format_error(path, 0, "cannot write PNG", "a writable path", "write failed"));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return Status::error(format_error(path, 0, "cannot write PNG", "a writable path", ec.message()));
-  }
-  return Status::ok();
+  return engine::write_file_atomically(path, [&](const std::string& tmp) {
+    if (!stbi_write_png(tmp.c_str(), width, height, 4, rgba.data(), width * 4))
+      return Status::error(format_error(path, 0, "cannot write PNG", "a writable path", "write failed"));
+    return Status::ok();
+  });
 }
 
 }  // namespace p2m::render

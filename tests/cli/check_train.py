@@ -27,7 +27,7 @@ def bvh_frames(text):
 model = tmp / 'm.p2m'
 r = run('train', '--source', source, '--target', target, '--out', model, '--steps', 4, '--progress-every', 2, *TINY)
 check('train exits 0', r.returncode == 0, r.stderr)
-check('train writes the model', model.exists() and not (tmp / 'm.p2m.tmp').exists())
+check('train writes the model', model.exists() and not list(tmp.glob('m.p2m.tmp*')))
 lines = [l for l in r.stdout.splitlines() if l.startswith('step ')]
 check('piped progress is plain periodic lines', [l.split()[1] for l in lines] == ['2/4', '4/4'] and '\r' not in r.stdout,
       r.stdout)

@@ -28,8 +28,9 @@ class Checks:
         if substring:
             self.check(name + ' names the problem', substring in r.stderr, f'{substring!r} not in {r.stderr!r}')
         if out is not None:
-            self.check(name + ' leaves no output',
-                       not pathlib.Path(out).exists() and not pathlib.Path(str(out) + '.tmp').exists(), f'{out} exists')
+            out = pathlib.Path(out)
+            temps = list(out.parent.glob(out.name + '.tmp*')) if out.parent.is_dir() else []
+            self.check(name + ' leaves no output', not out.exists() and not temps, f'{out} or {temps} exists')
 
     def finish(self):
         """Prints the tally; returns the process exit code."""

@@ -44,7 +44,8 @@ TEST_CASE("a saved model loads and retargets bit-identically to its trainer") {
   REQUIRE(t->step());
   const std::string path = test::temp_path("trainer_model_load_test.p2m");
   REQUIRE(t->save(path));
-  CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path()))
+    CHECK(e.path().filename().string().find("trainer_model_load_test.p2m.tmp") == std::string::npos);
   auto loaded = Trainer::load_model(path);
   REQUIRE_MESSAGE(loaded, loaded.message());
   CHECK_FALSE((*loaded)->can_train());
@@ -138,6 +139,6 @@ TEST_CASE("a failed write leaves no model file behind") {
   const std::string path = test::temp_path("no_such_dir/model.p2m");
   const Status s = t->save(path);
   REQUIRE_FALSE(s);
-  CHECK(s.message().find("cannot open for writing") != std::string::npos);
+  CHECK(s.message().find("cannot create a temporary file") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(path));
 }
