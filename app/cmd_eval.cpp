@@ -1,4 +1,4 @@
-// `p2m eval`: the ground-truth-free metrics of METHOD section 6 for a model on source clips, per clip and
+// `p2m eval`: the ground-truth-free metrics of docs/method.md §8 for a model on source clips, per clip and
 // averaged, as a table or JSON.
 #include <cstdio>
 

@@ -1,5 +1,5 @@
 // Skeleton and motion analysis: chains, end-effectors, feet, chain lengths, height, up axis,
-// units, foot contact labels (METHOD.md section 4) and the root trajectory.
+// units, foot contact labels (docs/method.md §5) and the root trajectory.
 #pragma once
 
 #include <string>

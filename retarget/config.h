@@ -1,12 +1,12 @@
-// Every hyperparameter of the asymmetric CycleGAN (METHOD.md sections 3-4) with its default, and the
-// choices METHOD.md marks **decide** as settings. One place, so a model file can record what it used.
+// Every hyperparameter of the asymmetric CycleGAN (docs/method.md §4-6) with its default, and the
+// choices docs/method.md §9 lists as decisions, as settings. One place, so a model file can record what it used.
 #pragma once
 
 #include "retarget/topology.h"
 
 namespace p2m::retarget {
 
-// The method and the baselines of METHOD.md section 5, built from the same code.
+// The method and the baselines of docs/method.md §9, built from the same code.
 enum class Variant {
   kP2m,         // the full method
   kFrameLevel,  // per-frame CycleGAN: kernel 1, no temporal scaling, no motion D, no contact loss

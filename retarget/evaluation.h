@@ -1,4 +1,4 @@
-// The ground-truth-free metrics of METHOD.md section 6 for a trained model on one source clip: jitter,
+// The ground-truth-free metrics of docs/method.md §8 for a trained model on one source clip: jitter,
 // contact consistency, foot sliding while the source is in contact, and precision / recall of the
 // retargeted poses against the model's own target poses.
 #pragma once

@@ -1,4 +1,4 @@
-// Motion features of METHOD.md section 1: per frame, 6D local rotations of every joint (slot 0
+// Motion features of docs/method.md §1: per frame, 6D local rotations of every joint (slot 0
 // the root) plus a velocity slot; normalisation, windows, constant joints, and the way back.
 #pragma once
 
@@ -51,7 +51,7 @@ struct NormStats {
 };
 NormStats compute_stats(const std::vector<ClipFeatures>& clips);
 
-// The coupling of METHOD.md section 1: the target's root-orientation statistics (slot 0) are the
+// The coupling of docs/method.md §1: the target's root-orientation statistics (slot 0) are the
 // source's, and its velocity statistics the source's scaled by h_T / h_S.
 void couple_target_stats(const NormStats& source, NormStats* target, double target_over_source_h);
 

@@ -1,4 +1,4 @@
-// Differentiable forward kinematics on feature tensors [B, (J+1) * 6, T] (METHOD.md sections 1 and 4):
+// Differentiable forward kinematics on feature tensors [B, (J+1) * 6, T] (docs/method.md §1 and §5):
 // denormalise, 6D -> rotation by Gram-Schmidt, chain the joints, root translation from the velocity slot.
 #pragma once
 
@@ -34,7 +34,7 @@ EndEffectorPositions end_effector_positions(const nn::Tensor& features, const Fk
 // Rest-pose position of each listed end-effector (all rotations identity), [E * 3].
 std::vector<float> rest_positions(const FkSkeleton& skeleton);
 // Per end-effector: the sum of bone lengths from the root down to it, counting neither the root's
-// offset nor the end-effector's own (METHOD.md section 4 "chain length").
+// offset nor the end-effector's own (docs/method.md §2 "chain_lengths").
 std::vector<float> chain_lengths(const FkSkeleton& skeleton);
 
 }  // namespace p2m::retarget

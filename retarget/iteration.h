@@ -1,4 +1,4 @@
-// One training iteration of the asymmetric CycleGAN (METHOD.md sections 3-4): the networks with their
+// One training iteration of the asymmetric CycleGAN (docs/method.md §4-5): the networks with their
 // three optimisers, the batch layout they expect, and one G step followed by the D steps.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The losses of METHOD.md section 4 and the WGAN-GP critic terms of section 3, on nn tensors.
+// The losses and the WGAN-GP critic terms of docs/method.md §5, on nn tensors.
 // Each returns an unweighted scalar tensor; the weights live in LossWeights (config.h).
 #pragma once
 

@@ -17,7 +17,7 @@ PositionTrack world_track(const engine::Skeleton& skeleton, const engine::Motion
 
 namespace {
 
-// p[t+3] - 3 p[t+2] + 3 p[t+1] - p[t] of one joint (METHOD section 6's jitter term).
+// p[t+3] - 3 p[t+2] + 3 p[t+1] - p[t] of one joint (docs/method.md §8's jitter term).
 Vec3 third_difference(const PositionTrack& tr, int t, int j) {
   return tr.at(t + 3, j) - 3.0 * tr.at(t + 2, j) + 3.0 * tr.at(t + 1, j) - tr.at(t, j);
 }

@@ -1,4 +1,4 @@
-// Evaluation metrics of METHOD.md section 6. The ground-truth-free ones (jitter, contact
+// Evaluation metrics of docs/method.md §8. The ground-truth-free ones (jitter, contact
 // consistency, foot sliding, precision / recall against a pose set) and the full-reference ones
 // (joint angle error, root-relative and global position errors) for data with ground truth.
 #pragma once

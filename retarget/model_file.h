@@ -48,7 +48,7 @@ struct ModelFile {
   std::vector<std::vector<float>> pool_pose, pool_motion;  // history pool windows, in pool order
 };
 
-// Serialises and writes through `path + ".tmp"` renamed into place; a failure leaves no file.
+// Serialises and writes atomically (engine/atomic_file.h); a failure leaves no file.
 Status write_model_file(const std::string& path, const ModelFile& file);
 // Reads and checks magic, size, version, checksum and every field; messages name `path`.
 Result<ModelFile> read_model_file(const std::string& path);

@@ -1,4 +1,4 @@
-// The networks of the asymmetric CycleGAN (METHOD.md section 3): skeleton-aware encoder and decoder,
+// The networks of the asymmetric CycleGAN (docs/method.md §4): skeleton-aware encoder and decoder,
 // generators with the root/velocity residual, the per-frame pose discriminator and the motion
 // discriminator. Every tensor is [B, slots * c, T]; slot 0 is the root, the last slot the velocity.
 #pragma once

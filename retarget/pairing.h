@@ -1,4 +1,4 @@
-// Automatic pairing of a source and a target skeleton (METHOD.md sections 2 and 4): each chain's
+// Automatic pairing of a source and a target skeleton (docs/method.md §2): each chain's
 // role from structure and rest pose, reduced skeletons that drop what has no counterpart (toes,
 // fingers, face joints, an unmatched tail), and end-effectors matched by role.
 #pragma once
@@ -51,7 +51,7 @@ struct SidePairing {
   std::vector<RoleChain> chains;   // in Role order; kSpine may be empty (limbs at the root)
   std::vector<int> end_effectors;  // reduced joints, one per Pairing::ee_roles entry
   std::vector<int> feet;           // reduced joints, one per Pairing::foot_roles entry
-  std::vector<double> chain_lengths;  // h per end-effector: bone lengths from the root (METHOD 4)
+  std::vector<double> chain_lengths;  // h per end-effector: bone lengths from the root (docs/method.md §2)
   double height = 0;                  // H = h(foot) + h(head)
   double leg_length = 0;              // mean h of the hind feet: the h of h_T / h_S
   std::vector<std::string> dropped;   // original joint names not kept

@@ -1,4 +1,4 @@
-// The skeleton-aware layers (METHOD.md section 2) on p2m::nn: masked block convolution over slot
+// The skeleton-aware layers (docs/method.md §3) on p2m::nn: masked block convolution over slot
 // neighbourhoods, mean pooling of slot groups and copy unpooling. Tensors are [B, slots * c, T].
 #pragma once
 

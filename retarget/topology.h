@@ -1,4 +1,4 @@
-// Skeleton-aware topology (METHOD.md section 2): the slots, neighbourhoods and pooling groups
+// Skeleton-aware topology (docs/method.md §3): the slots, neighbourhoods and pooling groups
 // that the skeleton convolution and pooling layers of the nn need, from a parents array.
 #pragma once
 

@@ -434,7 +434,7 @@ Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) cons
     for (size_t k = 0; k < m.target_constant.joints.size(); ++k)
       for (int c = 0; c < kChannelsPerSlot; ++c) row[m.target_constant.joints[k] * kChannelsPerSlot + c] = m.target_constant.values[k][c];
     if (m.model.variant == Variant::kFrameLevel) {
-      // METHOD section 5: the frame-level baseline copies the source root rotation and scales its velocity.
+      // docs/method.md §9: the frame-level baseline copies the source root rotation and scales its velocity.
       for (int c = 0; c < kChannelsPerSlot; ++c) row[c] = raw.at(t, 0, c);
       for (int c = 0; c < 3; ++c) row[tv * kChannelsPerSlot + c] = static_cast<float>(raw.at(t, sv, c) * ratio);
     }

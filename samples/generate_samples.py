@@ -964,7 +964,7 @@ class ParsedBvh:
         return pos, rot
 
     def chains(self):
-        """METHOD.md chains: from each child of the root and of every branching joint down to a
+        """Chains as in docs/method.md §3: from each child of the root and of every branching joint down to a
         leaf or the next branching joint; returned as (start, member names)."""
         kids = [[c for c, p in enumerate(self.parents) if p == j] for j in range(len(self.names))]
         out = []
@@ -978,7 +978,7 @@ class ParsedBvh:
         return out
 
     def chain_length(self, j):
-        """Bone lengths from the root down to joint j, not counting j's own offset (METHOD §4)."""
+        """Bone lengths from the root down to joint j, not counting j's own offset (docs/method.md §2)."""
         total = 0.0
         p = self.parents[j]
         while p > 0:
@@ -1014,7 +1014,7 @@ def topology(b):
 
 
 def contact_labels(positions, feet, height):
-    """METHOD.md eq. 4 at 30 fps: a foot is in contact when it moved less than 0.003 H."""
+    """docs/method.md §5 at 30 fps: a foot is in contact when it moved less than 0.003 H."""
     labels = []
     for f in range(len(positions)):
         row = []

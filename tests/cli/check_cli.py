@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The CLI contract (DESIGN.md): help and version, options before or after files, and for every
+"""The CLI contract (README, The command line): help and version, options before or after files, and for every
 bad input one line on stderr, a non-zero exit and no output file left behind."""
 import pathlib, sys, tempfile
 

@@ -1,5 +1,5 @@
 """The harness of the CLI checks (check_cli.py, check_train.py): run p2m, count checks, and the
-bad-input contract of DESIGN.md (a non-zero exit, one stderr line naming the problem, no output file
+bad-input contract of docs/architecture.md and the README (a non-zero exit, one stderr line naming the problem, no output file
 and no temporary left behind). Standard library only."""
 import pathlib
 import subprocess

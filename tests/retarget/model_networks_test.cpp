@@ -1,4 +1,4 @@
-// Skeleton layers and networks: METHOD.md's worked dog shapes, masking, init bounds, the residual.
+// Skeleton layers and networks: docs/method.md's worked dog shapes, masking, init bounds, the residual.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -30,7 +30,7 @@ nn::Tensor randn(const nn::Shape& s, nn::Rng& rng) {
 
 }  // namespace
 
-TEST_CASE("the dog encoder follows METHOD.md's worked shapes layer by layer") {
+TEST_CASE("the dog encoder follows docs/method.md's worked shapes layer by layer") {
   const TopologyPlan p = plan(kDogParents);
   nn::ParamStore store;
   nn::Rng rng(1);

@@ -141,7 +141,7 @@ TEST_CASE("a reduced skeleton's motion keeps the kept joints' world positions") 
   CHECK(worst < 1e-6 * p->target.height);
 }
 
-TEST_CASE("chain lengths h and height H follow METHOD section 4 on the dog, by hand") {
+TEST_CASE("chain lengths h and height H follow docs/method.md §2 on the dog, by hand") {
   const Loaded l = load("dog/D1_010_KAN01_002.bvh");
   auto p = pair_with_dog("dog", l);
   REQUIRE(p);

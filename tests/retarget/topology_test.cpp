@@ -1,4 +1,4 @@
-// Topology plans against METHOD.md section 2's worked numbers and hand-derived neighbour sets.
+// Topology plans against docs/method.md §3's worked numbers and hand-derived neighbour sets.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -26,7 +26,7 @@ bool has(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end()
 
 }  // namespace
 
-TEST_CASE("the dog pools 28 -> 17 -> 9 slots as METHOD.md section 2 works out") {
+TEST_CASE("the dog pools 28 -> 17 -> 9 slots as docs/method.md §3 works out") {
   const TopologyPlan p = plan(kDogParents);
   REQUIRE(p.layers.size() == 2);
   CHECK(p.layers[0].in_slots == 28);
