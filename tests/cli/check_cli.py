@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """The CLI contract (README, The command line): help and version, options before or after files, and for every
 bad input one line on stderr, a non-zero exit and no output file left behind."""
-import pathlib, sys, tempfile
+import pathlib, subprocess, sys, tempfile
 
-from cli_checks import Checks
+from cli_checks import Checks, shared_file
 
 p2m, fixtures, shared = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
 
@@ -11,7 +11,15 @@ checks = Checks(p2m, timeout=120)
 run, check, expect_error = checks.run, checks.check, checks.expect_error
 
 tmp = pathlib.Path(tempfile.mkdtemp())
-dog = shared / 'dog' / 'D1_010_KAN01_002.bvh'
+dog = shared_file(shared, 'dog/D1_010_KAN01_002.bvh')
+fox = shared_file(shared, 'gltf/Fox.glb')
+
+# The harness itself: a missing real data file is one line naming it and its origin, exit 1.
+r = subprocess.run([sys.executable, '-c', 'import cli_checks; cli_checks.shared_file("/nonexistent_p2m", "dog/D1_x.bvh")'],
+                   capture_output=True, text=True, cwd=pathlib.Path(__file__).parent)
+check('missing shared data is one line', r.returncode == 1 and r.stderr.splitlines() ==
+      ['missing shared data file /nonexistent_p2m/dog/D1_x.bvh (MANN dog motion capture (AI4Animation, SIGGRAPH 2018); '
+       'see docs/data.md to obtain it)'], r.stderr)
 
 r = run('--help')
 check('--help', r.returncode == 0 and 'inspect' in r.stdout and 'convert' in r.stdout, r.stdout)
@@ -43,9 +51,9 @@ for f in bad:
 out = tmp / 'dog.bvh'
 r = run('convert', dog, out)
 check('convert writes a file', r.returncode == 0 and out.exists(), r.stderr)
-r = run('convert', shared / 'gltf' / 'Fox.glb', tmp / 'fox.bvh', '--animation', 'Walk')
+r = run('convert', fox, tmp / 'fox.bvh', '--animation', 'Walk')
 check('glTF to BVH', r.returncode == 0 and (tmp / 'fox.bvh').exists(), r.stderr)
-expect_error('missing glTF animation', ['convert', shared / 'gltf' / 'Fox.glb', tmp / 'f2.bvh', '--animation', 'Fly'],
+expect_error('missing glTF animation', ['convert', fox, tmp / 'f2.bvh', '--animation', 'Fly'],
              'Fly', tmp / 'f2.bvh')
 leftovers = [p.name for p in tmp.iterdir() if p.name not in ('dog.bvh', 'fox.bvh')]
 check('no temporary files left', not leftovers, str(leftovers))

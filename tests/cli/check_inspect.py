@@ -85,6 +85,11 @@ def fk(nodes, row):
 
 def main():
     p2m, folders = sys.argv[1], sys.argv[2:]
+    for d in folders:
+        if not pathlib.Path(d).is_dir():
+            print(f'missing data folder {d} (../shared/data: see docs/data.md to obtain it; samples/: the project\'s own)',
+                  file=sys.stderr)
+            sys.exit(1)
     files = sorted(f for d in folders for f in pathlib.Path(d).rglob('*.bvh'))
     assert files, 'no BVH files found under ' + ' '.join(folders)
     failures = 0

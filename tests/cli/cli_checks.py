@@ -3,6 +3,26 @@ bad-input contract of docs/architecture.md and the README (a non-zero exit, one 
 and no temporary left behind). Standard library only."""
 import pathlib
 import subprocess
+import sys
+
+# Where a file of ../shared/data comes from, by folder and name prefix (docs/data.md has the table).
+ORIGINS = [('dog/pan_', "PAN retargeting code's reference frame of the MANN dog"),
+           ('dog/', 'MANN dog motion capture (AI4Animation, SIGGRAPH 2018)'),
+           ('zoo/ganimator_', "GANimator's data, from Truebones"), ('zoo/truebones_', 'Truebones Zoo'),
+           ('human/cmu_', 'CMU Graphics Lab Motion Capture Database'), ('human/lafan1_', 'Ubisoft La Forge LaFAN1'),
+           ('human/mixamo_', "Mixamo, from GANimator's data"), ('human/xia_', "Xia et al. style dataset, from GANimator's data"),
+           ('human/pan_', "PAN retargeting code's reference frame of LaFAN1"), ('gltf/', 'Khronos glTF Sample Models')]
+
+
+def shared_file(root, rel):
+    """The path of a real data file under `root` (../shared/data); a missing one ends the check with one
+    line naming the file and where it comes from."""
+    path = pathlib.Path(root) / rel
+    if not path.exists():
+        origin = next((what for prefix, what in ORIGINS if rel.startswith(prefix)), 'an unknown source')
+        print(f'missing shared data file {path} ({origin}; see docs/data.md to obtain it)', file=sys.stderr)
+        sys.exit(1)
+    return path
 
 
 class Checks:

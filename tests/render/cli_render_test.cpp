@@ -75,7 +75,7 @@ TEST_CASE("p2m render fails with one line and no file for a frame out of range o
   CHECK(err.find("--size") != std::string::npos);
   CHECK(p2m_run("--input " + kDog + " --frames 9:3 --out " + out, &err) != 0);
   CHECK(err.find("bad frame range") != std::string::npos);
-  CHECK(p2m_run("--input " + shared_data("dog/missing.bvh") + " --out " + out, &err) != 0);
+  CHECK(p2m_run("--input " + scratch("missing.bvh") + " --out " + out, &err) != 0);
   CHECK(err.find("missing.bvh") != std::string::npos);
   CHECK(p2m_run("--input " + kDog + " --out " + scratch("bad.jpg"), &err) != 0);
   CHECK(err.find("unsupported output type") != std::string::npos);
