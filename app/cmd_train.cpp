@@ -108,14 +108,10 @@ int run_train(const Args& args) {
     for (engine::Clip& clip : *c) in.target_poses.push_back(std::move(clip));
   }
 
-  Result<std::unique_ptr<Trainer>> made = Status::ok();
-  if (args.has("--resume")) {
-    if (!std::filesystem::exists(out))
-      return report_error(format_error(out, 0, "--resume: no model file to continue", "an existing MODEL.p2m", "no file"));
-    made = Trainer::resume(out, std::move(in));
-  } else {
-    made = Trainer::create(std::move(in));
-  }
+  const bool resume = args.has("--resume");
+  if (resume && !std::filesystem::exists(out))
+    return report_error(format_error(out, 0, "--resume: no model file to continue", "an existing MODEL.p2m", "no file"));
+  Result<std::unique_ptr<Trainer>> made = resume ? Trainer::resume(out, std::move(in)) : Trainer::create(std::move(in));
   if (!made) return report_error(made.message());
   Trainer& t = **made;
   const bool tty = isatty(fileno(stdout)) != 0;

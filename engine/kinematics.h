@@ -10,7 +10,9 @@
 
 namespace p2m::engine {
 
-// A job over caller-owned memory (ozz style): fill the inputs, validate(), run().
+// A job over caller-owned memory (ozz style): fill the inputs, then run(), which validates
+// them first. Valid: a skeleton, and every span exactly one entry per joint (the caller sizes
+// the outputs; a job never allocates).
 struct ForwardKinematicsJob {
   const Skeleton* skeleton = nullptr;
   std::span<const Vec3> local_translations;  // one per joint
@@ -18,7 +20,8 @@ struct ForwardKinematicsJob {
   std::span<Vec3> world_positions;           // out, one per joint
   std::span<Quat> world_rotations;           // out, one per joint
   bool validate() const;
-  void run() const;
+  // False, and the outputs untouched, when validate() fails; true after writing every output.
+  [[nodiscard]] bool run() const;
 };
 
 struct WorldPose {

@@ -7,10 +7,13 @@
 #include <utility>
 #include <vector>
 
+#include "engine/check.h"
+
 namespace p2m {
 
 // One failure, already formatted as `file:line: what; expected X, found Y` (parts optional).
-class Status {
+// [[nodiscard]]: a dropped Status is a dropped error.
+class [[nodiscard]] Status {
  public:
   Status() = default;
   static Status ok() { return Status(); }
@@ -33,25 +36,33 @@ class Status {
 std::string format_error(const std::string& file, int line, const std::string& what,
                          const std::string& expected = {}, const std::string& found = {});
 
-// A value or a failure; warnings never fail a load and travel with the value.
+// A value or a failure; warnings never fail a load and travel with the value. Built from a
+// Status only when that Status is an error (an ok Status has no value to carry), and its value
+// is only taken after testing it: both are checked in every build.
 template <class T>
-class Result {
+class [[nodiscard]] Result {
  public:
   Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
-  Result(Status status) : status_(std::move(status)) {}  // NOLINT
+  Result(Status status) : status_(std::move(status)) {  // NOLINT
+    P2M_CHECK(!status_.is_ok(), "build a Result from an error Status, or from a value");
+  }
   bool is_ok() const { return value_.has_value(); }
   explicit operator bool() const { return is_ok(); }
   const Status& status() const { return status_; }
   const std::string& message() const { return status_.message(); }
-  T& value() { return *value_; }
-  const T& value() const { return *value_; }
-  T* operator->() { return &*value_; }
-  const T* operator->() const { return &*value_; }
-  T& operator*() { return *value_; }
-  const T& operator*() const { return *value_; }
+  T& value() { return checked(); }
+  const T& value() const { return checked(); }
+  T* operator->() { return &checked(); }
+  const T* operator->() const { return &checked(); }
+  T& operator*() { return checked(); }
+  const T& operator*() const { return checked(); }
   std::vector<std::string> warnings;
 
  private:
+  T& checked() const {
+    if (!value_) check_failed(__FILE__, __LINE__, "is_ok()", ("test a Result before taking its value; it holds the error: " + status_.message()).c_str());
+    return const_cast<T&>(*value_);
+  }
   std::optional<T> value_;
   Status status_;
 };

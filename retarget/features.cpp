@@ -2,7 +2,7 @@
 #include "retarget/features.h"
 
 #include <algorithm>
-#include <cassert>
+#include "engine/check.h"
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -99,8 +99,8 @@ NormStats compute_stats(const std::vector<ClipFeatures>& clips) {
 
 void couple_target_stats(const NormStats& source, NormStats* target, double ratio) {
   const int k = kChannelsPerSlot;
-  assert(source.mean.size() >= 2 * k && target->mean.size() >= 2 * k &&
-         "compute_stats on non-empty source and target clips before coupling them");
+  P2M_CHECK(source.mean.size() >= 2 * k && target->mean.size() >= 2 * k,
+            "compute_stats on non-empty source and target clips before coupling them");
   for (int c = 0; c < k; ++c) {
     target->mean[c] = source.mean[c];
     target->std[c] = source.std[c];

@@ -2,7 +2,7 @@
 // listed end-effector are visited); the root translation and the rest are p2m::nn ops.
 #include "retarget/fk_torch.h"
 
-#include <cassert>
+#include "engine/check.h"
 #include <cmath>
 #include <memory>
 
@@ -15,7 +15,7 @@ namespace p2m::retarget {
 
 nn::Tensor denormalise(const nn::Tensor& x, const nn::Tensor& mean, const nn::Tensor& std) {
   const int c = x.dim(1);
-  assert(mean.numel() == c && std.numel() == c && "denormalise: statistics must have one entry per channel");
+  P2M_CHECK(mean.numel() == c && std.numel() == c, "denormalise: statistics must have one entry per channel");
   return nn::add(nn::mul(x, nn::reshape(std, nn::Shape{1, c, 1})), nn::reshape(mean, nn::Shape{1, c, 1}));
 }
 
@@ -79,7 +79,7 @@ nn::Tensor chain_positions(const nn::Tensor& features, const FkSkeleton& sk) {
 EndEffectorPositions end_effector_positions(const nn::Tensor& features, const FkSkeleton& sk) {
   const int b = features.dim(0), t = features.dim(2), j = static_cast<int>(sk.parents.size());
   const int e = static_cast<int>(sk.end_effectors.size());
-  assert(features.dim(1) == (j + 1) * 6 && "end_effector_positions: features must hold (J + 1) * 6 channels");
+  P2M_CHECK(features.dim(1) == (j + 1) * 6, "end_effector_positions: features must hold (J + 1) * 6 channels");
   nn::Tensor both = chain_positions(features, sk);
   // Root translation at frame t: the velocity slot summed over frames before t.
   nn::Tensor vel = nn::permute(nn::slice(features, 1, 6 * j, 6 * j + 3), {0, 2, 1});  // [B, T, 3]

@@ -2,7 +2,7 @@
 // creatures of different sizes compare.
 #include "retarget/losses.h"
 
-#include <cassert>
+#include "engine/check.h"
 
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
@@ -48,7 +48,7 @@ nn::Tensor contact_loss(const nn::Tensor& target_global, const DomainInfo& targe
                         const std::vector<int>& feet) {
   const int b = target_global.dim(0), t = target_global.dim(1), f = static_cast<int>(feet.size());
   (void)b;
-  assert(contacts.dim(0) == b && contacts.dim(1) == t && contacts.dim(2) == f && "contact_loss: labels [B, T, F]");
+  P2M_CHECK(contacts.dim(0) == b && contacts.dim(1) == t && contacts.dim(2) == f, "contact_loss: labels [B, T, F]");
   nn::Tensor feet_pos = nn::index_select(target_global, 2, feet);  // [B, T, F, 3]
   std::vector<float> inv;
   for (int k : feet) inv.push_back(target.chain_lengths[k] > 0 ? 1.0f / target.chain_lengths[k] : 1.0f);
@@ -69,7 +69,7 @@ nn::Tensor critic_loss(const nn::Tensor& d_real, const nn::Tensor& d_fake, float
 nn::Tensor gradient_penalty(const std::function<nn::Tensor(const nn::Tensor&)>& critic, const nn::Tensor& real,
                             const nn::Tensor& fake, GradientPenaltyForm form, PenaltyUnit unit, nn::Rng& rng,
                             float eps) {
-  assert(real.shape() == fake.shape() && real.rank() == 3 && "gradient_penalty: real and fake [B, C, T]");
+  P2M_CHECK(real.shape() == fake.shape() && real.rank() == 3, "gradient_penalty: real and fake [B, C, T]");
   const int b = real.dim(0), c = real.dim(1), t = real.dim(2);
   nn::Tensor alpha;
   if (form == GradientPenaltyForm::kReleased) {

@@ -2,7 +2,7 @@
 #include "retarget/metrics.h"
 
 #include <algorithm>
-#include <cassert>
+#include "engine/check.h"
 #include <limits>
 
 #include "engine/kinematics.h"
@@ -48,7 +48,7 @@ JitterSplit jitter_split(const PositionTrack& tr, double height) {
 }
 
 double contact_consistency(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
-  assert(a.size() == b.size() && "contact labels of both sides need the same frames and feet count");
+  P2M_CHECK(a.size() == b.size(), "contact labels of both sides need the same frames and feet count");
   if (a.empty()) return 1.0;
   size_t agree = 0;
   for (size_t i = 0; i < a.size(); ++i) agree += (a[i] != 0) == (b[i] != 0) ? 1 : 0;
@@ -58,7 +58,7 @@ double contact_consistency(const std::vector<unsigned char>& a, const std::vecto
 double foot_sliding(const PositionTrack& tr, const std::vector<int>& feet, const std::vector<unsigned char>& labels,
                     double height, int up_axis) {
   const size_t k = feet.size();
-  assert(labels.size() == static_cast<size_t>(tr.frames) * k && "one label per frame and foot");
+  P2M_CHECK(labels.size() == static_cast<size_t>(tr.frames) * k, "one label per frame and foot");
   double sum = 0;
   size_t n = 0;
   for (int t = 1; t < tr.frames; ++t)
@@ -89,7 +89,7 @@ PoseSet root_relative_poses(const engine::Skeleton& sk, const engine::Motion& m,
 PoseSet concat(const std::vector<PoseSet>& sets) {
   PoseSet out;
   for (const auto& s : sets) {
-    assert((out.count == 0 || s.joints == out.joints) && "pose sets of one skeleton");
+    P2M_CHECK(out.count == 0 || s.joints == out.joints, "pose sets of one skeleton");
     out.joints = s.joints;
     out.count += s.count;
     out.p.insert(out.p.end(), s.p.begin(), s.p.end());
@@ -98,7 +98,7 @@ PoseSet concat(const std::vector<PoseSet>& sets) {
 }
 
 std::vector<double> nearest_distances(const PoseSet& q, const PoseSet& set) {
-  assert(q.joints == set.joints && "poses of one skeleton");
+  P2M_CHECK(q.joints == set.joints, "poses of one skeleton");
   const int jn = q.joints;
   std::vector<double> out(static_cast<size_t>(q.count), std::numeric_limits<double>::infinity());
   if (jn == 0) {
@@ -139,7 +139,8 @@ PrecisionRecall precision_recall(const PoseSet& retargeted, const PoseSet& train
 }
 
 double joint_angle_error_deg(const engine::Motion& pred, const engine::Motion& truth) {
-  assert(pred.frame_count() == truth.frame_count() && pred.joint_count() == truth.joint_count());
+  P2M_CHECK(pred.frame_count() == truth.frame_count() && pred.joint_count() == truth.joint_count(),
+            "pass two motions of one skeleton with equal frame counts");
   const size_t n = static_cast<size_t>(pred.frame_count()) * pred.joint_count();
   if (n == 0) return 0;
   double sum = 0;
@@ -151,7 +152,7 @@ double joint_angle_error_deg(const engine::Motion& pred, const engine::Motion& t
 
 double root_relative_position_error(const engine::Skeleton& sk, const engine::Motion& pred,
                                     const engine::Motion& truth, double height) {
-  assert(pred.frame_count() == truth.frame_count());
+  P2M_CHECK(pred.frame_count() == truth.frame_count(), "pass two motions with equal frame counts");
   // root_relative_poses already divides by H, so squared distances come out / H^2.
   const PoseSet a = root_relative_poses(sk, pred, height), b = root_relative_poses(sk, truth, height);
   if (a.p.empty()) return 0;
@@ -162,7 +163,7 @@ double root_relative_position_error(const engine::Skeleton& sk, const engine::Mo
 
 double global_position_error(const engine::Skeleton& sk, const engine::Motion& pred, const engine::Motion& truth,
                              double height) {
-  assert(pred.frame_count() == truth.frame_count());
+  P2M_CHECK(pred.frame_count() == truth.frame_count(), "pass two motions with equal frame counts");
   const auto a = engine::clip_world_positions(sk, pred), b = engine::clip_world_positions(sk, truth);
   if (a.empty()) return 0;
   double sum = 0;

@@ -1,7 +1,7 @@
 // Encoder, decoder, generator residual and the two discriminators, composed from p2m::nn ops.
 #include "retarget/networks.h"
 
-#include <cassert>
+#include "engine/check.h"
 #include <cmath>
 
 #include "retarget/nn/init.h"
@@ -69,7 +69,7 @@ nn::Tensor Decoder::forward(const nn::Tensor& z) const {
 
 nn::Tensor Generator::apply_residual(const nn::Tensor& net, const nn::Tensor& x) const {
   const int c_out = net.dim(1), c_in = x.dim(1);
-  assert(c_out >= 12 && c_in >= 12 && net.dim(2) == x.dim(2) && "Generator: need root + velocity slots on both sides");
+  P2M_CHECK(c_out >= 12 && c_in >= 12 && net.dim(2) == x.dim(2), "Generator: need root + velocity slots on both sides");
   nn::Tensor root = nn::add(nn::mul_scalar(nn::slice(net, 1, 0, 6), scale_), nn::slice(x, 1, 0, 6));
   nn::Tensor vel = nn::add(nn::mul_scalar(nn::slice(net, 1, c_out - 6, c_out), scale_), nn::slice(x, 1, c_in - 6, c_in));
   return nn::concat({root, nn::slice(net, 1, 6, c_out - 6), vel}, 1);
@@ -83,7 +83,7 @@ PoseDiscriminator::PoseDiscriminator(nn::ParamStore& store, const std::string& n
                                      const ModelConfig& config, nn::Rng& rng)
     : slots_(slots), joints_(slots - 2), features_(config.pose_joint_features), head_scale_(config.pose_head_scale),
       slope_(config.leaky_slope) {
-  assert(joints_ >= 1 && "PoseDiscriminator: needs at least one joint besides the root and the velocity slot");
+  P2M_CHECK(joints_ >= 1, "PoseDiscriminator: needs at least one joint besides the root and the velocity slot");
   const int f = features_, h = config.pose_whole_hidden;
   linear_param(store, name + ".feat1", config.input_channels, f, rng, &f1_w_, &f1_b_);
   linear_param(store, name + ".feat2", f, f, rng, &f2_w_, &f2_b_);
@@ -97,7 +97,7 @@ PoseDiscriminator::PoseDiscriminator(nn::ParamStore& store, const std::string& n
 
 nn::Tensor PoseDiscriminator::forward(const nn::Tensor& x) const {
   const int b = x.dim(0), t = x.dim(2), c = x.dim(1) / slots_, j = joints_, f = features_;
-  assert(x.dim(1) == slots_ * c && "PoseDiscriminator: channels must be slots * 6");
+  P2M_CHECK(x.dim(1) == slots_ * c, "PoseDiscriminator: channels must be slots * 6");
   // Frames become rows: [B, J_d, c, T] -> [B, T, J_d, c] -> [B T J_d, c].
   nn::Tensor p = nn::reshape(nn::slice(x, 1, c, (slots_ - 1) * c), nn::Shape{b, j, c, t});
   p = nn::reshape(nn::permute(p, {0, 3, 1, 2}), nn::Shape{b * t * j, c});

@@ -80,8 +80,8 @@ SidePairing build_side(const Skeleton& sk, const SideRaw& raw, const std::vector
   for (int j = 0; j < n; ++j)
     if (!keep[j]) s.dropped.push_back(sk.name(j));
   auto built = Skeleton::build(d, name + " (reduced)");
-  // Every piece comes from a valid skeleton, so this holds; keep the original otherwise.
-  red.skeleton = built ? *built : sk;
+  // Every piece comes from a valid skeleton, so this holds (a failure stops at Result's check).
+  red.skeleton = *built;
 
   const auto to_reduced = [&](const std::vector<int>& js) {
     std::vector<int> out;

@@ -45,8 +45,8 @@ engine::Motion expand_to_original(const ReducedSkeleton& reduced, const engine::
     }
   }
   auto built = engine::Motion::build(std::move(d), original, "retarget");
-  // Finite reduced input gives finite output; a failure here would be a programming error.
-  return built ? *built : engine::Motion::rest_pose(original, motion.frame_time_s());
+  // Finite reduced input gives finite output; a failure here is a programming error (Result's check).
+  return std::move(*built);
 }
 
 }  // namespace p2m::retarget

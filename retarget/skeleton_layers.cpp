@@ -1,7 +1,7 @@
 // Skeleton convolution, pooling and unpooling as thin owners of p2m::nn plans and parameters.
 #include "retarget/skeleton_layers.h"
 
-#include <cassert>
+#include "engine/check.h"
 #include <cmath>
 
 #include "retarget/nn/ops.h"
@@ -11,7 +11,7 @@ namespace p2m::retarget {
 SkeletonConv::SkeletonConv(nn::ParamStore& store, const std::string& name,
                            const std::vector<std::vector<int>>& neighbours, int c_in, int c_out, int kernel,
                            int stride, nn::Rng& rng) {
-  assert(kernel % 2 == 1 && "SkeletonConv: use an odd kernel so reflect padding keeps T / stride frames");
+  P2M_CHECK(kernel % 2 == 1, "SkeletonConv: use an odd kernel so reflect padding keeps T / stride frames");
   nn::BlockConvSpec spec;
   spec.n_in_blocks = static_cast<int>(neighbours.size());
   spec.n_out_blocks = spec.n_in_blocks;
