@@ -2,24 +2,28 @@
 // user buffer (bottom row first, as GL writes it), read back flipped.
 #include "engine/offscreen/offscreen_context.h"
 
-#include <GL/osmesa.h>
+#include <GL/osmesa.h>  // constants only: the functions come through osmesa_api()
 
 #include <cstring>
 #include <string>
+
+#include "engine/offscreen/osmesa_library.h"
 
 namespace p2m::offscreen {
 
 namespace {
 constexpr int kMaxSide = 16384;
 
-render::GlProc lookup(const char* name) { return reinterpret_cast<render::GlProc>(OSMesaGetProcAddress(name)); }
+// Only reached once a context exists, so the library is loaded.
+render::GlProc lookup(const char* name) { return (*osmesa_api())->get_proc_address(name); }
 }  // namespace
 
 struct OffscreenContext::Impl {
-  OSMesaContext context = nullptr;
+  const OsmesaApi* api = nullptr;
+  OsmesaApi::Context context = nullptr;
   std::vector<std::uint8_t> buffer;
   ~Impl() {
-    if (context) OSMesaDestroyContext(context);
+    if (context) api->destroy_context(context);
   }
 };
 
@@ -36,9 +40,12 @@ Result<OffscreenContext> OffscreenContext::create(int width, int height) {
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  auto api = osmesa_api();
+  if (!api) return api.status();
   OffscreenContext c;
   c.impl_ = std::make_unique<Impl>();
-  c.impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
+  c.impl_->api = *api;
+  c.impl_->context = c.impl_->api->create_context_attribs(attribs, nullptr);
   if (!c.impl_->context)
     return Status::error(format_error("offscreen", 0, "cannot create an OSMesa context", "OpenGL 3.3 core (llvmpipe)",
                                       "OSMesaCreateContextAttribs failed"));
@@ -53,7 +60,7 @@ OffscreenContext::~OffscreenContext() = default;
 Status OffscreenContext::make_current() {
   if (!impl_ || !impl_->context)
     return Status::error(format_error("offscreen", 0, "no context", "a created context", "a moved-from one"));
-  if (!OSMesaMakeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_))
+  if (!impl_->api->make_current(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_))
     return Status::error(format_error("offscreen", 0, "cannot make the OSMesa context current", "success",
                                       std::to_string(width_) + "x" + std::to_string(height_) + " buffer rejected"));
   return Status::ok();
@@ -70,7 +77,7 @@ Status OffscreenContext::resize(int width, int height) {
 std::vector<std::uint8_t> OffscreenContext::read_rgba() const {
   // glFinish through the loader: this file must not link against libGL symbols directly.
   using FinishFn = void (*)();
-  static const auto finish = reinterpret_cast<FinishFn>(OSMesaGetProcAddress("glFinish"));
+  static const auto finish = reinterpret_cast<FinishFn>(impl_->api->get_proc_address("glFinish"));
   if (finish) finish();
   std::vector<std::uint8_t> out(impl_->buffer.size());
   const size_t row = static_cast<size_t>(width_) * 4;

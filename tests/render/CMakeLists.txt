@@ -8,3 +8,9 @@ endif()
 if(TARGET p2m_render_tests AND TARGET p2m)
   add_dependencies(p2m_render_tests p2m)
 endif()
+# The CLI's start-up libraries: no GL, OSMesa or LLVM (render opens them on first use).
+if(TARGET p2m)
+  add_test(NAME render:p2m_loads_no_gl_at_startup
+           COMMAND ${CMAKE_COMMAND} -DP2M=$<TARGET_FILE:p2m> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_p2m_links_no_gl.cmake)
+  set_tests_properties(render:p2m_loads_no_gl_at_startup PROPERTIES LABELS cli)
+endif()

@@ -1,0 +1,58 @@
+// Resolving OSMesa at run time. The soname comes from the library found at configure time
+// (P2M_OSMESA_SONAME); the unversioned name is a fallback for a -dev install of another version.
+#include "engine/offscreen/osmesa_library.h"
+
+#include <dlfcn.h>
+
+#include <string>
+
+#ifndef P2M_OSMESA_SONAME
+#define P2M_OSMESA_SONAME "libOSMesa.so.8"
+#endif
+
+namespace p2m::offscreen {
+namespace {
+
+template <class Fn>
+bool resolve(void* lib, const char* name, Fn* out, std::string* missing) {
+  *out = reinterpret_cast<Fn>(dlsym(lib, name));
+  if (!*out) *missing += (missing->empty() ? "" : ", ") + std::string(name);
+  return *out != nullptr;
+}
+
+}  // namespace
+
+Result<OsmesaApi> load_osmesa(const std::vector<std::string>& names) {
+  OsmesaApi api;
+  void* lib = nullptr;
+  std::string why;
+  for (const std::string& name : names) {
+    // RTLD_LOCAL: its LLVM and GL symbols stay out of the global namespace of the process.
+    lib = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (lib) break;
+    if (const char* e = dlerror(); e && why.empty()) why = e;
+  }
+  if (!lib) {
+    const std::string first = names.empty() ? std::string("(none named)") : names.front();
+    return Status::error(format_error("offscreen", 0, "cannot load the OSMesa library " + first,
+                                      "OSMesa installed (Debian: libosmesa6)", why.empty() ? "no library named" : why));
+  }
+  std::string missing;
+  resolve(lib, "OSMesaCreateContextAttribs", &api.create_context_attribs, &missing);
+  resolve(lib, "OSMesaDestroyContext", &api.destroy_context, &missing);
+  resolve(lib, "OSMesaMakeCurrent", &api.make_current, &missing);
+  resolve(lib, "OSMesaGetProcAddress", &api.get_proc_address, &missing);
+  if (!missing.empty())
+    return Status::error(format_error("offscreen", 0, "the OSMesa library lacks entry points",
+                                      "OSMesa 11.2 or newer (OSMesaCreateContextAttribs)", "no " + missing));
+  return api;
+}
+
+Result<const OsmesaApi*> osmesa_api() {
+  // A function-local static: loaded once, thread-safe, and only by a caller that renders.
+  static const Result<OsmesaApi> loaded = load_osmesa({P2M_OSMESA_SONAME, "libOSMesa.so"});
+  if (!loaded) return loaded.status();
+  return &*loaded;
+}
+
+}  // namespace p2m::offscreen
