@@ -67,7 +67,10 @@ SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion) {
   // Poses come from the clip itself (up to 200 evenly spaced frames): a file's zero pose is
   // often not a standing pose (LaFAN1's lies down, MANN's lifts the front paws), while the
   // typical frame of a clip stands on the ground. Medians keep a few odd frames from deciding.
-  const auto frames = sampled_positions(sk, motion.frame_count() > 0 ? motion : Motion::rest_pose(sk), 200);
+  // Not `cond ? motion : Motion::rest_pose(sk)`: with a prvalue on one side that copies the
+  // whole motion (7 MB for a 5000-frame clip, a third of `p2m inspect`'s memory).
+  const auto frames = motion.frame_count() > 0 ? sampled_positions(sk, motion, 200)
+                                               : sampled_positions(sk, Motion::rest_pose(sk), 200);
 
   std::vector<double> score_y, score_z;
   for (const auto& p : frames) {

@@ -2,7 +2,13 @@
 // case) and a line-oriented, allocation-free number scanner for the MOTION rows.
 #include "engine/bvh_reader.h"
 
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <cctype>
 #include <cerrno>
@@ -439,10 +445,11 @@ inline Quat times_axis(Quat q, int axis, double angle_deg) {
 
 // Composes the rotation channels in file order (R = R_first * R_second * R_third), the same
 // product as from_euler_deg, unrolled because it runs once per joint per frame.
-bool BvhParser::decode_row(const double* values, int frame) {
+// Rows arrive in order, so frame `frame` is appended (the arrays are reserved for all frames:
+// sizing them up front would write every sample twice, and fault every page in before use).
+bool BvhParser::decode_row(const double* values, [[maybe_unused]] int frame) {
   const int n = static_cast<int>(sk.names.size());
-  Vec3* tr = motion.local_translations.data() + static_cast<size_t>(frame) * n;
-  Quat* rot = motion.local_rotations.data() + static_cast<size_t>(frame) * n;
+  assert(motion.local_translations.size() == static_cast<size_t>(frame) * n && "rows are decoded in order");
   for (int j = 0; j < n; ++j) {
     Vec3 t = sk.rest_offsets[j];
     Quat q;
@@ -454,8 +461,8 @@ bool BvhParser::decode_row(const double* values, int frame) {
       else
         q = times_axis(q, channel_axis(chans[k]), v[k]);
     }
-    tr[j] = t;
-    rot[j] = q;
+    motion.local_translations.push_back(t);
+    motion.local_rotations.push_back(q);
   }
   return true;
 }
@@ -518,8 +525,8 @@ bool BvhParser::parse_motion() {
   motion.joint_count = joints;
   motion.frame_count = static_cast<int>(frames);
   const size_t samples = static_cast<size_t>(frames) * static_cast<size_t>(joints);
-  motion.local_translations.resize(samples);
-  motion.local_rotations.resize(samples);
+  motion.local_translations.reserve(samples);
+  motion.local_rotations.reserve(samples);
 
   std::vector<double> row(static_cast<size_t>(value_count_));
   int f = 0;
@@ -620,24 +627,39 @@ Result<Clip> parse_bvh(std::string_view text, const std::string& source, const B
   return out;
 }
 
+// The file is mapped, not read: parsing straight from the page cache saves zeroing and copying
+// a buffer the size of the file (a third of `p2m inspect`'s time on a 3 MB clip went there), and
+// its pages are shared with the cache instead of doubled in this process.
 Result<Clip> read_bvh_file(const std::string& path, const BvhReadOptions& options) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) return Status::error(format_error(path, 0, "cannot read file", "a readable BVH file", ec.message()));
-  if (size > options.max_file_bytes)
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return Status::error(format_error(path, 0, "cannot read file", "a readable BVH file", std::strerror(errno)));
+  struct stat st {};
+  const bool stat_ok = ::fstat(fd, &st) == 0;
+  if (!stat_ok || !S_ISREG(st.st_mode)) {
+    const std::string why = !stat_ok ? std::strerror(errno) : S_ISDIR(st.st_mode) ? "Is a directory" : "not a regular file";
+    ::close(fd);
+    return Status::error(format_error(path, 0, "cannot read file", "a readable BVH file", why));
+  }
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > options.max_file_bytes) {
+    ::close(fd);
     return Status::error(format_error(path, 0, "file too large",
                                       "at most " + std::to_string(options.max_file_bytes) + " bytes",
                                       std::to_string(size) + " bytes"));
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return Status::error(format_error(path, 0, "cannot open file", "a readable BVH file", std::strerror(errno)));
-  std::string text(static_cast<size_t>(size), '\0');
-  const size_t got = size ? std::fread(text.data(), 1, text.size(), f) : 0;
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed || got != text.size())
-    return Status::error(
-        format_error(path, 0, "cannot read file", std::to_string(size) + " bytes", std::to_string(got) + " bytes"));
-  return parse_bvh(text, path, options);
+  }
+  if (size == 0) {
+    ::close(fd);
+    return parse_bvh({}, path, options);
+  }
+  void* map = ::mmap(nullptr, static_cast<size_t>(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  const int map_errno = errno;
+  ::close(fd);  // the mapping keeps the file open
+  if (map == MAP_FAILED)
+    return Status::error(format_error(path, 0, "cannot read file", std::to_string(size) + " bytes", std::strerror(map_errno)));
+  ::madvise(map, static_cast<size_t>(size), MADV_SEQUENTIAL);
+  auto clip = parse_bvh(std::string_view(static_cast<const char*>(map), static_cast<size_t>(size)), path, options);
+  ::munmap(map, static_cast<size_t>(size));
+  return clip;
 }
 
 }  // namespace p2m::engine
