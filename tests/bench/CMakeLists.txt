@@ -11,3 +11,9 @@ foreach(lib p2m_nn p2m_retarget p2m_render p2m_offscreen)
   endif()
 endforeach()
 set_target_properties(p2m-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# `p2m-bench NAME --help` describes every benchmark without running it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME bench:help_describes_each_benchmark
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_help.py $<TARGET_FILE:p2m-bench>)
+set_tests_properties(bench:help_describes_each_benchmark PROPERTIES LABELS cli TIMEOUT 120)

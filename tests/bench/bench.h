@@ -1,5 +1,7 @@
 // p2m-bench: one executable, a subcommand per benchmark, each printing one JSON line.
-// A benchmark file registers itself with P2M_BENCH(name, usage, function).
+// A benchmark file registers itself with P2M_BENCH(name, usage, function), and says what it
+// measures (units, configuration, the peer to compare with) with P2M_BENCH_HELP(name, text),
+// which `p2m-bench NAME --help` prints instead of running it.
 #pragma once
 
 #include <sys/resource.h>
@@ -19,8 +21,18 @@ struct BenchEntry {
 };
 std::vector<BenchEntry>& bench_table();
 
+struct BenchHelp {
+  const char* name;
+  const char* text;
+};
+std::vector<BenchHelp>& bench_help_table();
+
 struct BenchRegistrar {
   BenchRegistrar(const char* name, const char* usage, BenchFn fn) { bench_table().push_back({name, usage, fn}); }
+};
+
+struct BenchHelpRegistrar {
+  BenchHelpRegistrar(const char* name, const char* text) { bench_help_table().push_back({name, text}); }
 };
 
 inline double now_s() {
@@ -40,3 +52,5 @@ inline double cpu_s() {
 #define P2M_BENCH_CAT(a, b) P2M_BENCH_CAT2(a, b)
 #define P2M_BENCH(name, usage, fn) \
   static ::p2m::bench::BenchRegistrar P2M_BENCH_CAT(p2m_bench_registrar_, __LINE__)(name, usage, fn)
+#define P2M_BENCH_HELP(name, text) \
+  static ::p2m::bench::BenchHelpRegistrar P2M_BENCH_CAT(p2m_bench_help_registrar_, __LINE__)(name, text)

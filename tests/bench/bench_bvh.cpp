@@ -43,6 +43,14 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
+P2M_BENCH_HELP("bvh",
+               "Measures the BVH reader alone: engine::parse_bvh on FILE's text, already in memory (no disk,\n"
+               "no FK), --iters times (default 10) after one warm-up parse.\n"
+               "Prints mb_per_s (file bytes / mean wall time), best_mb_per_s (fastest parse), cpu_mb_per_s\n"
+               "(bytes / process CPU time: steadier on a busy machine), bytes and iters.\n"
+               "Peer: none in this command; for whole-process loading against `assimp info` see\n"
+               "tests/bench/compare_startup.sh.");
+
 int bench_bvh(const std::vector<std::string>& args) {
   std::string file;
   int iters = 0;
@@ -79,6 +87,13 @@ int bench_bvh(const std::vector<std::string>& args) {
       text.size() * iters / std::max(cpu, 1e-9) / 1e6, text.size(), iters);
   return 0;
 }
+
+P2M_BENCH_HELP("fk",
+               "Measures forward kinematics: engine::clip_world_positions (world position of every joint in\n"
+               "every frame) over the whole clip read from FILE, --iters times (default 5); the file is read\n"
+               "once, outside the timing.\n"
+               "Prints joints_per_s (joint transforms per second of wall time), frames, joints, iters and a\n"
+               "checksum that keeps the work observable.");
 
 int bench_fk(const std::vector<std::string>& args) {
   std::string file;

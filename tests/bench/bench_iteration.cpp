@@ -41,6 +41,17 @@ DomainInfo domain(const std::vector<int>& parents_with_velocity, std::vector<int
   return d;
 }
 
+P2M_BENCH_HELP("iteration",
+               "Measures one full training iteration of the method (generator step, pose critic and motion\n"
+               "critic steps with gradient penalties) on the configuration of ../shared/bench/p2m_reference.py:\n"
+               "dog -> T.rex skeletons, random inputs, --batch 16, --window 64 frames, --threads 2 compute\n"
+               "threads; --iters 10 timed iterations after one warm-up.\n"
+               "--config default: our training default (D_M also trains G); reference: the released code's\n"
+               "choices, the same work as the PyTorch reference. --profile 1 adds a per-op table (stderr).\n"
+               "Prints ms_per_iter (wall), cpu_ms_per_iter (process CPU, all threads) and parameter counts.\n"
+               "Peer: tests/bench/compare_iteration.sh runs the PyTorch reference and this alternately and\n"
+               "prints the ratios.");
+
 int run(const std::vector<std::string>& args) {
   int threads = 2, batch = 16, iters = 10, window = 64;
   bool profile = false;

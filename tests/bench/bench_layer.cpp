@@ -55,6 +55,14 @@ int arg_int(const std::vector<std::string>& args, const std::string& name, int f
   return fallback;
 }
 
+P2M_BENCH_HELP("layer",
+               "Measures one skeleton convolution: dog skeleton (28 slots), 6 -> 12 channels a slot, kernel 15,\n"
+               "stride 2, reflect padding 7; forward and backward of square().mean() with respect to weight,\n"
+               "bias and input, --iters 50 times after one warm-up, --batch 16, --window 64, --threads 2.\n"
+               "Prints layer_ms (wall per forward+backward), gflops_useful (multiply-adds of the sparse\n"
+               "neighbourhoods only), density (used weights / a dense layer's) and cpu_ms.\n"
+               "Peer: `/usr/bin/python3 ../shared/bench/p2m_reference.py --layer --iters 50`, the same layer.");
+
 int bench_layer(const std::vector<std::string>& args) {
   using namespace p2m::nn;
   int threads = arg_int(args, "--threads", 2), iters = arg_int(args, "--iters", 50);

@@ -26,6 +26,13 @@ std::string shared_data_dir() {
   return "../shared/data";
 }
 
+P2M_BENCH_HELP("render",
+               "Measures offscreen rendering on llvmpipe (OSMesa): one 1280x720 frame of two skeletons (the\n"
+               "MANN dog D1_010_KAN01_002 and the Truebones chicken, or --source/--target CLIP) side by side\n"
+               "with trajectories and contacts: scene build + draw + read back, --frames 30 frames after one\n"
+               "warm-up, --msaa S samples (default: the renderer's).\n"
+               "Prints ms_per_frame (mean wall), ms_best and the GL renderer string.");
+
 int bench_render(const std::vector<std::string>& args) {
   std::string source = shared_data_dir() + "/dog/D1_010_KAN01_002.bvh";
   std::string target = shared_data_dir() + "/zoo/truebones_Chicken_Walk.bvh";
