@@ -575,12 +575,14 @@ bool BvhParser::parse_motion() {
         return fail(line, "wrong number of values in frame " + std::to_string(f), std::to_string(value_count_),
                     std::to_string(k));
       decode_row(row.data(), f++);
+      if (opt_.progress && (f & 255) == 0) opt_.progress->store(static_cast<float>(f) / static_cast<float>(frames), std::memory_order_relaxed);
     }
     if (p < end) {
       ++p;
       ++line;
     }
   }
+  if (opt_.progress) opt_.progress->store(1.0f, std::memory_order_relaxed);
   if (f < frames)
     return fail(line, "truncated motion: the file ends after " + std::to_string(f) + " frame rows",
                 std::to_string(frames) + " rows (Frames header)", std::to_string(f));

@@ -2,6 +2,7 @@
 // with strict validation that reports every failure as `file:line: what; expected X, found Y`.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -18,6 +19,8 @@ struct BvhReadOptions {
   // frames x joints: bounds the memory of the decoded motion (56 bytes a sample), which a
   // small file could otherwise inflate (many channel-less joints, many short rows).
   std::size_t max_samples = std::size_t{1} << 25;
+  // When set, the fraction of frame rows read so far (0..1), for a progress bar on another thread.
+  std::atomic<float>* progress = nullptr;
 };
 
 // Parses BVH text; `source` names the file in messages.

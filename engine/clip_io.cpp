@@ -54,7 +54,9 @@ Result<Clip> load_clip(const std::string& path, const LoadOptions& options) {
 Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadOptions& options) {
   switch (format_of(path)) {
     case Format::Bvh: {
-      auto r = read_bvh_file(path);
+      BvhReadOptions bo;
+      bo.progress = options.progress;
+      auto r = read_bvh_file(path, bo);
       if (!r) return r.status();
       std::vector<Clip> one;  // not an initializer list: that would copy the whole motion
       one.push_back(std::move(*r));

@@ -1,6 +1,7 @@
 // Loading any supported file by extension (.bvh, .gltf, .glb) and saving clips (.bvh).
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@ namespace p2m::engine {
 struct LoadOptions {
   double gltf_sample_fps = 30.0;     // glTF animations are resampled at this rate
   std::string gltf_animation;        // empty: the first animation (or the rest pose if none)
+  std::atomic<float>* progress = nullptr;  // BVH: the fraction of frames read (a loading bar)
 };
 
 // One clip: a BVH file, or one glTF animation (the rest pose when the file has none).

@@ -5,7 +5,7 @@ pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 set(P2M_STUDIO_CORE_SOURCES
-    contact_strips.cpp document.cpp frame_stats.cpp frontend.cpp headless.cpp imgui_renderer.cpp layout.cpp
+    contact_strips.cpp document.cpp file_load.cpp frame_pacer.cpp frame_stats.cpp frontend.cpp headless.cpp imgui_renderer.cpp layout.cpp
     options.cpp pairing_info.cpp playback.cpp scene_views.cpp settings.cpp startup.cpp studio.cpp theme.cpp
     training_session.cpp ui_main.cpp viewport.cpp
     panel_files.cpp panel_inspector.cpp panel_log.cpp panel_pairing.cpp panel_timeline.cpp panel_training.cpp

@@ -20,9 +20,12 @@ Result<ClipView> make_clip_view(std::shared_ptr<const engine::Clip> clip) {
   return v;
 }
 
-Result<SourceDocument> load_source_document(const std::string& path) {
-  auto clip = engine::load_clip(path);
+Result<SourceDocument> load_source_document(const std::string& path, LoadProgress* progress) {
+  engine::LoadOptions options;
+  if (progress) options.progress = &progress->read;
+  auto clip = engine::load_clip(path, options);
   if (!clip) return clip.status();
+  if (progress) progress->analysing = true;
   auto view = make_clip_view(std::make_shared<const engine::Clip>(std::move(*clip)));
   if (!view) return view.status();
   SourceDocument d;
@@ -31,9 +34,12 @@ Result<SourceDocument> load_source_document(const std::string& path) {
   return d;
 }
 
-Result<TargetDocument> load_target_document(const std::string& path) {
-  auto poses = engine::load_pose_sources(path);
+Result<TargetDocument> load_target_document(const std::string& path, LoadProgress* progress) {
+  engine::LoadOptions options;
+  if (progress) options.progress = &progress->read;
+  auto poses = engine::load_pose_sources(path, options);
   if (!poses) return poses.status();
+  if (progress) progress->analysing = true;
   if (poses->empty()) return Status::error(format_error(path, 0, "no poses", "at least one pose", "none"));
   TargetDocument d;
   d.path = path;

@@ -2,6 +2,7 @@
 // (feet, height, contacts) and its display track, loaded once and then immutable.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,8 +34,18 @@ struct TargetDocument {
   ClipView view;                    // what the target viewport shows without a preview: poses[0]
 };
 
-Result<SourceDocument> load_source_document(const std::string& path);
-Result<TargetDocument> load_target_document(const std::string& path);
+// How far a load on another thread has come, for a loading bar: the reader's fraction of rows
+// (BVH; glTF reads in one go), then the analysis and display track (FK over every frame).
+struct LoadProgress {
+  std::atomic<float> read{0};
+  std::atomic<bool> analysing{false};
+  float fraction() const {
+    return analysing.load(std::memory_order_relaxed) ? 0.85f : 0.7f * read.load(std::memory_order_relaxed);
+  }
+};
+
+Result<SourceDocument> load_source_document(const std::string& path, LoadProgress* progress = nullptr);
+Result<TargetDocument> load_target_document(const std::string& path, LoadProgress* progress = nullptr);
 
 // The frame of a clip at a time, for clips with no frames too.
 inline int frame_of(const ClipView& v, double time_s) { return v.track.frame_count > 0 ? render::frame_at_time(v.track, time_s) : 0; }

@@ -17,8 +17,12 @@ Result<Frontend> Frontend::create() {
 }
 
 Status Frontend::frame(Studio& studio, int fb_width, int fb_height) {
+  studio.update(ImGui::GetIO().DeltaTime);
+  return draw(studio, fb_width, fb_height);
+}
+
+Status Frontend::draw(Studio& studio, int fb_width, int fb_height) {
   const ImGuiIO& io = ImGui::GetIO();
-  studio.update(io.DeltaTime);
   const double fps = io.DeltaTime > 0 ? 1.0 / io.DeltaTime : 0;
   fps_smoothed_ = fps_smoothed_ == 0 ? fps : fps_smoothed_ * 0.95 + fps * 0.05;
   ui_.quit = false;

@@ -16,6 +16,8 @@ class Frontend {
   // The caller has set io.DisplaySize and io.DeltaTime (a platform backend or the headless loop)
   // and binds the framebuffer to draw into (0 = the window's or OSMesa's).
   Status frame(Studio& studio, int fb_width, int fb_height);
+  // The same without Studio::update: for loops that update every turn and draw only some.
+  Status draw(Studio& studio, int fb_width, int fb_height);
   bool quit_requested() const { return ui_.quit; }
   const Layout& layout() const { return ui_.layout; }
 

@@ -1,11 +1,14 @@
 // --headless: the whole UI into an OSMesa framebuffer through the same Frontend as the window.
 // With --train-steps the worker trains while frames are drawn; the frame times measured while it
-// runs are printed as `ui_frame_ms mean=... p95=...`.
+// runs are printed as `ui_frame_ms mean=... p95=...` (the work of each drawn frame; while training
+// the loop is paced like the window's and draws only frames whose content changed).
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include <imgui.h>
 
+#include "app/studio/frame_pacer.h"
 #include "app/studio/frame_stats.h"
 #include "app/studio/frontend.h"
 #include "app/studio/run.h"
@@ -55,29 +58,45 @@ int run_headless(Studio& studio, const StudioOptions& options) {
     const bool training = options.train_steps > 0 && studio.training.busy();
     if (options.train_steps > 0 && !training) code = 1;
 
-    // loop: a fixed step for the clock (a deterministic picture), wall time for the statistics
+    // loop: a fixed step for the clock (a deterministic picture), wall time for the statistics.
+    // While training it runs like the window: turns at most 60 a second, sleeping in between,
+    // and a frame is drawn only when the screen changed; ui_frame_ms is each drawn frame's work.
+    FramePacer pacer;
     FrameStats stats;
     const auto start = Clock::now();
-    auto last = start;
+    const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    int drawn = 0;
+    double measured_s = 0, measure_from = -1;
     for (int frame = 0;; ++frame) {
       const bool want_more = frame < options.frames || studio.training.busy();
       if (!want_more) break;
-      if (std::chrono::duration<double>(Clock::now() - start).count() > kMaxHeadlessSeconds) {
+      if (seconds() > kMaxHeadlessSeconds) {
         code = fail("gave up after " + std::to_string(static_cast<int>(kMaxHeadlessSeconds)) + " s (training still " +
                     session_state_name(studio.training.state()) + ")");
         break;
       }
+      const bool paced = studio.training.busy();
+      if (paced) std::this_thread::sleep_for(std::chrono::duration<double>(pacer.wait_s(seconds(), animating(studio))));
+      const double turn = seconds();
+      pacer.begin_turn(turn);
       io.DeltaTime = 1.0f / 60.0f;
+      studio.update(io.DeltaTime);
       const bool measuring = studio.training.state() == SessionState::kRunning;
-      if (Status s = frontend->frame(studio, options.width, options.height); !s) {
+      if (measuring && measure_from < 0) measure_from = turn;
+      if (!measuring && measure_from >= 0) measured_s += turn - measure_from, measure_from = -1;
+      if (paced && !pacer.should_draw(screen_state(studio), false)) continue;
+      const auto frame_start = Clock::now();
+      if (Status s = frontend->draw(studio, options.width, options.height); !s) {
         code = fail(s.message());
         break;
       }
       finish_gl();  // the frame is only done when llvmpipe has drawn it
-      const auto now = Clock::now();
-      if (measuring) stats.add(std::chrono::duration<double, std::milli>(now - last).count());
-      last = now;
+      if (measuring) {
+        stats.add(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
+        ++drawn;
+      }
     }
+    if (measure_from >= 0) measured_s += seconds() - measure_from;
     // One more frame so the picture shows the final state of the run.
     io.DeltaTime = 1.0f / 60.0f;
     if (Status s = frontend->frame(studio, options.width, options.height); !s && code == 0) code = fail(s.message());
@@ -85,10 +104,12 @@ int run_headless(Studio& studio, const StudioOptions& options) {
     if (Status s = render::write_png(options.screenshot, image); !s) code = fail(s.message());
     else std::printf("%s\n", options.screenshot.c_str());
     if (options.train_steps > 0) {
-      std::printf("training: %s at step %d/%d (%s)\n", session_state_name(studio.training.state()), studio.training.step(),
-                  studio.training.total_steps(), studio.training.message().c_str());
-      std::printf("ui_frame_ms mean=%.2f p95=%.2f frames=%d threads=%d\n", stats.mean_ms(), stats.percentile_ms(0.95),
-                  stats.count(), studio.threads_for_training());
+      std::printf("training: %s at step %d/%d, %.2f steps/s (%s)\n", session_state_name(studio.training.state()),
+                  studio.training.step(), studio.training.total_steps(), studio.training.steps_per_s(),
+                  studio.training.message().c_str());
+      std::printf("ui_frame_ms mean=%.2f p95=%.2f frames=%d drawn_fps=%.1f threads=%d\n", stats.mean_ms(),
+                  stats.percentile_ms(0.95), stats.count(), measured_s > 0 ? drawn / measured_s : 0.0,
+                  studio.threads_for_training());
       if (studio.training.state() != SessionState::kFinished) code = 1;
     }
     print_log_errors(studio);

@@ -2,6 +2,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "app/studio/ui.h"
@@ -13,8 +14,7 @@ namespace {
 std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 // One row: "Source  [path field] [Open]"; the field remembers what was typed between frames.
-void open_row(const char* label, std::string* field, bool loaded, const std::string& current, bool (Studio::*open)(const std::string&),
-              Studio& studio) {
+void open_row(const char* label, std::string* field, bool loaded, const std::string& current, Side side, Studio& studio) {
   ImGui::PushID(label);
   ImGui::TextUnformatted(label);
   ImGui::SameLine(62);
@@ -23,7 +23,7 @@ void open_row(const char* label, std::string* field, bool loaded, const std::str
   ImGui::SetNextItemWidth(-52);
   const bool enter = ImGui::InputTextWithHint("##path", "path to .bvh / .gltf / .glb", field, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
-  if ((ImGui::Button("Open") || enter) && !field->empty()) (studio.*open)(*field);
+  if ((ImGui::Button("Open") || enter) && !field->empty()) studio.request_open(side, *field);
   ImGui::PopID();
 }
 
@@ -35,8 +35,15 @@ void draw_files_panel(Studio& studio, const Rect& r) {
   if (source_field.empty()) source_field = studio.settings.source_path;
   if (target_field.empty()) target_field = studio.settings.target_path;
   if (begin_panel("Files", r)) {
-    open_row("Source", &source_field, studio.source.has_value(), studio.source ? studio.source->path : "", &Studio::open_source, studio);
-    open_row("Target", &target_field, studio.target.has_value(), studio.target ? studio.target->path : "", &Studio::open_target, studio);
+    open_row("Source", &source_field, studio.source.has_value(), studio.source ? studio.source->path : "", Side::kSource, studio);
+    open_row("Target", &target_field, studio.target.has_value(), studio.target ? studio.target->path : "", Side::kTarget, studio);
+    // Loads in flight (worker threads): one bar each, so a big file shows it is coming.
+    for (const auto& load : studio.loads()) {
+      char overlay[160];
+      std::snprintf(overlay, sizeof overlay, "%s %s  %.0f%%  %.1f s", load->kind() == FileLoad::Kind::kSource ? "source" : "target",
+                    file_name(load->path()).c_str(), 100.0 * load->fraction(), load->elapsed_s());
+      ImGui::ProgressBar(load->fraction(), ImVec2(-1, 0), overlay);
+    }
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     ImGui::TextWrapped("Drop files on the window: left half = source, right half = target.");
     ImGui::PopStyleColor();
@@ -45,9 +52,9 @@ void draw_files_panel(Studio& studio, const Rect& r) {
     if (ImGui::BeginChild("recent", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 2.2f), true)) {
       for (const std::string& path : std::vector<std::string>(studio.settings.recent)) {
         ImGui::PushID(path.c_str());
-        if (ImGui::SmallButton("S")) studio.open_source(path), source_field = path;
+        if (ImGui::SmallButton("S")) studio.request_open(Side::kSource, path), source_field = path;
         ImGui::SameLine();
-        if (ImGui::SmallButton("T")) studio.open_target(path), target_field = path;
+        if (ImGui::SmallButton("T")) studio.request_open(Side::kTarget, path), target_field = path;
         ImGui::SameLine();
         ImGui::TextUnformatted(file_name(path).c_str());
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", path.c_str());

@@ -11,6 +11,7 @@ namespace p2m::studio {
 struct Window::Impl {
   GLFWwindow* window = nullptr;
   bool imgui = false;
+  bool input = true;  // the first frame is always drawn
   std::vector<DroppedFile> dropped;
   ~Impl() {
     if (imgui) ImGui_ImplGlfw_Shutdown();
@@ -36,6 +37,19 @@ void on_drop(GLFWwindow* w, int count, const char** paths) {
   for (int i = 0; i < count; ++i) impl->dropped.push_back({paths[i], static_cast<float>(x / std::max(1, width))});
 }
 
+// Installed before ImGui's backend, which chains to them: they only note that something happened.
+Window::Impl* impl_of(GLFWwindow* w) { return static_cast<Window::Impl*>(glfwGetWindowUserPointer(w)); }
+void note_input(GLFWwindow* w) { impl_of(w)->input = true; }
+void on_cursor(GLFWwindow* w, double, double) { note_input(w); }
+void on_button(GLFWwindow* w, int, int, int) { note_input(w); }
+void on_scroll(GLFWwindow* w, double, double) { note_input(w); }
+void on_key(GLFWwindow* w, int, int, int, int) { note_input(w); }
+void on_char(GLFWwindow* w, unsigned) { note_input(w); }
+void on_enter(GLFWwindow* w, int) { note_input(w); }
+void on_focus(GLFWwindow* w, int) { note_input(w); }
+void on_size(GLFWwindow* w, int, int) { note_input(w); }
+void on_refresh(GLFWwindow* w) { note_input(w); }
+
 render::GlProc lookup(const char* name) { return reinterpret_cast<render::GlProc>(glfwGetProcAddress(name)); }
 
 }  // namespace
@@ -58,6 +72,15 @@ Result<Window> Window::create(int width, int height, const std::string& title) {
     return Status::error(format_error("window", 0, "cannot open a window", "an OpenGL 3.3 core context", glfw_error()));
   glfwSetWindowUserPointer(w.impl_->window, w.impl_.get());
   glfwSetDropCallback(w.impl_->window, &on_drop);
+  glfwSetCursorPosCallback(w.impl_->window, &on_cursor);
+  glfwSetMouseButtonCallback(w.impl_->window, &on_button);
+  glfwSetScrollCallback(w.impl_->window, &on_scroll);
+  glfwSetKeyCallback(w.impl_->window, &on_key);
+  glfwSetCharCallback(w.impl_->window, &on_char);
+  glfwSetCursorEnterCallback(w.impl_->window, &on_enter);
+  glfwSetWindowFocusCallback(w.impl_->window, &on_focus);
+  glfwSetFramebufferSizeCallback(w.impl_->window, &on_size);
+  glfwSetWindowRefreshCallback(w.impl_->window, &on_refresh);
   glfwMakeContextCurrent(w.impl_->window);
   glfwSwapInterval(1);
   return w;
@@ -80,6 +103,19 @@ void Window::poll() {
   glfwPollEvents();
   ImGui_ImplGlfw_NewFrame();
 }
+
+void Window::wait_events(double timeout_s) {
+  if (timeout_s > 0) glfwWaitEventsTimeout(timeout_s);
+  else glfwPollEvents();
+}
+
+bool Window::take_input() {
+  const bool any = impl_->input || !impl_->dropped.empty();
+  impl_->input = false;
+  return any;
+}
+
+void Window::begin_imgui_frame() { ImGui_ImplGlfw_NewFrame(); }
 
 void Window::swap() { glfwSwapBuffers(impl_->window); }
 bool Window::should_close() const { return glfwWindowShouldClose(impl_->window); }

@@ -30,6 +30,11 @@ class Window {
   void shutdown_imgui();  // before ImGui::DestroyContext
 
   void poll();             // events, then ImGui's platform frame (display size, delta time, input)
+  // Sleeps until an event arrives or timeout_s passes (0: only what is queued). Events are
+  // queued for ImGui; begin_imgui_frame hands them over when a frame is drawn.
+  void wait_events(double timeout_s);
+  bool take_input();       // whether any input or window event came since the last call
+  void begin_imgui_frame();
   void swap();
   bool should_close() const;
   void get_framebuffer_size(int* w, int* h) const;

@@ -15,13 +15,53 @@ Studio::Studio(Settings s) : settings(std::move(s)) {
 
 int Studio::threads_for_training() const {
   if (settings.compute_threads > 0) return settings.compute_threads;
-  // One core stays with the GUI thread (and llvmpipe), so the UI keeps its frame rate.
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return std::max(1, cores - 1);
+  // Every core, like `p2m train`: the UI thread sleeps between frames and draws only what changed,
+  // so a core kept for it would mostly idle (cores - 1 trained at 40 % of the CLI's rate on 2 cores).
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-bool Studio::open_source(const std::string& path) {
-  auto doc = load_source_document(path);
+bool Studio::open_source(const std::string& path) { return apply_source(load_source_document(path), path); }
+bool Studio::open_target(const std::string& path) { return apply_target(load_target_document(path), path); }
+
+void Studio::request_open(Side side, const std::string& path) {
+  const auto kind = side == Side::kSource ? FileLoad::Kind::kSource : FileLoad::Kind::kTarget;
+  loads_.push_back(std::make_unique<FileLoad>(kind, path));
+  log.info(std::string("loading ") + (side == Side::kSource ? "source " : "target ") + path);
+}
+
+void Studio::open_dropped(const std::string& path, float x_frac) {
+  request_open(x_frac < 0.5f ? Side::kSource : Side::kTarget, path);
+}
+
+void Studio::finish_loads() {
+  for (const auto& l : loads_) l->wait();
+  apply_finished_loads();
+}
+
+void Studio::apply_finished_loads() {
+  for (size_t i = 0; i < loads_.size();) {
+    FileLoad& l = *loads_[i];
+    if (!l.ready()) {
+      ++i;
+      continue;
+    }
+    // A later request for the same side supersedes this one: its document is dropped unread.
+    bool superseded = false;
+    for (size_t k = i + 1; k < loads_.size(); ++k) superseded = superseded || loads_[k]->kind() == l.kind();
+    if (!superseded) {
+      const bool ok = l.kind() == FileLoad::Kind::kSource ? apply_source(l.take_source(), l.path())
+                                                           : apply_target(l.take_target(), l.path());
+      if (!ok) ++failed_loads_;
+    }
+    loads_.erase(loads_.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+  if (train_when_loaded && loads_.empty()) {
+    train_when_loaded = false;
+    start_training();
+  }
+}
+
+bool Studio::apply_source(Result<SourceDocument> doc, const std::string& path) {
   if (!doc) {
     log.error(doc.message());
     return false;
@@ -41,8 +81,7 @@ bool Studio::open_source(const std::string& path) {
   return true;
 }
 
-bool Studio::open_target(const std::string& path) {
-  auto doc = load_target_document(path);
+bool Studio::apply_target(Result<TargetDocument> doc, const std::string& path) {
   if (!doc) {
     log.error(doc.message());
     return false;
@@ -59,10 +98,6 @@ bool Studio::open_target(const std::string& path) {
            std::to_string(poses) + " poses)");
   repair();
   return true;
-}
-
-bool Studio::open_dropped(const std::string& path, float x_frac) {
-  return x_frac < 0.5f ? open_source(path) : open_target(path);
 }
 
 void Studio::set_pairing_edits(const PairingEdits& edits) {
@@ -118,6 +153,7 @@ bool Studio::start_training() {
 }
 
 void Studio::update(double dt_s) {
+  apply_finished_loads();
   playback.advance(dt_s);
   settings.loop = playback.loop;
   settings.speed = playback.speed;

@@ -8,6 +8,7 @@
 
 #include "app/studio/contact_strips.h"
 #include "app/studio/document.h"
+#include "app/studio/file_load.h"
 #include "app/studio/log.h"
 #include "app/studio/pairing_info.h"
 #include "app/studio/playback.h"
@@ -24,10 +25,20 @@ class Studio {
   explicit Studio(Settings settings);
 
   // Actions (errors go to the log and return false; the studio keeps its previous state).
+  // open_* load on the calling thread (scripted runs, tests); the UI uses request_open.
   bool open_source(const std::string& path);
   bool open_target(const std::string& path);
+  // Loads on a worker thread; update() applies the document once it is read (a newer request
+  // for the same side wins). The UI shows loads() with their progress meanwhile.
+  void request_open(Side side, const std::string& path);
   // A file dropped on the window at horizontal fraction x_frac: the left half opens a source.
-  bool open_dropped(const std::string& path, float x_frac);
+  void open_dropped(const std::string& path, float x_frac);
+  bool loading() const { return !loads_.empty(); }
+  void finish_loads();  // waits for every pending load and applies it (scripted runs, tests)
+  const std::vector<std::unique_ptr<FileLoad>>& loads() const { return loads_; }
+  int failed_loads() const { return failed_loads_; }
+  // Starts training once every pending load is applied (the window's start-up files).
+  bool train_when_loaded = false;
   void set_pairing_edits(const PairingEdits& edits);
   bool start_training();
   bool export_retargeted(const std::string& path);
@@ -38,7 +49,7 @@ class Studio {
   void update(double dt_s);
   void shutdown();  // stops and joins the training worker
 
-  int threads_for_training() const;  // the setting, or cores - 1 (at least 1)
+  int threads_for_training() const;  // the setting, or every core (the UI thread sleeps between frames)
 
   Settings settings;
   Log log;
@@ -67,8 +78,13 @@ class Studio {
   const ClipView* view(Side side) const;  // the source, or the preview/target pose set
 
  private:
+  bool apply_source(Result<SourceDocument> doc, const std::string& path);
+  bool apply_target(Result<TargetDocument> doc, const std::string& path);
+  void apply_finished_loads();
   void repair();
   void rebuild_strips();
+  std::vector<std::unique_ptr<FileLoad>> loads_;
+  int failed_loads_ = 0;
 };
 
 }  // namespace p2m::studio

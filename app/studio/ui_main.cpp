@@ -23,8 +23,8 @@ void draw_menu(Studio& studio, UiFrame& frame) {
     if (ImGui::BeginMenu("Open recent", !studio.settings.recent.empty())) {
       for (const std::string& path : std::vector<std::string>(studio.settings.recent)) {
         ImGui::PushID(path.c_str());
-        if (ImGui::MenuItem(("Source: " + path).c_str())) studio.open_source(path);
-        if (ImGui::MenuItem(("Target: " + path).c_str())) studio.open_target(path);
+        if (ImGui::MenuItem(("Source: " + path).c_str())) studio.request_open(Side::kSource, path);
+        if (ImGui::MenuItem(("Target: " + path).c_str())) studio.request_open(Side::kTarget, path);
         ImGui::PopID();
       }
       ImGui::EndMenu();
@@ -45,9 +45,9 @@ void draw_menu(Studio& studio, UiFrame& frame) {
     ImGui::EndMenu();
   }
   // Right-aligned status: training state and UI rate.
-  char status[160];
-  std::snprintf(status, sizeof status, "training: %s %d/%d   UI %.0f fps", session_state_name(studio.training.state()),
-                studio.training.step(), studio.training.total_steps(), frame.ui_fps);
+  char status[200];
+  std::snprintf(status, sizeof status, "%straining: %s %d/%d   UI %.0f fps", studio.loading() ? "loading...   " : "",
+                session_state_name(studio.training.state()), studio.training.step(), studio.training.total_steps(), frame.ui_fps);
   const float w = ImGui::CalcTextSize(status).x;
   ImGui::SameLine(ImGui::GetWindowWidth() - w - 12);
   ImGui::TextDisabled("%s", status);

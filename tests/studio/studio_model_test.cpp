@@ -40,8 +40,14 @@ TEST_CASE("opening a source sets the clock to the clip and remembers the file") 
 
 TEST_CASE("a file dropped on the left half opens a source, on the right half a target") {
   Studio s{Settings{}};
-  REQUIRE(s.open_dropped(kDog, 0.2f));
-  REQUIRE(s.open_dropped(kTrex, 0.8f));
+  s.open_dropped(kDog, 0.2f);
+  s.open_dropped(kTrex, 0.8f);
+  CHECK(s.loading());
+  s.finish_loads();
+  CHECK_FALSE(s.loading());
+  CHECK(s.failed_loads() == 0);
+  REQUIRE(s.source);
+  REQUIRE(s.target);
   CHECK(s.source->path == kDog);
   CHECK(s.target->path == kTrex);
 }
