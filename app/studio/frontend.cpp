@@ -5,6 +5,8 @@
 #include <glad/gl.h>
 #include <imgui.h>
 
+#include <cstring>
+
 namespace p2m::studio {
 
 Result<Frontend> Frontend::create() {
@@ -32,12 +34,58 @@ Status Frontend::draw(Studio& studio, int fb_width, int fb_height) {
   ImGui::NewFrame();
   draw_ui(studio, ui_);
   ImGui::Render();
-  if (Status s = views_.render(studio, ui_.viewport); !s) return s;
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  // Viewports: only a side whose picture inputs changed is drawn again (a zero request skips it).
+  ViewportRequest requests[2] = {ui_.viewport[0], ui_.viewport[1]};
+  for (int side = 0; side < 2; ++side) {
+    const ClipView* v = studio.view(side == 0 ? Side::kSource : Side::kTarget);
+    ViewKey key;
+    key.view = v;
+    key.track = v ? &v->track : nullptr;
+    key.frame = !v ? -1 : side == 0 ? studio.playback.frame() : frame_of(*v, studio.playback.time_s());
+    key.width = requests[side].width;
+    key.height = requests[side].height;
+    key.camera = studio.camera[side];
+    key.frame_camera = studio.frame_camera[side];
+    key.follow = studio.follow_camera;
+    if (key.same(view_key_[side])) {
+      requests[side] = {};
+    } else if (requests[side].width > 0 && requests[side].height > 0) {
+      ++view_version_[side];
+      view_key_[side] = key;
+      // The render may move the camera (framing, following); the key keeps what produced it.
+    }
+  }
+  if (Status s = views_.render(studio, requests); !s) return s;
+  bool resized = false;
+  if (Status s = canvas_.bind(fb_width, fb_height, &resized); !s) return s;
+  if (resized) damage_.invalidate();
+  const unsigned textures[2] = {views_.texture(0), views_.texture(1)};
+  const std::vector<PixelRect> dirty =
+      damage_.update(ImGui::GetDrawData(), fb_width, fb_height, [&](std::uintptr_t tex) -> std::uint64_t {
+        for (int side = 0; side < 2; ++side)
+          if (tex == textures[side]) return view_version_[side];
+        return 0;
+      });
+  redrawn_pixels_ = 0;
+  if (!dirty.empty()) {
+    glClearColor(0.08f, 0.085f, 0.095f, 1);
+    glEnable(GL_SCISSOR_TEST);
+    for (const PixelRect& r : dirty) {
+      glScissor(r.x0, fb_height - r.y1, r.x1 - r.x0, r.y1 - r.y0);
+      glClear(GL_COLOR_BUFFER_BIT);
+      redrawn_pixels_ += r.area();
+    }
+    glDisable(GL_SCISSOR_TEST);
+    if (Status s = renderer_.render(ImGui::GetDrawData(), fb_width, fb_height, &dirty); !s) return s;
+  }
+  canvas_.present();
   glViewport(0, 0, fb_width, fb_height);
-  glClearColor(0.08f, 0.085f, 0.095f, 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  return renderer_.render(ImGui::GetDrawData(), fb_width, fb_height);
+  return Status::ok();
+}
+
+bool Frontend::ViewKey::same(const ViewKey& o) const {
+  return view == o.view && track == o.track && frame == o.frame && width == o.width && height == o.height &&
+         !frame_camera && !o.frame_camera && follow == o.follow && std::memcmp(&camera, &o.camera, sizeof camera) == 0;
 }
 
 }  // namespace p2m::studio

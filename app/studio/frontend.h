@@ -6,6 +6,8 @@
 #include "app/studio/scene_views.h"
 #include "app/studio/studio.h"
 #include "app/studio/ui.h"
+#include "app/studio/ui_canvas.h"
+#include "app/studio/ui_damage.h"
 
 namespace p2m::studio {
 
@@ -20,11 +22,32 @@ class Frontend {
   Status draw(Studio& studio, int fb_width, int fb_height);
   bool quit_requested() const { return ui_.quit; }
   const Layout& layout() const { return ui_.layout; }
+  // The next draw() rasterises everything again, viewports included (tests compare the two).
+  void redraw_all() {
+    damage_.invalidate();
+    view_key_[0] = view_key_[1] = {};
+  }
+  // Pixels the last draw() rasterised again (the rest came from the canvas), for statistics.
+  long long redrawn_pixels() const { return redrawn_pixels_; }
 
  private:
   Frontend(ImGuiRenderer r, SceneViews v) : renderer_(std::move(r)), views_(std::move(v)) {}
+  // What a viewport's picture depends on: the same key draws the same pixels, so it is not redrawn.
+  struct ViewKey {
+    const void* view = nullptr;
+    const void* track = nullptr;
+    int frame = -1, width = 0, height = 0;
+    render::Camera camera;
+    bool frame_camera = false, follow = false;
+    bool same(const ViewKey& o) const;
+  };
   ImGuiRenderer renderer_;
   SceneViews views_;
+  UiCanvas canvas_;
+  UiDamage damage_;
+  ViewKey view_key_[2];
+  std::uint64_t view_version_[2] = {1, 1};
+  long long redrawn_pixels_ = 0;
   UiFrame ui_;
   double fps_smoothed_ = 0;
 };

@@ -3,6 +3,7 @@
 // defaults each frame, so the 3D viewports and the UI can share one context.
 #include "app/studio/imgui_renderer.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -82,7 +83,7 @@ Result<ImGuiRenderer> ImGuiRenderer::create() {
   return r;
 }
 
-Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height) {
+Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height, const std::vector<PixelRect>* only) {
   if (!data || fb_width <= 0 || fb_height <= 0) return Status::ok();
   Impl& m = *impl_;
   glViewport(0, 0, fb_width, fb_height);
@@ -110,6 +111,8 @@ Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
 
   const ImVec2 clip_off = data->DisplayPos, clip_scale = data->FramebufferScale;
+  const std::vector<PixelRect> whole = {{0, 0, fb_width, fb_height}};
+  const std::vector<PixelRect>& limits = only ? *only : whole;
   for (int n = 0; n < data->CmdListsCount; ++n) {
     const ImDrawList* list = data->CmdLists[n];
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(list->VtxBuffer.Size) * static_cast<GLsizeiptr>(sizeof(ImDrawVert)),
@@ -126,13 +129,18 @@ Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height
       const float x0 = (cmd.ClipRect.x - clip_off.x) * clip_scale.x, y0 = (cmd.ClipRect.y - clip_off.y) * clip_scale.y;
       const float x1 = (cmd.ClipRect.z - clip_off.x) * clip_scale.x, y1 = (cmd.ClipRect.w - clip_off.y) * clip_scale.y;
       if (x1 <= x0 || y1 <= y0) continue;
-      glScissor(static_cast<GLint>(x0), static_cast<GLint>(static_cast<float>(fb_height) - y1),
-                static_cast<GLsizei>(x1 - x0), static_cast<GLsizei>(y1 - y0));
       glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd.GetTexID())));
-      glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
-                               sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
-                               reinterpret_cast<void*>(static_cast<std::intptr_t>(cmd.IdxOffset * sizeof(ImDrawIdx))),
-                               static_cast<GLint>(cmd.VtxOffset));
+      // One draw per limit it overlaps: llvmpipe bins by scissor, so pixels outside cost nothing.
+      for (const PixelRect& lim : limits) {
+        const int sx0 = std::max(static_cast<int>(x0), lim.x0), sy0 = std::max(static_cast<int>(y0), lim.y0);
+        const int sx1 = std::min(static_cast<int>(x1), lim.x1), sy1 = std::min(static_cast<int>(y1), lim.y1);
+        if (sx1 <= sx0 || sy1 <= sy0) continue;
+        glScissor(sx0, fb_height - sy1, sx1 - sx0, sy1 - sy0);
+        glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
+                                 sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+                                 reinterpret_cast<void*>(static_cast<std::intptr_t>(cmd.IdxOffset * sizeof(ImDrawIdx))),
+                                 static_cast<GLint>(cmd.VtxOffset));
+      }
     }
   }
   glBindVertexArray(0);

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <memory>
+#include <vector>
+
+#include "app/studio/ui_damage.h"
 
 #include "engine/render/image.h"
 #include "engine/status.h"
@@ -20,8 +23,9 @@ class ImGuiRenderer {
   ImGuiRenderer& operator=(ImGuiRenderer&&) noexcept;
   ~ImGuiRenderer();  // with the same context current
 
-  // Draws ImGui::GetDrawData() into the bound framebuffer of size fb_width x fb_height.
-  Status render(const ImDrawData* draw_data, int fb_width, int fb_height);
+  // Draws ImGui::GetDrawData() into the bound framebuffer of size fb_width x fb_height; with
+  // `only`, just inside those rectangles (the rest of the framebuffer keeps its pixels).
+  Status render(const ImDrawData* draw_data, int fb_width, int fb_height, const std::vector<PixelRect>* only = nullptr);
 
  private:
   ImGuiRenderer();

@@ -5,6 +5,8 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+
 #include "app/studio/frontend.h"
 #include "engine/offscreen/offscreen_context.h"
 #include "engine/render/gl_loader.h"
@@ -93,4 +95,47 @@ TEST_CASE("headless UI: with no files every panel still draws and the viewports 
   const Rect images{v.x + 4, v.y + 40, v.w - 8, v.h - 48};  // below the SOURCE / TARGET labels
   CHECK(count_in(s.image, images, render::track_colour(0)) == 0);
   CHECK(count_in(s.image, images, render::track_colour(1)) == 0);
+}
+
+TEST_CASE("headless UI: frames redraw only what changed, and the picture equals a full redraw") {
+  const int w = 1280, h = 800;
+  auto context = offscreen::OffscreenContext::create(w, h);
+  REQUIRE(context);
+  REQUIRE(render::load_gl(offscreen::OffscreenContext::proc_loader()));
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::GetIO().DisplaySize = ImVec2(static_cast<float>(w), static_cast<float>(h));
+  {
+    Studio studio{Settings{}};
+    REQUIRE(studio.open_source(test::shared_data("dog/D1_010_KAN01_002.bvh")));
+    REQUIRE(studio.open_target(test::source_path("samples/trex_poses.bvh")));
+    auto frontend = Frontend::create();
+    REQUIRE(frontend);
+    const long long whole = static_cast<long long>(w) * h;
+    long long smallest = whole;
+    // Playing: the viewports, the timeline and the inspector move; the other panels do not.
+    for (int i = 0; i < 12; ++i) {
+      ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
+      REQUIRE(frontend->frame(studio, w, h));
+      if (i > 2) smallest = std::min(smallest, frontend->redrawn_pixels());
+    }
+    CHECK(smallest < whole * 9 / 10);
+    const std::vector<std::uint8_t> partial = context->read_rgba();
+    // The same state drawn from scratch: every pixel must match the incrementally drawn one.
+    frontend->redraw_all();
+    REQUIRE(frontend->draw(studio, w, h));
+    CHECK(frontend->redrawn_pixels() == whole);
+    const std::vector<std::uint8_t> full = context->read_rgba();
+    REQUIRE(full.size() == partial.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < full.size(); ++i) differing += full[i] != partial[i];
+    if (differing) MESSAGE("kept: " << test::keep_artifact({w, h, partial}, "studio_partial_redraw"));
+    CHECK(differing == 0);
+    // Paused and untouched: nothing is rasterised at all.
+    studio.playback.pause();
+    REQUIRE(frontend->draw(studio, w, h));
+    REQUIRE(frontend->draw(studio, w, h));
+    CHECK(frontend->redrawn_pixels() == 0);
+  }
+  ImGui::DestroyContext();
 }
