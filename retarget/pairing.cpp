@@ -1,5 +1,5 @@
 // Pairing a source with a target creature: matching roles, reduced skeletons and motions.
-// Role finding itself lives in pairing_roles.cpp.
+// The analysis of each side (roles, feet, axes, height) is engine::analyse_side.
 #include "retarget/pairing.h"
 
 #include <algorithm>
@@ -8,19 +8,17 @@
 #include <sstream>
 
 #include "engine/kinematics.h"
-#include "retarget/pairing_roles.h"
 #include "retarget/topology.h"
 
 namespace p2m::retarget {
 
-using detail::kAllRoles;
-using detail::SideRaw;
+using engine::SideAnalysis;
 using engine::Skeleton;
 using engine::Vec3;
 
 namespace {
 
-SidePairing build_side(const Skeleton& sk, const SideRaw& raw, const std::vector<Role>& roles,
+SidePairing build_side(const Skeleton& sk, const SideAnalysis& raw, const std::vector<Role>& roles,
                        const std::vector<Role>& foot_roles, const std::string& name) {
   const int n = sk.joint_count();
   SidePairing s;
@@ -29,7 +27,7 @@ SidePairing build_side(const Skeleton& sk, const SideRaw& raw, const std::vector
   // Role priority of every kept joint; a joint's subtree priority orders the children.
   std::vector<int> prio(n, 1000);
   std::vector<bool> keep(n, false);
-  keep[raw.root] = true;
+  keep[raw.body_root] = true;
   const bool has_spine_roles = std::any_of(roles.begin(), roles.end(), [](Role r) {
     return r == Role::kHead || r == Role::kFrontLeft || r == Role::kFrontRight;
   });
@@ -46,16 +44,16 @@ SidePairing build_side(const Skeleton& sk, const SideRaw& raw, const std::vector
   }
   std::vector<int> sub(prio);
   for (int j = n - 1; j > 0; --j)
-    if (keep[j] && j != raw.root) sub[sk.parent(j)] = std::min(sub[sk.parent(j)], sub[j]);
+    if (keep[j] && j != raw.body_root) sub[sk.parent(j)] = std::min(sub[sk.parent(j)], sub[j]);
   std::vector<std::vector<int>> kids(n);
   for (int j = 0; j < n; ++j)
-    if (keep[j] && j != raw.root) kids[sk.parent(j)].push_back(j);
+    if (keep[j] && j != raw.body_root) kids[sk.parent(j)].push_back(j);
   for (auto& k : kids)
     std::sort(k.begin(), k.end(), [&](int a, int b) { return sub[a] < sub[b] || (sub[a] == sub[b] && a < b); });
 
   ReducedSkeleton& red = s.reduced;
   red.reduced_of.assign(n, -1);
-  std::vector<int> stack{raw.root};
+  std::vector<int> stack{raw.body_root};
   while (!stack.empty()) {
     const int j = stack.back();
     stack.pop_back();
@@ -115,10 +113,7 @@ SidePairing build_side(const Skeleton& sk, const SideRaw& raw, const std::vector
     s.chain_lengths.push_back(h[ee_of(r)]);
   }
   for (Role r : foot_roles) s.feet.push_back(ee_of(r));
-  double h_foot = 0;
-  for (int f : s.feet) h_foot = std::max(h_foot, h[f]);
-  const bool has_head = std::find(roles.begin(), roles.end(), Role::kHead) != roles.end();
-  s.height = h_foot + (has_head ? h[ee_of(Role::kHead)] : h_foot);
+  s.height = raw.height;  // the side's own H (engine::analyse_side), whatever the other side is
   s.leg_length = 0.5 * (h[ee_of(Role::kHindLeft)] + h[ee_of(Role::kHindRight)]);
   return s;
 }
@@ -141,7 +136,7 @@ std::string describe(const Skeleton& original, const SidePairing& s) {
   return o.str();
 }
 
-std::vector<Role> present_roles(const SideRaw& raw) {
+std::vector<Role> present_roles(const SideAnalysis& raw) {
   std::vector<Role> out;
   for (Role r : kAllRoles)
     if (r != Role::kSpine && raw.limbs.count(r)) out.push_back(r);
@@ -149,7 +144,7 @@ std::vector<Role> present_roles(const SideRaw& raw) {
 }
 
 // "hind-left LeftUpLeg..LeftFoot_End, ...; unassigned: a, b" for failure messages.
-std::string role_summary(const Skeleton& sk, const SideRaw& raw) {
+std::string role_summary(const Skeleton& sk, const SideAnalysis& raw) {
   std::string s;
   std::vector<bool> used(sk.joint_count(), false);
   for (int j : raw.spine) used[j] = true;
@@ -159,7 +154,7 @@ std::string role_summary(const Skeleton& sk, const SideRaw& raw) {
     for (int j : chain) used[j] = true;
   }
   std::string rest;
-  for (int c : sk.children(raw.root))
+  for (int c : sk.children(raw.body_root))
     if (!used[c]) rest += (rest.empty() ? "" : ", ") + sk.name(c);
   if (!rest.empty()) s += "; unassigned chains: " + rest;
   return s;
@@ -167,67 +162,78 @@ std::string role_summary(const Skeleton& sk, const SideRaw& raw) {
 
 }  // namespace
 
-const char* role_name(Role role) {
-  switch (role) {
-    case Role::kSpine: return "spine";
-    case Role::kHead: return "head";
-    case Role::kFrontLeft: return "front-left";
-    case Role::kFrontRight: return "front-right";
-    case Role::kHindLeft: return "hind-left";
-    case Role::kHindRight: return "hind-right";
-    case Role::kTail: return "tail";
-  }
-  return "?";
-}
-
-bool role_from_name(const std::string& name, Role* out) {
-  for (Role r : kAllRoles)
-    if (name == role_name(r)) {
-      *out = r;
-      return true;
-    }
-  return false;
-}
-
 std::vector<int> ReducedSkeleton::topology_parents() const {
   std::vector<int> p = skeleton.parents();
   p.push_back(0);
   return p;
 }
 
-Result<Pairing> pair_skeletons(const Skeleton& source, const engine::Motion& source_reference, const Skeleton& target,
-                               const engine::Motion& target_reference, const PairingOptions& options,
-                               const std::string& source_name, const std::string& target_name) {
-  auto src = detail::analyse_side(source, source_reference, options.source, source_name);
+namespace {
+
+// One side's analysis over all its files (those of another skeleton are refused, naming the file).
+Result<SideAnalysis> analyse(const std::vector<engine::Clip>& clips, const SideOptions& options, const char* side) {
+  if (clips.empty()) return Status::error(format_error(side, 0, "no files", "at least one clip or pose file", "none"));
+  std::vector<engine::SideFile> files;
+  for (const engine::Clip& c : clips) files.push_back({&c.skeleton, &c.motion, c.source.empty() ? c.name : c.source});
+  return engine::analyse_side(files, options);
+}
+
+std::string role_list(const SideAnalysis& a) {
+  std::string s;
+  for (Role r : present_roles(a)) s += std::string(s.empty() ? "" : ", ") + role_name(r);
+  return s;
+}
+
+std::vector<int> level_slots(const TopologyPlan& plan) {
+  std::vector<int> out;
+  for (const LayerPlan& l : plan.layers) out.push_back(l.in_slots);
+  out.push_back(plan.final_slots);
+  return out;
+}
+
+}  // namespace
+
+Result<Pairing> pair_skeletons(const std::vector<engine::Clip>& source, const std::vector<engine::Clip>& target,
+                               const PairingOptions& options) {
+  auto src = analyse(source, options.source, "source");
   if (!src) return src.status();
-  auto dst = detail::analyse_side(target, target_reference, options.target, target_name);
-  if (!dst) {
-    const auto roles = present_roles(*src);
-    std::string have;
-    for (Role r : roles) have += std::string(have.empty() ? "" : ", ") + role_name(r);
-    return Status::error(dst.message() + " (" + source_name + " has " + have + ")");
-  }
+  auto dst = analyse(target, options.target, "target");
+  if (!dst) return dst.status();
+  // A side without roles is the file at fault; its message lists its chains.
+  if (!src->has_roles()) return src->roles;
+  if (!dst->has_roles()) return Status::error(dst->roles.message() + " (" + src->file + " has " + role_list(*src) + ")");
+  const Skeleton& source_sk = source.front().skeleton;
+  const Skeleton& target_sk = target.front().skeleton;
+  const std::string& source_name = src->file;
+  const std::string& target_name = dst->file;
   Pairing p;
   std::vector<Role> common;
   std::string unmatched;
-  bool essential_missing = false;  // only a tail may be missing on one side
+  // Only a tail may be missing on one side; the side missing an essential role is at fault.
+  std::string missing_in_source, missing_in_target;
   for (Role r : present_roles(*src)) {
     if (dst->limbs.count(r)) {
       common.push_back(r);
     } else {
       unmatched += std::string(" ") + role_name(r) + " (only in " + source_name + ")";
-      essential_missing |= r != Role::kTail;
+      if (r != Role::kTail) missing_in_target += std::string(missing_in_target.empty() ? "" : ", ") + role_name(r);
     }
   }
   for (Role r : present_roles(*dst)) {
     if (src->limbs.count(r)) continue;
     unmatched += std::string(" ") + role_name(r) + " (only in " + target_name + ")";
-    essential_missing |= r != Role::kTail;
+    if (r != Role::kTail) missing_in_source += std::string(missing_in_source.empty() ? "" : ", ") + role_name(r);
   }
-  if (essential_missing) {
-    return Status::error(format_error(target_name, 0, "no pairing: the chains differ:" + unmatched,
-                                      source_name + ": " + role_summary(source, *src),
-                                      target_name + ": " + role_summary(target, *dst)));
+  if (!missing_in_source.empty() || !missing_in_target.empty()) {
+    const bool target_at_fault = !missing_in_target.empty();
+    const std::string& at_fault = target_at_fault ? target_name : source_name;
+    const std::string& missing = target_at_fault ? missing_in_target : missing_in_source;
+    return Status::error(format_error(at_fault, 0, "no pairing: the chains differ: no " + missing + " chain here",
+                                      (target_at_fault ? source_name : target_name) + "'s roles: " +
+                                          role_summary(target_at_fault ? source_sk : target_sk,
+                                                       target_at_fault ? *src : *dst),
+                                      role_summary(target_at_fault ? target_sk : source_sk,
+                                                   target_at_fault ? *dst : *src)));
   }
   p.foot_roles = {Role::kHindLeft, Role::kHindRight};
   if (src->front_on_ground && dst->front_on_ground) {
@@ -237,8 +243,8 @@ Result<Pairing> pair_skeletons(const Skeleton& source, const engine::Motion& sou
   p.ee_roles = p.foot_roles;
   for (Role r : common)
     if (std::find(p.ee_roles.begin(), p.ee_roles.end(), r) == p.ee_roles.end()) p.ee_roles.push_back(r);
-  p.source = build_side(source, *src, p.ee_roles, p.foot_roles, source_name);
-  p.target = build_side(target, *dst, p.ee_roles, p.foot_roles, target_name);
+  p.source = build_side(source_sk, *src, p.ee_roles, p.foot_roles, source_name);
+  p.target = build_side(target_sk, *dst, p.ee_roles, p.foot_roles, target_name);
 
   TopologyOptions so, to;
   so.chain_continues = p.source.reduced.chain_continues;
@@ -249,17 +255,27 @@ Result<Pairing> pair_skeletons(const Skeleton& source, const engine::Motion& sou
   if (ps->final_slots != pt->final_slots) {
     return Status::error(format_error(target_name, 0, "no pairing: the chains differ",
                                       source_name + " pools to " + std::to_string(ps->final_slots) + " slots",
-                                      std::to_string(pt->final_slots) + " slots\n" + describe(source, p.source) +
-                                          describe(target, p.target)));
+                                      std::to_string(pt->final_slots) + " slots\n" + describe(source_sk, p.source) +
+                                          describe(target_sk, p.target)));
   }
+  p.source_level_slots = level_slots(*ps);
+  p.target_level_slots = level_slots(*pt);
   p.final_slots = ps->final_slots;
   std::ostringstream o;
   o << "pairing " << source_name << " -> " << target_name << ": " << p.ee_roles.size()
     << " end-effectors matched by role, " << p.final_slots << " pooled slots\n";
   if (!unmatched.empty()) o << "  no counterpart, dropped:" << unmatched << "\n";
-  o << describe(source, p.source) << describe(target, p.target);
+  o << describe(source_sk, p.source) << describe(target_sk, p.target);
   p.description = o.str();
   return p;
+}
+
+Result<Pairing> pair_skeletons(const Skeleton& source, const engine::Motion& source_reference, const Skeleton& target,
+                               const engine::Motion& target_reference, const PairingOptions& options,
+                               const std::string& source_name, const std::string& target_name) {
+  const std::vector<engine::Clip> s{{source_name, "", source, source_reference}};
+  const std::vector<engine::Clip> t{{target_name, "", target, target_reference}};
+  return pair_skeletons(s, t, options);
 }
 
 engine::Motion reduce_motion(const ReducedSkeleton& red, const Skeleton& original, const engine::Motion& motion) {

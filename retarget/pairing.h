@@ -8,22 +8,21 @@
 #include <vector>
 
 #include "engine/analysis.h"
+#include "engine/clip.h"
+#include "engine/side_analysis.h"
 #include "engine/motion.h"
 #include "engine/skeleton.h"
 #include "engine/status.h"
 
 namespace p2m::retarget {
 
-// Chain roles; also the canonical child order of a reduced skeleton, so both sides' chains, and
-// so their pooled slots, come out in the same order.
-enum class Role { kSpine, kHead, kFrontLeft, kFrontRight, kHindLeft, kHindRight, kTail };
-const char* role_name(Role role);
-bool role_from_name(const std::string& name, Role* out);  // "hind-left", "head", "tail", ...
+// Roles and the analysis of a side are the engine's (engine/side_analysis.h).
+using engine::kAllRoles;
+using engine::Role;
+using engine::role_from_name;
+using engine::role_name;
 
-struct SideOptions {
-  std::vector<std::string> drop_joints;             // each drops its whole subtree
-  std::vector<std::pair<Role, std::string>> ee_map;  // the end of a role's chain is this joint
-};
+using SideOptions = engine::SideOverrides;  // drop_joints, ee_map
 struct PairingOptions {
   SideOptions source, target;
 };
@@ -62,12 +61,19 @@ struct Pairing {
   std::vector<Role> ee_roles;    // matched end-effectors, feet first (hind, then front)
   std::vector<Role> foot_roles;  // the roles that touch the ground on both sides
   int final_slots = 0;           // what both topologies pool to
+  // Slots at each pooling level (layer inputs, then the final count); not kept in model files.
+  std::vector<int> source_level_slots, target_level_slots;
   std::string description;       // human-readable, several lines
   double target_over_source_h() const { return target.leg_length / source.leg_length; }
 };
 
-// Pairs two skeletons; `*_reference` gives the pose (first frame) and motion used to find the
-// ground, the feet and the axes. On failure the message says which chains differ.
+// Pairs two creatures, each given by all its clips or pose files (of one skeleton per side; files
+// without frames count by their rest pose). Each side is analysed over all its files together
+// (engine::analyse_side). On failure the message names the file whose chains cannot be matched
+// and lists those chains.
+Result<Pairing> pair_skeletons(const std::vector<engine::Clip>& source, const std::vector<engine::Clip>& target,
+                               const PairingOptions& options = {});
+// One clip per side, named `*_name` in messages.
 Result<Pairing> pair_skeletons(const engine::Skeleton& source, const engine::Motion& source_reference,
                                const engine::Skeleton& target, const engine::Motion& target_reference,
                                const PairingOptions& options = {}, const std::string& source_name = "source",

@@ -242,8 +242,6 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
   if (in.source_clips.empty()) return Status::error(format_error("train", 0, "no source clips", "at least one", "none"));
   if (in.target_poses.empty()) return Status::error(format_error("train", 0, "no target pose files", "at least one", "none"));
   if (auto s = check_config(in.train, "train"); !s) return s;
-  // The pairing reads ground contact and axes from a reference pose: the first clip (in order) whose
-  // first frame pairs, so a clip that starts lying down does not decide the run.
   const engine::Clip& s0 = in.source_clips.front();
   if (s0.motion.frame_count() == 0)
     return Status::error(format_error(clip_label(s0), 0, "the source clip has no frames", "frames", "none"));
@@ -256,14 +254,12 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
   if (!t0)
     return Status::error(format_error(clip_label(in.target_poses.front()), 0, "the target files hold no usable poses",
                                       "at least one frame or keyframe", "none"));
-  Result<Pairing> pairing = Status::error("no pairing");
-  for (const engine::Clip& c : in.source_clips) {
-    if (c.motion.frame_count() == 0 || !check_same_skeleton(s0.skeleton, c, "")) continue;  // reported later
-    auto p = pair_skeletons(c.skeleton, c.motion, t0->skeleton, t0->motion, in.pairing, clip_label(c), clip_label(*t0));
-    const bool first = &c == &in.source_clips.front();
-    if (p || first) pairing = std::move(p);
-    if (pairing) break;
-  }
+  // Each side is judged over all its files together (a clip that starts lying down, one odd clip).
+  for (const engine::Clip& c : in.source_clips)
+    if (auto s = check_same_skeleton(s0.skeleton, c, "the model's source skeleton"); !s) return s;
+  for (const engine::Clip& c : in.target_poses)
+    if (auto s = check_same_skeleton(t0->skeleton, c, "the model's target skeleton"); !s) return s;
+  Result<Pairing> pairing = pair_skeletons(in.source_clips, in.target_poses, in.pairing);
   if (!pairing) return pairing.status();
   auto impl = std::make_unique<Impl>();
   impl->m.model = in.model;

@@ -24,12 +24,12 @@ PairingSide side_of(const retarget::SidePairing& s) {
 
 }  // namespace
 
-Result<PairingInfo> compute_pairing(const engine::Clip& source, const engine::Clip& target, const PairingEdits& edits) {
+Result<PairingInfo> compute_pairing(const engine::Clip& source, const std::vector<engine::Clip>& target_poses,
+                                    const PairingEdits& edits) {
   retarget::PairingOptions options;
   options.source.drop_joints = edits.source_drop;
   options.target.drop_joints = edits.target_drop;
-  auto p = retarget::pair_skeletons(source.skeleton, source.motion, target.skeleton, target.motion, options,
-                                    source.source, target.source);
+  auto p = retarget::pair_skeletons(std::vector<engine::Clip>{source}, target_poses, options);
   if (!p) return p.status();
   PairingInfo info;
   info.source = side_of(p->source);

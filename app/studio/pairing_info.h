@@ -35,7 +35,9 @@ struct PairingInfo {
   std::string description;
 };
 
-// Pairs with each clip's motion as the reference; the edits drop joints by name.
-Result<PairingInfo> compute_pairing(const engine::Clip& source, const engine::Clip& target, const PairingEdits& edits);
+// Pairs the source clip with all the target's pose sources (each side judged over all its files,
+// as training does); the edits drop joints by name.
+Result<PairingInfo> compute_pairing(const engine::Clip& source, const std::vector<engine::Clip>& target_poses,
+                                    const PairingEdits& edits);
 
 }  // namespace p2m::studio

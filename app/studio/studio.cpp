@@ -75,7 +75,7 @@ void Studio::repair() {
   pairing.reset();
   pairing_error.clear();
   if (source && target) {
-    auto p = compute_pairing(*source->view.clip, *target->view.clip, pairing_edits);
+    auto p = compute_pairing(*source->view.clip, target->poses, pairing_edits);
     if (p) {
       pairing = std::move(*p);
     } else {

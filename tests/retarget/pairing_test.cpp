@@ -152,8 +152,10 @@ TEST_CASE("chain lengths h and height H follow METHOD section 4 on the dog, by h
   CHECK(p->source.chain_lengths[0] == doctest::Approx(up_leg + 34.0));
   // Head site: Spine 0 + Spine1 19 + Neck |(22.5, 0.6, 0)| + Head |(14, 0.0308777, 0)|.
   const double head = 19.0 + std::sqrt(22.5 * 22.5 + 0.36) + std::sqrt(14.0 * 14.0 + 0.0308777 * 0.0308777);
-  const double front = 19.0 + std::sqrt(19.8 * 19.8 + 3.7 * 3.7 + 4.3 * 4.3) + 8 + 15.2 + 17.8;
-  CHECK(p->source.height == doctest::Approx(std::max(up_leg + 34.0, front) + head));
+  // H is the side's own (engine::analyse_side): the shorter hind leg, not the front leg that runs
+  // along the spine, plus the head; the right hip (5.98425, -7.66598, -4.78879) is the shorter.
+  const double hind = std::sqrt(5.98425 * 5.98425 + 7.66598 * 7.66598 + 4.78879 * 4.78879) + 34.0;
+  CHECK(p->source.height == doctest::Approx(hind + head));
 }
 
 TEST_CASE("drop_joints removes a whole subtree and the pairing follows it") {
