@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/cli_pairing_options.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
 #include "retarget/trainer.h"
@@ -22,18 +23,6 @@ constexpr int kDefaultSteps = 1200;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-Status parse_ee_map(const Args& a, const std::string& option, SideOptions* side) {
-  for (const std::string& v : a.all(option)) {
-    const size_t eq = v.find('=');
-    Role role{};
-    if (eq == std::string::npos || eq == 0 || eq + 1 == v.size() || !role_from_name(v.substr(0, eq), &role))
-      return Status::error(format_error(option, 0, "expected ROLE=JOINT with ROLE one of head, front-left, front-right, "
-                                        "hind-left, hind-right, tail", "ROLE=JOINT", "'" + v + "'"));
-    side->ee_map.emplace_back(role, v.substr(eq + 1));
-  }
-  return Status::ok();
 }
 
 std::string format_eta(double s) {
@@ -90,10 +79,7 @@ int run_train(const Args& args) {
   in.train.batch_size = batch;
   in.train.window = window;
   in.train.fps = static_cast<float>(fps);
-  in.pairing.source.drop_joints = args.all("--source-drop");
-  in.pairing.target.drop_joints = args.all("--target-drop");
-  if (auto s = parse_ee_map(args, "--source-ee", &in.pairing.source); !s) return report_error(s.message());
-  if (auto s = parse_ee_map(args, "--target-ee", &in.pairing.target); !s) return report_error(s.message());
+  if (auto s = parse_pairing_options(args, &in.pairing); !s) return report_error(s.message());
   if (every == 0) every = std::max(100, steps / 10);
   const std::string preview = args.get("--preview");
 
@@ -158,12 +144,17 @@ int run_train(const Args& args) {
   return 0;
 }
 
+std::vector<OptionSpec> train_options(std::vector<OptionSpec> own) {
+  for (OptionSpec& o : pairing_option_specs()) own.push_back(std::move(o));
+  return own;
+}
+
 const CommandRegistrar kRegister{Command{
     "train",
     "train a retargeting model from source clips and target poses",
     "p2m train --source CLIP... --target POSES... --out MODEL.p2m [--steps N] [--seed S] [--threads K] "
     "[--variant p2m|frame-level|no-gan] [--resume]",
-    {
+    train_options({
         {"--source", true, true, true, "source clips (BVH, glTF/GLB)"},
         {"--target", true, true, true, "target pose files: every BVH frame and glTF keyframe is a pose"},
         {"--out", true, false, false, "the model file to write (.p2m)"},
@@ -175,14 +166,10 @@ const CommandRegistrar kRegister{Command{
         {"--batch", true, false, false, "windows per step (default 16)"},
         {"--fps", true, false, false, "the source is resampled to this rate (default 30)"},
         {"--window", true, false, false, "frames per training window, a multiple of 4 (default 64)"},
-        {"--source-drop", true, true, true, "source joints to drop (with their subtrees)"},
-        {"--target-drop", true, true, true, "target joints to drop (with their subtrees)"},
-        {"--source-ee", true, true, false, "ROLE=JOINT: the source chain of ROLE ends at JOINT"},
-        {"--target-ee", true, true, false, "ROLE=JOINT: the target chain of ROLE ends at JOINT"},
         {"--checkpoint-every", true, false, false, "steps between checkpoints into --out (default steps/10)"},
         {"--progress-every", true, false, false, "steps between progress lines when not on a terminal (default 50)"},
         {"--preview", true, false, false, "also write a retarget of the first source clip to this BVH"},
-    },
+    }),
     run_train}};
 
 }  // namespace

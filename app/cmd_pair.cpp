@@ -1,0 +1,119 @@
+// `p2m pair`: the pairing `p2m train` would use (roles, dropped joints, end-effector map, slots at
+// each pooling level), without training, so a user checks it before a long run.
+#include <cstdio>
+
+#include "app/cli_pairing_options.h"
+#include "app/command.h"
+#include "app/json_out.h"
+#include "engine/clip_io.h"
+#include "retarget/pairing.h"
+
+namespace p2m::app {
+namespace {
+
+using namespace p2m::retarget;
+
+void side_json(JsonOut& j, const SidePairing& s, const std::vector<Role>& foot_roles, const std::vector<int>& slots) {
+  const engine::Skeleton& k = s.reduced.skeleton;
+  j.begin_object().field("file", s.source).field("root", k.name(0));
+  j.field("up_axis", s.up == engine::UpAxis::Y ? "Y" : "Z").field("height", s.height).field("leg_length", s.leg_length);
+  j.field("joints_kept", k.joint_count());
+  j.key("chains").begin_array();
+  for (const RoleChain& c : s.chains) {
+    std::vector<std::string> names;
+    for (int r : c.joints) names.push_back(k.name(r));
+    j.begin_object().field("role", role_name(c.role)).field_strings("joints", names).end_object();
+  }
+  j.end_array();
+  std::vector<std::string> feet;
+  for (size_t i = 0; i < s.feet.size() && i < foot_roles.size(); ++i) feet.push_back(k.name(s.feet[i]));
+  j.field_strings("feet", feet).field_strings("dropped", s.dropped).field_ints("level_slots", slots);
+  j.end_object();
+}
+
+std::string slot_line(const std::vector<int>& slots) {
+  std::string s;
+  for (size_t i = 0; i < slots.size(); ++i) s += (i ? " -> " : "") + std::to_string(slots[i]);
+  return s;
+}
+
+int run_pair(const Args& args) {
+  if (!args.positional.empty())
+    return report_error("pair: unexpected argument '" + args.positional.front() + "' (see `p2m pair --help`)");
+  const std::vector<std::string>& sources = args.all("--source");
+  const std::vector<std::string>& targets = args.all("--target");
+  if (sources.empty()) return report_error("pair: --source CLIP... is required");
+  if (targets.empty()) return report_error("pair: --target POSES... is required");
+  PairingOptions options;
+  if (auto s = parse_pairing_options(args, &options); !s) return report_error(s.message());
+  // Loaded as `p2m train` loads them: source clips, and every pose source of each target file.
+  std::vector<engine::Clip> source_clips, target_poses;
+  for (const std::string& p : sources) {
+    auto c = engine::load_clip(p);
+    if (!c) return report_error(c.message());
+    source_clips.push_back(std::move(*c));
+  }
+  for (const std::string& p : targets) {
+    auto c = engine::load_pose_sources(p);
+    if (!c) return report_error(c.message());
+    for (engine::Clip& clip : *c) target_poses.push_back(std::move(clip));
+  }
+  auto p = pair_skeletons(source_clips, target_poses, options);
+  if (!p) return report_error(p.message());
+
+  const engine::Skeleton& sk = p->source.reduced.skeleton;
+  const engine::Skeleton& tk = p->target.reduced.skeleton;
+  if (args.has("--json")) {
+    JsonOut j;
+    j.begin_object();
+    j.key("source");
+    side_json(j, p->source, p->foot_roles, p->source_level_slots);
+    j.key("target");
+    side_json(j, p->target, p->foot_roles, p->target_level_slots);
+    j.key("end_effectors").begin_array();
+    for (size_t i = 0; i < p->ee_roles.size(); ++i)
+      j.begin_object()
+          .field("role", role_name(p->ee_roles[i]))
+          .field("source", sk.name(p->source.end_effectors[i]))
+          .field("target", tk.name(p->target.end_effectors[i]))
+          .end_object();
+    j.end_array();
+    std::vector<std::string> feet;
+    for (Role r : p->foot_roles) feet.emplace_back(role_name(r));
+    j.field_strings("foot_roles", feet).field("final_slots", p->final_slots);
+    j.end_object();
+    std::printf("%s\n", j.str().c_str());
+    return 0;
+  }
+  std::printf("%s", p->description.c_str());
+  std::printf("end-effectors (role: source -> target)%s\n", p->foot_roles.size() == 4 ? ", four feet" : ", two feet");
+  for (size_t i = 0; i < p->ee_roles.size(); ++i) {
+    const bool foot = i < p->foot_roles.size();
+    std::printf("  %-12s %s -> %s%s\n", role_name(p->ee_roles[i]), sk.name(p->source.end_effectors[i]).c_str(),
+                tk.name(p->target.end_effectors[i]).c_str(), foot ? "  (foot)" : "");
+  }
+  std::printf("slots per pooling level: source %s, target %s\n", slot_line(p->source_level_slots).c_str(),
+              slot_line(p->target_level_slots).c_str());
+  return 0;
+}
+
+std::vector<OptionSpec> pair_options() {
+  std::vector<OptionSpec> o = {
+      {"--source", true, true, true, "source clips (BVH, glTF/GLB), all of one skeleton"},
+      {"--target", true, true, true, "target pose files: every BVH frame and glTF keyframe is a pose"},
+      {"--json", false, false, false, "machine-readable output"},
+  };
+  for (OptionSpec& s : pairing_option_specs()) o.push_back(std::move(s));
+  return o;
+}
+
+const CommandRegistrar kRegister{Command{
+    "pair",
+    "show how a source and a target pair (roles, dropped joints, end-effectors, slots) without training",
+    "p2m pair --source CLIP... --target POSES... [--json] [--source-drop J...] [--target-drop J...] "
+    "[--source-ee ROLE=J] [--target-ee ROLE=J]",
+    pair_options(),
+    run_pair}};
+
+}  // namespace
+}  // namespace p2m::app
