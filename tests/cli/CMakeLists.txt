@@ -6,5 +6,9 @@ add_test(NAME cli:inspect_matches_independent_fk
 add_test(NAME cli:contract_and_bad_input
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py $<TARGET_FILE:p2m>
                  ${P2M_TEST_DATA_DIR} ${P2M_SHARED_DATA_DIR})
-set_tests_properties(cli:inspect_matches_independent_fk cli:contract_and_bad_input PROPERTIES LABELS cli TIMEOUT 600)
+add_test(NAME cli:pair_matrix
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_pair.py $<TARGET_FILE:p2m>
+                 ${P2M_TEST_DATA_DIR} ${P2M_SHARED_DATA_DIR})
+set_tests_properties(cli:inspect_matches_independent_fk cli:contract_and_bad_input cli:pair_matrix
+                     PROPERTIES LABELS cli TIMEOUT 600)
 include(${CMAKE_CURRENT_SOURCE_DIR}/train_tests.cmake)
