@@ -21,10 +21,12 @@ constexpr int kSamplesPerSide = 400;
 // A joint is on the ground in a frame when it lies within this share of that frame's vertical
 // extent above the frame's lowest joint.
 constexpr double kGroundBand = 0.15;
-// Up axis, two tests over the pooled frames. The vote: a leaf comes back to the ground plane when its low point (this quantile of its
-// heights over the frames) lies within kUpPlaneBand of the extent from the file's lowest point.
+// Up axis, two tests over the pooled frames. The vote: a leaf comes back to the ground plane when
+// its low point (this quantile of its heights over the frames) lies within kUpPlaneBand of the
+// extent from the file's lowest point.
 constexpr double kUpLowQuantile = 0.10;
 constexpr double kUpPlaneBand = 0.10;
+constexpr int kUpVoteMargin = 2;  // leaves more along one axis for the vote to decide
 // Two chains hanging from one joint are mirror limbs when they have as many joints and their
 // lengths differ by at most this share.
 constexpr double kMirrorLengthTolerance = 0.25;
@@ -216,7 +218,7 @@ std::string chain_list(const Body& b, int root) {
 
 // Stage: the up axis. Feet come back to one plane along up; along a travel direction the leaves'
 // low points spread with the trajectory. The stance: the root stands above its two
-// lowest leaves with those two level (median over frames). Both must agree on Z.
+// lowest leaves with those two level (median over frames), for near-ties of the vote.
 UpAxis find_up_axis(const Body& b) {
   const Skeleton& sk = *b.sk;
   int count[3] = {0, 0, 0};
@@ -255,11 +257,11 @@ UpAxis find_up_axis(const Body& b) {
     }
     fallback[axis] = quantile(scores, 0.5);
   }
-  // Both tests must say Z for Z: a single pose (a sitting dog's one frame) can fool either alone,
-  // and BVH and glTF files are Y-up by convention.
-  const bool vote_z = count[2] > count[1];
-  const bool stance_z = fallback[2] > 1.5 * std::max(0.0, fallback[1]);
-  return vote_z && stance_z ? UpAxis::Z : UpAxis::Y;
+  // The vote decides when it is clear; a single pose (a sitting dog's one frame) can make it
+  // close, and then the stance decides. The stance alone is fooled by a root leading its feet
+  // along a horizontal axis, which is why it only breaks near-ties.
+  if (std::abs(count[1] - count[2]) >= kUpVoteMargin) return count[2] > count[1] ? UpAxis::Z : UpAxis::Y;
+  return fallback[2] > 1.5 * std::max(0.0, fallback[1]) ? UpAxis::Z : UpAxis::Y;
 }
 
 // Stage: the reference pose, the sampled frame whose body root stands highest above that frame's

@@ -35,7 +35,8 @@ Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip
   const auto source_labels = engine::foot_contacts(ssk, d->source_reduced, p.source.feet, p.source.height, eps, fps);
   const auto target_labels = engine::foot_contacts(tsk, d->target_reduced, p.target.feet, p.target.height, eps, fps);
   m.contact_consistency = contact_consistency(source_labels, target_labels);
-  m.foot_slide = foot_sliding(target, p.target.feet, source_labels, p.target.height, engine::up_index(p.target.up));
+  // Reduced motions are in the canonical frame, Y-up (ReducedSkeleton::to_canonical).
+  m.foot_slide = foot_sliding(target, p.target.feet, source_labels, p.target.height, engine::up_index(engine::UpAxis::Y));
   m.epsilons = kPoseEpsilons;
   if (std::find(m.epsilons.begin(), m.epsilons.end(), epsilon) == m.epsilons.end()) m.epsilons.push_back(epsilon);
   std::sort(m.epsilons.begin(), m.epsilons.end());

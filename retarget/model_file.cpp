@@ -366,6 +366,7 @@ SidePairing get_side(Reader& r, const std::string& file, int original_joints) {
   s.reduced.reduced_of = r.ints();
   s.reduced.chain_continues = r.ints();
   s.up = static_cast<engine::UpAxis>(r.enum_below(2, "up axis"));
+  s.reduced.file_up = s.up;  // the reduced skeleton's canonical frame follows from the file's
   s.chains.resize(r.count(8));
   for (RoleChain& c : s.chains) {
     c.role = static_cast<Role>(r.enum_below(7, "role"));

@@ -52,6 +52,7 @@ SidePairing build_side(const Skeleton& sk, const SideAnalysis& raw, const std::v
     std::sort(k.begin(), k.end(), [&](int a, int b) { return sub[a] < sub[b] || (sub[a] == sub[b] && a < b); });
 
   ReducedSkeleton& red = s.reduced;
+  red.file_up = raw.up;
   red.reduced_of.assign(n, -1);
   std::vector<int> stack{raw.body_root};
   while (!stack.empty()) {
@@ -67,8 +68,9 @@ SidePairing build_side(const Skeleton& sk, const SideAnalysis& raw, const std::v
     const int j = red.original_of[r];
     d.names.push_back(sk.name(j));
     d.parents.push_back(r == 0 ? -1 : red.reduced_of[sk.parent(j)]);
-    d.rest_offsets.push_back(r == 0 ? rest.positions[j] : sk.rest_offset(j));
-    d.rest_rotations.push_back(r == 0 ? rest.rotations[j] : sk.rest_rotation(j));
+    const engine::Quat c = red.to_canonical();
+    d.rest_offsets.push_back(r == 0 ? engine::rotate(c, rest.positions[j]) : sk.rest_offset(j));
+    d.rest_rotations.push_back(r == 0 ? engine::normalize(c * rest.rotations[j]) : sk.rest_rotation(j));
     auto ch = sk.channels(j);
     if (r == 0 && !ch.empty() && !sk.has_position_channels(j))
       ch.insert(ch.begin(), {engine::Channel::Xposition, engine::Channel::Yposition, engine::Channel::Zposition});
@@ -161,6 +163,43 @@ std::string role_summary(const Skeleton& sk, const SideAnalysis& raw) {
 }
 
 }  // namespace
+
+namespace {
+
+engine::Quat canonical_turn(engine::UpAxis up) {
+  // Z-up -> Y-up: -90 degrees about X, (x, y, z) -> (x, z, -y).
+  return up == engine::UpAxis::Y ? engine::Quat{} : engine::axis_angle({1, 0, 0}, -engine::kPi / 2);
+}
+
+}  // namespace
+
+engine::Quat ReducedSkeleton::to_canonical() const { return canonical_turn(file_up); }
+
+engine::Motion to_side_frame(const SidePairing& side, const Skeleton& sk, const engine::Motion& motion) {
+  const ReducedSkeleton& red = side.reduced;
+  double paired = 0, here = 0;  // bone lengths of the kept joints, in the paired and in this clip's units
+  for (int r = 1; r < red.skeleton.joint_count() && r < static_cast<int>(red.original_of.size()); ++r) {
+    if (red.original_of[r] >= sk.joint_count()) continue;
+    paired += engine::length(red.skeleton.rest_offset(r));
+    here += engine::length(sk.rest_offset(red.original_of[r]));
+  }
+  const double scale = paired > 0 && here > 0 ? paired / here : 1.0;
+  const engine::UpAxis up = engine::analyze_skeleton(sk, motion).up;
+  if (up == side.up && std::fabs(scale - 1.0) < 1e-9) return motion;
+  const engine::Quat turn = engine::normalize(engine::conjugate(canonical_turn(side.up)) * canonical_turn(up));
+  engine::MotionDesc d = motion.desc();
+  for (int f = 0; f < d.frame_count; ++f)
+    for (int j = 0; j < d.joint_count; ++j) {
+      const size_t i = static_cast<size_t>(f) * d.joint_count + j;
+      d.local_translations[i] = d.local_translations[i] * scale;
+      if (sk.parent(j) >= 0) continue;
+      d.local_translations[i] = engine::rotate(turn, d.local_translations[i]);
+      d.local_rotations[i] = engine::normalize(turn * d.local_rotations[i]);
+    }
+  auto m = engine::Motion::build(std::move(d), sk, "to_side_frame");
+  // A rigid turn and a scale of a valid motion stay valid.
+  return m ? *m : motion;
+}
 
 std::vector<int> ReducedSkeleton::topology_parents() const {
   std::vector<int> p = skeleton.parents();
@@ -295,6 +334,8 @@ engine::Motion reduce_motion(const ReducedSkeleton& red, const Skeleton& origina
       root_pos = w.positions[root];
       root_rot = w.rotations[root];
     }
+    root_pos = engine::rotate(red.to_canonical(), root_pos);
+    root_rot = engine::normalize(red.to_canonical() * root_rot);
     for (int r = 0; r < rn; ++r) {
       const size_t i = static_cast<size_t>(f) * rn + r;
       const int j = red.original_of[r];

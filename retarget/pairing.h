@@ -34,6 +34,12 @@ struct ReducedSkeleton {
   std::vector<int> original_of;    // reduced joint -> original joint
   std::vector<int> reduced_of;     // original joint -> reduced joint, -1 when not kept
   std::vector<int> chain_continues;  // reduced joints for TopologyOptions::chain_continues
+  // The reduced skeleton and its motions live in one canonical frame, Y-up, whatever the file's
+  // up axis: features, statistics and the generator then see the same motion for a Z-up file as
+  // for its Y-up twin. Units need no conversion: every quantity crossing sides is a ratio of
+  // each side's own lengths (h_T / h_S, contacts and metrics in H).
+  engine::UpAxis file_up = engine::UpAxis::Y;
+  engine::Quat to_canonical() const;  // file frame -> canonical (Y-up) frame
   // Parents for plan_topology: the reduced parents plus the velocity node (parent 0).
   std::vector<int> topology_parents() const;
 };
@@ -80,8 +86,14 @@ Result<Pairing> pair_skeletons(const engine::Skeleton& source, const engine::Mot
                                const std::string& target_name = "target");
 
 // A motion of the original skeleton on its reduced skeleton: the root takes the world transform
-// of the new root joint, kept joints their local transforms.
+// of the new root joint (turned into the canonical frame), kept joints their local transforms.
 engine::Motion reduce_motion(const ReducedSkeleton& reduced, const engine::Skeleton& original,
                              const engine::Motion& motion);
+
+// A motion of the side's skeleton in another frame brought into the frame the side was paired
+// in: a Z-up clip in metres retargeted by a model trained on a Y-up clip in cm. The turn comes
+// from the clip's own up axis (engine::analyse_side), the scale from its bone lengths against the
+// reduced skeleton's. Unchanged when both already agree.
+engine::Motion to_side_frame(const SidePairing& side, const engine::Skeleton& skeleton, const engine::Motion& motion);
 
 }  // namespace p2m::retarget

@@ -26,8 +26,14 @@ engine::Motion expand_to_original(const ReducedSkeleton& reduced, const engine::
   // The kept root's rest position relative to the file root, in world axes (zero when they are one joint).
   const engine::WorldPose rest = engine::world_pose(original, engine::Motion::rest_pose(original), 0);
   const engine::Vec3 chain_offset = rest.positions[kept_root] - rest.positions[file_root];
+  // The reduced motion is in the canonical frame; the file's own frame is this turn away.
+  const engine::Quat to_file = engine::conjugate(reduced.to_canonical());
   for (int f = 0; f < motion.frame_count(); ++f) {
-    const engine::WorldPose w = engine::world_pose(reduced.skeleton, motion, f);
+    engine::WorldPose w = engine::world_pose(reduced.skeleton, motion, f);
+    for (size_t r = 0; r < w.positions.size(); ++r) {
+      w.positions[r] = engine::rotate(to_file, w.positions[r]);
+      w.rotations[r] = engine::normalize(to_file * w.rotations[r]);
+    }
     for (int j = 0; j < n; ++j) {
       const int p = original.parent(j);
       const engine::Quat parent_rot = p < 0 ? engine::Quat{} : world_rot[p];

@@ -392,7 +392,9 @@ Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) cons
     return Status::error(format_error(clip_label(clip), 0, "too few frames to retarget", "at least 2",
                                       std::to_string(clip.motion.frame_count())));
   RetargetDetail out;
-  out.source_reduced = reduced_motion(m.pairing.source.reduced, m.source_skeleton, clip.motion, m.train.fps);
+  // A clip in another up axis or unit than the training source's is first brought into its frame.
+  const engine::Motion in_frame = to_side_frame(m.pairing.source, clip.skeleton, clip.motion);
+  out.source_reduced = reduced_motion(m.pairing.source.reduced, m.source_skeleton, in_frame, m.train.fps);
   const ClipFeatures raw = motion_features(m.pairing.source.reduced.skeleton, out.source_reduced, m.train.fps, true);
   ClipFeatures x = raw;
   normalise(m.source_stats, &x);
@@ -436,7 +438,7 @@ Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) cons
     }
   }
   engine::Vec3 start = out.source_reduced.root_translation(0) * ratio;
-  const int up = engine::up_index(m.pairing.target.up);
+  const int up = engine::up_index(engine::UpAxis::Y);  // reduced motions are canonical, Y-up
   start[up] = m.target_root_rest[up];
   auto motion = features_to_motion(m.pairing.target.reduced.skeleton, out_f, start);
   if (!motion) return Status::error(format_error(clip_label(clip), 0, "retarget failed: " + motion.message()));

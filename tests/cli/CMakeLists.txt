@@ -11,4 +11,11 @@ add_test(NAME cli:pair_matrix
                  ${P2M_TEST_DATA_DIR} ${P2M_SHARED_DATA_DIR})
 set_tests_properties(cli:inspect_matches_independent_fk cli:contract_and_bad_input cli:pair_matrix
                      PROPERTIES LABELS cli TIMEOUT 600)
+if(TARGET p2m_retarget)
+  # The fixture (a dog clip turned Z-up, in metres) is generated into the build dir at test time.
+  add_test(NAME cli:axes_and_units
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_axes_units.py $<TARGET_FILE:p2m>
+                   ${P2M_SHARED_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/axes_and_units)
+  set_tests_properties(cli:axes_and_units PROPERTIES LABELS cli TIMEOUT 600)
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/train_tests.cmake)
