@@ -8,22 +8,21 @@
 #include <vector>
 
 #include "engine/analysis.h"
+#include "engine/clip.h"
+#include "engine/side_analysis.h"
 #include "engine/motion.h"
 #include "engine/skeleton.h"
 #include "engine/status.h"
 
 namespace p2m::retarget {
 
-// Chain roles; also the canonical child order of a reduced skeleton, so both sides' chains, and
-// so their pooled slots, come out in the same order.
-enum class Role { kSpine, kHead, kFrontLeft, kFrontRight, kHindLeft, kHindRight, kTail };
-const char* role_name(Role role);
-bool role_from_name(const std::string& name, Role* out);  // "hind-left", "head", "tail", ...
+// Roles and the analysis of a side are the engine's (engine/side_analysis.h).
+using engine::kAllRoles;
+using engine::Role;
+using engine::role_from_name;
+using engine::role_name;
 
-struct SideOptions {
-  std::vector<std::string> drop_joints;             // each drops its whole subtree
-  std::vector<std::pair<Role, std::string>> ee_map;  // the end of a role's chain is this joint
-};
+using SideOptions = engine::SideOverrides;  // drop_joints, ee_map
 struct PairingOptions {
   SideOptions source, target;
 };
@@ -35,6 +34,12 @@ struct ReducedSkeleton {
   std::vector<int> original_of;    // reduced joint -> original joint
   std::vector<int> reduced_of;     // original joint -> reduced joint, -1 when not kept
   std::vector<int> chain_continues;  // reduced joints for TopologyOptions::chain_continues
+  // The reduced skeleton and its motions live in one canonical frame, Y-up, whatever the file's
+  // up axis: features, statistics and the generator then see the same motion for a Z-up file as
+  // for its Y-up twin. Units need no conversion: every quantity crossing sides is a ratio of
+  // each side's own lengths (h_T / h_S, contacts and metrics in H).
+  engine::UpAxis file_up = engine::UpAxis::Y;
+  engine::Quat to_canonical() const;  // file frame -> canonical (Y-up) frame
   // Parents for plan_topology: the reduced parents plus the velocity node (parent 0).
   std::vector<int> topology_parents() const;
 };
@@ -62,20 +67,33 @@ struct Pairing {
   std::vector<Role> ee_roles;    // matched end-effectors, feet first (hind, then front)
   std::vector<Role> foot_roles;  // the roles that touch the ground on both sides
   int final_slots = 0;           // what both topologies pool to
+  // Slots at each pooling level (layer inputs, then the final count); not kept in model files.
+  std::vector<int> source_level_slots, target_level_slots;
   std::string description;       // human-readable, several lines
   double target_over_source_h() const { return target.leg_length / source.leg_length; }
 };
 
-// Pairs two skeletons; `*_reference` gives the pose (first frame) and motion used to find the
-// ground, the feet and the axes. On failure the message says which chains differ.
+// Pairs two creatures, each given by all its clips or pose files (of one skeleton per side; files
+// without frames count by their rest pose). Each side is analysed over all its files together
+// (engine::analyse_side). On failure the message names the file whose chains cannot be matched
+// and lists those chains.
+Result<Pairing> pair_skeletons(const std::vector<engine::Clip>& source, const std::vector<engine::Clip>& target,
+                               const PairingOptions& options = {});
+// One clip per side, named `*_name` in messages.
 Result<Pairing> pair_skeletons(const engine::Skeleton& source, const engine::Motion& source_reference,
                                const engine::Skeleton& target, const engine::Motion& target_reference,
                                const PairingOptions& options = {}, const std::string& source_name = "source",
                                const std::string& target_name = "target");
 
 // A motion of the original skeleton on its reduced skeleton: the root takes the world transform
-// of the new root joint, kept joints their local transforms.
+// of the new root joint (turned into the canonical frame), kept joints their local transforms.
 engine::Motion reduce_motion(const ReducedSkeleton& reduced, const engine::Skeleton& original,
                              const engine::Motion& motion);
+
+// A motion of the side's skeleton in another frame brought into the frame the side was paired
+// in: a Z-up clip in metres retargeted by a model trained on a Y-up clip in cm. The turn comes
+// from the clip's own up axis (engine::analyse_side), the scale from its bone lengths against the
+// reduced skeleton's. Unchanged when both already agree.
+engine::Motion to_side_frame(const SidePairing& side, const engine::Skeleton& skeleton, const engine::Motion& motion);
 
 }  // namespace p2m::retarget
