@@ -1,0 +1,308 @@
+// Foot lock, step by step: contacts -> pins -> weights -> targets -> root offset -> leg IK per frame.
+#include "retarget/foot_lock.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/kinematics.h"
+
+namespace p2m::retarget {
+namespace {
+
+using engine::Vec3;
+
+Status fail(const std::string& what, const std::string& expected = {}, const std::string& found = {}) {
+  return Status::error(format_error("foot lock", 0, what, expected, found));
+}
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+Vec3 horizontal(Vec3 v, int up) {
+  v[up] = 0;
+  return v;
+}
+
+double bone_length_sum(const engine::Skeleton& sk, const std::vector<int>& chain) {
+  double total = 0;
+  for (size_t i = 1; i < chain.size(); ++i) total += engine::length(sk.rest_offset(chain[i]));
+  return total;
+}
+
+// Running min (or max) over [t - radius, t + radius], clipped at the ends.
+std::vector<double> running_extreme(const std::vector<double>& v, int radius, bool take_min) {
+  const int n = static_cast<int>(v.size());
+  std::vector<double> out(v.size());
+  for (int t = 0; t < n; ++t) {
+    double e = v[t];
+    for (int s = std::max(0, t - radius); s <= std::min(n - 1, t + radius); ++s) e = take_min ? std::min(e, v[s]) : std::max(e, v[s]);
+    out[t] = e;
+  }
+  return out;
+}
+
+// Mean over [t - radius, t + radius], clipped at the ends (a constant stays constant).
+std::vector<double> box_filter(const std::vector<double>& v, int radius) {
+  const int n = static_cast<int>(v.size());
+  std::vector<double> out(v.size());
+  for (int t = 0; t < n; ++t) {
+    double sum = 0;
+    int count = 0;
+    for (int s = std::max(0, t - radius); s <= std::min(n - 1, t + radius); ++s, ++count) sum += v[s];
+    out[t] = sum / count;
+  }
+  return out;
+}
+
+}  // namespace
+
+Status FootLockInput::validate() const {
+  if (!skeleton || !motion) return fail("no skeleton or motion given");
+  const int joints = skeleton->joint_count(), frames = motion->frame_count();
+  if (motion->joint_count() != joints)
+    return fail("the motion does not fit the skeleton", std::to_string(joints) + " joints", std::to_string(motion->joint_count()));
+  if (!(std::isfinite(height) && height > 0)) return fail("bad target height H", "a positive number", std::to_string(height));
+  if (!std::isfinite(ground_height)) return fail("bad ground height", "a finite number", std::to_string(ground_height));
+  std::vector<int> owner(static_cast<size_t>(joints), -1);
+  for (size_t k = 0; k < feet.size(); ++k) {
+    const FootLockFoot& f = feet[k];
+    const std::string which = "foot " + std::to_string(k);
+    if (f.joint < 0 || f.joint >= joints)
+      return fail(which + ": joint index out of range", "0.." + std::to_string(joints - 1), std::to_string(f.joint));
+    if (static_cast<int>(f.contact.size()) != frames)
+      return fail(which + ": contact labels do not cover the motion", std::to_string(frames) + " frames",
+                  std::to_string(f.contact.size()));
+    const std::vector<int> chain = leg_chain(*skeleton, f.joint, f.limb_root);
+    if (chain.size() < 2 || bone_length_sum(*skeleton, chain) <= 0)
+      return fail(which + ": no leg above '" + skeleton->name(f.joint) + "'",
+                  "a limb root that is an ancestor with at least one bone of non-zero length between",
+                  f.limb_root < 0 ? "none" : "'" + skeleton->name(f.limb_root) + "'");
+    for (int j : chain) {
+      if (owner[j] >= 0)
+        return fail(which + ": its leg shares joint '" + skeleton->name(j) + "' with foot " + std::to_string(owner[j]),
+                    "legs with no joint in common");
+      owner[j] = static_cast<int>(k);
+    }
+  }
+  return Status::ok();
+}
+
+std::vector<ContactInterval> contact_intervals(const std::vector<unsigned char>& contact, const FootLockOptions& o) {
+  std::vector<ContactInterval> runs;  // label runs [first, last]
+  const int n = static_cast<int>(contact.size());
+  for (int t = 0; t < n; ++t) {
+    if (!contact[t]) continue;
+    if (!runs.empty() && t - runs.back().last - 1 <= o.gap_frames)
+      runs.back().last = t;
+    else
+      runs.push_back({t, t});
+  }
+  std::vector<ContactInterval> out;
+  for (const ContactInterval& r : runs)
+    if (r.last - r.first + 1 >= o.min_contact_frames) out.push_back({std::max(0, r.first - 1), r.last});
+  return out;
+}
+
+std::vector<int> leg_chain(const engine::Skeleton& sk, int foot, int limb_root) {
+  if (foot < 0 || foot >= sk.joint_count()) return {};
+  std::vector<int> up_chain = {foot};
+  if (limb_root < 0) {
+    // Climb while the parent carries nothing but this leg (and is not the skeleton's root).
+    int j = foot;
+    while (sk.parent(j) >= 0 && sk.parent(sk.parent(j)) >= 0 && sk.children(sk.parent(j)).size() == 1) {
+      j = sk.parent(j);
+      up_chain.push_back(j);
+    }
+  } else {
+    int j = foot;
+    while (j != limb_root) {
+      j = sk.parent(j);
+      if (j < 0) return {};
+      up_chain.push_back(j);
+    }
+  }
+  return {up_chain.rbegin(), up_chain.rend()};
+}
+
+std::vector<Vec3> pin_positions(const std::vector<Vec3>& track, const std::vector<ContactInterval>& intervals, int up,
+                                double ground) {
+  std::vector<Vec3> pins;
+  for (const ContactInterval& c : intervals) {
+    Vec3 mean{};
+    for (int t = c.first; t <= c.last; ++t) mean += horizontal(track[t], up);
+    mean = mean / static_cast<double>(c.last - c.first + 1);
+    mean[up] = ground;
+    pins.push_back(mean);
+  }
+  return pins;
+}
+
+LockWeights lock_weights(const std::vector<ContactInterval>& intervals, int frames, int blend) {
+  LockWeights w;
+  w.weight.assign(static_cast<size_t>(frames), 0.0);
+  w.interval.assign(static_cast<size_t>(frames), -1);
+  for (int t = 0; t < frames; ++t) {
+    int best = -1, best_gap = blend + 1;
+    for (size_t k = 0; k < intervals.size(); ++k) {
+      const ContactInterval& c = intervals[k];
+      const int gap = t < c.first ? c.first - t : (t > c.last ? t - c.last : 0);
+      if (gap < best_gap) {
+        best_gap = gap;
+        best = static_cast<int>(k);
+      }
+    }
+    if (best < 0) continue;
+    w.interval[t] = best;
+    // A gap of blend + 1 frames would weigh 0: the ease spans exactly `blend` frames outside the contact.
+    w.weight[t] = smoothstep(1.0 - static_cast<double>(best_gap) / (blend + 1));
+  }
+  return w;
+}
+
+std::vector<Vec3> foot_targets(const std::vector<Vec3>& track, const LockWeights& w, const std::vector<Vec3>& pins, int up,
+                               double ground, bool keep_above) {
+  std::vector<Vec3> out(track.size());
+  for (size_t t = 0; t < track.size(); ++t) {
+    Vec3 p = track[t];
+    if (w.interval[t] >= 0) p = p + (pins[w.interval[t]] - p) * w.weight[t];
+    if (keep_above) p[up] = std::max(p[up], ground);
+    out[t] = p;
+  }
+  return out;
+}
+
+double root_offset(const std::vector<LegReach>& legs, int up) {
+  if (legs.empty()) return 0;
+  // Each leg allows offsets [lo, hi]: its limb root at least high enough above the target not to fold past
+  // min_span, at most high enough not to stretch past max_span. Out of horizontal reach, level is best.
+  std::vector<double> lo(legs.size()), hi(legs.size());
+  for (size_t k = 0; k < legs.size(); ++k) {
+    const LegReach& l = legs[k];
+    const double dv = l.limb_root[up] - l.target[up];
+    const double dh = engine::length(horizontal(l.limb_root - l.target, up));
+    if (dh >= l.max_span) {
+      lo[k] = hi[k] = -dv;
+    } else {
+      lo[k] = -dv + std::sqrt(std::max(0.0, l.min_span * l.min_span - dh * dh));
+      hi[k] = -dv + std::sqrt(l.max_span * l.max_span - dh * dh);
+    }
+  }
+  const double max_lo = *std::max_element(lo.begin(), lo.end()), min_hi = *std::min_element(hi.begin(), hi.end());
+  if (max_lo <= min_hi) return std::clamp(0.0, max_lo, min_hi);
+  // No offset serves every leg: minimise the summed squared shortfall, a convex function of the offset.
+  auto cost = [&](double d) {
+    double c = 0;
+    for (size_t k = 0; k < legs.size(); ++k) {
+      const double s = std::max(0.0, lo[k] - d) + std::max(0.0, d - hi[k]);
+      c += s * s;
+    }
+    return c;
+  };
+  double a = min_hi, b = max_lo;
+  for (int i = 0; i < 100; ++i) {
+    const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
+    if (cost(m1) <= cost(m2))
+      b = m2;
+    else
+      a = m1;
+  }
+  return 0.5 * (a + b);
+}
+
+std::vector<double> smooth_root_offsets(const std::vector<double>& offsets, int radius) {
+  if (radius <= 0 || offsets.empty()) return offsets;
+  std::vector<double> down(offsets.size()), up(offsets.size());
+  for (size_t t = 0; t < offsets.size(); ++t) {
+    down[t] = std::min(offsets[t], 0.0);
+    up[t] = std::max(offsets[t], 0.0);
+  }
+  // After the running extreme over 2r, every sample a 2r-wide double box sees demands at least as much.
+  down = box_filter(box_filter(running_extreme(down, 2 * radius, true), radius), radius);
+  up = box_filter(box_filter(running_extreme(up, 2 * radius, false), radius), radius);
+  std::vector<double> out(offsets.size());
+  for (size_t t = 0; t < offsets.size(); ++t) out[t] = down[t] + up[t];
+  return out;
+}
+
+Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions& o) {
+  if (auto s = in.validate(); !s) return s;
+  const engine::Skeleton& sk = *in.skeleton;
+  const engine::Motion& motion = *in.motion;
+  const int frames = motion.frame_count();
+  const size_t joints = static_cast<size_t>(sk.joint_count());
+  const int up = engine::up_index(in.up);
+  const std::vector<Vec3> world = engine::clip_world_positions(sk, motion);
+  auto at = [&](int t, int j) { return world[static_cast<size_t>(t) * joints + static_cast<size_t>(j)]; };
+
+  struct Leg {
+    std::vector<int> chain;
+    double length = 0;
+    std::vector<Vec3> targets;
+  };
+  std::vector<Leg> legs;
+  for (const FootLockFoot& f : in.feet) {
+    Leg leg;
+    leg.chain = leg_chain(sk, f.joint, f.limb_root);
+    leg.length = bone_length_sum(sk, leg.chain);
+    std::vector<Vec3> track(static_cast<size_t>(frames));
+    for (int t = 0; t < frames; ++t) track[t] = at(t, f.joint);
+    const std::vector<ContactInterval> intervals = contact_intervals(f.contact, o);
+    const std::vector<Vec3> pins = pin_positions(track, intervals, up, in.ground_height);
+    leg.targets = foot_targets(track, lock_weights(intervals, frames, o.blend_frames), pins, up, in.ground_height,
+                               o.keep_swing_above_ground);
+    legs.push_back(std::move(leg));
+  }
+
+  // Only legs whose foot has somewhere else to be ask anything of the root.
+  const double still = 1e-9 * in.height;
+  std::vector<double> offsets(static_cast<size_t>(frames), 0.0);
+  for (int t = 0; t < frames; ++t) {
+    std::vector<LegReach> reach;
+    for (const Leg& leg : legs) {
+      const Vec3 foot = at(t, leg.chain.back()), hip = at(t, leg.chain.front());
+      if (engine::length(leg.targets[t] - foot) <= still) continue;
+      const double span = engine::length(foot - hip);
+      reach.push_back({hip, leg.targets[t], std::min(o.min_reach * leg.length, span), std::max(o.max_reach * leg.length, span)});
+    }
+    offsets[t] = root_offset(reach, up);
+  }
+  offsets = smooth_root_offsets(offsets, o.root_smooth_frames);
+
+  engine::MotionDesc desc = motion.desc();
+  std::vector<Vec3> lt(joints), wp(joints);
+  std::vector<engine::Quat> lr(joints), wr(joints);
+  std::vector<Vec3> old_p, new_p;
+  for (int t = 0; t < frames; ++t) {
+    const size_t base = static_cast<size_t>(t) * joints;
+    std::copy_n(desc.local_translations.begin() + static_cast<std::ptrdiff_t>(base), joints, lt.begin());
+    std::copy_n(desc.local_rotations.begin() + static_cast<std::ptrdiff_t>(base), joints, lr.begin());
+    lt[0][up] += offsets[t];
+    engine::ForwardKinematicsJob fk{&sk, lt, lr, wp, wr};
+    fk.run();
+    for (const Leg& leg : legs) {
+      if (engine::length(wp[leg.chain.back()] - leg.targets[t]) <= o.ik_tolerance * leg.length) continue;
+      old_p.resize(leg.chain.size());
+      new_p.resize(leg.chain.size());
+      for (size_t i = 0; i < leg.chain.size(); ++i) old_p[i] = wp[leg.chain[i]];
+      engine::LegIkJob ik;
+      ik.positions = old_p;
+      ik.target = leg.targets[t];
+      ik.iterations = o.ik_iterations;
+      ik.tolerance = o.ik_tolerance;
+      ik.solved_positions = new_p;
+      if (!ik.validate()) return fail("frame " + std::to_string(t) + ": leg IK got a degenerate leg");
+      ik.run();
+      // Legs share no joint (validate), so each reads the frame's world rotations as FK left them.
+      engine::LegRotationJob back{&sk, leg.chain, old_p, new_p, wr, lr};
+      back.run();
+    }
+    desc.local_translations[base] = lt[0];
+    std::copy(lr.begin(), lr.end(), desc.local_rotations.begin() + static_cast<std::ptrdiff_t>(base));
+  }
+  return engine::Motion::build(std::move(desc), sk, "foot lock");
+}
+
+}  // namespace p2m::retarget

@@ -1,0 +1,99 @@
+// Foot lock: a cleanup of a retargeted clip on the target's own (file) skeleton. Where the mapped source
+// foot is in contact, the target foot is pinned at one ground-level position for the whole contact, eased
+// on and off over a few frames, reached by leg IK with bone lengths kept, and the root is lowered or raised
+// only as far as the legs need to reach. Each step is a function of its own; foot_lock() runs them in order.
+#pragma once
+
+#include <vector>
+
+#include "engine/analysis.h"
+#include "engine/leg_ik.h"
+#include "engine/math.h"
+#include "engine/motion.h"
+#include "engine/skeleton.h"
+#include "engine/status.h"
+
+namespace p2m::retarget {
+
+struct FootLockOptions {
+  // Hysteresis on the source labels: a break in contact this many frames long or shorter is bridged
+  // (the detector flickers at the start and end of a stance), and what remains must last this long.
+  int gap_frames = 2;
+  int min_contact_frames = 3;
+  int blend_frames = 4;  // frames before and after a contact over which the foot eases onto / off its pin
+  // Feet out of contact are lifted to the ground where they would be under it.
+  bool keep_swing_above_ground = true;
+  // The root moves so every moved foot's leg spans, from its limb root to its target, between these
+  // fractions of its bone-length sum (or its length in the input pose, when that lies outside them).
+  double max_reach = 0.98;
+  double min_reach = 0.4;
+  int root_smooth_frames = 3;  // radius (frames) of the smoothing of the root's offset
+  int ik_iterations = engine::kLegIkIterations;
+  double ik_tolerance = 1e-5;  // of each leg's length
+};
+
+struct FootLockFoot {
+  int joint = -1;      // the foot, usually a leaf (joints below it follow it rigidly)
+  int limb_root = -1;  // the top of its leg; -1: the child of the foot's nearest branching ancestor
+  std::vector<unsigned char> contact;  // per frame of the motion: 1 when its mapped source foot is in contact
+};
+
+struct FootLockInput {
+  const engine::Skeleton* skeleton = nullptr;  // the target's original (file) skeleton
+  const engine::Motion* motion = nullptr;      // its motion as written
+  std::vector<FootLockFoot> feet;
+  engine::UpAxis up = engine::UpAxis::Y;
+  double ground_height = 0;  // where the target's own poses put its feet, along `up`, file units
+  double height = 0;         // the target's H, file units
+  // Sizes, indices, legs that exist and share no joint, finite numbers, a positive H.
+  Status validate() const;
+};
+
+// Frames [first, last] over which a foot stays put. A source label at frame t says the foot did not move
+// from t-1 to t, so a run of labels [a, b] pins frames [a-1, b].
+struct ContactInterval {
+  int first = 0, last = 0;
+};
+std::vector<ContactInterval> contact_intervals(const std::vector<unsigned char>& contact,
+                                               const FootLockOptions& options);
+
+// The leg: joints from the limb root down to the foot, parent to child (see FootLockFoot::limb_root).
+// Empty when `limb_root` is not an ancestor of `foot`.
+std::vector<int> leg_chain(const engine::Skeleton& skeleton, int foot, int limb_root);
+
+// One pin per contact: the foot's mean ground-plane position over the contact (the point its sliding
+// input stays closest to, so the legs stretch least), at the ground's height.
+std::vector<engine::Vec3> pin_positions(const std::vector<engine::Vec3>& foot_track,
+                                        const std::vector<ContactInterval>& intervals, int up_axis,
+                                        double ground_height);
+
+// Per frame, how far the foot is locked (1 inside a contact, a smoothstep down to 0 over `blend_frames`
+// on either side) and to which contact (-1: none); between two contacts the nearer one wins.
+struct LockWeights {
+  std::vector<double> weight;
+  std::vector<int> interval;
+};
+LockWeights lock_weights(const std::vector<ContactInterval>& intervals, int frames, int blend_frames);
+
+// Where the foot should be each frame: its input position eased toward its pin, kept above the ground.
+std::vector<engine::Vec3> foot_targets(const std::vector<engine::Vec3>& foot_track, const LockWeights& weights,
+                                       const std::vector<engine::Vec3>& pins, int up_axis, double ground_height,
+                                       bool keep_above_ground);
+
+// One leg's demand on the root at one frame: its limb root, its target, and the span it may take.
+struct LegReach {
+  engine::Vec3 limb_root;
+  engine::Vec3 target;
+  double min_span = 0, max_span = 0;
+};
+// The vertical root offset closest to 0 that puts every leg's target within its span (a limb root above
+// its target); when no offset serves all, the one with the least squared shortfall.
+double root_offset(const std::vector<LegReach>& legs, int up_axis);
+
+// Smooths per-frame root offsets without giving up what they demand: lowering and raising parts are each
+// widened by a running min / max over 2 * radius frames, then box-filtered twice over radius.
+std::vector<double> smooth_root_offsets(const std::vector<double>& offsets, int radius);
+
+Result<engine::Motion> foot_lock(const FootLockInput& input, const FootLockOptions& options = {});
+
+}  // namespace p2m::retarget

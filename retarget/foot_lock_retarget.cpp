@@ -1,0 +1,70 @@
+// Wiring the foot lock to a pairing: labels from the source, feet and legs on the target's own skeleton.
+#include "retarget/foot_lock_retarget.h"
+
+#include <algorithm>
+
+#include "engine/analysis.h"
+#include "engine/kinematics.h"
+
+namespace p2m::retarget {
+
+double pose_set_ground(const engine::Skeleton& sk, const std::vector<engine::Motion>& poses,
+                       const std::vector<int>& feet, engine::UpAxis up) {
+  const int u = engine::up_index(up);
+  std::vector<double> lowest;
+  for (const engine::Motion& m : poses)
+    for (int f = 0; f < m.frame_count(); ++f) {
+      const engine::WorldPose p = engine::world_pose(sk, m, f);
+      double low = 1e300;
+      for (int j : feet) low = std::min(low, p.positions[j][u]);
+      if (!feet.empty()) lowest.push_back(low);
+    }
+  if (lowest.empty()) return 0;
+  const size_t mid = lowest.size() / 2;
+  std::nth_element(lowest.begin(), lowest.begin() + static_cast<std::ptrdiff_t>(mid), lowest.end());
+  return lowest[mid];
+}
+
+std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<unsigned char>& labels, int frames) {
+  const SidePairing& t = pairing.target;
+  const size_t n = t.feet.size();
+  std::vector<FootLockFoot> feet(n);
+  for (size_t k = 0; k < n; ++k) {
+    FootLockFoot& f = feet[k];
+    f.joint = t.reduced.original_of[t.feet[k]];
+    // The leg starts at the top of its role's chain; a chain hanging straight from the reduced root
+    // starts below it, so IK never turns the root (which carries the whole body).
+    for (const RoleChain& c : t.chains)
+      if (k < pairing.foot_roles.size() && c.role == pairing.foot_roles[k] && !c.joints.empty() && c.joints.front() != 0)
+        f.limb_root = t.reduced.original_of[c.joints.front()];
+    f.contact.assign(static_cast<size_t>(frames), 0);
+    for (int fr = 0; fr < frames; ++fr) {
+      const size_t i = static_cast<size_t>(fr) * n + k;
+      if (i < labels.size()) f.contact[fr] = labels[i];
+    }
+  }
+  return feet;
+}
+
+Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine::Motion& source_reduced, double fps,
+                                            double contact_epsilon, const engine::Skeleton& target_skeleton,
+                                            const engine::Motion& target_motion, double ground_height,
+                                            const FootLockOptions& options) {
+  if (source_reduced.frame_count() != target_motion.frame_count())
+    return Status::error(format_error("foot lock", 0, "the source and the retargeted clip differ in length",
+                                      std::to_string(source_reduced.frame_count()) + " frames",
+                                      std::to_string(target_motion.frame_count())));
+  const std::vector<unsigned char> labels =
+      engine::foot_contacts(pairing.source.reduced.skeleton, source_reduced, pairing.source.feet, pairing.source.height,
+                            contact_epsilon, fps);
+  FootLockInput in;
+  in.skeleton = &target_skeleton;
+  in.motion = &target_motion;
+  in.feet = paired_feet(pairing, labels, target_motion.frame_count());
+  in.up = pairing.target.up;
+  in.ground_height = ground_height;
+  in.height = pairing.target.height;
+  return foot_lock(in, options);
+}
+
+}  // namespace p2m::retarget

@@ -1,0 +1,35 @@
+// The foot lock applied to a model's retarget: the target's feet take the contact labels of the source
+// feet they are paired with (by role), measured on the input at the model's rate, and are pinned on the
+// ground the target's own poses stand on. This is the one place retarget, eval and the studio call it.
+#pragma once
+
+#include <vector>
+
+#include "engine/motion.h"
+#include "engine/skeleton.h"
+#include "engine/status.h"
+#include "retarget/foot_lock.h"
+#include "retarget/pairing.h"
+
+namespace p2m::retarget {
+
+// Where a pose set puts its feet: over the poses, the median of the lowest foot's height along `up`.
+// The median, so that a few jumping, rearing or lying poses do not move the ground. 0 without poses.
+double pose_set_ground(const engine::Skeleton& skeleton, const std::vector<engine::Motion>& poses,
+                       const std::vector<int>& feet, engine::UpAxis up);
+
+// foot_lock's feet on the target's ORIGINAL skeleton: foot k is pairing.target.feet[k] (mapped through
+// reduced.original_of) with source foot k's labels (`source_labels[frame * feet + k]`, as
+// engine::foot_contacts returns them) and its leg from the top of its role's chain.
+std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<unsigned char>& source_labels,
+                                      int frames);
+
+// The cleaned motion of a retarget. `source_reduced` is the input on the source's reduced skeleton at
+// `fps` (RetargetDetail::source_reduced), frame for frame with `target_motion`, the output on the
+// target's original skeleton; the source's labels use `contact_epsilon` (METHOD section 4).
+Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine::Motion& source_reduced, double fps,
+                                            double contact_epsilon, const engine::Skeleton& target_skeleton,
+                                            const engine::Motion& target_motion, double ground_height,
+                                            const FootLockOptions& options = {});
+
+}  // namespace p2m::retarget

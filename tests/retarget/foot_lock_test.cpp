@@ -1,0 +1,206 @@
+// Foot lock: each step against hand-computed values, and the whole cleanup on a synthetic leg motion that
+// slides and sinks, checked by a forward kinematics of the test's own (rotation matrices, not engine FK).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "engine/math.h"
+#include "retarget/foot_lock.h"
+
+using namespace p2m;
+using namespace p2m::retarget;
+using engine::Vec3;
+
+namespace {
+
+// Independent FK: world matrices and positions by explicit 3x3 products, parents first.
+std::vector<Vec3> matrix_fk(const engine::Skeleton& sk, const engine::Motion& m, int frame) {
+  const int n = sk.joint_count();
+  std::vector<engine::Mat3> rot(static_cast<size_t>(n));
+  std::vector<Vec3> pos(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    const engine::Mat3 local = engine::to_matrix(m.rotation(frame, j));
+    const int p = sk.parent(j);
+    if (p < 0) {
+      rot[j] = local;
+      pos[j] = m.translation(frame, j);
+    } else {
+      rot[j] = rot[p] * local;
+      pos[j] = pos[p] + rot[p] * m.translation(frame, j);
+    }
+  }
+  return pos;
+}
+
+// A pelvis with a spine and head, a three-bone left leg (FABRIK) and a two-bone right leg (analytic).
+engine::Skeleton test_skeleton() {
+  engine::SkeletonDesc d;
+  d.names = {"pelvis", "spine", "head", "hipL", "kneeL", "ankleL", "pawL", "hipR", "kneeR", "footR"};
+  d.parents = {-1, 0, 1, 0, 3, 4, 5, 0, 7, 8};
+  d.rest_offsets = {{0, 1, 0},         {0, 0.1, 0.3},     {0, 0.2, 0.2}, {0.2, 0, 0},  {0, -0.45, 0.05},
+                    {0, -0.4, -0.08},  {0, -0.15, 0.05},  {-0.2, 0, 0},  {0, -0.5, 0.05}, {0, -0.48, 0}};
+  auto sk = engine::Skeleton::build(d);
+  REQUIRE(sk);
+  return *sk;
+}
+
+constexpr int kFrames = 90;
+constexpr double kH = 1.2;
+
+// The body walks forward and sinks 0.15 over the clip while the legs swing about X in opposite phase:
+// every stance slides and ends under the ground.
+engine::Motion sliding_sinking_motion(const engine::Skeleton& sk) {
+  engine::MotionDesc m;
+  m.frame_count = kFrames;
+  m.joint_count = sk.joint_count();
+  for (int t = 0; t < kFrames; ++t) {
+    const double phase = 2 * engine::kPi * t / 30.0;
+    for (int j = 0; j < sk.joint_count(); ++j) {
+      Vec3 tr = sk.rest_offset(j);
+      engine::Quat q{};
+      if (j == 0) tr = {0, 1.0 - 0.15 * t / (kFrames - 1), 0.012 * t};
+      if (j == 3) q = engine::axis_angle({1, 0, 0}, 0.35 * std::sin(phase));
+      if (j == 7) q = engine::axis_angle({1, 0, 0}, -0.35 * std::sin(phase));
+      if (j == 4 || j == 8) q = engine::axis_angle({1, 0, 0}, -0.15);
+      m.local_translations.push_back(tr);
+      m.local_rotations.push_back(q);
+    }
+  }
+  auto mo = engine::Motion::build(m, sk);
+  REQUIRE(mo);
+  return *mo;
+}
+
+// Stance while the leg swings backward (the half period where sin falls), a frame of flicker inside.
+std::vector<unsigned char> stance_labels(double sign) {
+  std::vector<unsigned char> c(kFrames, 0);
+  for (int t = 1; t < kFrames; ++t) c[t] = sign * std::cos(2 * engine::kPi * t / 30.0) < -0.2 ? 1 : 0;
+  for (int t = 1; t + 1 < kFrames; ++t)
+    if (c[t - 1] && c[t] && c[t + 1] && t % 15 == 0) c[t] = 0;
+  return c;
+}
+
+FootLockInput test_input(const engine::Skeleton& sk, const engine::Motion& m) {
+  FootLockInput in;
+  in.skeleton = &sk;
+  in.motion = &m;
+  in.feet = {{6, -1, stance_labels(1)}, {9, 7, stance_labels(-1)}};
+  in.up = engine::UpAxis::Y;
+  in.ground_height = 0;
+  in.height = kH;
+  return in;
+}
+
+}  // namespace
+
+TEST_CASE("contact_intervals bridges short breaks, drops short contacts and pins from the frame before") {
+  const std::vector<unsigned char> c = {0, 1, 1, 0, 1, 1, 1, 0, 0, 0, 1, 0, 0, 1, 1, 1, 1};
+  FootLockOptions o;
+  o.gap_frames = 1;
+  o.min_contact_frames = 3;
+  const std::vector<ContactInterval> r = contact_intervals(c, o);
+  REQUIRE(r.size() == 2);
+  CHECK(r[0].first == 0);  // labels 1..6 (the break at 3 bridged) pin frames 0..6
+  CHECK(r[0].last == 6);
+  CHECK(r[1].first == 12);  // the lone label at 10 is too short; 13..16 pins 12..16
+  CHECK(r[1].last == 16);
+}
+
+TEST_CASE("lock_weights ease on and off with a smoothstep over blend_frames") {
+  const LockWeights w = lock_weights({{5, 8}}, 12, 2);
+  // smoothstep(1/3) = 7/27, smoothstep(2/3) = 20/27.
+  const std::vector<double> expect = {0, 0, 0, 7.0 / 27, 20.0 / 27, 1, 1, 1, 1, 20.0 / 27, 7.0 / 27, 0};
+  for (int t = 0; t < 12; ++t) {
+    CAPTURE(t);
+    CHECK(w.weight[t] == doctest::Approx(expect[t]).epsilon(1e-12));
+    CHECK(w.interval[t] == (expect[t] > 0 ? 0 : -1));
+  }
+}
+
+TEST_CASE("root_offset lowers the root just enough for a 3-4-5 reach, and not at all when it reaches") {
+  // Hip 10 above a target 3 to the side, span at most 5: the hip must come down to 4 above it.
+  CHECK(root_offset({{{0, 10, 0}, {3, 0, 0}, 2, 5}}, 1) == doctest::Approx(-6));
+  CHECK(root_offset({{{0, 3.5, 0}, {3, 0, 0}, 2, 5}}, 1) == doctest::Approx(0));
+  // Folded past its minimum span (hip 1 above, at least 2): the root rises by 1.
+  CHECK(root_offset({{{0, 1, 0}, {0, 0, 0}, 2, 5}}, 1) == doctest::Approx(1));
+  // Two legs that cannot both be served: one allows [-10, -6], the other [1, 3]; the least squared
+  // shortfall lies halfway between -6 and 1.
+  CHECK(root_offset({{{0, 10, 0}, {0, 0, 0}, 0, 4}, {{5, 10, 0}, {5, 8, 0}, 3, 5}}, 1) == doctest::Approx(-2.5).epsilon(1e-6));
+}
+
+TEST_CASE("smooth_root_offsets never asks less than a frame demands, and keeps a constant") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 0);
+  std::vector<double> d(80, 0.0);
+  for (int t = 20; t < 60; ++t) d[t] = (t % 7 == 0) ? u(rng) : 0.5 * u(rng);
+  const std::vector<double> s = smooth_root_offsets(d, 3);
+  for (size_t t = 0; t < d.size(); ++t) CHECK(s[t] <= d[t] + 1e-12);
+  CHECK(s[0] == 0.0);
+  const std::vector<double> c = smooth_root_offsets(std::vector<double>(30, 0.25), 3);
+  for (double v : c) CHECK(v == doctest::Approx(0.25));
+}
+
+TEST_CASE("FootLockInput::validate names each bad input") {
+  const engine::Skeleton sk = test_skeleton();
+  const engine::Motion m = sliding_sinking_motion(sk);
+  auto message = [&](auto&& edit) {
+    FootLockInput in = test_input(sk, m);
+    edit(in);
+    const Status s = in.validate();
+    return s ? std::string("ok") : s.message();
+  };
+  CHECK(message([](FootLockInput&) {}) == "ok");
+  CHECK(message([](FootLockInput& in) { in.motion = nullptr; }).find("no skeleton or motion") != std::string::npos);
+  CHECK(message([](FootLockInput& in) { in.height = 0; }).find("bad target height") != std::string::npos);
+  CHECK(message([](FootLockInput& in) { in.ground_height = NAN; }).find("bad ground height") != std::string::npos);
+  CHECK(message([](FootLockInput& in) { in.feet[0].joint = 42; }).find("foot 0: joint index out of range") != std::string::npos);
+  CHECK(message([](FootLockInput& in) { in.feet[1].contact.pop_back(); }).find("foot 1: contact labels") != std::string::npos);
+  CHECK(message([](FootLockInput& in) { in.feet[1].limb_root = 3; }).find("foot 1: no leg above 'footR'") != std::string::npos);
+  CHECK(message([](FootLockInput& in) { in.feet[1] = {5, -1, in.feet[1].contact}; }).find("foot 1: its leg shares joint 'hipL' with foot 0") != std::string::npos);
+}
+
+TEST_CASE("foot lock pins a sliding, sinking gait on the ground, keeps bones and moves the root only up and down") {
+  const engine::Skeleton sk = test_skeleton();
+  const engine::Motion raw = sliding_sinking_motion(sk);
+  const FootLockInput in = test_input(sk, raw);
+  auto locked = foot_lock(in);
+  REQUIRE(locked);
+  const engine::Motion& out = *locked;
+  REQUIRE(out.frame_count() == kFrames);
+  FootLockOptions o;
+  for (size_t k = 0; k < in.feet.size(); ++k) {
+    const int foot = in.feet[k].joint;
+    const std::vector<ContactInterval> iv = contact_intervals(in.feet[k].contact, o);
+    REQUIRE(iv.size() >= 2);
+    double raw_slide = 0, raw_depth = 0;
+    for (const ContactInterval& c : iv) {
+      const Vec3 first = matrix_fk(sk, out, c.first)[foot];
+      for (int t = c.first; t <= c.last; ++t) {
+        const Vec3 p = matrix_fk(sk, out, t)[foot], r = matrix_fk(sk, raw, t)[foot];
+        const Vec3 r0 = matrix_fk(sk, raw, c.first)[foot];
+        CAPTURE(k);
+        CAPTURE(t);
+        CHECK(std::abs(p.y - in.ground_height) < 1e-4 * kH);
+        CHECK(std::hypot(p.x - first.x, p.z - first.z) < 1e-4 * kH);
+        raw_slide = std::max(raw_slide, std::hypot(r.x - r0.x, r.z - r0.z));
+        raw_depth = std::min(raw_depth, r.y - in.ground_height);
+      }
+    }
+    // The input does fail what the output passes: its stances slide and sink.
+    CHECK(raw_slide > 0.05 * kH);
+    CHECK(raw_depth < -0.05 * kH);
+  }
+  for (int t = 0; t < kFrames; ++t) {
+    const std::vector<Vec3> p = matrix_fk(sk, out, t), r = matrix_fk(sk, raw, t);
+    CAPTURE(t);
+    for (int foot : {6, 9}) CHECK(p[foot].y > in.ground_height - 0.02 * kH);
+    for (int j = 1; j < sk.joint_count(); ++j)
+      CHECK(std::abs(engine::length(p[j] - p[sk.parent(j)]) - engine::length(sk.rest_offset(j))) < 1e-6);
+    // The root moves only along the up axis; the spine and head ride on it unchanged.
+    CHECK(std::abs(p[0].x - r[0].x) < 1e-12);
+    CHECK(std::abs(p[0].z - r[0].z) < 1e-12);
+    for (int j : {1, 2}) CHECK(engine::length((p[j] - p[0]) - (r[j] - r[0])) < 1e-12);
+  }
+}
