@@ -8,16 +8,14 @@
 namespace p2m::engine {
 namespace {
 
+// How much a unit bend hint counts against the input's own bend axis |(b - a) x (c - b)| = l1 l2 sin(knee):
+// the input's axis wins once its knee bends more than about 6 degrees.
+constexpr double kBendHintWeight = 0.1;
+
 // Any unit vector perpendicular to the unit vector `a`.
 Vec3 any_perpendicular(Vec3 a) {
   const Vec3 helper = std::abs(a.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   return normalize(cross(a, helper));
-}
-
-// The part of `v` perpendicular to the unit `axis`, normalised; zero when `v` lies along it.
-Vec3 perpendicular_part(Vec3 v, Vec3 axis, double scale) {
-  const Vec3 p = v - axis * dot(v, axis);
-  return length(p) > 1e-9 * scale ? normalize(p) : Vec3{};
 }
 
 double chain_length(std::span<const Vec3> p) {
@@ -45,14 +43,18 @@ LegIkReport solve_one_bone(const LegIkJob& job) {
   return {length(job.solved_positions[1] - job.target), 0, length(job.target - a) <= l * (1 + 1e-12)};
 }
 
-// Law of cosines in the plane of the root, the target and the input's knee: the knee keeps its side.
+// The law of cosines in the plane through the root and the target that the knee's bend axis is normal
+// to: the knee goes to the side (target - root) x axis, as it sits in the input. The axis is the input's
+// own, (knee - root) x (end - knee), plus the weighted hint, so a nearly straight input (no reliable axis of
+// its own) takes the hint without a jump. It never depends on how far the target lies from the input
+// foot, so a target behind the leg does not flip the knee.
 LegIkReport solve_two_bones(const LegIkJob& job) {
   const Vec3 a = job.positions[0], b = job.positions[1], c = job.positions[2];
   const double l1 = length(b - a), l2 = length(c - b), reach = l1 + l2;
   const Vec3 dir = reach_direction(job.positions, job.target, job.bend_hint);
-  Vec3 bend = perpendicular_part(b - a, dir, reach);
-  if (length(bend) == 0) bend = perpendicular_part(job.bend_hint, dir, 1.0);
-  if (length(bend) == 0) bend = any_perpendicular(dir);
+  const Vec3 axis = cross(b - a, c - b) + normalize(job.bend_hint) * (kBendHintWeight * l1 * l2);
+  Vec3 side = normalize(cross(dir, axis));
+  if (length(side) == 0) side = any_perpendicular(dir);
   const double d = length(job.target - a);
   const double lo = std::abs(l1 - l2);
   const double dc = std::clamp(d, lo, reach);
@@ -60,12 +62,12 @@ LegIkReport solve_two_bones(const LegIkJob& job) {
   report.reachable = d <= reach * (1 + 1e-12) && d >= lo * (1 - 1e-12);
   job.solved_positions[0] = a;
   if (dc <= 1e-12 * reach) {  // equal bones folded onto the root
-    job.solved_positions[1] = a + bend * l1;
+    job.solved_positions[1] = a + side * l1;
     job.solved_positions[2] = a;
   } else {
     const double cos_a = std::clamp((l1 * l1 + dc * dc - l2 * l2) / (2 * l1 * dc), -1.0, 1.0);
     const double sin_a = std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
-    job.solved_positions[1] = a + (dir * cos_a + bend * sin_a) * l1;
+    job.solved_positions[1] = a + (dir * cos_a + side * sin_a) * l1;
     job.solved_positions[2] = a + dir * dc;
   }
   report.distance = length(job.solved_positions[2] - job.target);

@@ -1,6 +1,6 @@
 // Leg inverse kinematics over plain data: a joint chain (limb root to foot) moved so its end reaches a
 // target with every bone length kept, then written back as the chain's local rotations. Two bones are
-// solved analytically in the input pose's bend plane; longer legs (a dog's or a fox's 3-4 bones) by
+// solved analytically about the input pose's own knee axis; longer legs (a dog's or a fox's 3-4 bones) by
 // FABRIK started from the input pose, so the solution stays near it and keeps its bend.
 #pragma once
 
@@ -26,8 +26,9 @@ struct LegIkReport {
 struct LegIkJob {
   std::span<const Vec3> positions;     // the chain's world positions, limb root first, foot last (>= 2)
   Vec3 target;                         // where the foot should go (world)
-  // The side the middle joints bend to when the input chain is straight (no bend plane of its own).
-  Vec3 bend_hint{0, 0, 1};
+  // Two bones: the axis the knee bends about, (knee - root) x (end - knee) direction, for an input too
+  // straight to have a reliable one of its own (e.g. the knee's hinge axis from a bent frame). Zero: none.
+  Vec3 bend_hint{};
   int iterations = kLegIkIterations;   // FABRIK passes at most
   double tolerance = kLegIkTolerance;  // of the chain's length
   std::span<Vec3> solved_positions;    // out, positions.size()

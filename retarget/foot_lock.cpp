@@ -57,6 +57,29 @@ std::vector<double> box_filter(const std::vector<double>& v, int radius) {
   return out;
 }
 
+// A leg's knee axis (limb root -> knee -> next) where the input bends it most, in the limb root's frame:
+// a hinge's axis stays put in the thigh, so it tells a straightened leg which way to bend again.
+Vec3 knee_axis(const engine::Skeleton& sk, const engine::Motion& motion, const std::vector<Vec3>& world,
+               const std::vector<int>& chain) {
+  if (chain.size() < 3) return {};
+  const size_t joints = static_cast<size_t>(sk.joint_count());
+  double best = 0;
+  int best_frame = -1;
+  Vec3 best_axis;
+  for (int t = 0; t < motion.frame_count(); ++t) {
+    const Vec3* p = &world[static_cast<size_t>(t) * joints];
+    const Vec3 axis = engine::cross(p[chain[1]] - p[chain[0]], p[chain[2]] - p[chain[1]]);
+    if (engine::length(axis) > best) {
+      best = engine::length(axis);
+      best_frame = t;
+      best_axis = axis;
+    }
+  }
+  if (best_frame < 0) return {};
+  const engine::WorldPose pose = engine::world_pose(sk, motion, best_frame);
+  return engine::rotate(engine::conjugate(pose.rotations[chain[0]]), engine::normalize(best_axis));
+}
+
 }  // namespace
 
 Status FootLockInput::validate() const {
@@ -140,34 +163,45 @@ std::vector<Vec3> pin_positions(const std::vector<Vec3>& track, const std::vecto
   return pins;
 }
 
-LockWeights lock_weights(const std::vector<ContactInterval>& intervals, int frames, int blend) {
-  LockWeights w;
-  w.weight.assign(static_cast<size_t>(frames), 0.0);
-  w.interval.assign(static_cast<size_t>(frames), -1);
-  for (int t = 0; t < frames; ++t) {
-    int best = -1, best_gap = blend + 1;
-    for (size_t k = 0; k < intervals.size(); ++k) {
-      const ContactInterval& c = intervals[k];
-      const int gap = t < c.first ? c.first - t : (t > c.last ? t - c.last : 0);
-      if (gap < best_gap) {
-        best_gap = gap;
-        best = static_cast<int>(k);
+std::vector<Vec3> lock_offsets(const std::vector<Vec3>& track, const std::vector<ContactInterval>& intervals,
+                               const std::vector<Vec3>& pins, int blend) {
+  const int frames = static_cast<int>(track.size());
+  std::vector<Vec3> out(track.size());
+  // A fade over `blend` frames: 1 at distance 0 from the contact, 0 from distance blend + 1 on.
+  auto fade = [&](int gap) { return smoothstep(1.0 - static_cast<double>(gap) / (blend + 1)); };
+  for (size_t k = 0; k < intervals.size(); ++k) {
+    const ContactInterval& c = intervals[k];
+    for (int t = c.first; t <= c.last; ++t) out[t] = pins[k] - track[t];
+    const Vec3 at_end = pins[k] - track[c.last];
+    const int next = k + 1 < intervals.size() ? intervals[k + 1].first : frames + blend + 1;
+    const int gap = next - c.last;  // steps from this contact's last frame to the next one's first
+    if (k + 1 < intervals.size() && gap - 1 <= 2 * blend) {
+      const Vec3 at_start = pins[k + 1] - track[next];
+      for (int t = c.last + 1; t < next; ++t) {
+        const double s = smoothstep(static_cast<double>(t - c.last) / gap);
+        out[t] = at_end * (1 - s) + at_start * s;
+      }
+    } else {
+      for (int t = c.last + 1; t <= std::min(frames - 1, c.last + blend); ++t) out[t] += at_end * fade(t - c.last);
+      if (k + 1 < intervals.size()) {
+        const Vec3 at_start = pins[k + 1] - track[next];
+        for (int t = std::max(c.last + 1, next - blend); t < next; ++t) out[t] += at_start * fade(next - t);
       }
     }
-    if (best < 0) continue;
-    w.interval[t] = best;
-    // A gap of blend + 1 frames would weigh 0: the ease spans exactly `blend` frames outside the contact.
-    w.weight[t] = smoothstep(1.0 - static_cast<double>(best_gap) / (blend + 1));
   }
-  return w;
+  if (!intervals.empty()) {
+    const ContactInterval& c = intervals.front();
+    const Vec3 at_start = pins.front() - track[c.first];
+    for (int t = std::max(0, c.first - blend); t < c.first; ++t) out[t] += at_start * fade(c.first - t);
+  }
+  return out;
 }
 
-std::vector<Vec3> foot_targets(const std::vector<Vec3>& track, const LockWeights& w, const std::vector<Vec3>& pins, int up,
-                               double ground, bool keep_above) {
+std::vector<Vec3> foot_targets(const std::vector<Vec3>& track, const std::vector<Vec3>& offsets, int up, double ground,
+                               bool keep_above) {
   std::vector<Vec3> out(track.size());
   for (size_t t = 0; t < track.size(); ++t) {
-    Vec3 p = track[t];
-    if (w.interval[t] >= 0) p = p + (pins[w.interval[t]] - p) * w.weight[t];
+    Vec3 p = track[t] + offsets[t];
     if (keep_above) p[up] = std::max(p[up], ground);
     out[t] = p;
   }
@@ -186,7 +220,8 @@ double root_offset(const std::vector<LegReach>& legs, int up) {
     if (dh >= l.max_span) {
       lo[k] = hi[k] = -dv;
     } else {
-      lo[k] = -dv + std::sqrt(std::max(0.0, l.min_span * l.min_span - dh * dh));
+      lo[k] = l.min_span > 0 ? -dv + std::sqrt(std::max(0.0, l.min_span * l.min_span - dh * dh))
+                             : -dv - std::sqrt(l.max_span * l.max_span - dh * dh);
       hi[k] = -dv + std::sqrt(l.max_span * l.max_span - dh * dh);
     }
   }
@@ -241,6 +276,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     std::vector<int> chain;
     double length = 0;
     std::vector<Vec3> targets;
+    Vec3 knee_axis_local;  // the knee's bend axis in the limb root's frame, from the most bent frame
   };
   std::vector<Leg> legs;
   for (const FootLockFoot& f : in.feet) {
@@ -251,7 +287,8 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     for (int t = 0; t < frames; ++t) track[t] = at(t, f.joint);
     const std::vector<ContactInterval> intervals = contact_intervals(f.contact, o);
     const std::vector<Vec3> pins = pin_positions(track, intervals, up, in.ground_height);
-    leg.targets = foot_targets(track, lock_weights(intervals, frames, o.blend_frames), pins, up, in.ground_height,
+    leg.knee_axis_local = knee_axis(sk, motion, world, leg.chain);
+    leg.targets = foot_targets(track, lock_offsets(track, intervals, pins, o.blend_frames), up, in.ground_height,
                                o.keep_swing_above_ground);
     legs.push_back(std::move(leg));
   }
@@ -265,7 +302,10 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       const Vec3 foot = at(t, leg.chain.back()), hip = at(t, leg.chain.front());
       if (engine::length(leg.targets[t] - foot) <= still) continue;
       const double span = engine::length(foot - hip);
-      reach.push_back({hip, leg.targets[t], std::min(o.min_reach * leg.length, span), std::max(o.max_reach * leg.length, span)});
+      // A leg the input holds above its limb root (tucked up, reaching forward) sets no floor on the root.
+      const bool hanging = (hip - foot)[up] > 0;
+      reach.push_back({hip, leg.targets[t], hanging ? std::min(o.min_reach * leg.length, span) : 0.0,
+                       std::max(o.max_reach * leg.length, span)});
     }
     offsets[t] = root_offset(reach, up);
   }
@@ -290,6 +330,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       engine::LegIkJob ik;
       ik.positions = old_p;
       ik.target = leg.targets[t];
+      ik.bend_hint = engine::rotate(wr[leg.chain[0]], leg.knee_axis_local);
       ik.iterations = o.ik_iterations;
       ik.tolerance = o.ik_tolerance;
       ik.solved_positions = new_p;

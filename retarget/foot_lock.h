@@ -20,7 +20,9 @@ struct FootLockOptions {
   // (the detector flickers at the start and end of a stance), and what remains must last this long.
   int gap_frames = 2;
   int min_contact_frames = 3;
-  int blend_frames = 4;  // frames before and after a contact over which the foot eases onto / off its pin
+  // Frames before and after a contact over which the foot eases onto / off its pin. On a Fox retarget of a
+  // walking clip (raw feet sliding 11x the dog's) jitter was 1.15x raw at 4 frames, 1.09x at 8, 1.09x at 10.
+  int blend_frames = 8;
   // Feet out of contact are lifted to the ground where they would be under it.
   bool keep_swing_above_ground = true;
   // The root moves so every moved foot's leg spans, from its limb root to its target, between these
@@ -67,17 +69,18 @@ std::vector<engine::Vec3> pin_positions(const std::vector<engine::Vec3>& foot_tr
                                         const std::vector<ContactInterval>& intervals, int up_axis,
                                         double ground_height);
 
-// Per frame, how far the foot is locked (1 inside a contact, a smoothstep down to 0 over `blend_frames`
-// on either side) and to which contact (-1: none); between two contacts the nearer one wins.
-struct LockWeights {
-  std::vector<double> weight;
-  std::vector<int> interval;
-};
-LockWeights lock_weights(const std::vector<ContactInterval>& intervals, int frames, int blend_frames);
+// Per frame, the correction that takes the foot from its input position to where it should be: inside a
+// contact, to the pin; in a swing between two contacts, the correction at the end of the first eased
+// (smoothstep) into the one at the start of the next, each fading to 0 over `blend_frames` when the swing
+// is longer than twice that; before the first and after the last contact, one fade. Easing the
+// corrections, not the positions, keeps the swing's own shape and never jumps from one pin to the next.
+std::vector<engine::Vec3> lock_offsets(const std::vector<engine::Vec3>& foot_track,
+                                       const std::vector<ContactInterval>& intervals,
+                                       const std::vector<engine::Vec3>& pins, int blend_frames);
 
-// Where the foot should be each frame: its input position eased toward its pin, kept above the ground.
-std::vector<engine::Vec3> foot_targets(const std::vector<engine::Vec3>& foot_track, const LockWeights& weights,
-                                       const std::vector<engine::Vec3>& pins, int up_axis, double ground_height,
+// Where the foot should be each frame: its input position plus its correction, kept above the ground.
+std::vector<engine::Vec3> foot_targets(const std::vector<engine::Vec3>& foot_track,
+                                       const std::vector<engine::Vec3>& offsets, int up_axis, double ground_height,
                                        bool keep_above_ground);
 
 // One leg's demand on the root at one frame: its limb root, its target, and the span it may take.
@@ -86,8 +89,9 @@ struct LegReach {
   engine::Vec3 target;
   double min_span = 0, max_span = 0;
 };
-// The vertical root offset closest to 0 that puts every leg's target within its span (a limb root above
-// its target); when no offset serves all, the one with the least squared shortfall.
+// The vertical root offset closest to 0 that puts every leg's target within its span; a leg with a
+// min_span > 0 also keeps its limb root above the target, one with 0 may have it on either side. When no
+// offset serves all, the one with the least squared shortfall.
 double root_offset(const std::vector<LegReach>& legs, int up_axis);
 
 // Smooths per-frame root offsets without giving up what they demand: lowering and raising parts are each

@@ -108,15 +108,32 @@ TEST_CASE("contact_intervals bridges short breaks, drops short contacts and pins
   CHECK(r[1].last == 16);
 }
 
-TEST_CASE("lock_weights ease on and off with a smoothstep over blend_frames") {
-  const LockWeights w = lock_weights({{5, 8}}, 12, 2);
-  // smoothstep(1/3) = 7/27, smoothstep(2/3) = 20/27.
-  const std::vector<double> expect = {0, 0, 0, 7.0 / 27, 20.0 / 27, 1, 1, 1, 1, 20.0 / 27, 7.0 / 27, 0};
-  for (int t = 0; t < 12; ++t) {
-    CAPTURE(t);
-    CHECK(w.weight[t] == doctest::Approx(expect[t]).epsilon(1e-12));
-    CHECK(w.interval[t] == (expect[t] > 0 ? 0 : -1));
-  }
+TEST_CASE("lock_offsets pin contacts, fade alone over long swings and ease pin to pin over short ones") {
+  // A foot moving +1 in x per frame; contacts [5, 8] and [11, 13] (a swing of two frames) and [30, 31].
+  std::vector<Vec3> track;
+  for (int t = 0; t < 40; ++t) track.push_back({static_cast<double>(t), 0, 0});
+  const std::vector<ContactInterval> iv = {{5, 8}, {11, 13}, {30, 31}};
+  const std::vector<Vec3> pins = {{6, 0, 0}, {12, 0, 0}, {30, 0, 0}};
+  const std::vector<Vec3> off = lock_offsets(track, iv, pins, 2);
+  auto x = [&](int t) { return off[t].x; };
+  // Inside a contact the foot is on its pin.
+  for (int t = 5; t <= 8; ++t) CHECK(x(t) == doctest::Approx(6.0 - t));
+  for (int t = 11; t <= 13; ++t) CHECK(x(t) == doctest::Approx(12.0 - t));
+  // Before the first contact: fade in over 2 frames, smoothstep(1/3) = 7/27 and smoothstep(2/3) = 20/27 of
+  // the first frame's correction (+1).
+  CHECK(x(2) == 0.0);
+  CHECK(x(3) == doctest::Approx(7.0 / 27));
+  CHECK(x(4) == doctest::Approx(20.0 / 27));
+  // The short swing 9..10 eases from -2 (end of the first) to +1 (start of the second): s = smoothstep(1/3), smoothstep(2/3).
+  CHECK(x(9) == doctest::Approx(-2 + 3 * 7.0 / 27));
+  CHECK(x(10) == doctest::Approx(-2 + 3 * 20.0 / 27));
+  // The long swing 14..29: -1 fades out over 14, 15; nothing in the middle; 0 fades in to frame 30 (its pin is its track).
+  CHECK(x(14) == doctest::Approx(-20.0 / 27));
+  CHECK(x(15) == doctest::Approx(-7.0 / 27));
+  for (int t = 16; t < 30; ++t) CHECK(x(t) == 0.0);
+  CHECK(x(31) == doctest::Approx(-1.0));
+  CHECK(x(32) == doctest::Approx(-20.0 / 27));
+  CHECK(x(34) == 0.0);
 }
 
 TEST_CASE("root_offset lowers the root just enough for a 3-4-5 reach, and not at all when it reaches") {

@@ -1,0 +1,211 @@
+#!/usr/bin/env python3
+"""Foot metrics of a written retarget, measured independently of p2m: its own BVH reader and forward
+kinematics (plain Python), the contact detector of METHOD.md section 4 and the metrics of section 6.
+
+    measure_feet.py --source DOG.bvh --target OUT.bvh --poses POSES.bvh... \
+        --feet SRC_FOOT=TGT_FOOT ... --source-head NAME --target-head NAME [--fps 30] [--json]
+
+The source is sampled at the target's frame rate (frame k at time k / fps), as the model sees it. The
+target's ground is where its own poses put its feet: the median over pose frames of the lowest foot.
+H = chain length (sum of bone offsets) from the first branching joint to the first mapped foot plus
+to the head. Prints planted-foot height, penetration, source contact share, foot slide (x the
+source's own), contact consistency and jitter."""
+import argparse
+import json
+import math
+import sys
+
+
+def parse_bvh(path):
+    words = open(path).read().split()
+    names, parents, offsets, channels = [], [], [], []
+    stack, i, pending = [], 0, None
+    while words[i] != "MOTION":
+        w = words[i]
+        if w in ("ROOT", "JOINT"):
+            pending = words[i + 1]
+            i += 2
+        elif w == "End":  # End Site: a leaf joint named after its parent
+            pending = names[stack[-1]] + "_End"
+            i += 2
+        elif w == "{":
+            names.append(pending)
+            parents.append(stack[-1] if stack else -1)
+            offsets.append((0.0, 0.0, 0.0))
+            channels.append([])
+            stack.append(len(names) - 1)
+            i += 1
+        elif w == "}":
+            stack.pop()
+            i += 1
+        elif w == "OFFSET":
+            offsets[stack[-1]] = tuple(float(x) for x in words[i + 1:i + 4])
+            i += 4
+        elif w == "CHANNELS":
+            n = int(words[i + 1])
+            channels[stack[-1]] = words[i + 2:i + 2 + n]
+            i += 2 + n
+        else:
+            i += 1
+    assert words[i + 1] == "Frames:"
+    frames = int(words[i + 2])
+    assert words[i + 3] == "Frame" and words[i + 4] == "Time:"
+    frame_time = float(words[i + 5])
+    values = [float(x) for x in words[i + 6:]]
+    width = sum(len(c) for c in channels)
+    assert len(values) == frames * width, (path, len(values), frames * width)
+    return {"names": names, "parents": parents, "offsets": offsets, "channels": channels,
+            "frames": frames, "frame_time": frame_time, "width": width, "values": values}
+
+
+def mat_mul(a, b):
+    return [[sum(a[r][k] * b[k][c] for k in range(3)) for c in range(3)] for r in range(3)]
+
+
+def mat_vec(a, v):
+    return tuple(sum(a[r][k] * v[k] for k in range(3)) for r in range(3))
+
+
+def axis_matrix(axis, deg):
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    if axis == "X":
+        return [[1, 0, 0], [0, c, -s], [0, s, c]]
+    if axis == "Y":
+        return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+    return [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+
+
+def world_positions(b, frame):
+    """All joints' world positions at a frame: rotations multiply in the order their channels are listed."""
+    row = b["values"][frame * b["width"]:(frame + 1) * b["width"]]
+    k, pos, rot = 0, [], []
+    for j, chans in enumerate(b["channels"]):
+        t = list(b["offsets"][j])
+        r = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+        for c in chans:
+            v = row[k]
+            k += 1
+            if c.endswith("position"):
+                t["XYZ".index(c[0])] = v
+            else:
+                r = mat_mul(r, axis_matrix(c[0], v))
+        p = b["parents"][j]
+        if p < 0:
+            pos.append(tuple(t))
+            rot.append(r)
+        else:
+            d = mat_vec(rot[p], t)
+            pos.append(tuple(pos[p][i] + d[i] for i in range(3)))
+            rot.append(mat_mul(rot[p], r))
+    return pos
+
+
+def index(b, name):
+    if name not in b["names"]:
+        sys.exit(f"measure_feet.py: no joint '{name}' in the file; it has {', '.join(b['names'])}")
+    return b["names"].index(name)
+
+
+def chain_length(b, joint):
+    """Bone lengths from the first branching joint (the reduced root) down to `joint`."""
+    children = [0] * len(b["names"])
+    for p in b["parents"]:
+        if p >= 0:
+            children[p] += 1
+    top = 0
+    while children[top] == 1:
+        top = b["parents"].index(top)
+    total, j = 0.0, joint
+    while j != top and j >= 0:
+        total += math.sqrt(sum(x * x for x in b["offsets"][j]))
+        j = b["parents"][j]
+    return total
+
+
+def dist(a, b):
+    return math.sqrt(sum((a[i] - b[i]) ** 2 for i in range(3)))
+
+
+def hdist(a, b, up):
+    return math.sqrt(sum((a[i] - b[i]) ** 2 for i in range(3) if i != up))
+
+
+def labels(track, height, eps):
+    """METHOD section 4: 1 when the foot moved less than eps * H since the previous frame (frame 0: 0)."""
+    return [0] + [1 if dist(track[t], track[t - 1]) / height < eps else 0 for t in range(1, len(track))]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--source", required=True)
+    ap.add_argument("--target", required=True)
+    ap.add_argument("--poses", nargs="+", required=True)
+    ap.add_argument("--feet", nargs="+", required=True, help="SRC=TGT pairs of foot joint names")
+    ap.add_argument("--source-head", required=True)
+    ap.add_argument("--target-head", required=True)
+    ap.add_argument("--up", type=int, default=1)
+    ap.add_argument("--epsilon", type=float, default=0.003)
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args()
+    up = a.up
+    src, tgt = parse_bvh(a.source), parse_bvh(a.target)
+    pairs = [p.split("=") for p in a.feet]
+    sf = [index(src, s) for s, _ in pairs]
+    tf = [index(tgt, t) for _, t in pairs]
+    hs = chain_length(src, sf[0]) + chain_length(src, index(src, a.source_head))
+    ht = chain_length(tgt, tf[0]) + chain_length(tgt, index(tgt, a.target_head))
+    # Ground from the target's own poses.
+    lowest = []
+    for path in a.poses:
+        pb = parse_bvh(path)
+        pf = [index(pb, t) for _, t in pairs]
+        for f in range(pb["frames"]):
+            p = world_positions(pb, f)
+            lowest.append(min(p[j][up] for j in pf))
+    lowest.sort()
+    ground = lowest[len(lowest) // 2]
+    frames = tgt["frames"]
+    step = tgt["frame_time"] / src["frame_time"]
+    src_frames = [min(src["frames"] - 1, int(round(k * step))) for k in range(frames)]
+    tpos = [world_positions(tgt, f) for f in range(frames)]
+    spos = [world_positions(src, f) for f in src_frames]
+    n = len(pairs)
+    sl = [labels([spos[t][sf[k]] for t in range(frames)], hs, a.epsilon) for k in range(n)]
+    tl = [labels([tpos[t][tf[k]] for t in range(frames)], ht, a.epsilon) for k in range(n)]
+    contact = sum(sum(x) for x in sl)
+    height_sum = slide_t = slide_s = 0.0
+    for k in range(n):
+        for t in range(frames):
+            if sl[k][t]:
+                height_sum += abs(tpos[t][tf[k]][up] - ground) / ht
+                slide_t += hdist(tpos[t][tf[k]], tpos[t - 1][tf[k]], up) / ht
+                slide_s += hdist(spos[t][sf[k]], spos[t - 1][sf[k]], up) / hs
+    under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in tf) < ground - 0.02 * ht)
+    agree = sum(1 for k in range(n) for t in range(frames) if sl[k][t] == tl[k][t])
+    jit, count = 0.0, 0
+    joints = len(tgt["names"])
+    for t in range(frames - 3):
+        for j in range(joints):
+            d = [tpos[t + 3][j][i] - 3 * tpos[t + 2][j][i] + 3 * tpos[t + 1][j][i] - tpos[t][j][i] for i in range(3)]
+            jit += math.sqrt(sum(x * x for x in d)) / ht
+            count += 1
+    out = {
+        "target": a.target, "frames": frames, "H_target": ht, "H_source": hs, "ground": ground,
+        "source_contact": contact / (n * frames),
+        "contact_height": height_sum / max(1, contact),
+        "penetration": under / frames,
+        "foot_slide": 100 * slide_t / max(1, contact),
+        "source_foot_slide": 100 * slide_s / max(1, contact),
+        "slide_ratio": slide_t / slide_s if slide_s > 0 else float("inf"),
+        "contact_consistency": agree / (n * frames),
+        "jitter": 100 * jit / max(1, count),
+    }
+    if a.json:
+        print(json.dumps(out))
+    else:
+        for k, v in out.items():
+            print(f"{k:20s} {v:.4f}" if isinstance(v, float) else f"{k:20s} {v}")
+
+
+if __name__ == "__main__":
+    main()
