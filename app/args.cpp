@@ -81,4 +81,12 @@ Status parse_double_option(const Args& a, const std::string& option, double lo, 
   return Status::ok();
 }
 
+Status parse_on_off_option(const Args& a, const std::string& option, bool* out) {
+  if (!a.has(option)) return Status::ok();
+  const std::string v = a.get(option);
+  if (v != "on" && v != "off") return Status::error(format_error(option, 0, "bad value", "on or off", "'" + v + "'"));
+  *out = v == "on";
+  return Status::ok();
+}
+
 }  // namespace p2m::app

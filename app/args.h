@@ -35,5 +35,7 @@ Result<Args> parse_args(const std::vector<std::string>& words, const std::vector
 // Strict number parsing for option values; the message names the option.
 Status parse_int_option(const Args& a, const std::string& option, int lo, int hi, int* out);
 Status parse_double_option(const Args& a, const std::string& option, double lo, double hi, double* out);
+// `on` or `off`; `*out` keeps its default when the option is absent.
+Status parse_on_off_option(const Args& a, const std::string& option, bool* out);
 
 }  // namespace p2m::app

@@ -36,6 +36,8 @@ int run_eval(const Args& args) {
   if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
   double epsilon = kDefaultPoseEpsilon;
   if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
+  bool cleanup = true;
+  if (auto s = parse_on_off_option(args, "--cleanup", &cleanup); !s) return report_error(s.message());
   auto model = Trainer::load_model(model_path);
   if (!model) return report_error(model.message());
   const PoseSet poses = model_pose_set(**model);
@@ -43,14 +45,14 @@ int run_eval(const Args& args) {
   for (const std::string& in : inputs) {
     auto clip = engine::load_clip(in);
     if (!clip) return report_error(clip.message());
-    auto m = evaluate_clip(**model, *clip, poses, epsilon);
+    auto m = evaluate_clip(**model, *clip, poses, epsilon, cleanup);
     if (!m) return report_error(m.message());
     all.push_back(std::move(*m));
   }
   const ClipMetrics mean = mean_metrics(all);
   if (args.has("--json")) {
     JsonOut j;
-    j.begin_object().field("model", model_path).field("epsilon", epsilon);
+    j.begin_object().field("model", model_path).field("epsilon", epsilon).field("cleanup", cleanup);
     j.field("variant", model.value()->model_config().variant == Variant::kP2m
                            ? "p2m"
                            : (model.value()->model_config().variant == Variant::kFrameLevel ? "frame-level" : "no-gan"));
@@ -83,12 +85,13 @@ int run_eval(const Args& args) {
 const CommandRegistrar kRegister{Command{
     "eval",
     "metrics of a trained model on source clips (jitter, contacts, foot sliding, precision/recall)",
-    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E]",
+    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E] [--cleanup on|off]",
     {
         {"--model", true, false, false, "a model written by p2m train"},
         {"--input", true, true, true, "clips of the model's source skeleton"},
         {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
         {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.25)"},
+        {"--cleanup", true, false, false, "on (default): score the foot-locked motion retarget writes; off: the raw one"},
     },
     run_eval}};
 

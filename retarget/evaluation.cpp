@@ -16,8 +16,8 @@ PoseSet model_pose_set(const Trainer& model) {
 }
 
 Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip, const PoseSet& target_poses,
-                                  double epsilon) {
-  auto d = model.retarget_detailed(clip);
+                                  double epsilon, bool cleanup) {
+  auto d = model.retarget_detailed(clip, cleanup);
   if (!d) return d.status();
   const Pairing& p = model.pairing();
   const engine::Skeleton& ssk = p.source.reduced.skeleton;

@@ -36,8 +36,9 @@ struct ClipMetrics {
 // The model's target poses as a pose set (root-relative, / H_T), computed once per evaluation.
 PoseSet model_pose_set(const Trainer& model);
 
+// `cleanup`: score the foot-locked retarget (Trainer::retarget's default), or the raw one.
 Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip, const PoseSet& target_poses,
-                                  double epsilon = kDefaultPoseEpsilon);
+                                  double epsilon = kDefaultPoseEpsilon, bool cleanup = true);
 
 // Mean of every field over clips (curves averaged pointwise).
 ClipMetrics mean_metrics(const std::vector<ClipMetrics>& clips);

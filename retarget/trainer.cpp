@@ -9,6 +9,7 @@
 
 #include "engine/analysis.h"
 #include "retarget/dataset.h"
+#include "retarget/foot_lock_retarget.h"
 #include "retarget/model_file.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
@@ -387,7 +388,7 @@ std::vector<float> Trainer::weights() const {
   return w;
 }
 
-Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) const {
+Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip, bool cleanup) const {
   const Impl& s = *impl_;
   const ModelFile& m = s.m;
   if (auto st = check_same_skeleton(m.source_skeleton, clip, "the model's source skeleton"); !st) return st;
@@ -449,11 +450,20 @@ Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) cons
   out.clip.name = clip.name.empty() ? "retargeted" : clip.name + " (retargeted)";
   out.clip.skeleton = m.target_skeleton;
   out.clip.motion = expand_to_original(m.pairing.target.reduced, m.target_skeleton, out.target_reduced);
+  if (cleanup) {
+    const double ground = pose_set_ground(m.pairing.target.reduced.skeleton, target_pose_motions(), m.pairing.target.feet,
+                                          m.pairing.target.up);
+    auto locked = lock_retargeted_feet(m.pairing, out.source_reduced, m.train.fps, m.train.contact_epsilon,
+                                       m.target_skeleton, out.clip.motion, ground);
+    if (!locked) return Status::error(format_error(clip_label(clip), 0, locked.message()));
+    out.clip.motion = std::move(*locked);
+    out.target_reduced = reduce_motion(m.pairing.target.reduced, m.target_skeleton, out.clip.motion);
+  }
   return out;
 }
 
-Result<engine::Clip> Trainer::retarget(const engine::Clip& clip) const {
-  auto d = retarget_detailed(clip);
+Result<engine::Clip> Trainer::retarget(const engine::Clip& clip, bool cleanup) const {
+  auto d = retarget_detailed(clip, cleanup);
   if (!d) return d.status();
   return std::move(d->clip);
 }

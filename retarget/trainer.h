@@ -81,9 +81,10 @@ class Trainer {
   const TrainConfig& train_config() const;
   bool can_train() const;  // false for a model loaded without its dataset
 
-  // Retargets a clip of the source skeleton (any length) into a clip of the target skeleton.
-  Result<engine::Clip> retarget(const engine::Clip& source_clip) const;
-  Result<RetargetDetail> retarget_detailed(const engine::Clip& source_clip) const;
+  // Retargets a clip of the source skeleton (any length) into a clip of the target skeleton; `cleanup`
+  // runs the foot lock (retarget/foot_lock_retarget.h) on the result.
+  Result<engine::Clip> retarget(const engine::Clip& source_clip, bool cleanup = true) const;
+  Result<RetargetDetail> retarget_detailed(const engine::Clip& source_clip, bool cleanup = true) const;
 
   const engine::Skeleton& source_skeleton() const;  // the original skeletons
   const engine::Skeleton& target_skeleton() const;
