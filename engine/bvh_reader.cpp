@@ -17,6 +17,8 @@
 #include <unordered_set>
 #include <vector>
 
+#include "engine/text_escape.h"
+
 namespace p2m::engine {
 namespace {
 
@@ -35,16 +37,7 @@ bool iequals(std::string_view a, std::string_view b) {
 }
 
 // A token as it appears in a message: quoted, printable, short.
-std::string quote(std::string_view s) {
-  constexpr size_t kMax = 40;
-  std::string out = "'";
-  for (size_t i = 0; i < s.size() && i < kMax; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
-  }
-  if (s.size() > kMax) out += "...";
-  return out + "'";
-}
+std::string quote(std::string_view s) { return "'" + escape_for_message(s, 40) + "'"; }
 
 // Parses a whole token as a double. Returns false with `why` set when it is not a finite number.
 bool parse_double(std::string_view tok, double* out, std::string* why) {
@@ -609,14 +602,16 @@ Result<Clip> parse_bvh(std::string_view text, const std::string& source, const B
   BvhParser parser(text, options);
   if (!parser.parse_hierarchy() || !parser.parse_motion()) {
     const ParseError& e = parser.err;
-    return Status::error(format_error(source, e.line, e.what, e.expected, e.found));
+    return Status::error(escape_for_message(format_error(source, e.line, e.what, e.expected, e.found)));
   }
+  // Skeleton and motion checks quote joint names, which come from the file: never print raw bytes.
   auto sk = Skeleton::build(std::move(parser.sk), source);
-  if (!sk) return sk.status();
+  if (!sk) return Status::error(escape_for_message(sk.message()));
   auto mo = Motion::build(std::move(parser.motion), *sk, source);
-  if (!mo) return mo.status();
+  if (!mo) return Status::error(escape_for_message(mo.message()));
   Result<Clip> out(Clip{source, clip_name(source), std::move(*sk), std::move(*mo)});
   out.warnings = std::move(parser.warnings);
+  for (std::string& w : out.warnings) w = escape_for_message(w);
   return out;
 }
 

@@ -1,12 +1,6 @@
 // glTF/GLB reader: size checks on the raw bytes, tinygltf for the JSON, then our own checks of
 // every index and byte range we touch, a skin -> Skeleton mapping and animation resampling.
-// Keep these macros identical to engine/tinygltf_impl.cpp (they change tinygltf's class defaults).
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
 #include "engine/gltf_reader.h"
-
-#include <tiny_gltf.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,8 +12,11 @@
 #include <set>
 #include <unordered_set>
 
+#include "engine/gltf_detail.h"
+#include "engine/text_escape.h"
+
 namespace p2m::engine {
-namespace {
+namespace gltf_detail {
 
 // JSON larger than this is not a skeleton file; nlohmann would happily build a huge DOM.
 constexpr std::uint64_t kMaxJsonBytes = 64u << 20;
@@ -36,13 +33,10 @@ std::string str(double v) {
   return buf;
 }
 
-// Failure carrying the project's one-line message for `file`.
-struct Fail {
-  const std::string& file;
-  Status operator()(const std::string& what, const std::string& expected = {}, const std::string& found = {}) const {
-    return Status::error(format_error(file, 0, what, expected, found));
-  }
-};
+Status Fail::operator()(const std::string& what, const std::string& expected, const std::string& found) const {
+  // Names, strings and tinygltf's messages come from the file: never print its raw bytes.
+  return Status::error(escape_for_message(format_error(file, 0, what, expected, found)));
+}
 
 std::string one_line(std::string s) {
   for (char& c : s)
@@ -58,7 +52,7 @@ std::uint32_t read_u32_le(const unsigned char* p) {
 // ---------------------------------------------------------------------------------------------
 // Raw bytes: existence, size cap, GLB container consistency. All before tinygltf sees anything.
 
-Status check_glb_container(const std::vector<unsigned char>& bytes, const Fail& fail) {
+Status check_glb_container(std::span<const unsigned char> bytes, const Fail& fail) {
   const std::uint64_t size = bytes.size();
   if (size < 12) return fail("truncated GLB header", "at least 12 bytes", str(size) + " bytes");
   if (std::memcmp(bytes.data(), "glTF", 4) != 0) {
@@ -89,7 +83,7 @@ Status check_glb_container(const std::vector<unsigned char>& bytes, const Fail& 
   return Status::ok();
 }
 
-Result<std::vector<unsigned char>> read_checked_bytes(const std::string& path, const GltfReadOptions& opt, bool* is_glb) {
+Result<std::vector<unsigned char>> read_file_bytes(const std::string& path, const GltfReadOptions& opt) {
   const Fail fail{path};
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -103,28 +97,42 @@ Result<std::vector<unsigned char>> read_checked_bytes(const std::string& path, c
   std::ifstream in(path, std::ios::binary);
   if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
     return fail("cannot read the file", str(size) + " bytes", "a read error");
+  return bytes;
+}
 
+// Size caps and the GLB container; says whether the bytes are GLB.
+Result<bool> check_bytes(const std::string& path, std::span<const unsigned char> bytes, const GltfReadOptions& opt) {
+  const Fail fail{path};
+  const std::uint64_t size = bytes.size();
+  if (size > opt.max_file_bytes)
+    return fail("file is too large", "at most " + str(std::uint64_t(opt.max_file_bytes)) + " bytes", str(size) + " bytes");
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   // The extension decides, but a binary file named .gltf is still recognised by its magic.
-  *is_glb = ext == ".glb" || (size >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0);
-  if (*is_glb) {
+  const bool is_glb = ext == ".glb" || (size >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0);
+  if (is_glb) {
     if (Status s = check_glb_container(bytes, fail); !s) return s;
   } else if (size > kMaxJsonBytes) {
     return fail("glTF JSON is absurdly large", "at most " + str(kMaxJsonBytes) + " bytes", str(size) + " bytes");
   }
-  return bytes;
+  return is_glb;
 }
 
 // ---------------------------------------------------------------------------------------------
-// tinygltf with our file callbacks: external buffers obey the same cap, images are never decoded.
+// tinygltf with our file callbacks: external buffers obey the same cap (or are refused when
+// reading from memory), images are never decoded here.
 
 struct FsLimits {
   std::size_t max_file_bytes;
+  bool allow_external;
 };
 
 bool read_capped_file(std::vector<unsigned char>* out, std::string* err, const std::string& filepath, void* user) {
   const auto* limits = static_cast<const FsLimits*>(user);
+  if (!limits->allow_external) {
+    if (err) *err += "external file '" + filepath + "' not read (the glTF came from memory)";
+    return false;
+  }
   std::error_code ec;
   const std::uint64_t size = std::filesystem::file_size(filepath, ec);
   if (ec) {
@@ -147,32 +155,70 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
   return true;  // textures are irrelevant to skeletons; keep the bytes undecoded
 }
 
-Result<tinygltf::Model> parse_model(const std::string& path, const std::vector<unsigned char>& bytes, bool is_glb,
-                                    const GltfReadOptions& opt, std::vector<std::string>* warnings) {
-  FsLimits limits{opt.max_file_bytes};
+// Keeps the encoded bytes of data-URI images. tinygltf hands bufferView images over without
+// checking the view against its buffer, so those bytes are not touched here: the mesh reader
+// reads them through view_bytes.
+bool keep_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size,
+                void*) {
+  if (image->bufferView < 0 && bytes && size > 0) image->image.assign(bytes, bytes + size);
+  return true;
+}
+
+Result<tinygltf::Model> parse_model(const std::string& path, std::span<const unsigned char> bytes, bool is_glb,
+                                    const GltfReadOptions& opt, bool keep_images, bool allow_external,
+                                    std::vector<std::string>* warnings) {
+  FsLimits limits{opt.max_file_bytes, allow_external};
   tinygltf::TinyGLTF loader;
   tinygltf::FsCallbacks fs{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_capped_file, &refuse_write, &limits};
   loader.SetFsCallbacks(fs);
-  loader.SetImageLoader(&skip_image, nullptr);
+  loader.SetImageLoader(keep_images ? &keep_image : &skip_image, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   const bool ok = is_glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir)
                          : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                                       unsigned(bytes.size()), base_dir);
-  if (!warn.empty()) warnings->push_back(path + ": tinygltf: " + one_line(warn));
+  if (!warn.empty()) warnings->push_back(escape_for_message(path + ": tinygltf: " + one_line(warn)));
   if (!ok) return Fail{path}("tinygltf could not parse the file", "valid glTF 2.0", "'" + one_line(err) + "'");
   return model;
 }
 
+Result<tinygltf::Model> load_model(const std::string& path, const std::span<const unsigned char>* given,
+                                   const GltfReadOptions& opt, bool keep_images, std::vector<std::string>* warnings) {
+  std::vector<unsigned char> owned;
+  std::span<const unsigned char> bytes;
+  if (given) {
+    bytes = *given;
+  } else {
+    auto read = read_file_bytes(path, opt);
+    if (!read) return read.status();
+    owned = std::move(*read);
+    bytes = owned;
+  }
+  auto is_glb = check_bytes(path, bytes, opt);
+  if (!is_glb) return is_glb.status();
+  return parse_model(path, bytes, *is_glb, opt, keep_images, given == nullptr, warnings);
+}
+
+Result<std::span<const unsigned char>> view_bytes(const tinygltf::Model& m, int view_index, const std::string& what,
+                                                  const Fail& fail) {
+  if (view_index < 0 || std::size_t(view_index) >= m.bufferViews.size())
+    return fail(what + ": bufferView index out of range", "0.." + str(std::uint64_t(m.bufferViews.size())) + " (exclusive)",
+                str(view_index));
+  const tinygltf::BufferView& bv = m.bufferViews[std::size_t(view_index)];
+  if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size())
+    return fail(what + ": bufferView " + str(view_index) + " names a missing buffer",
+                "0.." + str(std::uint64_t(m.buffers.size())) + " (exclusive)", str(bv.buffer));
+  const std::vector<unsigned char>& data = m.buffers[std::size_t(bv.buffer)].data;
+  if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
+    return fail(what + ": bufferView " + str(view_index) + " runs past the end of buffer " + str(bv.buffer),
+                "at most " + str(std::uint64_t(data.size())) + " bytes",
+                str(std::uint64_t(bv.byteOffset)) + " + " + str(std::uint64_t(bv.byteLength)));
+  return std::span<const unsigned char>(data.data() + bv.byteOffset, bv.byteLength);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Accessors: tinygltf 2.7 does not bound-check them, so every byte range is checked here.
-
-struct Decoded {
-  std::vector<double> values;  // count x components
-  int components = 0;
-  std::size_t count = 0;
-};
 
 double read_component(const unsigned char* p, int type, bool normalized) {
   switch (type) {
@@ -242,7 +288,7 @@ Result<Decoded> decode_accessor(const tinygltf::Model& m, int index, int type, c
   const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
   const std::string aname = what + ": accessor " + str(index);
   if (a.type != type)
-    return fail(aname + " has the wrong type", type == TINYGLTF_TYPE_SCALAR ? "SCALAR" : "VEC" + str(type),
+    return fail(aname + " has the wrong type", type == TINYGLTF_TYPE_SCALAR ? "SCALAR" : type == TINYGLTF_TYPE_MAT4 ? "MAT4" : "VEC" + str(type),
                 "type code " + str(a.type));
   if (std::find(allowed.begin(), allowed.end(), a.componentType) == allowed.end())
     return fail(aname + " has an unsupported componentType", "one of the types the spec allows here", str(a.componentType));
@@ -309,17 +355,6 @@ Result<Decoded> decode_accessor(const tinygltf::Model& m, int index, int type, c
 // ---------------------------------------------------------------------------------------------
 // Transforms. glTF composes T * R * S per node; our skeleton has no scale, so uniform scale is
 // carried separately and multiplied into descendants' translations.
-
-struct Trs {
-  Vec3 t;
-  Quat r;
-  Vec3 s{1, 1, 1};
-};
-
-struct Affine {
-  Mat3 linear;
-  Vec3 translation;
-};
 
 Affine operator*(const Affine& a, const Affine& b) { return {a.linear * b.linear, a.linear * b.translation + a.translation}; }
 
@@ -399,21 +434,6 @@ Result<Trs> node_rest_trs(const tinygltf::Node& n, int index, const Fail& fail, 
 // ---------------------------------------------------------------------------------------------
 // Skeleton mapping.
 
-// One skeleton joint: which node it is, and the non-joint nodes folded into it.
-struct JointMap {
-  int node = -1;      // -1: the synthetic root
-  int parent = -1;    // skeleton index
-  std::vector<int> between;  // non-joint nodes from the parent joint (or scene root) down to this node
-};
-
-struct Mapping {
-  std::vector<JointMap> joints;
-  std::vector<int> joint_of_node;      // node -> skeleton index or -1
-  std::vector<bool> folded_node;       // node is a non-joint folded into some joint (animated like a joint)
-  std::vector<Trs> rest;               // node -> rest TRS
-  std::vector<std::string> names;
-};
-
 // Evaluates the skeleton's local pose from per-node TRS (only joint nodes are read).
 void evaluate_pose(const Mapping& map, const std::vector<Trs>& node_trs, Vec3* translations, Quat* rotations,
                    std::vector<double>& accumulated_scale, bool* lost_scale) {
@@ -481,6 +501,7 @@ Result<Mapping> map_skin(const tinygltf::Model& m, const GltfReadOptions& opt, c
   }
 
   Mapping map;
+  map.node_parent = parent;
   map.joint_of_node.assign(node_count, -1);
   map.folded_node.assign(node_count, false);
   map.rest.resize(node_count);
@@ -570,6 +591,11 @@ Result<Mapping> map_skin(const tinygltf::Model& m, const GltfReadOptions& opt, c
   }
   return map;
 }
+
+}  // namespace gltf_detail
+
+namespace {
+using namespace gltf_detail;
 
 // ---------------------------------------------------------------------------------------------
 // Animation sampling.
@@ -730,20 +756,13 @@ Result<Clip> read_animation(const tinygltf::Model& m, int index, const Mapping& 
   return Clip{file, clip_name, skeleton, std::move(*motion)};
 }
 
-}  // namespace
-
-Result<GltfAsset> read_gltf_file(const std::string& path, const GltfReadOptions& opt) {
+Result<GltfAsset> read_gltf(const std::string& path, const std::span<const unsigned char>* bytes, const GltfReadOptions& opt) {
   const Fail fail{path};
   if (!(opt.sample_fps > 0) || !(opt.sample_fps <= 10000))
     return fail("bad sample rate", "0 < fps <= 10000", str(opt.sample_fps));
   std::vector<std::string> warnings;
-  bool is_glb = false;
-  auto bytes = read_checked_bytes(path, opt, &is_glb);
-  if (!bytes) return bytes.status();
-  auto model = parse_model(path, *bytes, is_glb, opt, &warnings);
+  auto model = load_model(path, bytes, opt, false, &warnings);
   if (!model) return model.status();
-  bytes->clear();
-  bytes->shrink_to_fit();
 
   auto map = map_skin(*model, opt, path, &warnings);
   if (!map) return map.status();
@@ -772,6 +791,23 @@ Result<GltfAsset> read_gltf_file(const std::string& path, const GltfReadOptions&
   Result<GltfAsset> result(std::move(asset));
   result.warnings = std::move(warnings);
   return result;
+}
+
+// Skeleton and motion checks quote joint and clip names, which come from the file.
+Result<GltfAsset> escaped(Result<GltfAsset> r) {
+  if (!r) return Status::error(escape_for_message(r.message()));
+  for (std::string& w : r.warnings) w = escape_for_message(w);
+  return r;
+}
+
+}  // namespace
+
+Result<GltfAsset> read_gltf_file(const std::string& path, const GltfReadOptions& opt) {
+  return escaped(read_gltf(path, nullptr, opt));
+}
+
+Result<GltfAsset> read_gltf_bytes(std::span<const unsigned char> bytes, const std::string& name, const GltfReadOptions& opt) {
+  return escaped(read_gltf(name, &bytes, opt));
 }
 
 }  // namespace p2m::engine

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,11 @@ struct GltfAsset {
 
 // Errors are one line naming the element: `file: what; expected X, found Y`.
 // Recoverable oddities (non-uniform scale, animated non-joint nodes, ...) go to warnings.
+// Messages and warnings never carry raw bytes of the file (escape_for_message).
 Result<GltfAsset> read_gltf_file(const std::string& path, const GltfReadOptions& options = {});
+// The same from memory (fuzzing, tests); `name` stands for the path in messages and decides
+// .gltf/.glb with the magic. External buffers are refused.
+Result<GltfAsset> read_gltf_bytes(std::span<const unsigned char> bytes, const std::string& name,
+                                  const GltfReadOptions& options = {});
 
 }  // namespace p2m::engine

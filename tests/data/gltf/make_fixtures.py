@@ -8,9 +8,10 @@ import json
 import math
 import os
 import struct
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-FLOAT, SHORT = 5126, 5122
+FLOAT, SHORT, UBYTE, USHORT = 5126, 5122, 5121, 5123
 
 
 class Doc:
@@ -30,7 +31,7 @@ class Doc:
         return len(self.j["bufferViews"]) - 1
 
     def add(self, values, kind, comp=FLOAT, normalized=False):
-        fmt = {FLOAT: "f", SHORT: "h"}[comp]
+        fmt = {FLOAT: "f", SHORT: "h", UBYTE: "B", USHORT: "H"}[comp]
         flat = [x for v in values for x in (v if isinstance(v, (list, tuple)) else [v])]
         view = self._view(struct.pack("<%d%s" % (len(flat), fmt), *flat))
         acc = {"bufferView": view, "componentType": comp, "count": len(values), "type": kind}
@@ -103,7 +104,106 @@ def quat_z(deg):
     return [0, 0, math.sin(h), math.cos(h)]
 
 
+def png_2x2():
+    """A 2x2 RGBA PNG: red, green / blue, white (top row first)."""
+    rows = [bytes([255, 0, 0, 255, 0, 255, 0, 255]), bytes([0, 0, 255, 255, 255, 255, 255, 255])]
+    raw = b"".join(b"\0" + r for r in rows)
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 2, 2, 8, 6, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def skinned_chain(weights=None, joints=None, ibm=None, root_scale=None, extra_sets=None, triangles=None):
+    """two_joint_chain with a skinned 4-vertex mesh (two triangles) on a textured material.
+
+    v0 (0,0,0) on root, v1 (2,0,0) on tip, v2 (1,0.5,0) and v3 (1,-0.5,0) half and half.
+    Inverse bind matrices invert the joints' rest world transforms (root at 0, tip at x=1)."""
+    d = two_joint_chain()
+    if root_scale:
+        d.j["nodes"][0]["scale"] = [root_scale] * 3
+    s = root_scale or 1
+    positions = [[0, 0, 0], [2 * s, 0, 0], [s, 0.5 * s, 0], [s, -0.5 * s, 0]]
+    joints = joints or [[0, 0, 0, 0], [1, 0, 0, 0], [0, 1, 0, 0], [0, 1, 0, 0]]
+    weights = weights or [[1, 0, 0, 0], [1, 0, 0, 0], [0.5, 0.5, 0, 0], [0.5, 0.5, 0, 0]]
+    inv = 1.0 / s
+    # column-major; root: x -> x / s; tip (world x -> s x + (s,0,0)): x -> x / s - (1,0,0)
+    ibm = ibm or [[inv, 0, 0, 0, 0, inv, 0, 0, 0, 0, inv, 0, 0, 0, 0, 1],
+                  [inv, 0, 0, 0, 0, inv, 0, 0, 0, 0, inv, 0, -1, 0, 0, 1]]
+    attributes = {"POSITION": d.add(positions, "VEC3"), "JOINTS_0": d.add(joints, "VEC4", comp=UBYTE),
+                  "WEIGHTS_0": d.add(weights, "VEC4"), "TEXCOORD_0": d.add([[0, 0], [1, 0], [0, 1], [1, 1]], "VEC2")}
+    acc = d.j["accessors"]
+    acc[attributes["POSITION"]]["min"] = [min(p[i] for p in positions) for i in range(3)]
+    acc[attributes["POSITION"]]["max"] = [max(p[i] for p in positions) for i in range(3)]
+    for k, (j1, w1) in enumerate(extra_sets or []):
+        attributes["JOINTS_%d" % (k + 1)] = d.add(j1, "VEC4", comp=UBYTE)
+        attributes["WEIGHTS_%d" % (k + 1)] = d.add(w1, "VEC4")
+    indices = d.add(triangles or [0, 2, 3, 2, 1, 3], "SCALAR", comp=USHORT)
+    d.j["accessors"][indices].pop("min", None)
+    d.j["skins"][0]["inverseBindMatrices"] = d.add(ibm, "MAT4")
+    d.j["meshes"] = [{"name": "strip", "primitives": [{"attributes": attributes, "indices": indices, "material": 0}]}]
+    d.j["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [1, 0.5, 0.25, 1], "baseColorTexture": {"index": 0}}}]
+    d.j["textures"] = [{"source": 0}]
+    d.j["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_2x2()).decode()}]
+    d.node(name="strip", mesh=0, skin=0)
+    return d
+
+
+def mesh_fixtures():
+    """The skinned-mesh fixtures of tests/engine/gltf_mesh_test.cpp: one good, one scaled, one
+    per warning and one per failure."""
+    d = skinned_chain()
+    d.channel("bend", 1, "rotation", [0, 1], [quat_z(0), quat_z(90)])
+    d.write("mesh.gltf")
+    skinned_chain(root_scale=2).write("mesh_scaled.gltf")
+    # Warnings: weights summing to 0.5 (normalised), all zero (bound to the root), eight
+    # influences through JOINTS_1/WEIGHTS_1 (the 4 largest kept and renormalised).
+    skinned_chain(weights=[[0.5, 0, 0, 0], [1, 0, 0, 0], [0.25, 0.25, 0, 0], [0.5, 0.5, 0, 0]]).write("mesh_weights_half.gltf")
+    skinned_chain(weights=[[0, 0, 0, 0], [1, 0, 0, 0], [0.5, 0.5, 0, 0], [0.5, 0.5, 0, 0]]).write("mesh_weights_zero.gltf")
+    # Six influences through JOINTS_1/WEIGHTS_1 on a six-joint chain (identity bind matrices):
+    # v0 has j0 .1, j1 .3, j2 .05, j3 .15, j4 .25, j5 .15.
+    d = Doc()
+    for k in range(6):
+        d.node(name="j%d" % k, translation=[0 if k == 0 else 1, 0, 0], children=[k + 1] if k < 5 else [])
+    for n in d.j["nodes"]:
+        if not n["children"]:
+            del n["children"]
+    d.j["skins"].append({"joints": list(range(6))})
+    one = [[1, 0, 0, 0]] * 3
+    attributes = {"POSITION": d.add([[0, 0, 0], [1, 0, 0], [0, 1, 0]], "VEC3"),
+                  "JOINTS_0": d.add([[0, 1, 2, 3], [0, 0, 0, 0], [0, 0, 0, 0]], "VEC4", comp=UBYTE),
+                  "WEIGHTS_0": d.add([[0.1, 0.3, 0.05, 0.15]] + one[1:], "VEC4"),
+                  "JOINTS_1": d.add([[4, 5, 0, 0]] * 3, "VEC4", comp=UBYTE),
+                  "WEIGHTS_1": d.add([[0.25, 0.15, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]], "VEC4")}
+    pos = d.j["accessors"][attributes["POSITION"]]
+    pos["min"], pos["max"] = [0, 0, 0], [1, 1, 0]
+    d.j["meshes"] = [{"primitives": [{"attributes": attributes}]}]
+    d.node(name="m", mesh=0, skin=0)
+    d.write("mesh_six_weights.gltf")
+
+    def bad(name, mutate=None, **kw):
+        skinned_chain(**kw).write(name, mutate)
+
+    def attr(j, key):
+        return j["accessors"][j["meshes"][0]["primitives"][0]["attributes"][key]]
+
+    bad("bad_mesh_ibm_singular.gltf", ibm=[[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], [0] * 15 + [1]])
+    bad("bad_mesh_ibm_nan.gltf", ibm=[[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
+                                      [1, 0, 0, 0, 0, float("nan"), 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]])
+    bad("bad_mesh_ibm_short.gltf", lambda j: j["accessors"][j["skins"][0]["inverseBindMatrices"]].update(count=1))
+    bad("bad_mesh_no_position.gltf", lambda j: j["meshes"][0]["primitives"][0]["attributes"].pop("POSITION"))
+    bad("bad_mesh_short_weights.gltf", lambda j: attr(j, "WEIGHTS_0").update(count=2))
+    bad("bad_mesh_no_weights.gltf", lambda j: j["meshes"][0]["primitives"][0]["attributes"].pop("WEIGHTS_0"))
+    bad("bad_mesh_weights_past_view.gltf", lambda j: attr(j, "WEIGHTS_0").update(count=400))
+    bad("bad_mesh_joint_range.gltf", joints=[[0, 0, 0, 0], [7, 0, 0, 0], [0, 1, 0, 0], [0, 1, 0, 0]])
+    bad("bad_mesh_negative_weight.gltf", weights=[[1, 0, 0, 0], [1, 0, 0, 0], [1.5, -0.5, 0, 0], [0.5, 0.5, 0, 0]])
+    bad("bad_mesh_index_range.gltf", triangles=[0, 2, 3, 2, 9, 3])
+
+
 def main():
+    mesh_fixtures()
+
     # LINEAR: translation (0,0,0) -> (2,4,6) and rotation 0 -> 90 deg about z over one second.
     d = two_joint_chain()
     d.channel("move", 0, "translation", [0, 1], [[0, 0, 0], [2, 4, 6]])
