@@ -7,11 +7,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <unistd.h>
 
 #include "app/command.h"
 #include "engine/clip_io.h"
+#include "engine/gltf_mesh.h"
 #include "engine/offscreen/offscreen_renderer.h"
 #include "engine/render/scene_builder.h"
 
@@ -70,6 +73,49 @@ std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
+}
+
+bool is_gltf(const std::string& path) {
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  return ext == ".gltf" || ext == ".glb";
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::fprintf(stderr, "p2m: warning: %s\n", w.c_str());
+}
+
+// --show mesh,bones | mesh | bones
+Status parse_show(const Args& a, bool* mesh, bool* bones) {
+  if (!a.has("--show")) return Status::ok();
+  const std::string v = a.get("--show");
+  *mesh = *bones = false;
+  size_t at = 0;
+  while (at <= v.size()) {
+    const size_t comma = std::min(v.find(',', at), v.size());
+    const std::string item = v.substr(at, comma - at);
+    if (item == "mesh") *mesh = true;
+    else if (item == "bones") *bones = true;
+    else return Status::error(format_error("--show", 0, "bad value", "mesh, bones or mesh,bones", "'" + v + "'"));
+    at = comma + 1;
+  }
+  return Status::ok();
+}
+
+// The mesh for clip `i`: the explicit --mesh/--target-mesh file (its skeleton must be the clip's),
+// else the clip's own glTF file when it has a skinned mesh. Null when there is none.
+Result<std::shared_ptr<const engine::SkinnedMesh>> mesh_for(const Args& a, const std::string& option, const std::string& clip_path) {
+  const bool explicit_mesh = a.has(option);
+  if (!explicit_mesh && !is_gltf(clip_path)) return std::shared_ptr<const engine::SkinnedMesh>();
+  const std::string path = explicit_mesh ? a.get(option) : clip_path;
+  auto mesh = engine::read_gltf_mesh(path);
+  if (!mesh) {
+    if (explicit_mesh) return mesh.status();
+    // A skeleton-only glTF is fine: it is drawn as bones.
+    if (mesh.message().find("no skinned mesh") == std::string::npos) print_warnings({"mesh not drawn: " + mesh.message()});
+    return std::shared_ptr<const engine::SkinnedMesh>();
+  }
+  print_warnings(mesh.warnings);
+  return std::shared_ptr<const engine::SkinnedMesh>(std::make_shared<engine::SkinnedMesh>(std::move(*mesh)));
 }
 
 bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
@@ -165,17 +211,41 @@ int run_render(const Args& a) {
   std::vector<engine::Clip> clips;
   std::vector<std::string> paths = {a.get("--input")};
   if (a.has("--target")) paths.push_back(a.get("--target"));
-  for (const std::string& p : paths) {
-    auto clip = engine::load_clip(p);
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const std::string& p = paths[i];
+    engine::LoadOptions lo;
+    lo.gltf_animation = a.get(i == 0 ? "--animation" : "--target-animation");
+    auto clip = engine::load_clip(p, lo);
     if (!clip) return report_error(clip.message());
     clips.push_back(std::move(*clip));
   }
+  if (Status s = parse_show(a, &options.mesh, &options.bones); !s) return report_error(s.message());
+  if (a.has("--target-mesh") && !a.has("--target"))
+    return report_error(format_error("render", 0, "--target-mesh without --target", "--target CLIP --target-mesh MESH.glb"));
   std::vector<ClipTrack> tracks;
-  for (const engine::Clip& c : clips) {
-    auto t = render::make_clip_track(c, scale);
+  bool any_mesh = false;
+  for (size_t i = 0; i < clips.size(); ++i) {
+    std::shared_ptr<const engine::SkinnedMesh> mesh;
+    if (options.mesh) {
+      auto m = mesh_for(a, i == 0 ? "--mesh" : "--target-mesh", paths[i]);
+      if (!m) return report_error(m.message());
+      mesh = *m;
+    }
+    // glTF is +Y up by definition, and so is a clip moving a glTF's mesh: no guessing.
+    std::optional<engine::UpAxis> known_up;
+    if (is_gltf(paths[i]) || mesh) known_up = engine::UpAxis::Y;
+    auto t = render::make_clip_track(clips[i], scale, known_up);
     if (!t) return report_error(t.message());
+    {
+      if (mesh) {
+        if (Status s = render::attach_mesh(*t, clips[i], mesh); !s) return report_error(s.message());
+        any_mesh = true;
+      }
+    }
     tracks.push_back(std::move(*t));
   }
+  if (a.has("--show") && options.mesh && !any_mesh)
+    return report_error(format_error("--show", 0, "no clip has a mesh to show", "a glTF clip with a skinned mesh, or --mesh/--target-mesh", "none"));
   Job job;
   job.options = options;
   job.fps = tracks[0].fps;
@@ -208,13 +278,18 @@ const CommandRegistrar kRegistrar({
     "render",
     "render clips offscreen to PNG (one frame or a numbered range) or MP4",
     "p2m render --input CLIP [--target CLIP] [--frame N | --frames A:B] --out FILE.png|FILE.mp4 [--size WxH]\n"
-    "           [--ghosts N] [--true-scale]\n\n"
+    "           [--ghosts N] [--true-scale] [--show mesh,bones|mesh|bones] [--mesh M.glb] [--target-mesh M.glb]\n"
+    "           [--animation NAME] [--target-animation NAME]\n\n"
     "Draws the source (blue) and the target (orange) side by side on a ground grid, with root\n"
     "trajectories (+-1 s; past dim, future bright) and foot contacts (yellow foot and footprint).\n"
     "The target plays at the source's time, looping. Each skeleton is scaled to a common height\n"
     "unless --true-scale (metres). --frames A:B renders frames A to B inclusive: with a .png OUT\n"
     "it writes OUT with the frame number before the extension (out_0001.png, out_0002.png, ...);\n"
     "with a .mp4 OUT it encodes one video at the source's fps through ffmpeg (needs ffmpeg).\n"
+    "A glTF/GLB clip with a skinned mesh is drawn as its mesh moving, bones showing through;\n"
+    "--target-mesh puts a glTF's mesh on a target clip of the same skeleton (e.g. a retargeted\n"
+    "BVH written on the Fox's skeleton: joint names and count must match). --show picks what\n"
+    "is drawn (default: mesh and bones where there is a mesh).\n"
     "Default: --frame 0, --size 1280x720. On failure no output file is left behind.",
     {{"--input", true, false, false, "source clip (.bvh, .gltf, .glb)"},
      {"--target", true, false, false, "target clip drawn beside it"},
@@ -223,7 +298,12 @@ const CommandRegistrar kRegistrar({
      {"--out", true, false, false, "output .png or .mp4"},
      {"--size", true, false, false, "WxH in pixels (default 1280x720)"},
      {"--ghosts", true, false, false, "pale poses every N frames within +-1 s (default 0: none)"},
-     {"--true-scale", false, false, false, "keep real sizes (metres) instead of a common height"}},
+     {"--true-scale", false, false, false, "keep real sizes (metres) instead of a common height"},
+     {"--animation", true, false, false, "glTF input: which animation ('rest pose' for the rest; default the first)"},
+     {"--target-animation", true, false, false, "glTF target: which animation"},
+     {"--show", true, false, false, "mesh,bones (default), mesh or bones"},
+     {"--mesh", true, false, false, "glTF/GLB whose skinned mesh the input clip moves"},
+     {"--target-mesh", true, false, false, "glTF/GLB whose skinned mesh the target clip moves"}},
     &run_render,
 });
 

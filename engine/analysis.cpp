@@ -61,7 +61,7 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion) {
+SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion, std::optional<UpAxis> known_up) {
   SkeletonAnalysis a;
   const int n = sk.joint_count();
   // Poses come from the clip itself (up to 200 evenly spaced frames): a file's zero pose is
@@ -74,7 +74,7 @@ SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion) {
     score_y.push_back(up_score(sk, p, 1));
     score_z.push_back(up_score(sk, p, 2));
   }
-  a.up = median(score_z) > 1.5 * std::max(0.0, median(score_y)) ? UpAxis::Z : UpAxis::Y;
+  a.up = known_up ? *known_up : median(score_z) > 1.5 * std::max(0.0, median(score_y)) ? UpAxis::Z : UpAxis::Y;
   const int up = up_index(a.up);
 
   a.chains = find_chains(sk);

@@ -2,6 +2,7 @@
 // units, foot contact labels (METHOD.md section 4) and the root trajectory.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,8 @@ struct SkeletonAnalysis {
 };
 
 // The reference pose is the motion's first frame (the rest pose when `motion` has no frames).
-SkeletonAnalysis analyze_skeleton(const Skeleton& skeleton, const Motion& motion);
+// `known_up`: the file format fixes the up axis (glTF is +Y up), so it is not guessed.
+SkeletonAnalysis analyze_skeleton(const Skeleton& skeleton, const Motion& motion, std::optional<UpAxis> known_up = std::nullopt);
 
 // Contact labels, [frame * feet.size() + k]: 1 when ||e_t - e_{t-1}|| / H < epsilon (c_0 = 0).
 // `epsilon` is per frame at `rate_fps`; clips at other rates are judged per 1/rate_fps seconds.

@@ -1,5 +1,6 @@
-// Renderer: instanced unit meshes (tube, sphere, disc) plus streamed flat geometry, drawn
-// into a multisampled framebuffer and resolved into whatever framebuffer was bound.
+// Renderer: instanced unit meshes (tube, sphere, disc), skinned meshes blended on the GPU, plus
+// streamed flat geometry, drawn into a multisampled framebuffer and resolved into whatever
+// framebuffer was bound.
 #include "engine/render/renderer.h"
 
 #include <glad/gl.h>
@@ -9,6 +10,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "engine/render/mesh_cache.h"
 #include "engine/render/meshes.h"
 #include "engine/render/p2m_shaders.h"
 #include "engine/render/shader_program.h"
@@ -74,8 +76,14 @@ void draw_instances(const MeshGl& g, const std::vector<T>& items) {
 
 }  // namespace
 
+// Bones hidden by a mesh are drawn again over it at this opacity, so the skeleton reads through.
+constexpr float kHiddenBoneAlpha = 0.35f;
+
 struct Renderer::Impl {
-  GLuint bone_program = 0, sphere_program = 0, disc_program = 0, flat_program = 0;
+  GLuint bone_program = 0, sphere_program = 0, disc_program = 0, flat_program = 0, skinned_program = 0;
+  MeshCache meshes;
+  GLuint joint_buffer = 0, joint_texture = 0;  // the buffer texture of joint rows
+  std::vector<glm::vec4> joint_rows;
   MeshGl tube, sphere, disc;
   GLuint flat_vao = 0, flat_vbo = 0;
   int samples = 0;
@@ -83,14 +91,48 @@ struct Renderer::Impl {
   int msaa_width = 0, msaa_height = 0;
 
   ~Impl() {
-    for (GLuint p : {bone_program, sphere_program, disc_program, flat_program})
+    for (GLuint p : {bone_program, sphere_program, disc_program, flat_program, skinned_program})
       if (p) glDeleteProgram(p);
+    if (joint_texture) glDeleteTextures(1, &joint_texture);
+    if (joint_buffer) glDeleteBuffers(1, &joint_buffer);
     if (tube.vao) destroy(tube);
     if (sphere.vao) destroy(sphere);
     if (disc.vao) destroy(disc);
     if (flat_vbo) glDeleteBuffers(1, &flat_vbo);
     if (flat_vao) glDeleteVertexArrays(1, &flat_vao);
     release_msaa();
+  }
+  void draw_meshes(const std::vector<MeshInstance>& items) {
+    if (items.empty()) return;
+    glUseProgram(skinned_program);
+    const GLint colour = glGetUniformLocation(skinned_program, "u_base_colour");
+    const GLint textured = glGetUniformLocation(skinned_program, "u_textured");
+    for (const MeshInstance& mi : items) {
+      if (!mi.mesh || mi.joints.size() != mi.mesh->bind.size()) continue;  // a mismatch is the builder's bug
+      const SkinnedMeshGl& g = meshes.get(mi.mesh);
+      joint_rows.clear();
+      for (const glm::mat4& j : mi.joints)
+        for (int r = 0; r < 3; ++r) joint_rows.push_back(glm::vec4(j[0][r], j[1][r], j[2][r], j[3][r]));
+      glBindBuffer(GL_TEXTURE_BUFFER, joint_buffer);
+      glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(joint_rows.size() * sizeof(glm::vec4)), joint_rows.data(), GL_STREAM_DRAW);
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_BUFFER, joint_texture);
+      for (const SkinnedPrimitiveGl& p : g.primitives) {
+        glUniform4f(colour, p.base_colour[0] * mi.tint.r, p.base_colour[1] * mi.tint.g, p.base_colour[2] * mi.tint.b, 1);
+        glUniform1i(textured, p.texture >= 0 ? 1 : 0);
+        if (p.texture >= 0) {
+          glActiveTexture(GL_TEXTURE1);
+          glBindTexture(GL_TEXTURE_2D, g.textures[static_cast<size_t>(p.texture)]);
+          glActiveTexture(GL_TEXTURE0);
+        }
+        if (p.double_sided) glDisable(GL_CULL_FACE);
+        else glEnable(GL_CULL_FACE);
+        glBindVertexArray(p.vao);
+        glDrawElements(GL_TRIANGLES, p.index_count, GL_UNSIGNED_INT, nullptr);
+      }
+    }
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
   }
   void release_msaa() {
     if (msaa_fbo) glDeleteFramebuffers(1, &msaa_fbo);
@@ -144,7 +186,8 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
   } programs[] = {{"bone", shaders::kBoneVert, shaders::kLitFrag, &m.bone_program},
                   {"sphere", shaders::kSphereVert, shaders::kLitFrag, &m.sphere_program},
                   {"disc", shaders::kDiscVert, shaders::kFlatFrag, &m.disc_program},
-                  {"flat", shaders::kFlatVert, shaders::kFlatFrag, &m.flat_program}};
+                  {"flat", shaders::kFlatVert, shaders::kFlatFrag, &m.flat_program},
+                  {"skinned", shaders::kSkinnedVert, shaders::kMeshFrag, &m.skinned_program}};
   for (auto& p : programs) {
     auto linked = link_program(p.name, p.vs, p.fs);
     if (!linked) return linked.status();
@@ -153,6 +196,18 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
   m.tube = make_instanced_mesh(unit_tube(14), 3);
   m.sphere = make_instanced_mesh(unit_sphere(10, 16), 2);
   m.disc = make_instanced_mesh(unit_disc(24), 2);
+
+  glGenBuffers(1, &m.joint_buffer);
+  glGenTextures(1, &m.joint_texture);
+  glBindBuffer(GL_TEXTURE_BUFFER, m.joint_buffer);
+  glBindTexture(GL_TEXTURE_BUFFER, m.joint_texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, m.joint_buffer);
+  glBindTexture(GL_TEXTURE_BUFFER, 0);
+  glBindBuffer(GL_TEXTURE_BUFFER, 0);
+  glUseProgram(m.skinned_program);
+  glUniform1i(glGetUniformLocation(m.skinned_program, "u_joint_rows"), 0);
+  glUniform1i(glGetUniformLocation(m.skinned_program, "u_texture"), 1);
+  glUseProgram(0);
 
   glGenVertexArrays(1, &m.flat_vao);
   glBindVertexArray(m.flat_vao);
@@ -196,7 +251,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   const glm::vec3 back = glm::normalize(eye - camera.target);
   const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), back));
   const glm::vec3 light = glm::normalize(back * 0.55f + glm::vec3(0, 1, 0) * 0.8f - right * 0.35f);
-  for (GLuint p : {m.bone_program, m.sphere_program, m.disc_program, m.flat_program}) {
+  for (GLuint p : {m.bone_program, m.sphere_program, m.disc_program, m.flat_program, m.skinned_program}) {
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
     if (const GLint l = glGetUniformLocation(p, "u_light_dir"); l >= 0) glUniform3fv(l, 1, glm::value_ptr(light));
@@ -224,12 +279,28 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   draw_instances(m.disc, scene.footprints);
 
   glDepthMask(GL_TRUE);
-  glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  glUseProgram(m.bone_program);
-  draw_instances(m.tube, scene.bones);
-  glUseProgram(m.sphere_program);
-  draw_instances(m.sphere, scene.joints);
+  m.draw_meshes(scene.meshes);
+  glEnable(GL_CULL_FACE);
+  const auto draw_skeletons = [&] {
+    glUseProgram(m.bone_program);
+    draw_instances(m.tube, scene.bones);
+    glUseProgram(m.sphere_program);
+    draw_instances(m.sphere, scene.joints);
+  };
+  draw_skeletons();
+  if (!scene.meshes.empty() && (!scene.bones.empty() || !scene.joints.empty())) {
+    // Where a mesh (or another bone) is in front, a faint copy: the skeleton inside shows.
+    glDepthFunc(GL_GREATER);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendColor(0, 0, 0, kHiddenBoneAlpha);
+    glBlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
+    draw_skeletons();
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LEQUAL);
+  }
   glBindVertexArray(0);
   glDisable(GL_CULL_FACE);
 

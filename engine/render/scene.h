@@ -2,11 +2,13 @@
 // Renderer. Display space: Y up, ground at y = 0, one unit = one display unit (see ClipTrack).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "engine/gltf_mesh.h"
 #include "engine/render/camera.h"
 
 namespace p2m::render {
@@ -37,6 +39,14 @@ struct FlatVertex {  // unlit geometry: grid lines, trajectory ribbons, the stag
   glm::vec4 colour{1};
 };
 
+// A skinned mesh at one pose: the renderer uploads the mesh once (keyed by the pointer, for as
+// long as it lives) and blends `joints` per vertex on the GPU.
+struct MeshInstance {
+  std::shared_ptr<const engine::SkinnedMesh> mesh;
+  std::vector<glm::mat4> joints;  // per skeleton joint: bind space -> display space
+  glm::vec4 tint{1};              // multiplies the material's colour
+};
+
 // What was drawn for one clip, kept for tests and the GUI (where joints and feet landed).
 struct SceneSkeleton {
   std::string name;
@@ -57,7 +67,9 @@ struct Scene {
   std::vector<FlatVertex> ground_lines;      // grid, GL_LINES pairs
   std::vector<FlatVertex> path_triangles;    // trajectory ribbons
   std::vector<DiscInstance> footprints;
-  // Then the skeletons (ghosts included), depth tested.
+  // Then the meshes and the skeletons (ghosts included), depth tested. Where a mesh hides a
+  // bone, the bone still shows faintly through it.
+  std::vector<MeshInstance> meshes;
   std::vector<BoneInstance> bones;
   std::vector<SphereInstance> joints;
 

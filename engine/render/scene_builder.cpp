@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "engine/kinematics.h"
+#include "engine/skinning.h"
 
 namespace p2m::render {
 
@@ -119,6 +122,10 @@ Bounds track_bounds(const ClipTrack& t, int first, int last, const SceneOptions&
   for (int f = pose_lo; f <= pose_hi; f += stride)
     for (int j = 0; j < t.joint_count; ++j) b.add(t.position(f, j), kRootRadius * t.height);
   for (int j = 0; j < t.joint_count; ++j) b.add(t.position(pose_hi, j), kRootRadius * t.height);
+  if (t.mesh && o.mesh) {
+    for (int f = pose_lo; f <= pose_hi; f += stride) b.add(mesh_bounds(t, f));
+    b.add(mesh_bounds(t, pose_hi));
+  }
   b.lo.y = std::min(b.lo.y, 0.0f);
   return b;
 }
@@ -128,8 +135,8 @@ Result<ClipTrack> fail(const engine::Clip& clip, const std::string& what, const 
 }
 }  // namespace
 
-Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale) {
-  const engine::SkeletonAnalysis a = engine::analyze_skeleton(clip.skeleton, clip.motion);
+Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale, std::optional<engine::UpAxis> known_up) {
+  const engine::SkeletonAnalysis a = engine::analyze_skeleton(clip.skeleton, clip.motion, known_up);
   const std::vector<unsigned char> contacts = engine::foot_contacts(clip.skeleton, clip.motion, a.feet, a.height);
   return make_clip_track(clip, a, contacts, scale);
 }
@@ -182,6 +189,14 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
   t.display_scale = static_cast<float>(scale == DisplayScale::kCommonHeight ? 1.0 / height : mpu);
   t.height = static_cast<float>(height) * t.display_scale;
   for (glm::vec3& p : t.positions) p = glm::vec3(p.x, p.y - ground, p.z) * t.display_scale;
+  // The same map as a matrix, for meshes: up-axis turn, then the ground to 0, then the scale.
+  glm::mat4 up_turn(1);
+  if (t.up == engine::UpAxis::Z) {
+    up_turn[1] = glm::vec4(0, 0, -1, 0);  // file +y -> display -z
+    up_turn[2] = glm::vec4(0, 1, 0, 0);   // file +z -> display +y
+  }
+  t.display_from_file = glm::scale(glm::mat4(1), glm::vec3(t.display_scale)) *
+                        glm::translate(glm::mat4(1), glm::vec3(0, -ground, 0)) * up_turn;
   const std::vector<engine::Vec3> path = engine::root_trajectory(mo, t.up);
   t.root_path.resize(F);
   for (int f = 0; f < F; ++f) {
@@ -189,6 +204,56 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
     t.root_path[f] = {p.x, 0, p.z};
   }
   return t;
+}
+
+Status attach_mesh(ClipTrack& t, const engine::Clip& clip, std::shared_ptr<const engine::SkinnedMesh> mesh) {
+  const std::string what = clip.source.empty() ? clip.name : clip.source;
+  if (!mesh) return Status::error(format_error(what, 0, "no mesh to attach", "a mesh", "none"));
+  if (Status s = engine::check_mesh_binding(*mesh, clip.skeleton, what); !s) return s;
+  if (clip.motion.frame_count() != t.frame_count || clip.skeleton.joint_count() != t.joint_count)
+    return Status::error(format_error(what, 0, "clip does not match its display track", std::to_string(t.frame_count) + " frames",
+                                      std::to_string(clip.motion.frame_count())));
+  const int J = t.joint_count;
+  t.skin.resize(static_cast<size_t>(t.frame_count) * J);
+  for (int f = 0; f < t.frame_count; ++f) {
+    const std::vector<engine::AffineMap> m = engine::skin_transforms(*mesh, engine::world_pose(clip.skeleton, clip.motion, f));
+    for (int j = 0; j < J; ++j) {
+      glm::mat4 g(1);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) g[c][r] = static_cast<float>(m[j].linear[r][c]);
+        g[3][r] = static_cast<float>(m[j].translation[r]);
+      }
+      t.skin[static_cast<size_t>(f) * J + j] = t.display_from_file * g;
+    }
+  }
+  // Per joint, a sphere round the bind-space box of the vertices it moves.
+  std::vector<Bounds> boxes(static_cast<size_t>(J));
+  for (const engine::MeshPrimitive& p : mesh->primitives)
+    for (int v = 0; v < p.vertex_count(); ++v)
+      for (int i = 0; i < engine::kMaxInfluences; ++i) {
+        const size_t k = static_cast<size_t>(v) * engine::kMaxInfluences + i;
+        if (p.weights[k] > 0) boxes[p.joints[k]].add(glm::vec3(p.positions[v * 3], p.positions[v * 3 + 1], p.positions[v * 3 + 2]));
+      }
+  t.mesh_spheres.assign(static_cast<size_t>(J), glm::vec4(0, 0, 0, -1));
+  for (int j = 0; j < J; ++j)
+    if (!boxes[j].empty()) t.mesh_spheres[j] = glm::vec4(boxes[j].centre(), 0.5f * glm::length(boxes[j].size()));
+  t.mesh = std::move(mesh);
+  return Status::ok();
+}
+
+Bounds mesh_bounds(const ClipTrack& t, int frame) {
+  Bounds b;
+  if (!t.mesh) return b;
+  const glm::mat4* m = t.skin_at(std::clamp(frame, 0, t.frame_count - 1));
+  for (int j = 0; j < t.joint_count; ++j) {
+    const glm::vec4 s = t.mesh_spheres[j];
+    if (s.w < 0) continue;
+    // The Frobenius norm bounds how far the joint's linear part can stretch the radius.
+    const glm::mat3 l(m[j]);
+    const float stretch = std::sqrt(glm::dot(l[0], l[0]) + glm::dot(l[1], l[1]) + glm::dot(l[2], l[2]));
+    b.add(glm::vec3(m[j] * glm::vec4(glm::vec3(s), 1)), s.w * stretch);
+  }
+  return b;
 }
 
 Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptions& options) {
@@ -239,12 +304,26 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
     info.footprint_radius = kFootprintRadius * h;
     for (int j = 0; j < t.joint_count; ++j) info.joint_positions.push_back(t.position(f, j) + v.offset);
 
-    if (o.ghost_every > 0) {
-      const glm::vec4 ghost = fade(v.colour, o.background, kGhostFade);
-      for (int g = f - (w / o.ghost_every) * o.ghost_every; g <= f + w; g += o.ghost_every)
-        if (g != f && g >= 0 && g < t.frame_count) add_pose(s, t, g, v.offset, ghost, kGhostScale);
+    const bool mesh = t.mesh && o.mesh;
+    if (mesh) {
+      MeshInstance mi;
+      mi.mesh = t.mesh;
+      const glm::mat4 shift = glm::translate(glm::mat4(1), v.offset);
+      const glm::mat4* m = t.skin_at(f);
+      mi.joints.reserve(static_cast<size_t>(t.joint_count));
+      for (int j = 0; j < t.joint_count; ++j) mi.joints.push_back(shift * m[j]);
+      s.meshes.push_back(std::move(mi));
+      content.add(mesh_bounds(t, f).lo + v.offset);
+      content.add(mesh_bounds(t, f).hi + v.offset);
     }
-    add_pose(s, t, f, v.offset, v.colour, 1);
+    if (o.bones || !mesh) {  // a track without a mesh always shows its skeleton
+      if (o.ghost_every > 0) {
+        const glm::vec4 ghost = fade(v.colour, o.background, kGhostFade);
+        for (int g = f - (w / o.ghost_every) * o.ghost_every; g <= f + w; g += o.ghost_every)
+          if (g != f && g >= 0 && g < t.frame_count) add_pose(s, t, g, v.offset, ghost, kGhostScale);
+      }
+      add_pose(s, t, f, v.offset, v.colour, 1);
+    }
 
     for (size_t k = 0; k < t.feet.size(); ++k) {
       const bool contact = t.in_contact(f, static_cast<int>(k));
@@ -253,7 +332,7 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
       info.footprints.push_back({p.x, 0, p.z});
       if (!contact || !o.contacts) continue;
       s.footprints.push_back({info.footprints.back(), info.footprint_radius, o.contact_colour});
-      s.joints.push_back({p, kJointRadius * h * kContactJointScale, o.contact_colour});
+      if (o.bones || !mesh) s.joints.push_back({p, kJointRadius * h * kContactJointScale, o.contact_colour});
     }
     s.skeletons.push_back(std::move(info));
   }

@@ -3,6 +3,8 @@
 // turns a frame of each track into instances (bones, joints, footprints, paths, ghosts, grid).
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,7 @@
 
 #include "engine/analysis.h"
 #include "engine/clip.h"
+#include "engine/gltf_mesh.h"
 #include "engine/render/scene.h"
 
 namespace p2m::render {
@@ -32,15 +35,31 @@ struct ClipTrack {
   std::vector<int> feet;
   std::vector<unsigned char> contacts;  // [frame * feet.size() + k]
   std::vector<glm::vec3> root_path;     // per frame, on the ground (y = 0)
+  glm::mat4 display_from_file{1};       // file units and axes -> display space (up, ground, scale)
+  // A skinned mesh on this clip's skeleton (attach_mesh), or none.
+  std::shared_ptr<const engine::SkinnedMesh> mesh;
+  std::vector<glm::mat4> skin;          // [frame * joint_count + joint]: bind space -> display space
+  std::vector<glm::vec4> mesh_spheres;  // per joint: bind-space centre and radius of its vertices (w < 0: none)
   glm::vec3 position(int frame, int joint) const { return positions[static_cast<size_t>(frame) * joint_count + joint]; }
+  const glm::mat4* skin_at(int frame) const { return &skin[static_cast<size_t>(frame) * joint_count]; }
   bool in_contact(int frame, int foot) const { return contacts[static_cast<size_t>(frame) * feet.size() + foot] != 0; }
 };
 
 // Runs the analysis (up axis, height, feet, contacts) and forward kinematics of every frame.
-Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale = DisplayScale::kCommonHeight);
+// `known_up`: the up axis when the format fixes it (glTF: +Y), instead of the analysis' guess.
+Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale = DisplayScale::kCommonHeight,
+                                  std::optional<engine::UpAxis> known_up = std::nullopt);
 // From precomputed parts (tests, or a GUI that already has an analysis).
 Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::SkeletonAnalysis& analysis,
                                   const std::vector<unsigned char>& contacts, DisplayScale scale);
+
+// Binds `mesh` to the track of `clip` (the clip the track was made from, or any clip on the same
+// skeleton): checks the joints match and computes the joint transforms of every frame.
+Status attach_mesh(ClipTrack& track, const engine::Clip& clip, std::shared_ptr<const engine::SkinnedMesh> mesh);
+
+// Display-space bounds of the track's skinned mesh at `frame` (empty without a mesh): the
+// union of each joint's vertex sphere carried by that joint, which contains every blend.
+Bounds mesh_bounds(const ClipTrack& track, int frame);
 
 struct SceneOptions {
   double trajectory_window_s = 1.0;  // the root path shown this long into the past and future
@@ -48,6 +67,8 @@ struct SceneOptions {
   bool grid = true;
   bool trajectories = true;
   bool contacts = true;
+  bool mesh = true;   // draw tracks' skinned meshes (when they have one)
+  bool bones = true;  // draw bones and joints
   glm::vec4 background{0.15f, 0.16f, 0.18f, 1};
   glm::vec4 contact_colour{1.0f, 0.85f, 0.1f, 1};
   // The ground stage (and the grid on it). Empty: fit to this frame's content.

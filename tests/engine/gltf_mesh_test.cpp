@@ -151,16 +151,16 @@ TEST_CASE("more than four influences (JOINTS_1/WEIGHTS_1): the four largest, ren
 
 TEST_CASE("each broken mesh fixture fails with a message naming the file and accessor") {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"bad_mesh_ibm_singular.gltf", "skin 0 inverseBindMatrices: accessor 5 matrix 1 is singular"},
-      {"bad_mesh_ibm_nan.gltf", "skin 0 inverseBindMatrices: accessor 5 element 1 is not finite"},
-      {"bad_mesh_ibm_short.gltf", "inverseBindMatrices: accessor 5 is too short; expected 2 matrices (one per joint), found 1"},
-      {"bad_mesh_no_position.gltf", "mesh 0 'strip' primitive 0 has no POSITION"},
-      {"bad_mesh_short_weights.gltf", "primitive 0 WEIGHTS_0: accessor 2 is too short; expected 4 elements (the POSITION count), found 2"},
-      {"bad_mesh_no_weights.gltf", "primitive 0 has JOINTS_0 without WEIGHTS_0"},
-      {"bad_mesh_weights_past_view.gltf", "WEIGHTS_0: accessor 2 runs past the end of bufferView"},
-      {"bad_mesh_joint_range.gltf", "JOINTS_0: accessor 1 vertex 1 names joint 7; expected an index below 2 (the skin's joint count)"},
-      {"bad_mesh_negative_weight.gltf", "WEIGHTS_0: accessor 2 vertex 2 has a negative weight"},
-      {"bad_mesh_index_range.gltf", "indices: accessor 4 element 4 is out of range; expected < 4 (the vertex count), found 9"},
+      {"mesh_bad_ibm_singular.gltf", "skin 0 inverseBindMatrices: accessor 5 matrix 1 is singular"},
+      {"mesh_bad_ibm_nan.gltf", "skin 0 inverseBindMatrices: accessor 5 element 1 is not finite"},
+      {"mesh_bad_ibm_short.gltf", "inverseBindMatrices: accessor 5 is too short; expected 2 matrices (one per joint), found 1"},
+      {"mesh_bad_no_position.gltf", "mesh 0 'strip' primitive 0 has no POSITION"},
+      {"mesh_bad_short_weights.gltf", "primitive 0 WEIGHTS_0: accessor 2 is too short; expected 4 elements (the POSITION count), found 2"},
+      {"mesh_bad_no_weights.gltf", "primitive 0 has JOINTS_0 without WEIGHTS_0"},
+      {"mesh_bad_weights_past_view.gltf", "WEIGHTS_0: accessor 2 runs past the end of bufferView"},
+      {"mesh_bad_joint_range.gltf", "JOINTS_0: accessor 1 vertex 1 names joint 7; expected an index below 2 (the skin's joint count)"},
+      {"mesh_bad_negative_weight.gltf", "WEIGHTS_0: accessor 2 vertex 2 has a negative weight"},
+      {"mesh_bad_index_range.gltf", "indices: accessor 4 element 4 is out of range; expected < 4 (the vertex count), found 9"},
   };
   for (const auto& [file, needle] : cases) {
     CAPTURE(file);

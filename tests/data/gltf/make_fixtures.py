@@ -188,17 +188,17 @@ def mesh_fixtures():
     def attr(j, key):
         return j["accessors"][j["meshes"][0]["primitives"][0]["attributes"][key]]
 
-    bad("bad_mesh_ibm_singular.gltf", ibm=[[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], [0] * 15 + [1]])
-    bad("bad_mesh_ibm_nan.gltf", ibm=[[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
+    bad("mesh_bad_ibm_singular.gltf", ibm=[[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], [0] * 15 + [1]])
+    bad("mesh_bad_ibm_nan.gltf", ibm=[[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
                                       [1, 0, 0, 0, 0, float("nan"), 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]])
-    bad("bad_mesh_ibm_short.gltf", lambda j: j["accessors"][j["skins"][0]["inverseBindMatrices"]].update(count=1))
-    bad("bad_mesh_no_position.gltf", lambda j: j["meshes"][0]["primitives"][0]["attributes"].pop("POSITION"))
-    bad("bad_mesh_short_weights.gltf", lambda j: attr(j, "WEIGHTS_0").update(count=2))
-    bad("bad_mesh_no_weights.gltf", lambda j: j["meshes"][0]["primitives"][0]["attributes"].pop("WEIGHTS_0"))
-    bad("bad_mesh_weights_past_view.gltf", lambda j: attr(j, "WEIGHTS_0").update(count=400))
-    bad("bad_mesh_joint_range.gltf", joints=[[0, 0, 0, 0], [7, 0, 0, 0], [0, 1, 0, 0], [0, 1, 0, 0]])
-    bad("bad_mesh_negative_weight.gltf", weights=[[1, 0, 0, 0], [1, 0, 0, 0], [1.5, -0.5, 0, 0], [0.5, 0.5, 0, 0]])
-    bad("bad_mesh_index_range.gltf", triangles=[0, 2, 3, 2, 9, 3])
+    bad("mesh_bad_ibm_short.gltf", lambda j: j["accessors"][j["skins"][0]["inverseBindMatrices"]].update(count=1))
+    bad("mesh_bad_no_position.gltf", lambda j: j["meshes"][0]["primitives"][0]["attributes"].pop("POSITION"))
+    bad("mesh_bad_short_weights.gltf", lambda j: attr(j, "WEIGHTS_0").update(count=2))
+    bad("mesh_bad_no_weights.gltf", lambda j: j["meshes"][0]["primitives"][0]["attributes"].pop("WEIGHTS_0"))
+    bad("mesh_bad_weights_past_view.gltf", lambda j: attr(j, "WEIGHTS_0").update(count=400))
+    bad("mesh_bad_joint_range.gltf", joints=[[0, 0, 0, 0], [7, 0, 0, 0], [0, 1, 0, 0], [0, 1, 0, 0]])
+    bad("mesh_bad_negative_weight.gltf", weights=[[1, 0, 0, 0], [1, 0, 0, 0], [1.5, -0.5, 0, 0], [0.5, 0.5, 0, 0]])
+    bad("mesh_bad_index_range.gltf", triangles=[0, 2, 3, 2, 9, 3])
 
 
 def main():

@@ -1,0 +1,29 @@
+// Skinned meshes: four joint influences per vertex, blended on the GPU. Joint transforms (bind
+// space -> display space) come as three rows of a 3x4 affine from a buffer texture, so any
+// joint count fits (a uniform block holds only 16 KB in GL 3.3).
+#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in uvec4 a_joints;
+layout(location = 4) in vec4 a_weights;
+uniform mat4 u_view_proj;
+uniform samplerBuffer u_joint_rows;
+out vec3 v_world;
+out vec3 v_normal;
+out vec2 v_uv;
+mat4 joint_matrix(uint j) {
+  int row = int(j) * 3;
+  return transpose(mat4(texelFetch(u_joint_rows, row), texelFetch(u_joint_rows, row + 1), texelFetch(u_joint_rows, row + 2),
+                        vec4(0.0, 0.0, 0.0, 1.0)));
+}
+void main() {
+  mat4 m = a_weights.x * joint_matrix(a_joints.x) + a_weights.y * joint_matrix(a_joints.y) +
+           a_weights.z * joint_matrix(a_joints.z) + a_weights.w * joint_matrix(a_joints.w);
+  vec4 world = m * vec4(a_position, 1.0);
+  v_world = world.xyz;
+  // The blended linear part; exact for the rotations and uniform scales of skeletons.
+  v_normal = mat3(m) * a_normal;
+  v_uv = a_uv;
+  gl_Position = u_view_proj * world;
+}
