@@ -246,6 +246,10 @@ int run_render(const Args& a) {
   }
   if (a.has("--show") && options.mesh && !any_mesh)
     return report_error(format_error("--show", 0, "no clip has a mesh to show", "a glTF clip with a skinned mesh, or --mesh/--target-mesh", "none"));
+  // A diagonal walk is turned to run across the picture (one yaw for all tracks: they stay parallel).
+  std::vector<ClipTrack*> to_align;
+  for (ClipTrack& t : tracks) to_align.push_back(&t);
+  render::align_to_motion(to_align);
   Job job;
   job.options = options;
   job.fps = tracks[0].fps;

@@ -226,17 +226,14 @@ Status attach_mesh(ClipTrack& t, const engine::Clip& clip, std::shared_ptr<const
       t.skin[static_cast<size_t>(f) * J + j] = t.display_from_file * g;
     }
   }
-  // Per joint, a sphere round the bind-space box of the vertices it moves.
-  std::vector<Bounds> boxes(static_cast<size_t>(J));
+  // Per joint, the bind-space box of the vertices it moves.
+  t.mesh_boxes.assign(static_cast<size_t>(J), Bounds{});
   for (const engine::MeshPrimitive& p : mesh->primitives)
     for (int v = 0; v < p.vertex_count(); ++v)
       for (int i = 0; i < engine::kMaxInfluences; ++i) {
         const size_t k = static_cast<size_t>(v) * engine::kMaxInfluences + i;
-        if (p.weights[k] > 0) boxes[p.joints[k]].add(glm::vec3(p.positions[v * 3], p.positions[v * 3 + 1], p.positions[v * 3 + 2]));
+        if (p.weights[k] > 0) t.mesh_boxes[p.joints[k]].add(glm::vec3(p.positions[v * 3], p.positions[v * 3 + 1], p.positions[v * 3 + 2]));
       }
-  t.mesh_spheres.assign(static_cast<size_t>(J), glm::vec4(0, 0, 0, -1));
-  for (int j = 0; j < J; ++j)
-    if (!boxes[j].empty()) t.mesh_spheres[j] = glm::vec4(boxes[j].centre(), 0.5f * glm::length(boxes[j].size()));
   t.mesh = std::move(mesh);
   return Status::ok();
 }
@@ -246,14 +243,53 @@ Bounds mesh_bounds(const ClipTrack& t, int frame) {
   if (!t.mesh) return b;
   const glm::mat4* m = t.skin_at(std::clamp(frame, 0, t.frame_count - 1));
   for (int j = 0; j < t.joint_count; ++j) {
-    const glm::vec4 s = t.mesh_spheres[j];
-    if (s.w < 0) continue;
-    // The Frobenius norm bounds how far the joint's linear part can stretch the radius.
-    const glm::mat3 l(m[j]);
-    const float stretch = std::sqrt(glm::dot(l[0], l[0]) + glm::dot(l[1], l[1]) + glm::dot(l[2], l[2]));
-    b.add(glm::vec3(m[j] * glm::vec4(glm::vec3(s), 1)), s.w * stretch);
+    const Bounds& box = t.mesh_boxes[j];
+    if (box.empty()) continue;
+    for (int c = 0; c < 8; ++c) {
+      const glm::vec3 corner((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y, (c & 4) ? box.hi.z : box.lo.z);
+      b.add(glm::vec3(m[j] * glm::vec4(corner, 1)));
+    }
   }
   return b;
+}
+
+float align_to_motion(const std::vector<ClipTrack*>& tracks) {
+  if (tracks.empty() || !tracks[0] || tracks[0]->frame_count < 2) return 0;
+  const ClipTrack& lead = *tracks[0];
+  // The 2x2 covariance of the ground path (x, z).
+  glm::dvec2 mean(0);
+  for (const glm::vec3& p : lead.root_path) mean += glm::dvec2(p.x, p.z);
+  mean /= static_cast<double>(lead.root_path.size());
+  double sxx = 0, szz = 0, sxz = 0;
+  for (const glm::vec3& p : lead.root_path) {
+    const glm::dvec2 d = glm::dvec2(p.x, p.z) - mean;
+    sxx += d.x * d.x, szz += d.y * d.y, sxz += d.x * d.y;
+  }
+  const double n = static_cast<double>(lead.root_path.size());
+  sxx /= n, szz /= n, sxz /= n;
+  const double mid = 0.5 * (sxx + szz), half_gap = std::sqrt(0.25 * (sxx - szz) * (sxx - szz) + sxz * sxz);
+  const double major = mid + half_gap, minor = mid - half_gap;
+  // Travel: twice the standard deviation along the major axis (a straight walk of length L has
+  // L / sqrt(12) of it); "clear direction": major variance at least 4x the minor.
+  if (2 * std::sqrt(major) < lead.height / 3 || major < 4 * std::max(minor, 0.0)) return 0;
+  double angle = 0.5 * std::atan2(2 * sxz, sxx - szz);  // of the major axis, from +X towards +Z
+  // Point it the way the clip goes, so the motion runs left to right.
+  const glm::vec2 along(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+  const glm::vec3 travel = lead.root_path.back() - lead.root_path.front();
+  if (along.x * travel.x + along.y * travel.z < 0) angle += engine::kPi;
+  // Rotating about +Y by `yaw` maps the direction at `angle` (x = cos, z = sin) onto +X.
+  const float yaw = static_cast<float>(angle);
+  if (std::abs(std::remainder(yaw, 2.0f * static_cast<float>(engine::kPi))) < 1e-3f) return 0;
+  const glm::mat4 turn = glm::rotate(glm::mat4(1), yaw, glm::vec3(0, 1, 0));
+  const glm::mat3 r(turn);
+  for (ClipTrack* t : tracks) {
+    if (!t) continue;
+    for (glm::vec3& p : t->positions) p = r * p;
+    for (glm::vec3& p : t->root_path) p = r * p;
+    t->display_from_file = turn * t->display_from_file;
+    for (glm::mat4& m : t->skin) m = turn * m;
+  }
+  return yaw;
 }
 
 Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptions& options) {
@@ -280,7 +316,8 @@ Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptio
   const float m = kStageMargin * max_height;
   out.stage.lo = {out.view.lo.x - m, 0, out.view.lo.z - m};
   out.stage.hi = {out.view.hi.x + m, 0, out.view.hi.z + m};
-  out.view.add(out.stage);
+  // The view is the content, not the stage: the stage's margin runs out of the picture like a
+  // floor would, and the characters get the pixels.
   return out;
 }
 

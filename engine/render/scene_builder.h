@@ -39,7 +39,7 @@ struct ClipTrack {
   // A skinned mesh on this clip's skeleton (attach_mesh), or none.
   std::shared_ptr<const engine::SkinnedMesh> mesh;
   std::vector<glm::mat4> skin;          // [frame * joint_count + joint]: bind space -> display space
-  std::vector<glm::vec4> mesh_spheres;  // per joint: bind-space centre and radius of its vertices (w < 0: none)
+  std::vector<Bounds> mesh_boxes;       // per joint: bind-space box of the vertices it moves (may be empty)
   glm::vec3 position(int frame, int joint) const { return positions[static_cast<size_t>(frame) * joint_count + joint]; }
   const glm::mat4* skin_at(int frame) const { return &skin[static_cast<size_t>(frame) * joint_count]; }
   bool in_contact(int frame, int foot) const { return contacts[static_cast<size_t>(frame) * feet.size() + foot] != 0; }
@@ -58,8 +58,17 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
 Status attach_mesh(ClipTrack& track, const engine::Clip& clip, std::shared_ptr<const engine::SkinnedMesh> mesh);
 
 // Display-space bounds of the track's skinned mesh at `frame` (empty without a mesh): the
-// union of each joint's vertex sphere carried by that joint, which contains every blend.
+// union of each joint's vertex box carried by that joint. A skinned vertex is a convex blend of
+// points inside those carried boxes, so it lies within their union's bounds.
 Bounds mesh_bounds(const ClipTrack& track, int frame);
+
+// Turns every track about the vertical axis by one yaw so that the motion's principal direction
+// (of the first track's root path over the whole clip) runs along +X, the direction the layout
+// places tracks in and the default camera sees across: a diagonal walk then fills the picture
+// instead of its corners. Leaves the tracks alone when the path has no clear direction (it
+// travels less than a third of the height, or wanders about as much across as along). Returns
+// the yaw applied (radians about +Y).
+float align_to_motion(const std::vector<ClipTrack*>& tracks);
 
 struct SceneOptions {
   double trajectory_window_s = 1.0;  // the root path shown this long into the past and future
@@ -93,7 +102,8 @@ struct TrackSpan {
 struct Layout {
   std::vector<glm::vec3> offsets;  // per span
   Bounds stage;                    // the ground rectangle under all spans (y = 0)
-  Bounds view;                     // what the camera should frame over the whole range
+  Bounds view;                     // what the camera should frame over the whole range: every
+                                   // pose (and skinned mesh) of every span, from the ground up
 };
 
 // Left to right (+X) in the order given, a gap of half the tallest height between them.

@@ -1,0 +1,131 @@
+// Offscreen renders of the Fox's skinned mesh (OSMesa) checked structurally: every vertex of our
+// CPU skinning, projected with the camera, lands on mesh pixels; without the mesh those places
+// show the ground; the fur is the texture's orange. A failing render is kept as an artifact.
+#include <doctest/doctest.h>
+
+#include <memory>
+#include <optional>
+
+#include "engine/clip_io.h"
+#include "engine/gltf_mesh.h"
+#include "engine/offscreen/offscreen_renderer.h"
+#include "engine/render/scene_builder.h"
+#include "engine/skinning.h"
+#include "tests/render/render_check.h"
+#include "tests/test_paths.h"
+
+using namespace p2m;
+using namespace p2m::render;
+
+namespace {
+
+constexpr int kWidth = 320, kHeight = 240;
+
+struct Fox {
+  engine::Clip walk;
+  std::shared_ptr<const engine::SkinnedMesh> mesh;
+  ClipTrack track;
+};
+
+const Fox& fox() {
+  static const Fox f = [] {
+    Fox out;
+    engine::LoadOptions lo;
+    lo.gltf_animation = "Walk";
+    auto clip = engine::load_clip(test::shared_data("gltf/Fox.glb"), lo);
+    REQUIRE_MESSAGE(clip, clip.message());
+    auto mesh = engine::read_gltf_mesh(test::shared_data("gltf/Fox.glb"));
+    REQUIRE_MESSAGE(mesh, mesh.message());
+    out.walk = std::move(*clip);
+    out.mesh = std::make_shared<engine::SkinnedMesh>(std::move(*mesh));
+    auto t = make_clip_track(out.walk, DisplayScale::kCommonHeight, engine::UpAxis::Y);
+    REQUIRE_MESSAGE(t, t.message());
+    out.track = std::move(*t);
+    REQUIRE(attach_mesh(out.track, out.walk, out.mesh));
+    return out;
+  }();
+  return f;
+}
+
+offscreen::OffscreenRenderer& renderer() {
+  static std::optional<offscreen::OffscreenRenderer> r;
+  if (!r) {
+    auto made = offscreen::OffscreenRenderer::create(kWidth, kHeight);
+    REQUIRE_MESSAGE(made, made.message());
+    r.emplace(std::move(*made));
+  }
+  return *r;
+}
+
+struct Shot {
+  Camera camera;
+  Image image;
+  glm::vec3 offset{0};
+};
+
+// The layout and camera are always the mesh's, so shots of one frame differ only in content.
+Shot render_fox(int frame, bool mesh, bool bones) {
+  const Fox& f = fox();
+  SceneOptions o;
+  o.trajectories = false;
+  o.contacts = false;
+  const Layout layout = layout_side_by_side({{&f.track, frame, frame}}, o);
+  o.stage = layout.stage;
+  o.mesh = mesh;
+  o.bones = bones;
+  Shot s;
+  s.offset = layout.offsets[0];
+  const Scene scene = build_scene({{&f.track, frame, s.offset, track_colour(0)}}, o);
+  s.camera.frame(layout.view, static_cast<float>(kWidth) / kHeight);
+  auto image = renderer().render(scene, s.camera);
+  REQUIRE_MESSAGE(image, image.message());
+  s.image = std::move(*image);
+  return s;
+}
+
+// Fraction of the Fox's skinned vertices (our CPU skinning, projected with the camera) with a
+// pixel within 1.5 px that `shot` changed from the empty stage `bare`. Colours do not matter:
+// the Fox's black nose is as dark as the background.
+double covered_fraction(const Shot& shot, const Shot& bare, int frame) {
+  const Fox& f = fox();
+  const std::vector<engine::Vec3> world = engine::skinned_positions(*f.mesh, f.walk.skeleton, f.walk.motion, frame);
+  int covered = 0;
+  for (const engine::Vec3& p : world) {
+    const glm::vec4 d = f.track.display_from_file * glm::vec4(p.x, p.y, p.z, 1);
+    const glm::vec2 px = shot.camera.project(glm::vec3(d) + shot.offset, kWidth, kHeight);
+    covered += test::any_pixel_near(shot.image, px, 1.5f, [&](const std::uint8_t* q) {
+      const std::uint8_t* b = &bare.image.rgba[static_cast<size_t>(q - shot.image.rgba.data())];
+      return std::abs(q[0] - b[0]) + std::abs(q[1] - b[1]) + std::abs(q[2] - b[2]) > 12;
+    });
+  }
+  return static_cast<double>(covered) / static_cast<double>(world.size());
+}
+
+}  // namespace
+
+TEST_CASE("the Fox's mesh covers every projected skinned vertex, at a rest-like and a mid-stride frame") {
+  for (int frame : {0, 9}) {
+    CAPTURE(frame);
+    const Shot s = render_fox(frame, true, false);
+    const double covered = covered_fraction(s, render_fox(frame, false, false), frame);
+    if (covered < 1.0) MESSAGE("kept: " << test::keep_artifact(s.image, "fox_mesh_" + std::to_string(frame)));
+    CHECK(covered == 1.0);
+  }
+}
+
+TEST_CASE("without the mesh the same vertices fall mostly on the bare stage") {
+  // The check above can fail: the bones alone change few of those pixels.
+  CHECK(covered_fraction(render_fox(9, false, true), render_fox(9, false, false), 9) < 0.6);
+}
+
+TEST_CASE("the fur shows the base colour texture's orange") {
+  const Shot s = render_fox(9, true, false);
+  int orange = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const std::uint8_t* p = s.image.pixel(x, y);
+      orange += p[0] > 120 && p[0] > p[1] + 40 && p[1] > p[2] + 15;
+    }
+  if (orange < 500) MESSAGE("kept: " << test::keep_artifact(s.image, "fox_fur"));
+  CHECK(orange >= 500);
+}
