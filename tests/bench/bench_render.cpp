@@ -1,13 +1,16 @@
 // p2m-bench render: one 1280x720 offscreen frame of two skeletons (MANN dog, Truebones
 // chicken) with trajectories and contacts on llvmpipe; prints ms_per_frame (scene build +
-// draw + read back) as one JSON line.
+// draw + read back) as one JSON line. --mesh FILE.glb puts that glTF's first animation, drawn
+// as its skinned mesh with the bones showing through, in the source's place.
 #if P2M_RENDER_AVAILABLE && P2M_OFFSCREEN_AVAILABLE
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "engine/clip_io.h"
+#include "engine/gltf_mesh.h"
 #include "engine/offscreen/offscreen_renderer.h"
 #include "engine/render/gl_loader.h"
 #include "engine/render/scene_builder.h"
@@ -29,6 +32,7 @@ std::string shared_data_dir() {
 int bench_render(const std::vector<std::string>& args) {
   std::string source = shared_data_dir() + "/dog/D1_010_KAN01_002.bvh";
   std::string target = shared_data_dir() + "/zoo/truebones_Chicken_Walk.bvh";
+  std::string mesh_path;
   int frames = 30, width = 1280, height = 720;
   render::RendererOptions ropt;
   for (size_t i = 0; i + 1 < args.size(); i += 2) {
@@ -36,13 +40,25 @@ int bench_render(const std::vector<std::string>& args) {
     if (args[i] == "--msaa") ropt.msaa_samples = std::atoi(args[i + 1].c_str());
     if (args[i] == "--source") source = args[i + 1];
     if (args[i] == "--target") target = args[i + 1];
+    if (args[i] == "--mesh") mesh_path = args[i + 1];
+  }
+  if (!mesh_path.empty()) source = mesh_path;
+  std::shared_ptr<const engine::SkinnedMesh> mesh;
+  if (!mesh_path.empty()) {
+    auto m = engine::read_gltf_mesh(mesh_path);
+    if (!m) return std::fprintf(stderr, "p2m-bench: %s\n", m.message().c_str()), 1;
+    mesh = std::make_shared<engine::SkinnedMesh>(std::move(*m));
   }
   std::vector<render::ClipTrack> tracks;
   for (const std::string& p : {source, target}) {
     auto clip = engine::load_clip(p);
     if (!clip) return std::fprintf(stderr, "p2m-bench: %s\n", clip.message().c_str()), 1;
-    auto t = render::make_clip_track(*clip);
+    const bool with_mesh = mesh && tracks.empty();
+    auto t = with_mesh ? render::make_clip_track(*clip, render::DisplayScale::kCommonHeight, engine::UpAxis::Y)
+                       : render::make_clip_track(*clip);
     if (!t) return std::fprintf(stderr, "p2m-bench: %s\n", t.message().c_str()), 1;
+    if (with_mesh)
+      if (Status s = render::attach_mesh(*t, *clip, mesh); !s) return std::fprintf(stderr, "p2m-bench: %s\n", s.message().c_str()), 1;
     tracks.push_back(std::move(*t));
   }
   auto r = offscreen::OffscreenRenderer::create(width, height, ropt);
@@ -71,14 +87,14 @@ int bench_render(const std::vector<std::string>& args) {
     best = std::min(best, dt);
     total += dt;
   }
-  std::printf("{\"bench\":\"render\",\"width\":%d,\"height\":%d,\"skeletons\":2,\"msaa\":%d,\"frames\":%d,"
-              "\"ms_per_frame\":%.3f,\"ms_best\":%.3f,\"gl\":\"%s\"}\n",
-              width, height, r->renderer().msaa_samples(), frames, 1e3 * total / frames, 1e3 * best,
-              render::gl_description().c_str());
+  std::printf("{\"bench\":\"render\",\"width\":%d,\"height\":%d,\"skeletons\":2,\"mesh\":\"%s\",\"mesh_vertices\":%d,"
+              "\"mesh_primitives\":%d,\"msaa\":%d,\"frames\":%d,\"ms_per_frame\":%.3f,\"ms_best\":%.3f,\"gl\":\"%s\"}\n",
+              width, height, mesh_path.c_str(), mesh ? mesh->vertex_count() : 0, mesh ? int(mesh->primitives.size()) : 0,
+              r->renderer().msaa_samples(), frames, 1e3 * total / frames, 1e3 * best, render::gl_description().c_str());
   return 0;
 }
 
-P2M_BENCH("render", "[--frames N] [--msaa S] [--source CLIP] [--target CLIP]: ms per 1280x720 offscreen frame, 2 skeletons", bench_render);
+P2M_BENCH("render", "[--frames N] [--msaa S] [--source CLIP] [--target CLIP] [--mesh GLB]: ms per 1280x720 offscreen frame, 2 skeletons (one as its skinned mesh with --mesh)", bench_render);
 
 }  // namespace
 
