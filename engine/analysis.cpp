@@ -8,8 +8,9 @@
 
 namespace p2m::engine {
 
-SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion, const std::string& file) {
-  auto a = analyse_side({SideFile{&sk, &motion, file}});
+SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion, const std::string& file,
+                                  std::optional<UpAxis> known_up) {
+  auto a = analyse_side({SideFile{&sk, &motion, file, known_up}});
   // One file without overrides cannot fail: its skeleton is its own, nothing names a joint.
   return a ? std::move(*a) : SkeletonAnalysis{};
 }

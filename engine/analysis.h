@@ -2,6 +2,7 @@
 // skeleton's chains, feet, height, axes and units come from engine/side_analysis.h.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,9 @@ namespace p2m::engine {
 // The analysis of one file on its own (engine/side_analysis.h has the rules); the pairing
 // analyses each side over all its files together.
 using SkeletonAnalysis = SideAnalysis;
-SkeletonAnalysis analyze_skeleton(const Skeleton& skeleton, const Motion& motion, const std::string& file = "clip");
+// `known_up`: the file format fixes the up axis (glTF is +Y up), so it is not guessed.
+SkeletonAnalysis analyze_skeleton(const Skeleton& skeleton, const Motion& motion, const std::string& file = "clip",
+                                  std::optional<UpAxis> known_up = std::nullopt);
 
 // Contact labels, [frame * feet.size() + k]: 1 when ||e_t - e_{t-1}|| / H < epsilon (c_0 = 0).
 // `epsilon` is per frame at `rate_fps`; clips at other rates are judged per 1/rate_fps seconds.

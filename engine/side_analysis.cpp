@@ -671,7 +671,7 @@ Result<SideAnalysis> analyse_side(const std::vector<SideFile>& files, const Side
     if (sk.is_leaf(j)) a.end_effectors.push_back(j);
 
   b.samples = pooled_samples(files);
-  a.up = find_up_axis(b);
+  a.up = files.front().known_up ? *files.front().known_up : find_up_axis(b);
   b.up = up_index(a.up);
   int root = 0;
   while (b.kids[root].size() == 1) root = b.kids[root][0];

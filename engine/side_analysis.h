@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,6 +40,8 @@ struct SideFile {
   const Skeleton* skeleton = nullptr;
   const Motion* motion = nullptr;  // may have no frames (then the rest pose stands in)
   std::string file;                // for messages
+  // The file format fixes the up axis (glTF is +Y up): then it is taken, not guessed.
+  std::optional<UpAxis> known_up;
 };
 
 // The user's corrections to a side: dropped subtrees and chain ends by role.

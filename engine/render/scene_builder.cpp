@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "engine/kinematics.h"
+#include "engine/skinning.h"
 
 namespace p2m::render {
 
@@ -119,6 +122,10 @@ Bounds track_bounds(const ClipTrack& t, int first, int last, const SceneOptions&
   for (int f = pose_lo; f <= pose_hi; f += stride)
     for (int j = 0; j < t.joint_count; ++j) b.add(t.position(f, j), kRootRadius * t.height);
   for (int j = 0; j < t.joint_count; ++j) b.add(t.position(pose_hi, j), kRootRadius * t.height);
+  if (t.mesh && o.mesh) {
+    for (int f = pose_lo; f <= pose_hi; f += stride) b.add(mesh_bounds(t, f));
+    b.add(mesh_bounds(t, pose_hi));
+  }
   b.lo.y = std::min(b.lo.y, 0.0f);
   return b;
 }
@@ -128,8 +135,8 @@ Result<ClipTrack> fail(const engine::Clip& clip, const std::string& what, const 
 }
 }  // namespace
 
-Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale) {
-  const engine::SkeletonAnalysis a = engine::analyze_skeleton(clip.skeleton, clip.motion);
+Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale, std::optional<engine::UpAxis> known_up) {
+  const engine::SkeletonAnalysis a = engine::analyze_skeleton(clip.skeleton, clip.motion, "clip", known_up);
   const std::vector<unsigned char> contacts = engine::foot_contacts(clip.skeleton, clip.motion, a.feet, a.height);
   return make_clip_track(clip, a, contacts, scale);
 }
@@ -182,6 +189,14 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
   t.display_scale = static_cast<float>(scale == DisplayScale::kCommonHeight ? 1.0 / height : mpu);
   t.height = static_cast<float>(height) * t.display_scale;
   for (glm::vec3& p : t.positions) p = glm::vec3(p.x, p.y - ground, p.z) * t.display_scale;
+  // The same map as a matrix, for meshes: up-axis turn, then the ground to 0, then the scale.
+  glm::mat4 up_turn(1);
+  if (t.up == engine::UpAxis::Z) {
+    up_turn[1] = glm::vec4(0, 0, -1, 0);  // file +y -> display -z
+    up_turn[2] = glm::vec4(0, 1, 0, 0);   // file +z -> display +y
+  }
+  t.display_from_file = glm::scale(glm::mat4(1), glm::vec3(t.display_scale)) *
+                        glm::translate(glm::mat4(1), glm::vec3(0, -ground, 0)) * up_turn;
   const std::vector<engine::Vec3> path = engine::root_trajectory(mo, t.up);
   t.root_path.resize(F);
   for (int f = 0; f < F; ++f) {
@@ -189,6 +204,92 @@ Result<ClipTrack> make_clip_track(const engine::Clip& clip, const engine::Skelet
     t.root_path[f] = {p.x, 0, p.z};
   }
   return t;
+}
+
+Status attach_mesh(ClipTrack& t, const engine::Clip& clip, std::shared_ptr<const engine::SkinnedMesh> mesh) {
+  const std::string what = clip.source.empty() ? clip.name : clip.source;
+  if (!mesh) return Status::error(format_error(what, 0, "no mesh to attach", "a mesh", "none"));
+  if (Status s = engine::check_mesh_binding(*mesh, clip.skeleton, what); !s) return s;
+  if (clip.motion.frame_count() != t.frame_count || clip.skeleton.joint_count() != t.joint_count)
+    return Status::error(format_error(what, 0, "clip does not match its display track", std::to_string(t.frame_count) + " frames",
+                                      std::to_string(clip.motion.frame_count())));
+  const int J = t.joint_count;
+  t.skin.resize(static_cast<size_t>(t.frame_count) * J);
+  for (int f = 0; f < t.frame_count; ++f) {
+    const std::vector<engine::AffineMap> m = engine::skin_transforms(*mesh, engine::world_pose(clip.skeleton, clip.motion, f));
+    for (int j = 0; j < J; ++j) {
+      glm::mat4 g(1);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) g[c][r] = static_cast<float>(m[j].linear[r][c]);
+        g[3][r] = static_cast<float>(m[j].translation[r]);
+      }
+      t.skin[static_cast<size_t>(f) * J + j] = t.display_from_file * g;
+    }
+  }
+  // Per joint, the bind-space box of the vertices it moves.
+  t.mesh_boxes.assign(static_cast<size_t>(J), Bounds{});
+  for (const engine::MeshPrimitive& p : mesh->primitives)
+    for (int v = 0; v < p.vertex_count(); ++v)
+      for (int i = 0; i < engine::kMaxInfluences; ++i) {
+        const size_t k = static_cast<size_t>(v) * engine::kMaxInfluences + i;
+        if (p.weights[k] > 0) t.mesh_boxes[p.joints[k]].add(glm::vec3(p.positions[v * 3], p.positions[v * 3 + 1], p.positions[v * 3 + 2]));
+      }
+  t.mesh = std::move(mesh);
+  return Status::ok();
+}
+
+Bounds mesh_bounds(const ClipTrack& t, int frame) {
+  Bounds b;
+  if (!t.mesh) return b;
+  const glm::mat4* m = t.skin_at(std::clamp(frame, 0, t.frame_count - 1));
+  for (int j = 0; j < t.joint_count; ++j) {
+    const Bounds& box = t.mesh_boxes[j];
+    if (box.empty()) continue;
+    for (int c = 0; c < 8; ++c) {
+      const glm::vec3 corner((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y, (c & 4) ? box.hi.z : box.lo.z);
+      b.add(glm::vec3(m[j] * glm::vec4(corner, 1)));
+    }
+  }
+  return b;
+}
+
+float align_to_motion(const std::vector<ClipTrack*>& tracks) {
+  if (tracks.empty() || !tracks[0] || tracks[0]->frame_count < 2) return 0;
+  const ClipTrack& lead = *tracks[0];
+  // The 2x2 covariance of the ground path (x, z).
+  glm::dvec2 mean(0);
+  for (const glm::vec3& p : lead.root_path) mean += glm::dvec2(p.x, p.z);
+  mean /= static_cast<double>(lead.root_path.size());
+  double sxx = 0, szz = 0, sxz = 0;
+  for (const glm::vec3& p : lead.root_path) {
+    const glm::dvec2 d = glm::dvec2(p.x, p.z) - mean;
+    sxx += d.x * d.x, szz += d.y * d.y, sxz += d.x * d.y;
+  }
+  const double n = static_cast<double>(lead.root_path.size());
+  sxx /= n, szz /= n, sxz /= n;
+  const double mid = 0.5 * (sxx + szz), half_gap = std::sqrt(0.25 * (sxx - szz) * (sxx - szz) + sxz * sxz);
+  const double major = mid + half_gap, minor = mid - half_gap;
+  // Travel: twice the standard deviation along the major axis (a straight walk of length L has
+  // L / sqrt(12) of it); "clear direction": major variance at least 4x the minor.
+  if (2 * std::sqrt(major) < lead.height / 3 || major < 4 * std::max(minor, 0.0)) return 0;
+  double angle = 0.5 * std::atan2(2 * sxz, sxx - szz);  // of the major axis, from +X towards +Z
+  // Point it the way the clip goes, so the motion runs left to right.
+  const glm::vec2 along(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+  const glm::vec3 travel = lead.root_path.back() - lead.root_path.front();
+  if (along.x * travel.x + along.y * travel.z < 0) angle += engine::kPi;
+  // Rotating about +Y by `yaw` maps the direction at `angle` (x = cos, z = sin) onto +X.
+  const float yaw = static_cast<float>(angle);
+  if (std::abs(std::remainder(yaw, 2.0f * static_cast<float>(engine::kPi))) < 1e-3f) return 0;
+  const glm::mat4 turn = glm::rotate(glm::mat4(1), yaw, glm::vec3(0, 1, 0));
+  const glm::mat3 r(turn);
+  for (ClipTrack* t : tracks) {
+    if (!t) continue;
+    for (glm::vec3& p : t->positions) p = r * p;
+    for (glm::vec3& p : t->root_path) p = r * p;
+    t->display_from_file = turn * t->display_from_file;
+    for (glm::mat4& m : t->skin) m = turn * m;
+  }
+  return yaw;
 }
 
 Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptions& options) {
@@ -215,7 +316,8 @@ Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptio
   const float m = kStageMargin * max_height;
   out.stage.lo = {out.view.lo.x - m, 0, out.view.lo.z - m};
   out.stage.hi = {out.view.hi.x + m, 0, out.view.hi.z + m};
-  out.view.add(out.stage);
+  // The view is the content, not the stage: the stage's margin runs out of the picture like a
+  // floor would, and the characters get the pixels.
   return out;
 }
 
@@ -239,12 +341,26 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
     info.footprint_radius = kFootprintRadius * h;
     for (int j = 0; j < t.joint_count; ++j) info.joint_positions.push_back(t.position(f, j) + v.offset);
 
-    if (o.ghost_every > 0) {
-      const glm::vec4 ghost = fade(v.colour, o.background, kGhostFade);
-      for (int g = f - (w / o.ghost_every) * o.ghost_every; g <= f + w; g += o.ghost_every)
-        if (g != f && g >= 0 && g < t.frame_count) add_pose(s, t, g, v.offset, ghost, kGhostScale);
+    const bool mesh = t.mesh && o.mesh;
+    if (mesh) {
+      MeshInstance mi;
+      mi.mesh = t.mesh;
+      const glm::mat4 shift = glm::translate(glm::mat4(1), v.offset);
+      const glm::mat4* m = t.skin_at(f);
+      mi.joints.reserve(static_cast<size_t>(t.joint_count));
+      for (int j = 0; j < t.joint_count; ++j) mi.joints.push_back(shift * m[j]);
+      s.meshes.push_back(std::move(mi));
+      content.add(mesh_bounds(t, f).lo + v.offset);
+      content.add(mesh_bounds(t, f).hi + v.offset);
     }
-    add_pose(s, t, f, v.offset, v.colour, 1);
+    if (o.bones || !mesh) {  // a track without a mesh always shows its skeleton
+      if (o.ghost_every > 0) {
+        const glm::vec4 ghost = fade(v.colour, o.background, kGhostFade);
+        for (int g = f - (w / o.ghost_every) * o.ghost_every; g <= f + w; g += o.ghost_every)
+          if (g != f && g >= 0 && g < t.frame_count) add_pose(s, t, g, v.offset, ghost, kGhostScale);
+      }
+      add_pose(s, t, f, v.offset, v.colour, 1);
+    }
 
     for (size_t k = 0; k < t.feet.size(); ++k) {
       const bool contact = t.in_contact(f, static_cast<int>(k));
@@ -253,7 +369,7 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
       info.footprints.push_back({p.x, 0, p.z});
       if (!contact || !o.contacts) continue;
       s.footprints.push_back({info.footprints.back(), info.footprint_radius, o.contact_colour});
-      s.joints.push_back({p, kJointRadius * h * kContactJointScale, o.contact_colour});
+      if (o.bones || !mesh) s.joints.push_back({p, kJointRadius * h * kContactJointScale, o.contact_colour});
     }
     s.skeletons.push_back(std::move(info));
   }
