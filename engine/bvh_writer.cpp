@@ -2,9 +2,6 @@
 // hierarchy and one row of Euler angles / positions per frame.
 #include "engine/bvh_writer.h"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -12,6 +9,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <unordered_set>
+
+#include "engine/atomic_file.h"
 
 namespace p2m::engine {
 namespace {
@@ -203,41 +202,7 @@ std::string write_bvh_string(const Skeleton& sk, const Motion& mo) {
 }
 
 Status write_bvh_file(const std::string& path, const Skeleton& sk, const Motion& mo) {
-  const std::string text = write_bvh_string(sk, mo);
-  std::string tmp = path + ".tmp-XXXXXX";
-  const int fd = mkstemp(tmp.data());
-  if (fd < 0)
-    return Status::error(
-        format_error(path, 0, "cannot create a temporary file", "a writable folder", std::strerror(errno)));
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      std::remove(tmp.c_str());
-      return Status::error(
-          format_error(path, 0, "cannot write file", std::to_string(text.size()) + " bytes written", why));
-    }
-    done += static_cast<size_t>(w);
-  }
-  // mkstemp creates 0600; a BVH is an ordinary document. (umask is process-wide state that
-  // another thread may be using, so it is not consulted.)
-  ::fchmod(fd, 0644);
-  const bool synced = ::fsync(fd) == 0;
-  const bool closed = ::close(fd) == 0;
-  if (!synced || !closed) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return Status::error(format_error(path, 0, "cannot write file", "a complete file", why));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return Status::error(format_error(path, 0, "cannot rename the temporary file into place", "a writable path", why));
-  }
-  return Status::ok();
+  return write_file_atomically(path, write_bvh_string(sk, mo));
 }
 
 }  // namespace p2m::engine

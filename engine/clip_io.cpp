@@ -3,9 +3,11 @@
 
 #include <algorithm>
 
+#include "engine/analysis.h"
 #include "engine/bvh_reader.h"
 #include "engine/bvh_writer.h"
 #include "engine/gltf_reader.h"
+#include "engine/gltf_writer.h"
 
 namespace p2m::engine {
 
@@ -74,10 +76,44 @@ Result<std::vector<Clip>> load_pose_sources(const std::string& path, const LoadO
   return unknown_format(path);
 }
 
-Status save_clip(const std::string& path, const Clip& clip) {
-  if (format_of(path) != Format::Bvh)
-    return Status::error(format_error(path, 0, "unsupported output type", "a .bvh file"));
-  return write_bvh_file(path, clip.skeleton, clip.motion);
+bool root_motion_from_name(const std::string& name, RootMotion* out) {
+  if (name == "keep") *out = RootMotion::Keep;
+  else if (name == "in-place") *out = RootMotion::InPlace;
+  else return false;
+  return true;
+}
+
+Clip without_root_travel(const Clip& clip) {
+  const int up = up_index(analyze_skeleton(clip.skeleton, clip.motion).up);
+  MotionDesc d = clip.motion.desc();
+  const Vec3 start = clip.motion.root_translation(0);
+  for (int f = 0; f < d.frame_count; ++f) {
+    Vec3& t = d.local_translations[static_cast<size_t>(f) * static_cast<size_t>(d.joint_count)];
+    for (int a = 0; a < 3; ++a)
+      if (a != up) t[a] = start[a];
+  }
+  auto motion = Motion::build(std::move(d), clip.skeleton, clip.source);
+  // Frame 0's values are finite, so the result is valid whenever the clip was.
+  return motion ? Clip{clip.source, clip.name, clip.skeleton, std::move(*motion)} : clip;
+}
+
+Status save_clip(const std::string& path, const Clip& clip, const SaveOptions& options) {
+  if (options.root_motion == RootMotion::InPlace) {
+    SaveOptions keep = options;
+    keep.root_motion = RootMotion::Keep;
+    return save_clip(path, without_root_travel(clip), keep);
+  }
+  GltfWriteOptions go;
+  go.animation_name = options.animation_name;
+  go.replace_animations = options.replace_animations;
+  switch (format_of(path)) {
+    case Format::Bvh: return write_bvh_file(path, clip.skeleton, clip.motion);
+    case Format::Gltf:
+      return options.target_asset.empty() ? write_gltf_proxy(path, clip, go)
+                                          : write_gltf_on_asset(path, options.target_asset, clip, go);
+    case Format::Unknown: break;
+  }
+  return Status::error(format_error(path, 0, "unsupported output type", "a .bvh, .glb or .gltf file"));
 }
 
 }  // namespace p2m::engine

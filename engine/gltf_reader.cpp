@@ -764,6 +764,7 @@ Result<GltfAsset> read_gltf_file(const std::string& path, const GltfReadOptions&
   GltfAsset asset;
   asset.skeleton = std::move(*skeleton);
   asset.rest_pose = Motion::rest_pose(asset.skeleton, 1.0 / opt.sample_fps);
+  for (const JointMap& jm : map->joints) asset.joint_nodes.push_back(jm.node);
   for (std::size_t a = 0; a < model->animations.size(); ++a) {
     auto clip = read_animation(*model, int(a), *map, asset.skeleton, opt, path, &warnings);
     if (!clip) return clip.status();

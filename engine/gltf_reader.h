@@ -33,6 +33,7 @@ struct GltfAsset {
   Skeleton skeleton;             // the skin's joints, parents before children
   Motion rest_pose;              // one frame: node TRS of the joints
   std::vector<Clip> animations;  // each animation resampled at sample_fps, on `skeleton`
+  std::vector<int> joint_nodes;  // per skeleton joint: its glTF node (-1: the synthetic root)
 };
 
 // Errors are one line naming the element: `file: what; expected X, found Y`.
