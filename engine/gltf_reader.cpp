@@ -694,7 +694,8 @@ Result<Clip> read_animation(const tinygltf::Model& m, int index, const Mapping& 
   }
 
   const double fps = opt.sample_fps;
-  const double frames_d = std::floor(duration * fps + 1e-9) + 1;
+  // Key times are float32: 39/30 s reads as 1.29999995 s, which is frame 39, not 38.99999857.
+  const double frames_d = std::floor(duration * fps + 1e-3) + 1;
   const std::uint64_t joints = std::uint64_t(skeleton.joint_count());
   if (!(frames_d <= double(kMaxFrames)) || frames_d * double(joints) > double(kMaxSamples))
     return fail(aname + " is too long to resample", "at most " + str(std::min<std::uint64_t>(kMaxFrames, kMaxSamples / joints)) +
