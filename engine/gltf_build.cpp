@@ -143,6 +143,12 @@ void add_animation(tinygltf::Model* model, const std::string& name, double frame
     }
     add_channel(&anim, add_sampler(&anim, input, add_float_accessor(model, q, TINYGLTF_TYPE_VEC4, false)), tr.node,
                 "rotation");
+    if (tr.hold_scale) {
+      std::vector<float> sc;
+      for (int f = 0; f < frames; ++f) sc.insert(sc.end(), {float(tr.scale.x), float(tr.scale.y), float(tr.scale.z)});
+      add_channel(&anim, add_sampler(&anim, input, add_float_accessor(model, sc, TINYGLTF_TYPE_VEC3, false)), tr.node,
+                  "scale");
+    }
     if (tr.translations.empty()) continue;
     std::vector<float> t;
     t.reserve(size_t(frames) * 3);

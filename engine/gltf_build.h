@@ -32,11 +32,14 @@ int add_view(tinygltf::Model* model, const void* bytes, size_t size, int target 
 // A FLOAT accessor over `values` (count x components); min/max when `bounds`.
 int add_float_accessor(tinygltf::Model* model, const std::vector<float>& values, int type, bool bounds, int target = 0);
 
-// One node's keys, one per frame: rotations always, translations when not empty.
+// One node's keys, one per frame: rotations always, translations when not empty, and a constant
+// scale when `hold_scale` (its rest scale, for tools that keep a previous animation's values).
 struct NodeTrack {
   int node = -1;
   std::vector<Quat> rotations;
   std::vector<Vec3> translations;
+  bool hold_scale = false;
+  Vec3 scale{1, 1, 1};
 };
 // Adds a LINEAR animation with one shared time input (min/max set); quaternions are normalised and
 // kept in one hemisphere from key to key, so interpolation takes the short way.

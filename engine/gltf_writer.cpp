@@ -146,7 +146,7 @@ std::string unique_animation_name(const tinygltf::Model& m, const std::string& w
 // Node TRS per frame for every joint node: the clip's world pose of each joint, expressed in its
 // parent node's frame (non-joint nodes at rest). A joint's world scale stays its rest scale.
 std::vector<gltf_build::NodeTrack> joint_tracks(const tinygltf::Model& m, const std::vector<int>& joint_nodes,
-                                                const Clip& clip) {
+                                                const Clip& clip, const std::vector<tinygltf::Animation>& kept_animations) {
   const size_t nn = m.nodes.size();
   std::vector<int> parent(nn, -1), joint_of(nn, -1);
   for (size_t i = 0; i < nn; ++i)
@@ -193,13 +193,23 @@ std::vector<gltf_build::NodeTrack> joint_tracks(const tinygltf::Model& m, const 
       tr.translations[size_t(f)] = local.translation;
     }
   }
-  // Translation keys only where they leave the node's rest translation.
+  // Translation keys only where they leave the node's rest translation, or where an animation the
+  // asset keeps moves them: Blender and game engines keep the last animation's value of a channel the
+  // next one does not key, so the asset's Walk would leave its hip offset in our clip. Likewise scale.
+  std::set<std::pair<int, std::string>> animated;
+  for (const tinygltf::Animation& a : kept_animations)
+    for (const tinygltf::AnimationChannel& c : a.channels) animated.insert({c.target_node, c.target_path});
   const double tol = 1e-6 * rest_size(sk);
   for (gltf_build::NodeTrack& tr : tracks) {
     const Vec3 rest_t = rest_local[size_t(tr.node)].translation;
-    bool moves = false;
+    bool moves = animated.count({tr.node, "translation"}) != 0;
     for (const Vec3& t : tr.translations) moves = moves || length(t - rest_t) > tol;
     if (!moves) tr.translations.clear();
+    if (animated.count({tr.node, "scale"})) {
+      const auto& s = m.nodes[size_t(tr.node)].scale;
+      tr.hold_scale = true;
+      if (s.size() == 3) tr.scale = {s[0], s[1], s[2]};
+    }
   }
   return tracks;
 }
@@ -237,8 +247,8 @@ Status write_gltf_on_asset(const std::string& out_path, const std::string& asset
   if (Status s = embed_images(&*model, asset_path); !s) return s;
   for (int node : asset->joint_nodes)
     if (node >= 0) matrix_to_trs(&model->nodes[size_t(node)]);
-  const std::vector<gltf_build::NodeTrack> tracks = joint_tracks(*model, asset->joint_nodes, clip);
   if (options.replace_animations) model->animations.clear();
+  const std::vector<gltf_build::NodeTrack> tracks = joint_tracks(*model, asset->joint_nodes, clip, model->animations);
   const std::string name = unique_animation_name(*model, options.animation_name.empty() ? clip.name : options.animation_name);
   gltf_build::add_animation(&*model, name, clip.motion.frame_time_s(), clip.motion.frame_count(), tracks);
   return gltf_build::write_model(out_path, *model);

@@ -18,8 +18,10 @@ struct GltfWriteOptions {
 
 // What is written, in both cases:
 // - Every joint node gets a LINEAR rotation channel (unit quaternions, one hemisphere from key to
-//   key); a translation channel only where the translation leaves the node's rest value (the root);
-//   no scale channel (nodes keep their rest scale). One shared time input with min/max.
+//   key); a translation channel only where the translation leaves the node's rest value (the root)
+//   or where an animation kept in the asset animates it, and a constant rest scale only where a kept
+//   animation animates scale: Blender and engines keep the previous animation's value of a channel
+//   the next one does not key. One shared time input with min/max.
 // - The animation's name is made unique among the animations kept (" 2", " 3", ... appended).
 // - Output by extension: .glb (one BIN chunk) or .gltf (JSON, buffer as a data URI, images
 //   embedded); through a temporary file renamed into place.
