@@ -135,6 +135,92 @@ Status embed_images(tinygltf::Model* m, const std::string& asset_path) {
   return Status::ok();
 }
 
+// Extensions known to name no accessor or bufferView of their own: with any other one in use the
+// dropped animations' data stays in the file (unused but harmless) rather than risk a dangling index.
+bool safe_to_compact(const tinygltf::Model& m) {
+  for (const std::string& e : m.extensionsUsed)
+    if (e.rfind("KHR_materials_", 0) != 0 && e != "KHR_texture_transform" && e != "KHR_texture_basisu" &&
+        e != "EXT_texture_webp" && e != "KHR_lights_punctual" && e != "KHR_mesh_quantization")
+      return false;
+  return true;
+}
+
+// --replace-animations: the asset's animations go, and with them the accessors, views and bytes
+// only they used (the validator reports each leftover as an unused object).
+void drop_animations(tinygltf::Model* m) {
+  std::vector<bool> used_acc(m->accessors.size(), false);
+  auto use = [&](int a) {
+    if (a >= 0 && size_t(a) < used_acc.size()) used_acc[size_t(a)] = true;
+  };
+  std::set<int> animation_data;
+  for (const tinygltf::Animation& a : m->animations)
+    for (const tinygltf::AnimationSampler& s : a.samplers) animation_data.insert({s.input, s.output});
+  m->animations.clear();
+  if (!safe_to_compact(*m)) return;
+  for (const tinygltf::Mesh& mesh : m->meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      use(p.indices);
+      for (const auto& [name, a] : p.attributes) use(a);
+      for (const auto& target : p.targets)
+        for (const auto& [name, a] : target) use(a);
+    }
+  for (const tinygltf::Skin& skin : m->skins) use(skin.inverseBindMatrices);
+  for (size_t i = 0; i < used_acc.size(); ++i) used_acc[i] = used_acc[i] || !animation_data.count(int(i));
+
+  std::vector<int> acc_index(m->accessors.size(), -1);
+  std::vector<tinygltf::Accessor> accessors;
+  for (size_t i = 0; i < m->accessors.size(); ++i)
+    if (used_acc[i]) acc_index[i] = int(accessors.size()), accessors.push_back(m->accessors[i]);
+  m->accessors = std::move(accessors);
+  auto remap = [&](int& a) {
+    if (a >= 0) a = acc_index[size_t(a)];
+  };
+  for (tinygltf::Mesh& mesh : m->meshes)
+    for (tinygltf::Primitive& p : mesh.primitives) {
+      remap(p.indices);
+      for (auto& [name, a] : p.attributes) remap(a);
+      for (auto& target : p.targets)
+        for (auto& [name, a] : target) remap(a);
+    }
+  for (tinygltf::Skin& skin : m->skins) remap(skin.inverseBindMatrices);
+
+  std::vector<bool> used_view(m->bufferViews.size(), false);
+  auto use_view = [&](int v) {
+    if (v >= 0 && size_t(v) < used_view.size()) used_view[size_t(v)] = true;
+  };
+  for (const tinygltf::Accessor& a : m->accessors) {
+    use_view(a.bufferView);
+    if (a.sparse.isSparse) use_view(a.sparse.indices.bufferView), use_view(a.sparse.values.bufferView);
+  }
+  for (const tinygltf::Image& im : m->images) use_view(im.bufferView);
+  std::vector<int> view_index(m->bufferViews.size(), -1);
+  std::vector<tinygltf::BufferView> views;
+  std::vector<unsigned char> bytes;
+  for (size_t v = 0; v < m->bufferViews.size(); ++v) {
+    if (!used_view[v]) continue;
+    tinygltf::BufferView bv = m->bufferViews[v];
+    bytes.resize((bytes.size() + 3) / 4 * 4, 0);  // every component type stays aligned to its size
+    const auto& src = m->buffers[size_t(bv.buffer)].data;
+    bytes.insert(bytes.end(), src.begin() + long(bv.byteOffset), src.begin() + long(bv.byteOffset + bv.byteLength));
+    bv.byteOffset = bytes.size() - bv.byteLength;
+    bv.buffer = 0;
+    view_index[v] = int(views.size());
+    views.push_back(bv);
+  }
+  m->bufferViews = std::move(views);
+  m->buffers.resize(1);
+  m->buffers[0].data = std::move(bytes);
+  for (tinygltf::Accessor& a : m->accessors) {
+    if (a.bufferView >= 0) a.bufferView = view_index[size_t(a.bufferView)];
+    if (a.sparse.isSparse) {
+      a.sparse.indices.bufferView = view_index[size_t(a.sparse.indices.bufferView)];
+      a.sparse.values.bufferView = view_index[size_t(a.sparse.values.bufferView)];
+    }
+  }
+  for (tinygltf::Image& im : m->images)
+    if (im.bufferView >= 0) im.bufferView = view_index[size_t(im.bufferView)];
+}
+
 std::string unique_animation_name(const tinygltf::Model& m, const std::string& wanted) {
   std::set<std::string> used;
   for (const tinygltf::Animation& a : m.animations) used.insert(a.name);
@@ -247,7 +333,7 @@ Status write_gltf_on_asset(const std::string& out_path, const std::string& asset
   if (Status s = embed_images(&*model, asset_path); !s) return s;
   for (int node : asset->joint_nodes)
     if (node >= 0) matrix_to_trs(&model->nodes[size_t(node)]);
-  if (options.replace_animations) model->animations.clear();
+  if (options.replace_animations) drop_animations(&*model);
   const std::vector<gltf_build::NodeTrack> tracks = joint_tracks(*model, asset->joint_nodes, clip, model->animations);
   const std::string name = unique_animation_name(*model, options.animation_name.empty() ? clip.name : options.animation_name);
   gltf_build::add_animation(&*model, name, clip.motion.frame_time_s(), clip.motion.frame_count(), tracks);

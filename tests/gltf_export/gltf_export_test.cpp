@@ -198,6 +198,23 @@ TEST_CASE("channels: LINEAR, shared input with min/max, unit quaternions in one 
   }
   CHECK(rotations == asset->skeleton.joint_count());
   CHECK(translations == 1);
+
+  // The replaced animations' data went with them: every accessor left is used by the mesh, the
+  // skin or our animation, and the mesh data is the asset's.
+  std::vector<int> refs;
+  for (const auto& mesh : m.meshes)
+    for (const auto& p : mesh.primitives) {
+      refs.push_back(p.indices);
+      for (const auto& [name, a] : p.attributes) refs.push_back(a);
+    }
+  for (const auto& skin : m.skins) refs.push_back(skin.inverseBindMatrices);
+  for (const auto& smp : anim.samplers) refs.insert(refs.end(), {smp.input, smp.output});
+  for (size_t i = 0; i < m.accessors.size(); ++i) CHECK(std::count(refs.begin(), refs.end(), int(i)) > 0);
+  const tinygltf::Model a = raw(in);
+  const auto& pa = a.meshes[0].primitives[0];
+  const auto& pb = m.meshes[0].primitives[0];
+  CHECK(floats(a, pa.attributes.at("POSITION")) == floats(m, pb.attributes.at("POSITION")));
+  CHECK(view_bytes(a, a.images[0].bufferView) == view_bytes(m, m.images[0].bufferView));
 }
 
 TEST_CASE("BVH target: a proxy character whose skin reads back as the BVH skeleton with the same motion") {
