@@ -5,6 +5,7 @@ Blender with its modifiers at a few frames against gltf_lbs.py's independent ski
 
 Run: blender -b --factory-startup --python-exit-code 1 --python check_gltf_import.py -- FILE
          --animation NAME --frames N [--fps 30] [--vertices]
+     or ... -- --case NAME EXPORTS.json   (a case written by make_exports.py)
 Any mismatch raises, which --python-exit-code turns into a failing exit status.
 """
 import argparse
@@ -28,13 +29,20 @@ def blender_to_gltf(v):
 
 
 def main():
+    argv = sys.argv[sys.argv.index('--') + 1:]
+    if argv[:1] == ['--case']:
+        import json
+        manifest = argv[2]
+        c = json.load(open(manifest))[argv[1]]
+        argv = [os.path.join(os.path.dirname(manifest), c['file']), '--animation', c['animation'], '--frames', str(c['frames'])]
+        argv += ['--vertices'] if c['vertices'] else []
     p = argparse.ArgumentParser()
     p.add_argument('file')
     p.add_argument('--animation', required=True)
     p.add_argument('--frames', type=int, required=True)
     p.add_argument('--fps', type=float, default=30.0)
     p.add_argument('--vertices', action='store_true')
-    a = p.parse_args(sys.argv[sys.argv.index('--') + 1:])
+    a = p.parse_args(argv)
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene

@@ -1,6 +1,7 @@
 // Runs the Khronos glTF-Validator on an exported file: 0 errors, and no warning whose code the
 // input asset does not already have (none at all for a generated file). Prints the counts.
 // Usage: node validate.js OUT.glb|.gltf [INPUT_ASSET] [--animation NAME]
+//        node validate.js --case NAME EXPORTS.json   (a case written by make_exports.py)
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -22,7 +23,12 @@ function codes(report, severity) {
 }
 
 async function main() {
-  const args = process.argv.slice(2);
+  let args = process.argv.slice(2);
+  if (args[0] === '--case') {
+    const c = JSON.parse(fs.readFileSync(args[2], 'utf8'))[args[1]];
+    if (!c) throw new Error(`no case ${args[1]} in ${args[2]}`);
+    args = [path.join(path.dirname(args[2]), c.file), ...(c.asset ? [c.asset] : []), '--animation', c.animation];
+  }
   const a = args.indexOf('--animation');
   const animation = a >= 0 ? args.splice(a, 2)[1] : null;
   const [out, input] = args;
