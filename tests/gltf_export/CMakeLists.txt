@@ -16,6 +16,9 @@ add_test(NAME gltf_export:make_exports
                  ${P2M_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR}/samples ${P2M_EXPORTS_DIR})
 set_tests_properties(gltf_export:make_exports PROPERTIES FIXTURES_SETUP gltf_exports LABELS gltf_export TIMEOUT 300)
 set(P2M_EXPORT_CASES fox trex cesiumman brainstem)
+add_test(NAME gltf_export:cli_batches_and_targets
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_export_cli.py $<TARGET_FILE:p2m> ${P2M_SHARED_DATA_DIR})
+set_tests_properties(gltf_export:cli_batches_and_targets PROPERTIES LABELS "gltf_export;cli" TIMEOUT 300)
 
 find_program(P2M_NODE node)
 if(P2M_NODE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/gltf-validator)
