@@ -27,6 +27,22 @@ void open_row(const char* label, std::string* field, bool loaded, const std::str
   ImGui::PopID();
 }
 
+// "[path] [.glb|.bvh] [Export]": the path's extension picks the format; the toggle swaps it.
+void export_row(Studio& studio) {
+  std::string& path = studio.settings.export_path;
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const bool gltf = ext == ".glb" || ext == ".gltf";
+  ImGui::SetNextItemWidth(-100);
+  ImGui::InputText("##export", &path);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip(".glb / .gltf: the target's own asset (or a proxy character) animated; .bvh: the skeleton");
+  ImGui::SameLine();
+  if (ImGui::SmallButton(gltf ? "glb" : "bvh")) path = std::filesystem::path(path).replace_extension(gltf ? ".bvh" : ".glb").string();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!studio.preview.has_value());
+  if (ImGui::Button("Export", ImVec2(-1, 0))) studio.export_retargeted(path);
+  ImGui::EndDisabled();
+}
+
 }  // namespace
 
 void draw_files_panel(Studio& studio, const Rect& r) {
@@ -56,12 +72,7 @@ void draw_files_panel(Studio& studio, const Rect& r) {
       if (studio.settings.recent.empty()) ImGui::TextDisabled("no recent files");
     }
     ImGui::EndChild();
-    ImGui::SetNextItemWidth(-100);
-    ImGui::InputText("##export", &studio.settings.export_path);
-    ImGui::SameLine();
-    ImGui::BeginDisabled(!studio.preview.has_value());
-    if (ImGui::Button("Export BVH", ImVec2(-1, 0))) studio.export_retargeted(studio.settings.export_path);
-    ImGui::EndDisabled();
+    export_row(studio);
     ImGui::SetNextItemWidth(-100);
     ImGui::InputText("##shot", &studio.settings.screenshot_path);
     ImGui::SameLine();

@@ -2,6 +2,7 @@
 #include "app/studio/studio.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <thread>
 
 #include "engine/clip_io.h"
@@ -152,7 +153,13 @@ bool Studio::export_retargeted(const std::string& path) {
     log.error(format_error(path, 0, "nothing to export", "a retargeted preview (train or load a model first)", "none"));
     return false;
   }
-  if (Status s = engine::save_clip(path, *clip); !s) {
+  // glTF output goes onto the target's own asset when it is one (its mesh, now moving), else onto a
+  // proxy character; the animation takes the source clip's name, as `p2m retarget` names it.
+  engine::SaveOptions options;
+  const std::string ext = std::filesystem::path(target ? target->path : "").extension().string();
+  if (ext == ".glb" || ext == ".gltf" || ext == ".GLB" || ext == ".GLTF") options.target_asset = target->path;
+  if (source) options.animation_name = source->view.clip->name;
+  if (Status s = engine::save_clip(path, *clip, options); !s) {
     log.error(s.message());
     return false;
   }

@@ -29,7 +29,7 @@ void draw_menu(Studio& studio, UiFrame& frame) {
       }
       ImGui::EndMenu();
     }
-    if (ImGui::MenuItem("Export retargeted BVH", nullptr, false, studio.preview.has_value()))
+    if (ImGui::MenuItem("Export retargeted clip (.bvh/.glb)", nullptr, false, studio.preview.has_value()))
       studio.export_retargeted(studio.settings.export_path);
     if (ImGui::MenuItem("Screenshot")) studio.screenshot_request = studio.settings.screenshot_path;
     ImGui::Separator();
