@@ -61,8 +61,8 @@ bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::stri
 
 Result<tinygltf::Model> load_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::error(format_error(path, 0, "cannot read the asset", "a readable file"));
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.eof() && !in) return Status::error(format_error(path, 0, "cannot read the asset"));
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keep_image_bytes, nullptr);
   tinygltf::Model model;
@@ -117,8 +117,8 @@ Status embed_images(tinygltf::Model* m, const std::string& asset_path) {
     if (bytes.empty() && !im.uri.empty()) {
       const std::filesystem::path file = base / percent_decoded(im.uri);
       std::ifstream in(file, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-      if (!in.eof() || bytes.empty())
+      if (in) bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      if (bytes.empty())
         return Status::error(format_error(asset_path, 0, "image " + std::to_string(i) + " cannot be read",
                                           "a readable file", "'" + file.string() + "'"));
       std::string ext = file.extension().string();

@@ -309,3 +309,53 @@ TEST_CASE("bad requests: another skeleton's asset, a missing asset, an unwritabl
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
     CHECK_MESSAGE(e.path().string().find(".tmp") == std::string::npos, e.path());
 }
+
+TEST_CASE("a .gltf with an external buffer and an external image becomes one self-contained file") {
+  // The Fox as .gltf + fox.bin + texture.png, written by tinygltf itself.
+  tinygltf::Model m = raw(shared_data("gltf/Fox.glb"));
+  REQUIRE(m.images.size() == 1);
+  const std::vector<unsigned char> texture = view_bytes(m, m.images[0].bufferView);
+  const fs::path dir = fs::path(temp_path("external"));
+  fs::create_directories(dir / "sub dir");
+  {
+    std::FILE* f = std::fopen((dir / "sub dir" / "tex ture.png").c_str(), "wb");
+    REQUIRE(f);
+    std::fwrite(texture.data(), 1, texture.size(), f);
+    std::fclose(f);
+  }
+  m.images[0].bufferView = -1;
+  m.images[0].uri = "sub%20dir/tex%20ture.png";
+  m.buffers[0].uri = "fox.bin";
+  tinygltf::TinyGLTF writer;
+  const std::string in = (dir / "fox.gltf").string();
+  REQUIRE(writer.WriteGltfSceneToFile(&m, in, false, false, true, false));
+  REQUIRE(fs::exists(dir / "fox.bin"));
+
+  auto asset = read_gltf_file(in);
+  REQUIRE_MESSAGE(asset, asset.message());
+  const Clip clip = swinging_clip(asset->skeleton, "swing", 5);
+  SaveOptions so;
+  so.target_asset = in;
+  const std::string out = temp_path("from_external.glb");
+  REQUIRE_MESSAGE(save_clip(out, clip, so), save_clip(out, clip, so).message());
+  const tinygltf::Model b = raw(out);
+  REQUIRE(b.buffers.size() == 1);
+  CHECK(b.buffers[0].uri.empty());
+  REQUIRE(b.images.size() == 1);
+  CHECK(b.images[0].uri.empty());
+  CHECK(b.images[0].mimeType == "image/png");
+  CHECK(view_bytes(b, b.images[0].bufferView) == texture);
+  GltfReadOptions ro;
+  ro.sample_fps = 30;
+  auto back = read_gltf_file(out, ro);
+  REQUIRE(back);
+  CHECK(world_gap(clip, find_animation(*back, "swing")) <= 1e-5 * size_of(clip.skeleton));
+
+  // The image gone: one clear error naming it, no output.
+  fs::remove(dir / "sub dir" / "tex ture.png");
+  fs::remove(out);
+  const Status s = save_clip(out, clip, so);
+  CHECK(!s);
+  CHECK(s.message().find("image 0 cannot be read") != std::string::npos);
+  CHECK(!fs::exists(out));
+}
