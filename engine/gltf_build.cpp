@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/atomic_file.h"
+#include "engine/kinematics.h"
 
 namespace p2m::engine::gltf_build {
 
@@ -65,6 +66,14 @@ void decompose(const Mat3& a, Quat* rotation, Vec3* scale) {
   }
   *rotation = from_matrix(r);
   *scale = s;
+}
+
+double rest_extent(const Skeleton& sk) {
+  const WorldPose rest = world_pose(sk, Motion::rest_pose(sk), 0);
+  Vec3 lo = rest.positions[0], hi = lo;
+  for (const Vec3& p : rest.positions)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  return std::max(length(hi - lo), 1e-9);
 }
 
 int add_view(tinygltf::Model* model, const void* bytes, size_t size, int target) {

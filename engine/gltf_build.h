@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/math.h"
+#include "engine/skeleton.h"
 #include "engine/status.h"
 
 namespace p2m::engine::gltf_build {
@@ -26,6 +27,9 @@ Affine inverse(const Affine& a);                  // a must be invertible (check
 Affine node_affine(const tinygltf::Node& node);   // the node's own TRS or matrix
 // Rotation and per-axis scale of a linear map without shear (columns re-orthonormalised).
 void decompose(const Mat3& a, Quat* rotation, Vec3* scale);
+
+// Diagonal of the rest pose's bounding box (at least 1e-9): the yardstick for "moves" and "same".
+double rest_extent(const Skeleton& skeleton);
 
 // Appends `bytes` to buffer 0 (created if absent), 4-byte aligned, as a new bufferView.
 int add_view(tinygltf::Model* model, const void* bytes, size_t size, int target = 0);

@@ -89,10 +89,7 @@ Status write_gltf_proxy(const std::string& out_path, const Clip& clip, const Glt
   if (n > 65535)
     return Status::error(format_error(out_path, 0, "too many joints for a skin", "at most 65535", std::to_string(n)));
   const WorldPose rest = world_pose(sk, Motion::rest_pose(sk), 0);
-  Vec3 lo = rest.positions[0], hi = lo;
-  for (const Vec3& p : rest.positions)
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
-  const double size = std::max(length(hi - lo), 1e-9);
+  const double size = gltf_build::rest_extent(sk);
   const ProxyMesh mesh = build_mesh(sk, rest, size);
   if (mesh.positions.empty())
     return Status::error(format_error(clip.source, 0, "the skeleton has no bone to draw", "two joints apart", "none"));

@@ -18,15 +18,6 @@ namespace {
 
 using gltf_build::Affine;
 
-// Largest extent of the rest pose: the yardstick for "changes" and "same offset".
-double rest_size(const Skeleton& sk) {
-  const WorldPose rest = world_pose(sk, Motion::rest_pose(sk), 0);
-  Vec3 lo = rest.positions[0], hi = lo;
-  for (const Vec3& p : rest.positions)
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
-  return std::max(length(hi - lo), 1e-9);
-}
-
 // The clip must be on the skeleton the asset's skin gives: same names, parents and rest pose.
 Status check_same_skeleton(const Skeleton& asset, const Skeleton& clip, const std::string& asset_path) {
   auto names = [](const Skeleton& s) {
@@ -38,7 +29,7 @@ Status check_same_skeleton(const Skeleton& asset, const Skeleton& clip, const st
   if (asset.joint_count() != clip.joint_count())
     return Status::error(format_error(asset_path, 0, what, std::to_string(clip.joint_count()) + " joints (" + names(clip) + ")",
                                       std::to_string(asset.joint_count()) + " (" + names(asset) + ")"));
-  const double tol = 1e-6 * rest_size(clip);
+  const double tol = 1e-6 * gltf_build::rest_extent(clip);
   for (int j = 0; j < clip.joint_count(); ++j) {
     if (asset.name(j) != clip.name(j) || asset.parent(j) != clip.parent(j))
       return Status::error(format_error(asset_path, 0, what + " at joint " + std::to_string(j),
@@ -285,7 +276,7 @@ std::vector<gltf_build::NodeTrack> joint_tracks(const tinygltf::Model& m, const 
   std::set<std::pair<int, std::string>> animated;
   for (const tinygltf::Animation& a : kept_animations)
     for (const tinygltf::AnimationChannel& c : a.channels) animated.insert({c.target_node, c.target_path});
-  const double tol = 1e-6 * rest_size(sk);
+  const double tol = 1e-6 * gltf_build::rest_extent(sk);
   for (gltf_build::NodeTrack& tr : tracks) {
     const Vec3 rest_t = rest_local[size_t(tr.node)].translation;
     bool moves = animated.count({tr.node, "translation"}) != 0;
