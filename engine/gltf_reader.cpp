@@ -720,7 +720,8 @@ Result<Clip> read_animation(const tinygltf::Model& m, int index, const Mapping& 
   }
 
   const double fps = opt.sample_fps;
-  const double frames_d = std::floor(duration * fps + 1e-9) + 1;
+  // Key times are float32: 39/30 s reads as 1.29999995 s, which is frame 39, not 38.99999857.
+  const double frames_d = std::floor(duration * fps + 1e-3) + 1;
   const std::uint64_t joints = std::uint64_t(skeleton.joint_count());
   if (!(frames_d <= double(kMaxFrames)) || frames_d * double(joints) > double(kMaxSamples))
     return fail(aname + " is too long to resample", "at most " + str(std::min<std::uint64_t>(kMaxFrames, kMaxSamples / joints)) +
@@ -783,6 +784,7 @@ Result<GltfAsset> read_gltf(const std::string& path, const std::span<const unsig
   GltfAsset asset;
   asset.skeleton = std::move(*skeleton);
   asset.rest_pose = Motion::rest_pose(asset.skeleton, 1.0 / opt.sample_fps);
+  for (const JointMap& jm : map->joints) asset.joint_nodes.push_back(jm.node);
   for (std::size_t a = 0; a < model->animations.size(); ++a) {
     auto clip = read_animation(*model, int(a), *map, asset.skeleton, opt, path, &warnings);
     if (!clip) return clip.status();
