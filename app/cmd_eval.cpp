@@ -28,11 +28,36 @@ void write_metrics(JsonOut& j, const ClipMetrics& m) {
   j.end_array().end_object();
 }
 
+// The model file's loss history, one object per step (what the studio plots), for reports.
+int print_history(const std::string& model_path, const Trainer& t) {
+  JsonOut j;
+  j.begin_object().field("model", model_path).field("step", t.step_count()).key("history").begin_array();
+  for (const LossRecord& r : t.history()) {
+    const IterationLosses& l = r.losses;
+    j.begin_object().field("step", r.step).field("generator_total", double(l.generator_total));
+    j.field("cycle", double(l.cycle)).field("auto_encoding", double(l.auto_encoding));
+    j.field("ee_offset", double(l.ee_offset)).field("ee_velocity", double(l.ee_velocity));
+    j.field("contact", double(l.contact)).field("adversarial_pose", double(l.adversarial_pose));
+    j.field("adversarial_motion", double(l.adversarial_motion));
+    j.field("discriminator_pose_total", double(l.discriminator_pose_total));
+    j.field("discriminator_motion_total", double(l.discriminator_motion_total)).end_object();
+  }
+  j.end_array().end_object();
+  std::printf("%s\n", j.str().c_str());
+  return 0;
+}
+
 int run_eval(const Args& args) {
   if (!args.positional.empty())
     return report_error("eval: unexpected argument '" + args.positional.front() + "' (see `p2m eval --help`)");
   const std::string model_path = args.get("--model");
   const std::vector<std::string>& inputs = args.all("--input");
+  if (args.has("--history")) {
+    if (model_path.empty()) return report_error("eval: --history needs --model MODEL.p2m");
+    auto model = Trainer::load_model(model_path);
+    if (!model) return report_error(model.message());
+    return print_history(model_path, **model);
+  }
   if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
   double epsilon = kDefaultPoseEpsilon;
   if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
@@ -83,12 +108,13 @@ int run_eval(const Args& args) {
 const CommandRegistrar kRegister{Command{
     "eval",
     "metrics of a trained model on source clips (jitter, contacts, foot sliding, precision/recall)",
-    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E]",
+    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E] | p2m eval --model MODEL.p2m --history",
     {
         {"--model", true, false, false, "a model written by p2m train"},
         {"--input", true, true, true, "clips of the model's source skeleton"},
         {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
         {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.25)"},
+        {"--history", false, false, false, "print the model's loss history as JSON (one object per step) instead"},
     },
     run_eval}};
 

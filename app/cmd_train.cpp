@@ -94,6 +94,13 @@ int run_train(const Args& args) {
   in.pairing.target.drop_joints = args.all("--target-drop");
   if (auto s = parse_ee_map(args, "--source-ee", &in.pairing.source); !s) return report_error(s.message());
   if (auto s = parse_ee_map(args, "--target-ee", &in.pairing.target); !s) return report_error(s.message());
+  // Ablations of METHOD section 5 on the full method: a term's weight set to 0, or G not trained against D_M.
+  for (const std::string& a : args.all("--ablate")) {
+    if (a == "contact") in.train.weights.contact = 0;
+    else if (a == "ee") in.train.weights.ee_offset = in.train.weights.ee_velocity = 0;
+    else if (a == "dm-to-g") in.train.motion_adversarial_for_g = false;
+    else return report_error(format_error("--ablate", 0, "unknown ablation", "contact, ee or dm-to-g", "'" + a + "'"));
+  }
   if (every == 0) every = std::max(100, steps / 10);
   const std::string preview = args.get("--preview");
 
@@ -162,7 +169,7 @@ const CommandRegistrar kRegister{Command{
     "train",
     "train a retargeting model from source clips and target poses",
     "p2m train --source CLIP... --target POSES... --out MODEL.p2m [--steps N] [--seed S] [--threads K] "
-    "[--variant p2m|frame-level|no-gan] [--resume]",
+    "[--variant p2m|frame-level|no-gan] [--ablate contact|ee|dm-to-g] [--resume]",
     {
         {"--source", true, true, true, "source clips (BVH, glTF/GLB)"},
         {"--target", true, true, true, "target pose files: every BVH frame and glTF keyframe is a pose"},
@@ -172,6 +179,8 @@ const CommandRegistrar kRegister{Command{
         {"--threads", true, false, false, "compute threads (default: all cores)"},
         {"--variant", true, false, false, "p2m (default), frame-level or no-gan"},
         {"--resume", false, false, false, "continue the run saved in --out"},
+        {"--ablate", true, true, false, "contact (no contact loss), ee (no end-effector losses) or dm-to-g (G gets no "
+                                         "gradient from D_M); repeatable"},
         {"--batch", true, false, false, "windows per step (default 16)"},
         {"--fps", true, false, false, "the source is resampled to this rate (default 30)"},
         {"--window", true, false, false, "frames per training window, a multiple of 4 (default 64)"},
