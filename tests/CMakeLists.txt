@@ -21,7 +21,7 @@ function(p2m_add_unit_tests name)
   doctest_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS unit)
 endfunction()
 
-foreach(dir engine nn retarget render studio cli blender fuzz bench)
+foreach(dir engine nn retarget render studio cli blender fuzz bench eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

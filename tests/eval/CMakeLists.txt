@@ -1,0 +1,13 @@
+# The paired ground-truth benchmark's own tests (Python + numpy, independent of the C++): the metric code
+# scores a copy of the ground truth 0 and hand-computable perturbations by the expected amount.
+# Debian's interpreter, which has python3-numpy (a pyenv shim first on PATH may not).
+find_program(P2M_EVAL_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT P2M_EVAL_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set(P2M_EVAL_PYTHON ${Python3_EXECUTABLE})
+endif()
+foreach(mode copy perturbed)
+  add_test(NAME eval:gt_metrics_${mode}
+           COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_gt_metrics.py ${P2M_SHARED_DATA_DIR} ${mode})
+  set_tests_properties(eval:gt_metrics_${mode} PROPERTIES LABELS eval TIMEOUT 120)
+endforeach()
