@@ -38,7 +38,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bvh  # noqa: E402
 
 EPSILONS = [round(0.025 * k, 3) for k in range(1, 13)]  # 0.025 .. 0.3 H
-NAMED_EPSILON = 0.1  # the threshold the report names (fixed before any run)
+NAMED_EPSILON = 0.05  # the threshold the report names: where the held-out ground truth itself is ~100 % precise
+# (fixed on the ground truth and an untrained model, before any trained model was scored)
 CONTACT_EPS = 0.003
 UP = 1  # both pairs are Y-up
 
