@@ -11,3 +11,7 @@ foreach(mode copy perturbed)
            COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_gt_metrics.py ${P2M_SHARED_DATA_DIR} ${mode})
   set_tests_properties(eval:gt_metrics_${mode} PROPERTIES LABELS eval TIMEOUT 120)
 endforeach()
+add_test(NAME eval:train_ablate_weights
+         COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_ablate.py $<TARGET_FILE:p2m>
+                 ${CMAKE_SOURCE_DIR}/samples)
+set_tests_properties(eval:train_ablate_weights PROPERTIES LABELS eval TIMEOUT 300)
