@@ -11,6 +11,7 @@ Definitions (H: the target's height, the bone-chain length root->foot plus root-
 the source's contacts):
   angle_error      mean over matched joints and frames of the angle of R_pred^-1 R_gt (local rotations), deg;
                    matched: target joints with a source counterpart (make_paired's joint map), End Sites excluded
+  angle_error_body the same without the root joint
   rr_error         mean squared distance of matched joint positions (End Sites included) after removing the
                    root's translation and rotation, / H^2, x1000
   global_error     the same on world positions
@@ -133,6 +134,10 @@ def clip_metrics(pair, pred, gt, src):
     m = {"clip": None, "frames": pred.frames}
     ang = rotation_angle_deg(pred.rotations[:, pair.matched_rot], gt.rotations[:, pair.matched_rot])
     m["angle_error"] = float(ang.mean())
+    # Without the root: the root's own frame may differ from the source's by the rest-pose difference, which
+    # a method must learn; this splits that from the body's pose.
+    body = [k for k, j in enumerate(pair.matched_rot) if sk.parents[j] >= 0]
+    m["angle_error_body"] = float(ang[:, body].mean())
     m["angle_error_per_joint"] = {sk.names[j]: float(ang[:, k].mean()) for k, j in enumerate(pair.matched_rot)}
     M = pair.matched
     prel, grel = root_relative(pr, pp), root_relative(gr, gp)
@@ -163,7 +168,7 @@ def clip_metrics(pair, pred, gt, src):
     return m
 
 
-SCALAR = ["angle_error", "rr_error", "global_error", "jitter", "jitter_gt", "contact", "contact_gt",
+SCALAR = ["angle_error", "angle_error_body", "rr_error", "global_error", "jitter", "jitter_gt", "contact", "contact_gt",
           "source_contact_share", "foot_height", "penetration", "foot_slide"]
 
 

@@ -51,7 +51,8 @@ RUNS = {
 }
 SEED2 = {"dog": [("p2m", 2), ("frame-level", 2), ("no-gan", 2)], "human": []}
 
-COLUMNS = [("angle_error", "angle err (deg)", "{:.2f}"), ("rr_error", "root-rel err x1000/H²", "{:.2f}"),
+COLUMNS = [("angle_error", "angle err (deg)", "{:.2f}"), ("angle_error_body", "angle err w/o root", "{:.2f}"),
+           ("rr_error", "root-rel err x1000/H²", "{:.2f}"),
            ("global_error", "global err x1000/H²", "{:.2f}"), ("jitter", "jitter x100", "{:.3f}"),
            ("contact", "contact vs source", "{:.1%}"), ("contact_gt", "contact vs GT", "{:.1%}"),
            ("foot_height", "planted-foot height %H", "{:.2f}"), ("penetration", "penetration", "{:.1%}"),
@@ -288,7 +289,7 @@ def main():
             print("trained", f.result(), flush=True)
 
     cleanup = has_cleanup(p2m)
-    sections, md_tables, verdicts, readme = [], [], [], {}
+    sections, md_tables, verdicts, budgets = [], [], [], set()
     for pair in pairs:
         pair_dir = os.path.join(paired, pair)
         info = infos[pair]
@@ -307,6 +308,7 @@ def main():
                 retarget(p2m, pair_dir, info, model, raw_dir, ["--cleanup", "off"])
                 results.setdefault("no-cleanup", []).append(scored(pair_dir, raw_dir))
             hist[f"{v} s{s}"] = history(p2m, model)
+            budgets.add(hist[f"{v} s{s}"][-1]["step"] if hist[f"{v} s{s}"] else 0)
             with open(os.path.join(models, name + ".seconds")) as f:
                 seconds.setdefault(v, []).append(f.read().strip())
         results["gt"] = [scored(pair_dir, os.path.join(pair_dir, "eval_gt"))]
@@ -379,7 +381,7 @@ img{{max-width:100%;margin:4px 0}}code{{background:#f3f3f3;padding:0 3px}}</styl
 <h1>Pose-to-Motion: paired ground-truth benchmark</h1>
 <p>Same motion on two skeletons, built by <code>tests/eval/make_paired.py</code> from the real data; ground truth
 by the convention of the paper's Mixamo data (matched joints keep their local rotations, rest-pose differences
-composed in; the root path scales by the leg ratio). Budget: <b>{a.steps} steps</b> per model (batch 16,
+composed in; the root path scales by the leg ratio). Budget: <b>{'/'.join(map(str, sorted(budgets)))} steps</b> per model (batch 16,
 --threads {a.threads}, {a.jobs} trainings at once), the same for every variant. Precision and recall at
 ε = {gt_metrics.NAMED_EPSILON} H (named before any run). Metrics: <code>tests/eval/gt_metrics.py</code>; {cleanup_note}.
 Report built in {elapsed / 60:.1f} min (including any training).</p>
