@@ -6,14 +6,16 @@
 Two pairs, each the same motion on two skeletons:
   dog    the MANN dog onto "wolf": legs 1.3x, spine 1.1x (shorter for its legs), neck and head 0.85x, a spine
          joint split in two (a joint with no source counterpart), no tail, renamed joints, rotation order ZYX (MANN: ZXY), and a rest pose
-         that is the standing reference dog (pan_dog_std.bvh) instead of MANN's all-bones-along-x rest.
+         that is the standing reference dog (pan_dog_std.bvh, in the root's frame) instead of MANN's
+         all-bones-along-x rest.
   human  LaFAN1 onto a Mixamo-like skeleton: `mixamorig:` names, legs 1.12x, spine 0.92x, arms 0.95x, head and
          toe End Sites of their own length, rotation order XYZ (LaFAN1: ZYX), a T-pose rest (pan_hum_std.bvh).
 
 Ground truth, by the convention of the paper's Mixamo data: every target joint keeps the local rotation of the
 source joint(s) it comes from, with the rest-pose difference composed in, and the root path scales by the leg
-ratio. With the target's rest frame of joint t being C_t = W_ref(last source joint of t)^-1 (W_ref: the
-reference pose's world rotation), the target's local rotation is
+ratio. With the target's rest frame of joint t being C_t = W_ref(last source joint of t)^-1 W_ref(root) (W_ref:
+the reference pose's world rotation; C_root = I, the root keeps the source root's frame), the target's local
+rotation is
     R'_t = C_parent^-1 (R_g0 R_g1 ...) C_t        (g0, g1: the source joints merged into t, in chain order)
 so that its world rotation is W'_t = W_g C_t and each target bone points where its source bone points, at the
 target's length. Root translation: leg_ratio * the source's.
@@ -136,6 +138,10 @@ class Pairing:
         self.src_sk, self.spec, self.leg_ratio = src_sk, spec, leg_ratio
         ref_wr, ref_wp = bvh.fk(ref)
         ref_wr, ref_wp = ref_wr[0], ref_wp[0]
+        # The target's root frame is the source's (C_root = I): the root keeps the source root's rotation, as in
+        # the paper's Mixamo pairs, so frame-level's root rule (copy the rotation, scale the path) is the ground
+        # truth's own; every other joint's rest frame is the reference pose relative to that root.
+        ref_root = ref_wr[src_sk.parents.index(-1)]
         up = 1  # both data sets are Y-up
         names = [row[0] for row in spec]
         self.sk = bvh.Skeleton()
@@ -149,7 +155,7 @@ class Pairing:
                 last = gi[-1]
                 # The target's rest frame: the reference pose's world rotation of its last source joint, undone.
                 c = ref_wr[src_sk.parents[last]] if end else ref_wr[last]
-                self.rest.append(np.linalg.inv(c))
+                self.rest.append(np.linalg.inv(c) @ ref_root)
                 ref_at.append(ref_wp[gi[0]])
             else:  # a split joint: its parent's frame, a point on the source bone
                 a, b, frac = extra(row)
@@ -169,8 +175,9 @@ class Pairing:
                 h, vert = (scale, scale) if np.isscalar(scale) else scale
                 vs = v * h
                 vs[up] = v[up] * vert
-                # In the target's rest every joint's world rotation is the identity: the offset is that bone.
-                offset = vs
+                # In the reference pose every target joint's world rotation is the root's (W_ref C_t): the offset
+                # is that bone in the root's frame.
+                offset = ref_root.T @ vs
                 channels = [] if end else [a + "rotation" for a in order]
             self.sk.add(name, names.index(parent) if parent else -1, offset, channels, end)
 

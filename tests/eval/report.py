@@ -47,9 +47,9 @@ LABEL = {"p2m": "Pose-to-Motion (method)", "frame-level": "frame-level", "no-gan
 # What each pair trains: (variant, seed). Seed 2 where the acceptance comparison turns on it.
 RUNS = {
     "dog": [("p2m", 1), ("frame-level", 1), ("no-gan", 1), ("no-dm-to-g", 1), ("no-contact", 1), ("no-ee", 1)],
-    "human": [("p2m", 1), ("no-gan", 1), ("frame-level", 1)],
+    "human": [("p2m", 1), ("no-gan", 1)],
 }
-SEED2 = {"dog": [("p2m", 2), ("frame-level", 2), ("no-gan", 2)], "human": []}
+SEED2 = {"dog": [("p2m", 2), ("frame-level", 2)], "human": []}
 
 COLUMNS = [("angle_error", "angle err (deg)", "{:.2f}"), ("angle_error_body", "angle err w/o root", "{:.2f}"),
            ("rr_error", "root-rel err x1000/H²", "{:.2f}"),
@@ -262,7 +262,7 @@ def main():
     ap.add_argument("--steps", type=int, default=150)
     ap.add_argument("--models")
     ap.add_argument("--pairs", default="dog,human")
-    ap.add_argument("--seeds2", action="store_true", help="a second seed for the dog's p2m, frame-level, no-gan")
+    ap.add_argument("--seeds2", action="store_true", help="a second seed for the dog's p2m and frame-level")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2, help="trainings at once")
     a = ap.parse_args()
