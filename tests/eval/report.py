@@ -2,6 +2,7 @@
 """The paired ground-truth report of issue 14, in one command (Debian's python3 with numpy and matplotlib).
 
   tests/eval/report.py BUILD OUT [--steps N] [--models DIR] [--pairs dog,human] [--seeds2] [--threads K]
+                       [--retarget-p2m P2M]
 
 Builds the paired data (make_paired.py) into OUT/paired, trains every model the tables need that is not
 already in --models (default OUT/models; two trainings at a time, --threads 1 each, the same --steps for
@@ -265,6 +266,8 @@ def main():
     ap.add_argument("--seeds2", action="store_true", help="a second seed for the dog's p2m and frame-level")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2, help="trainings at once")
+    ap.add_argument("--retarget-p2m", help="the p2m that retargets (e.g. a build with `retarget --cleanup`); "
+                                           "default BUILD's")
     a = ap.parse_args()
     t_start = time.time()
     p2m = os.path.abspath(os.path.join(a.build, "bin", "p2m"))
@@ -288,7 +291,8 @@ def main():
         for f in futs:
             print("trained", f.result(), flush=True)
 
-    cleanup = has_cleanup(p2m)
+    rp2m = os.path.abspath(a.retarget_p2m) if a.retarget_p2m else p2m
+    cleanup = has_cleanup(rp2m)
     sections, md_tables, verdicts, budgets = [], [], [], set()
     for pair in pairs:
         pair_dir = os.path.join(paired, pair)
@@ -299,13 +303,13 @@ def main():
                 continue
             name = f"{pair}-{v}-s{s}"
             model = os.path.join(models, name + ".p2m")
-            extra = ["--cleanup", "on"] if cleanup and v != "frame-level" and v != "no-gan" else []
+            # Every variant as `p2m retarget` writes it (cleanup on where it exists); the method raw beside it.
             pred_dir = os.path.join(out, "pred", name)
-            retarget(p2m, pair_dir, info, model, pred_dir, extra)
+            retarget(rp2m, pair_dir, info, model, pred_dir, ["--cleanup", "on"] if cleanup else [])
             results.setdefault(v, []).append(scored(pair_dir, pred_dir))
             if cleanup and v == "p2m":
                 raw_dir = os.path.join(out, "pred", name + "-raw")
-                retarget(p2m, pair_dir, info, model, raw_dir, ["--cleanup", "off"])
+                retarget(rp2m, pair_dir, info, model, raw_dir, ["--cleanup", "off"])
                 results.setdefault("no-cleanup", []).append(scored(pair_dir, raw_dir))
             hist[f"{v} s{s}"] = history(p2m, model)
             budgets.add(hist[f"{v} s{s}"][-1]["step"] if hist[f"{v} s{s}"] else 0)
@@ -370,7 +374,8 @@ Means over the held-out clips (frame-weighted); with two seeds the mean ± half 
 <img src="{pair}_losses.png" alt="loss curves"><br>
 <img src="{pair}_film.png" alt="film strip" class="film">""")
     elapsed = time.time() - t_start
-    cleanup_note = ("the method is scored after `p2m retarget --cleanup on`; 'no cleanup' is the raw output"
+    cleanup_note = ("every variant is scored as `p2m retarget --cleanup on` writes it; 'no cleanup' is the "
+                    "method's raw output (`--cleanup off`)"
                     if cleanup else "this p2m has no `retarget --cleanup`: every row is the raw network output "
                                     "and the no-cleanup ablation is not measured")
     page = f"""<!doctype html><html><head><meta charset="utf-8"><title>Pose-to-Motion paired benchmark</title>
