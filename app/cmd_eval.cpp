@@ -51,9 +51,7 @@ int run_eval(const Args& args) {
   if (args.has("--json")) {
     JsonOut j;
     j.begin_object().field("model", model_path).field("epsilon", epsilon);
-    j.field("variant", model.value()->model_config().variant == Variant::kP2m
-                           ? "p2m"
-                           : (model.value()->model_config().variant == Variant::kFrameLevel ? "frame-level" : "no-gan"));
+    j.field("variant", variant_name(model.value()->model_config().variant));
     j.field("step", (*model)->step_count());
     j.key("clips").begin_array();
     for (const auto& m : all) write_metrics(j, m);

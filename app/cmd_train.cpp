@@ -45,17 +45,32 @@ std::string format_eta(double s) {
   return b;
 }
 
+// `step N/T  G x (advP .. cyc ..)  D_P x D_M x  R steps/s  ETA m:ss`: the terms of kLossTerms that
+// have a progress tag, in its order, those before the generator total inside its parentheses.
 std::string progress_line(const Trainer& t, int total, double steps_per_s) {
   const IterationLosses& l = t.last_losses().losses;
-  char b[320];
-  std::snprintf(b, sizeof b,
-                "step %d/%d  G %.4f (cyc %.4f ae %.4f ee %.4f vel %.5f con %.4f advP %.3f advM %.3f)  "
-                "D_P %.4f D_M %.4f  %.2f steps/s  ETA %s",
-                t.step_count(), total, l.generator_total, l.cycle, l.auto_encoding, l.ee_offset, l.ee_velocity,
-                l.contact, l.adversarial_pose, l.adversarial_motion, l.discriminator_pose_total,
-                l.discriminator_motion_total, steps_per_s,
+  auto term = [&](const LossTerm& k) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%s %.*f", k.progress, k.digits, l.*k.field);
+    return std::string(b);
+  };
+  std::string generator_terms, line = "step " + std::to_string(t.step_count()) + "/" + std::to_string(total) + "  ";
+  bool after_total = false;
+  for (const LossTerm& k : kLossTerms) {
+    if (!k.progress) continue;
+    if (k.field == &IterationLosses::generator_total) {
+      line += term(k) + " (" + generator_terms + ") ";
+      after_total = true;
+    } else if (!after_total) {
+      generator_terms += (generator_terms.empty() ? "" : " ") + term(k);
+    } else {
+      line += " " + term(k);
+    }
+  }
+  char b[96];
+  std::snprintf(b, sizeof b, "  %.2f steps/s  ETA %s", steps_per_s,
                 format_eta(steps_per_s > 0 ? (total - t.step_count()) / steps_per_s : -1).c_str());
-  return b;
+  return line + b;
 }
 
 int run_train(const Args& args) {
@@ -69,11 +84,11 @@ int run_train(const Args& args) {
   if (out.empty()) return report_error("train: --out MODEL.p2m is required");
 
   TrainerInputs in;
-  const std::string variant = args.get("--variant", "p2m");
-  if (variant == "p2m") in.model = ModelConfig::for_variant(Variant::kP2m);
-  else if (variant == "frame-level") in.model = ModelConfig::for_variant(Variant::kFrameLevel);
-  else if (variant == "no-gan") in.model = ModelConfig::for_variant(Variant::kNoGan);
-  else return report_error(format_error("--variant", 0, "unknown variant", "p2m, frame-level or no-gan", "'" + variant + "'"));
+  const std::string variant = args.get("--variant", variant_name(Variant::kP2m));
+  Variant chosen{};
+  if (!variant_from_name(variant, &chosen))
+    return report_error(format_error("--variant", 0, "unknown variant", variant_choices(), "'" + variant + "'"));
+  in.model = ModelConfig::for_variant(chosen);
   int steps = kDefaultSteps, seed = 1, threads = 0, batch = in.train.batch_size, every = 0, progress_every = 50;
   int window = in.train.window;
   double fps = in.train.fps;
@@ -158,7 +173,7 @@ const CommandRegistrar kRegister{Command{
     "train",
     "train a retargeting model from source clips and target poses",
     "p2m train --source CLIP... --target POSES... --out MODEL.p2m [--steps N] [--seed S] [--threads K] "
-    "[--variant p2m|frame-level|no-gan] [--resume]",
+    "[--variant " + variant_choices("|", "|") + "] [--resume]",
     {
         {"--source", true, true, true, "source clips (BVH, glTF/GLB)"},
         {"--target", true, true, true, "target pose files: every BVH frame and glTF keyframe is a pose"},
@@ -166,7 +181,7 @@ const CommandRegistrar kRegister{Command{
         {"--steps", true, false, false, "total training steps (default " + std::to_string(kDefaultSteps) + ")"},
         {"--seed", true, false, false, "random seed (default 1)"},
         {"--threads", true, false, false, "compute threads (default: all cores)"},
-        {"--variant", true, false, false, "p2m (default), frame-level or no-gan"},
+        {"--variant", true, false, false, variant_choices() + " (default " + variant_name(Variant::kP2m) + ")"},
         {"--resume", false, false, false, "continue the run saved in --out"},
         {"--batch", true, false, false, "windows per step (default 16)"},
         {"--fps", true, false, false, "the source is resampled to this rate (default 30)"},

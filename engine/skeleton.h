@@ -15,6 +15,7 @@ namespace p2m::engine {
 constexpr int kMaxJoints = 1024;
 
 enum class Channel : std::uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+inline constexpr int kChannelCount = static_cast<int>(Channel::Zrotation) + 1;  // keep Zrotation last
 const char* channel_name(Channel c);
 bool channel_from_name(const std::string& name, Channel* out);
 inline bool is_position(Channel c) { return c <= Channel::Zposition; }

@@ -2,6 +2,10 @@
 // choices docs/method.md §9 lists as decisions, as settings. One place, so a model file can record what it used.
 #pragma once
 
+#include <iterator>
+#include <string>
+#include <string_view>
+
 #include "retarget/topology.h"
 
 namespace p2m::retarget {
@@ -13,15 +17,47 @@ enum class Variant {
   kNoGan,       // the full method without the adversarial terms (no pose prior)
 };
 
-// How the WGAN-GP interpolates and measures the critic's gradient (**decide**).
+// The variants' names, as the command line, the studio, its settings and `p2m eval` spell them:
+// one row per Variant, in the enum's order (checked below).
+struct VariantName {
+  Variant variant;
+  const char* name;
+};
+inline constexpr VariantName kVariantNames[] = {
+    {Variant::kP2m, "p2m"}, {Variant::kFrameLevel, "frame-level"}, {Variant::kNoGan, "no-gan"}};
+inline constexpr int kVariantCount = static_cast<int>(std::size(kVariantNames));
+constexpr bool variant_rows_in_order() {
+  for (int i = 0; i < kVariantCount; ++i)
+    if (static_cast<int>(kVariantNames[i].variant) != i) return false;
+  return true;
+}
+static_assert(variant_rows_in_order(), "kVariantNames lists every Variant once, in the enum's order");
+
+inline const char* variant_name(Variant v) { return kVariantNames[static_cast<int>(v)].name; }
+inline bool variant_from_name(std::string_view name, Variant* out) {
+  for (const VariantName& v : kVariantNames)
+    if (name == v.name) return *out = v.variant, true;
+  return false;
+}
+// "p2m, frame-level or no-gan" with the defaults; "p2m|frame-level|no-gan" with ("|", "|").
+inline std::string variant_choices(const char* separator = ", ", const char* last_separator = " or ") {
+  std::string s;
+  for (int i = 0; i < kVariantCount; ++i)
+    s += std::string(i == 0 ? "" : i + 1 == kVariantCount ? last_separator : separator) + kVariantNames[i].name;
+  return s;
+}
+
+// How the WGAN-GP interpolates and measures the critic's gradient (a decision, docs/method.md §9).
 enum class GradientPenaltyForm {
   kPerSample,  // alpha per sample, norm over the whole sample (the usual WGAN-GP; default)
   kReleased,   // one alpha per batch, norm along the joint axis only (the authors' released code)
 };
+// How many values the enum has (the model file checks stored values against it); keep kReleased last.
+inline constexpr int kGradientPenaltyFormCount = static_cast<int>(GradientPenaltyForm::kReleased) + 1;
 
 struct ModelConfig {
   Variant variant = Variant::kP2m;
-  GlobalNeighbourhood global_neighbourhood = GlobalNeighbourhood::kFixed;  // **decide**
+  GlobalNeighbourhood global_neighbourhood = GlobalNeighbourhood::kFixed;  // a decision (§9)
   int layers = 2;                 // encoder layers (the last one pools whole chains)
   int neighbour_distance = 2;     // N(i) = { j : edge distance <= 2 }
   int input_channels = 6;         // per slot: 6D rotation, or the padded root velocity
@@ -63,7 +99,7 @@ struct LossWeights {
 
 struct TrainConfig {
   LossWeights weights;
-  // The paper's equation trains G against D_M; the released code gives G no gradient from D_M (**decide**).
+  // The paper's equation trains G against D_M; the released code gives G no gradient from D_M (§9).
   bool motion_adversarial_for_g = true;
   GradientPenaltyForm gradient_penalty_form = GradientPenaltyForm::kPerSample;
   float gradient_penalty_eps = 1e-12f;  // inside the norm's sqrt: finite gradient at 0

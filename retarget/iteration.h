@@ -2,6 +2,7 @@
 // three optimisers, the batch layout they expect, and one G step followed by the D steps.
 #pragma once
 
+#include <iterator>
 #include <memory>
 #include <vector>
 
@@ -61,6 +62,36 @@ struct IterationLosses {
   float critic_pose = 0, penalty_pose = 0, discriminator_pose_total = 0;
   float critic_motion = 0, penalty_motion = 0, discriminator_motion_total = 0;
 };
+
+// The one list of loss terms: the model file stores them in this order (changing it changes
+// the file format), the CLI prints and the studio plots them from it.
+struct LossTerm {
+  float IterationLosses::*field;
+  const char* name;      // the field's name
+  const char* label;     // the studio's legend
+  const char* progress;  // the CLI progress line's tag; nullptr: not printed there
+  int digits;            // decimals on the progress line
+  bool plotted;          // shown by default in the studio's plot
+};
+inline constexpr LossTerm kLossTerms[] = {
+    {&IterationLosses::adversarial_pose, "adversarial_pose", "adv pose", "advP", 3, false},
+    {&IterationLosses::adversarial_motion, "adversarial_motion", "adv motion", "advM", 3, false},
+    {&IterationLosses::cycle, "cycle", "cycle", "cyc", 4, true},
+    {&IterationLosses::auto_encoding, "auto_encoding", "auto-enc", "ae", 4, false},
+    {&IterationLosses::ee_offset, "ee_offset", "ee offset", "ee", 4, false},
+    {&IterationLosses::ee_velocity, "ee_velocity", "ee velocity", "vel", 5, true},
+    {&IterationLosses::contact, "contact", "contact", "con", 4, true},
+    {&IterationLosses::generator_total, "generator_total", "G total", "G", 4, true},
+    {&IterationLosses::critic_pose, "critic_pose", "critic pose", nullptr, 4, false},
+    {&IterationLosses::penalty_pose, "penalty_pose", "GP pose", nullptr, 4, false},
+    {&IterationLosses::discriminator_pose_total, "discriminator_pose_total", "D pose", "D_P", 4, true},
+    {&IterationLosses::critic_motion, "critic_motion", "critic motion", nullptr, 4, false},
+    {&IterationLosses::penalty_motion, "penalty_motion", "GP motion", nullptr, 4, false},
+    {&IterationLosses::discriminator_motion_total, "discriminator_motion_total", "D motion", "D_M", 4, true},
+};
+inline constexpr int kLossTermCount = static_cast<int>(std::size(kLossTerms));
+static_assert(sizeof(IterationLosses) == sizeof(float) * std::size(kLossTerms),
+              "every float of IterationLosses has its row in kLossTerms");
 
 // One G step (all generator losses, one Adam step of G and F), then the pose and motion D steps
 // (critic loss + gradient penalty each, on fakes through the history pool). Deterministic for a given

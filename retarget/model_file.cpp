@@ -3,6 +3,7 @@
 #include "retarget/model_file.h"
 
 #include "engine/atomic_file.h"
+#include "retarget/pairing_roles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,10 @@
 namespace p2m::retarget {
 namespace {
 
+// Enum counts for the range checks of stored values, each taken from its enum (or its list).
+constexpr uint32_t kRoleCount = std::size(detail::kAllRoles);
+constexpr uint32_t kUpAxisCount = static_cast<uint32_t>(engine::UpAxis::Z) + 1;  // Y, Z
+
 constexpr uint64_t kMaxModelBytes = uint64_t(1) << 32;
 constexpr size_t kHeaderBytes = 8 + 4 + 8;  // magic, version, total size
 
@@ -21,14 +26,6 @@ uint64_t fnv1a(const uint8_t* p, size_t n) {
   for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
   return h;
 }
-
-// Every float field of IterationLosses, in file order.
-constexpr float IterationLosses::*kLossFields[] = {
-    &IterationLosses::adversarial_pose, &IterationLosses::adversarial_motion,   &IterationLosses::cycle,
-    &IterationLosses::auto_encoding,    &IterationLosses::ee_offset,            &IterationLosses::ee_velocity,
-    &IterationLosses::contact,          &IterationLosses::generator_total,      &IterationLosses::critic_pose,
-    &IterationLosses::penalty_pose,     &IterationLosses::discriminator_pose_total, &IterationLosses::critic_motion,
-    &IterationLosses::penalty_motion,   &IterationLosses::discriminator_motion_total};
 
 class Writer {
  public:
@@ -196,8 +193,8 @@ void put_model_config(Writer& w, const ModelConfig& c) {
 ModelConfig get_model_config(Reader& r) {
   r.section("model config");
   ModelConfig c;
-  c.variant = static_cast<Variant>(r.enum_below(3, "variant"));
-  c.global_neighbourhood = static_cast<GlobalNeighbourhood>(r.enum_below(2, "global neighbourhood"));
+  c.variant = static_cast<Variant>(r.enum_below(kVariantCount, "variant"));
+  c.global_neighbourhood = static_cast<GlobalNeighbourhood>(r.enum_below(kGlobalNeighbourhoodCount, "global neighbourhood"));
   c.layers = r.i32_in(1, 8, "layers");
   c.neighbour_distance = r.i32_in(0, 64, "neighbour distance");
   c.input_channels = r.i32_in(1, 64, "input channels");
@@ -240,7 +237,7 @@ TrainConfig get_train_config(Reader& r) {
                    &x.ee_velocity, &x.contact, &x.gradient_penalty, &x.critic_scale})
     *v = r.finite_f32("loss weight");
   t.motion_adversarial_for_g = r.u8();
-  t.gradient_penalty_form = static_cast<GradientPenaltyForm>(r.enum_below(2, "gradient penalty form"));
+  t.gradient_penalty_form = static_cast<GradientPenaltyForm>(r.enum_below(kGradientPenaltyFormCount, "gradient penalty form"));
   for (float* v : {&t.gradient_penalty_eps, &t.learning_rate, &t.adam_beta1, &t.adam_beta2, &t.adam_eps})
     *v = r.finite_f32("optimiser setting");
   t.batch_size = r.i32_in(1, 1 << 16, "batch size");
@@ -269,7 +266,7 @@ SideOptions get_side_options(Reader& r) {
   s.drop_joints = r.strs();
   s.ee_map.resize(r.count(8));
   for (auto& [role, joint] : s.ee_map) {
-    role = static_cast<Role>(r.enum_below(7, "role"));
+    role = static_cast<Role>(r.enum_below(kRoleCount, "role"));
     joint = r.str();
   }
   return s;
@@ -315,7 +312,8 @@ engine::Skeleton get_skeleton(Reader& r, const std::string& file, const char* wh
     ch.resize(r.count(1));
     for (auto& c : ch) {
       const uint8_t v = r.pod<uint8_t>();
-      if (v > 5) r.fail("unknown channel", "0..5", std::to_string(v));
+      if (v >= engine::kChannelCount)
+        r.fail("unknown channel", "0.." + std::to_string(engine::kChannelCount - 1), std::to_string(v));
       c = static_cast<engine::Channel>(v);
     }
   }
@@ -367,10 +365,10 @@ SidePairing get_side(Reader& r, const std::string& file, int original_joints) {
   s.reduced.original_of = r.ints();
   s.reduced.reduced_of = r.ints();
   s.reduced.chain_continues = r.ints();
-  s.up = static_cast<engine::UpAxis>(r.enum_below(2, "up axis"));
+  s.up = static_cast<engine::UpAxis>(r.enum_below(kUpAxisCount, "up axis"));
   s.chains.resize(r.count(8));
   for (RoleChain& c : s.chains) {
-    c.role = static_cast<Role>(r.enum_below(7, "role"));
+    c.role = static_cast<Role>(r.enum_below(kRoleCount, "role"));
     c.joints = r.ints();
     check_indices(r, c.joints, 0, n, "chain joint");
   }
@@ -406,7 +404,7 @@ void put_roles(Writer& w, const std::vector<Role>& v) {
 
 std::vector<Role> get_roles(Reader& r) {
   std::vector<Role> v(r.count(4));
-  for (Role& x : v) x = static_cast<Role>(r.enum_below(7, "role"));
+  for (Role& x : v) x = static_cast<Role>(r.enum_below(kRoleCount, "role"));
   return v;
 }
 
@@ -533,7 +531,7 @@ std::vector<uint8_t> encode_model(const ModelFile& m) {
   w.count(m.history.size());
   for (const LossRecord& rec : m.history) {
     w.i32(rec.step);
-    for (auto field : kLossFields) w.f32(rec.losses.*field);
+    for (const LossTerm& term : kLossTerms) w.f32(rec.losses.*term.field);
   }
   put_pool(w, m.pool_pose);
   put_pool(w, m.pool_motion);
@@ -618,10 +616,10 @@ Result<ModelFile> decode_model(const std::vector<uint8_t>& buf, const std::strin
   m.motion = get_params(r, "motion discriminator weights");
   r.section("progress");
   m.step = r.i32_in(0, 1 << 30, "step count");
-  m.history.resize(r.count(4 + 4 * std::size(kLossFields)));
+  m.history.resize(r.count(4 + 4 * std::size(kLossTerms)));
   for (LossRecord& rec : m.history) {
     rec.step = r.i32();
-    for (auto field : kLossFields) rec.losses.*field = r.f32();
+    for (const LossTerm& term : kLossTerms) rec.losses.*term.field = r.f32();
   }
   r.section("history pool");
   m.pool_pose = get_pool(r);

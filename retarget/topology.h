@@ -13,6 +13,8 @@ enum class GlobalNeighbourhood {
   kFixed,     // every edge touching the root (the default; what the paper describes)
   kReleased,  // edge 0's neighbourhood only, as the authors' released code does
 };
+// How many values the enum has (the model file checks stored values against it); keep kReleased last.
+inline constexpr int kGlobalNeighbourhoodCount = static_cast<int>(GlobalNeighbourhood::kReleased) + 1;
 
 struct TopologyOptions {
   GlobalNeighbourhood global = GlobalNeighbourhood::kFixed;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/args.h"
+#include "retarget/config.h"
 
 namespace p2m::studio {
 
@@ -28,7 +29,7 @@ Result<StudioOptions> parse_studio_options(const std::vector<std::string>& words
       {"--config", true, false, false, "settings file"},
       {"--size", true, false, false, "WxH"},
       {"--threads", true, false, false, "compute threads"},
-      {"--variant", true, false, false, "p2m | frame-level | no-gan"},
+      {"--variant", true, false, false, retarget::variant_choices(" | ", " | ")},
       {"--batch", true, false, false, "training batch size"},
       {"--window", true, false, false, "training window (frames)"},
       {"--help", false, false, false, "usage"},
@@ -57,8 +58,8 @@ Result<StudioOptions> parse_studio_options(const std::vector<std::string>& words
     o.width = w;
     o.height = h;
   }
-  if (!o.variant.empty() && o.variant != "p2m" && o.variant != "frame-level" && o.variant != "no-gan")
-    return Status::error(format_error("--variant", 0, "unknown variant", "p2m, frame-level or no-gan", "'" + o.variant + "'"));
+  if (retarget::Variant v; !o.variant.empty() && !retarget::variant_from_name(o.variant, &v))
+    return Status::error(format_error("--variant", 0, "unknown variant", retarget::variant_choices(), "'" + o.variant + "'"));
   if (o.headless && o.screenshot.empty())
     return Status::error(format_error("p2m-studio", 0, "--headless needs --screenshot", "--screenshot FILE.png"));
   if (!o.headless && a->has("--screenshot"))

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "app/studio/ui.h"
+#include "retarget/iteration.h"
 
 namespace p2m::studio {
 
@@ -84,10 +85,14 @@ void draw_training_panel(Studio& studio, const Rect& r) {
     Settings& s = studio.settings;
     const bool busy = t.busy();
     ImGui::BeginDisabled(busy);
-    static const char* const kVariants[] = {"p2m", "frame-level", "no-gan"};
-    int variant = static_cast<int>(std::find(std::begin(kVariants), std::end(kVariants), s.variant) - std::begin(kVariants)) % 3;
+    const char* variants[retarget::kVariantCount];
+    int variant = 0;
+    for (int i = 0; i < retarget::kVariantCount; ++i) {
+      variants[i] = retarget::kVariantNames[i].name;
+      if (s.variant == variants[i]) variant = i;
+    }
     ImGui::SetNextItemWidth(100);
-    if (ImGui::Combo("##variant", &variant, kVariants, 3)) s.variant = kVariants[variant];
+    if (ImGui::Combo("##variant", &variant, variants, retarget::kVariantCount)) s.variant = variants[variant];
     ImGui::SameLine();
     ImGui::SetNextItemWidth(90);
     ImGui::InputInt("steps", &s.train_steps, 100, 1000);
@@ -135,8 +140,8 @@ void draw_training_panel(Studio& studio, const Rect& r) {
     if (shown.size() != t.losses().names.size()) {
       shown.assign(t.losses().names.size(), false);
       for (size_t i = 0; i < shown.size(); ++i) {
-        const std::string& n = t.losses().names[i];
-        shown[i] = n == "G total" || n == "cycle" || n == "contact" || n == "ee velocity" || n == "D pose" || n == "D motion";
+        // names are retarget::kLossTerms' labels, in its order
+        shown[i] = i < std::size(retarget::kLossTerms) && retarget::kLossTerms[i].plotted;
       }
     }
     loss_plot(t.losses(), shown);

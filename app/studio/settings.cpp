@@ -2,6 +2,7 @@
 #include "app/studio/settings.h"
 
 #include "engine/atomic_file.h"
+#include "retarget/config.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -97,7 +98,8 @@ Result<Settings> load_settings(const std::string& path) {
     else if (key == "loop") ok = parse_bool(value, &s.loop);
     else if (key == "speed") ok = parse_double(value, 0.05, 8.0, &s.speed);
     else if (key == "variant") {
-      ok = value == "p2m" || value == "frame-level" || value == "no-gan";
+      retarget::Variant v;
+      ok = retarget::variant_from_name(value, &v);
       if (ok) s.variant = value;
     }
     else if (key == "train_steps") ok = parse_int(value, 1, 10000000, &s.train_steps);

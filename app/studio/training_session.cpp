@@ -42,23 +42,11 @@ retarget::SideOptions side_options(const std::vector<std::string>& drop) {
   return o;
 }
 
-bool variant_from_name(const std::string& name, retarget::Variant* out) {
-  if (name == "p2m") return *out = retarget::Variant::kP2m, true;
-  if (name == "frame-level") return *out = retarget::Variant::kFrameLevel, true;
-  if (name == "no-gan") return *out = retarget::Variant::kNoGan, true;
-  return false;
-}
-
-// The loss terms the panel plots, in the order of IterationLosses.
-const char* const kTermNames[] = {"adv pose", "adv motion", "cycle", "auto-enc", "ee offset", "ee velocity", "contact",
-                                  "G total", "critic pose", "GP pose", "D pose", "critic motion", "GP motion", "D motion"};
-constexpr int kTerms = sizeof(kTermNames) / sizeof(kTermNames[0]);
+// The loss terms the panel plots: retarget::kLossTerms, in its order.
+constexpr int kTerms = retarget::kLossTermCount;
 
 void terms_of(const retarget::IterationLosses& l, float out[kTerms]) {
-  const float v[kTerms] = {l.adversarial_pose, l.adversarial_motion, l.cycle, l.auto_encoding, l.ee_offset,
-                           l.ee_velocity, l.contact, l.generator_total, l.critic_pose, l.penalty_pose,
-                           l.discriminator_pose_total, l.critic_motion, l.penalty_motion, l.discriminator_motion_total};
-  for (int i = 0; i < kTerms; ++i) out[i] = v[i];
+  for (int i = 0; i < kTerms; ++i) out[i] = l.*retarget::kLossTerms[i].field;
 }
 
 }  // namespace
@@ -73,7 +61,7 @@ struct TrainingSession::Impl {
 };
 
 TrainingSession::TrainingSession() : impl_(std::make_unique<Impl>()) {
-  for (const char* n : kTermNames) losses_.names.emplace_back(n);
+  for (const retarget::LossTerm& term : retarget::kLossTerms) losses_.names.emplace_back(term.label);
   losses_.values.resize(kTerms);
 }
 TrainingSession::~TrainingSession() { shutdown(); }
@@ -83,8 +71,8 @@ Status TrainingSession::start(TrainingRequest request) {
   if (request.source_clips.empty() || request.target_poses.empty())
     return Status::error(format_error("training", 0, "cannot start", "a source clip and a target pose set", "missing files"));
   retarget::TrainerInputs inputs;
-  if (!variant_from_name(request.variant, &inputs.model.variant))
-    return Status::error(format_error("training", 0, "unknown variant", "p2m, frame-level or no-gan", "'" + request.variant + "'"));
+  if (!retarget::variant_from_name(request.variant, &inputs.model.variant))
+    return Status::error(format_error("training", 0, "unknown variant", retarget::variant_choices(), "'" + request.variant + "'"));
   inputs.model = retarget::ModelConfig::for_variant(inputs.model.variant);
   inputs.train.threads = std::max(1, request.threads);
   if (request.batch_size > 0) inputs.train.batch_size = request.batch_size;
