@@ -555,9 +555,18 @@ Result<ModelFile> decode_model(const std::vector<uint8_t>& buf, const std::strin
   uint64_t total = 0, stored_sum = 0;
   std::memcpy(&version, buf.data() + 8, 4);
   std::memcpy(&total, buf.data() + 12, 8);
-  if (version != kModelVersion)
-    return err("version " + std::to_string(version) + " not supported", std::to_string(kModelVersion),
-               std::to_string(version));
+  const std::string readable = kOldestModelVersion == kModelVersion
+                                   ? "version " + std::to_string(kModelVersion)
+                                   : "versions " + std::to_string(kOldestModelVersion) + ".." + std::to_string(kModelVersion);
+  if (version > kModelVersion)
+    return err("model file version " + std::to_string(version) +
+                   " is newer than this build reads: open it with the p2m that wrote it, or train the model again "
+                   "with this one (p2m train)",
+               readable, "version " + std::to_string(version));
+  if (version < kOldestModelVersion)
+    return err("model file version " + std::to_string(version) +
+                   " is older than this build reads: train the model again (p2m train), or open it with an older p2m",
+               readable, "version " + std::to_string(version));
   if (buf.size() < total)
     return err("file ends early (truncated)", std::to_string(total) + " bytes", std::to_string(buf.size()));
   if (buf.size() > total)

@@ -21,7 +21,13 @@
 namespace p2m::retarget {
 
 constexpr char kModelMagic[8] = {'P', '2', 'M', '\0', 'M', 'O', 'D', 'L'};
+// The version this build writes, and the oldest it still reads. Changing the layout bumps
+// kModelVersion; decode_model keeps reading every version from kOldestModelVersion on (branching on
+// the version where a section changed, filling what an old file lacks with what that version
+// implied), and tests/data/models/ keeps one small file of each version that tests load. A version
+// outside the range is refused with a message naming it and what to do.
 constexpr uint32_t kModelVersion = 1;
+constexpr uint32_t kOldestModelVersion = 1;
 
 // One ParamStore with its Adam state, as stored: names and shapes check the rebuilt networks.
 struct StoredParams {

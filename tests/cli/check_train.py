@@ -87,7 +87,7 @@ expect_error('corrupted model', ['retarget', '--model', corrupt, '--input', sour
 expect_error('truncated model', ['retarget', '--model', truncated, '--input', source, '--out', tmp / 't.bvh'],
              'truncated', tmp / 't.bvh')
 expect_error('model of another version', ['eval', '--model', version, '--input', source],
-             'version 3 not supported; expected 1, found 3', tmp / 'none')
+             'model file version 3 is newer than this build reads', tmp / 'none')
 expect_error('eval a clip of another skeleton', ['eval', '--model', model, '--input', target],
              "not the model's source skeleton", tmp / 'none')
 

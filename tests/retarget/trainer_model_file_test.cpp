@@ -105,7 +105,9 @@ TEST_CASE("a model file of another version names both versions") {
   std::memcpy(b.data() + 8, &v, 4);
   auto m = decode(b);
   REQUIRE_FALSE(m);
-  CHECK(m.message() == "model.p2m: version 3 not supported; expected 1, found 3");
+  CHECK(m.message() ==
+        "model.p2m: model file version 3 is newer than this build reads: open it with the p2m that wrote it, or train "
+        "the model again with this one (p2m train); expected version 1, found version 3");
 }
 
 TEST_CASE("a file that is not a model is refused by its magic") {
