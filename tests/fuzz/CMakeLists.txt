@@ -15,7 +15,8 @@ set(P2M_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=und
 add_executable(p2m_fuzz_bvh fuzz_bvh.cpp
   ${CMAKE_SOURCE_DIR}/engine/bvh_reader.cpp ${CMAKE_SOURCE_DIR}/engine/bvh_writer.cpp
   ${CMAKE_SOURCE_DIR}/engine/skeleton.cpp ${CMAKE_SOURCE_DIR}/engine/motion.cpp
-  ${CMAKE_SOURCE_DIR}/engine/math.cpp ${CMAKE_SOURCE_DIR}/engine/status.cpp)
+  ${CMAKE_SOURCE_DIR}/engine/math.cpp ${CMAKE_SOURCE_DIR}/engine/status.cpp
+  ${CMAKE_SOURCE_DIR}/engine/check.cpp ${CMAKE_SOURCE_DIR}/engine/atomic_file.cpp)
 target_compile_options(p2m_fuzz_bvh PRIVATE ${P2M_FUZZ_FLAGS})
 target_link_options(p2m_fuzz_bvh PRIVATE ${P2M_FUZZ_FLAGS})
 target_link_libraries(p2m_fuzz_bvh PRIVATE p2m_warnings)
