@@ -197,7 +197,7 @@ class BvhParser {
   bool read_offset(int joint, int line);
   bool read_channels(int joint, int line);
   bool read_header_line(std::string_view line, int line_no, long long* frames, double* frame_time);
-  bool decode_row(const double* values, int frame);
+  void decode_row(const double* values, int frame);
   std::string joint_label(int j) const {
     return sk.end_site[j] ? "End Site of '" + sk.names[sk.parents[j]] + "'" : "joint '" + sk.names[j] + "'";
   }
@@ -439,7 +439,7 @@ inline Quat times_axis(Quat q, int axis, double angle_deg) {
 
 // Composes the rotation channels in file order (R = R_first * R_second * R_third), the same
 // product as from_euler_deg, unrolled because it runs once per joint per frame.
-bool BvhParser::decode_row(const double* values, int frame) {
+void BvhParser::decode_row(const double* values, int frame) {
   const int n = static_cast<int>(sk.names.size());
   Vec3* tr = motion.local_translations.data() + static_cast<size_t>(frame) * n;
   Quat* rot = motion.local_rotations.data() + static_cast<size_t>(frame) * n;
@@ -457,7 +457,6 @@ bool BvhParser::decode_row(const double* values, int frame) {
     tr[j] = t;
     rot[j] = q;
   }
-  return true;
 }
 
 // Fast path for the plain decimals that fill BVH rows ("-36.5914"): at most 2^53 as an integer

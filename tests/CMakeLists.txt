@@ -22,7 +22,5 @@ function(p2m_add_unit_tests name)
 endfunction()
 
 foreach(dir engine nn retarget render studio cli blender fuzz bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -10,17 +10,10 @@
 #include "retarget/nn/conv_kernels.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/thread_buffer.h"
 
 namespace p2m::nn {
 namespace {
-
-// A per-thread scratch buffer that only grows (no allocation in steady state).
-float* scratch(int slot, size_t n) {
-  thread_local std::vector<float> buffers[3];
-  if (buffers[slot].size() < n) buffers[slot].resize(n);
-  return buffers[slot].data();
-}
-
 
 // Strided taps become contiguous once each row is split into its stride phases: element p + s*u of a
 // row goes to phase p, position u. Tap k of output t then reads phase k % s at k / s + t.
@@ -28,14 +21,6 @@ struct Phased {
   const float* data = nullptr;  // [rows][s][len]
   int len = 0;                  // positions per phase
 };
-
-// Per-call buffers of the calling thread, kept between calls (no page faults in steady state); callers
-// write what they read. Slots: 0 phase-split input, 1 padded output gradient, 2 phase-split input gradient.
-float* workspace(int slot, size_t n) {
-  thread_local std::vector<float> buffers[3];
-  if (buffers[slot].size() < n) buffers[slot].resize(n);
-  return buffers[slot].data();
-}
 
 // The vector width of the register tiles over time for rows of `tvecs` whole vectors.
 int tile_vectors(int tvecs) { return tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1); }
@@ -61,13 +46,6 @@ TileShape tile_shape(int tvecs, int batch, int64_t batch_stride) {
   return ts;
 }
 
-// The caller's im2col rows for the strided weight gradient (fully overwritten, so never cleared).
-float* im2col_buffer(size_t n) {
-  thread_local std::vector<float> buffer;
-  if (buffer.size() < n) buffer.resize(n);
-  return buffer.data();
-}
-
 Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
   Phased ph;
   ph.len = (t_in + s - 1) / s;
@@ -75,7 +53,7 @@ Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
   // tail and the phases' unfilled last places are zeroed so that those reads stay finite. Everything
   // else is overwritten, so the buffer is not cleared as a whole.
   const size_t total = size_t(rows) * s * ph.len;
-  float* dst = workspace(0, total + 8 * kernels::kVL);
+  float* dst = thread_buffer(ThreadBuffer::kPhasedInput, total + 8 * kernels::kVL);
   std::fill_n(dst + total, 8 * kernels::kVL, 0.0f);
   int len = ph.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
@@ -131,7 +109,7 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   const TileShape ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, in_batch_stride);
   const int nv = ts.nv, max_mr = ts.max_mr, tile_t = ts.tile_t, pieces = ts.pieces, piece_t = ts.piece_t;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
-    float* tile = scratch(0, size_t(max_mr) * tile_t);
+    float* tile = thread_buffer(ThreadBuffer::kForwardTile, size_t(max_mr) * tile_t);
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
       int n = plan.fan_in(o);
       std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
@@ -177,7 +155,7 @@ PaddedRows pad_rows(const float* g, int64_t rows, int t_out) {
     p.data = g;  // rows already whole vectors and whole tiles: nothing is read past a row
     return p;
   }
-  float* dst = workspace(1, size_t(rows) * p.len + 8 * kernels::kVL);
+  float* dst = thread_buffer(ThreadBuffer::kPaddedOutputGrad, size_t(rows) * p.len + 8 * kernels::kVL);
   std::fill_n(dst + size_t(rows) * p.len, 8 * kernels::kVL, 0.0f);
   p.data = dst;
   int len = p.len;
@@ -201,7 +179,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   int64_t row_len = int64_t(s) * len;
   // The phase-split d_x; with one phase that layout is d_x itself, accumulated in place.
   const int64_t rows_all = int64_t(batch) * plan.in_channels();
-  float* acc = s == 1 ? pdx : workspace(2, size_t(rows_all) * row_len);
+  float* acc = s == 1 ? pdx : thread_buffer(ThreadBuffer::kPhasedInputGrad, size_t(rows_all) * row_len);
   parallel_for(rows_all, [&](int64_t r0, int64_t r1) { std::fill(acc + r0 * row_len, acc + r1 * row_len, 0.0f); }, 64);
   PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
   int64_t g_batch = int64_t(plan.out_channels()) * g.len;
@@ -210,14 +188,14 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
   parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
-    float* tile = scratch(1, size_t(max_mr) * tile_t);
+    float* tile = thread_buffer(ThreadBuffer::kInputGradTile, size_t(max_mr) * tile_t);
     for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
       const auto& rd = plan.readers(i);
       if (rd.empty()) continue;
       int inner = static_cast<int>(rd.size()) * sp.c_out;
       // wt[(ci, k), (r, co)] = W_{o_r}[co, (l_r * c_in + ci) * K + k]: the transposed, stacked weight slices;
       // off[(r, co)] = the d_y row of (o_r, co) within a batch element.
-      float* wt = scratch(0, size_t(rows) * inner);
+      float* wt = thread_buffer(ThreadBuffer::kInputGradWeights, size_t(rows) * inner);
       std::vector<int64_t> off(inner);
       std::vector<const float*> column(inner);  // where column (r, co) of wt starts in the stored weights
       for (size_t r = 0; r < rd.size(); ++r) {
@@ -291,7 +269,7 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
     tap_row_len = int64_t(t_out) * kernels::kVL;
     tap_batch = int64_t(plan.in_channels()) * tap_row_len;
     tap_step = kernels::kVL;
-    float* col = im2col_buffer(size_t(rows_all) * tap_row_len);
+    float* col = thread_buffer(ThreadBuffer::kIm2col, size_t(rows_all) * tap_row_len);
     const float* px = x.data();
     const int k_taps = sp.kernel, s = sp.stride;
     parallel_for(rows_all, [&](int64_t r0, int64_t r1) {

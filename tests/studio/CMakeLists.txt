@@ -9,9 +9,7 @@ if(TARGET p2m_studio_core)
 endif()
 
 # The worker test needs only the trainer, so the ThreadSanitizer build (GUI off) runs it.
-if(TARGET p2m_retarget)
-  p2m_add_unit_tests(p2m_studio_worker_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/worker_test.cpp LIBS p2m_retarget)
-endif()
+p2m_add_unit_tests(p2m_studio_worker_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/worker_test.cpp LIBS p2m_retarget)
 
 if(TARGET p2m-studio)
   set(P2M_STUDIO_SOURCE ${P2M_SHARED_DATA_DIR}/dog/D1_010_KAN01_002.bvh)
