@@ -196,7 +196,7 @@ class BvhParser {
   bool read_offset(int joint, int line);
   bool read_channels(int joint, int line);
   bool read_header_line(std::string_view line, int line_no, long long* frames, double* frame_time);
-  bool decode_row(const double* values, int frame);
+  void decode_row(const double* values, int frame);
   std::string joint_label(int j) const {
     return sk.end_site[j] ? "End Site of '" + sk.names[sk.parents[j]] + "'" : "joint '" + sk.names[j] + "'";
   }
@@ -440,7 +440,7 @@ inline Quat times_axis(Quat q, int axis, double angle_deg) {
 // product as from_euler_deg, unrolled because it runs once per joint per frame.
 // Rows arrive in order, so frame `frame` is appended (the arrays are reserved for all frames:
 // sizing them up front would write every sample twice, and fault every page in before use).
-bool BvhParser::decode_row(const double* values, [[maybe_unused]] int frame) {
+void BvhParser::decode_row(const double* values, [[maybe_unused]] int frame) {
   const int n = static_cast<int>(sk.names.size());
   assert(motion.local_translations.size() == static_cast<size_t>(frame) * n && "rows are decoded in order");
   for (int j = 0; j < n; ++j) {
@@ -457,7 +457,6 @@ bool BvhParser::decode_row(const double* values, [[maybe_unused]] int frame) {
     motion.local_translations.push_back(t);
     motion.local_rotations.push_back(q);
   }
-  return true;
 }
 
 // Fast path for the plain decimals that fill BVH rows ("-36.5914"): at most 2^53 as an integer

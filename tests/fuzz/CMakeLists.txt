@@ -16,7 +16,8 @@ set(P2M_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=und
 add_executable(p2m_fuzz_bvh fuzz_bvh.cpp
   ${CMAKE_SOURCE_DIR}/engine/bvh_reader.cpp ${CMAKE_SOURCE_DIR}/engine/bvh_writer.cpp
   ${CMAKE_SOURCE_DIR}/engine/skeleton.cpp ${CMAKE_SOURCE_DIR}/engine/motion.cpp
-  ${CMAKE_SOURCE_DIR}/engine/math.cpp ${CMAKE_SOURCE_DIR}/engine/status.cpp ${CMAKE_SOURCE_DIR}/engine/text_escape.cpp)
+  ${CMAKE_SOURCE_DIR}/engine/math.cpp ${CMAKE_SOURCE_DIR}/engine/status.cpp ${CMAKE_SOURCE_DIR}/engine/text_escape.cpp
+  ${CMAKE_SOURCE_DIR}/engine/check.cpp ${CMAKE_SOURCE_DIR}/engine/atomic_file.cpp)
 target_compile_options(p2m_fuzz_bvh PRIVATE ${P2M_FUZZ_FLAGS})
 target_link_options(p2m_fuzz_bvh PRIVATE ${P2M_FUZZ_FLAGS})
 target_link_libraries(p2m_fuzz_bvh PRIVATE p2m_warnings)
@@ -31,7 +32,8 @@ add_executable(p2m_fuzz_gltf fuzz_gltf.cpp
   ${CMAKE_SOURCE_DIR}/engine/tinygltf_impl.cpp ${CMAKE_SOURCE_DIR}/engine/image_decode.cpp
   ${CMAKE_SOURCE_DIR}/engine/skinning.cpp ${CMAKE_SOURCE_DIR}/engine/kinematics.cpp
   ${CMAKE_SOURCE_DIR}/engine/skeleton.cpp ${CMAKE_SOURCE_DIR}/engine/motion.cpp
-  ${CMAKE_SOURCE_DIR}/engine/math.cpp ${CMAKE_SOURCE_DIR}/engine/status.cpp ${CMAKE_SOURCE_DIR}/engine/text_escape.cpp)
+  ${CMAKE_SOURCE_DIR}/engine/math.cpp ${CMAKE_SOURCE_DIR}/engine/status.cpp ${CMAKE_SOURCE_DIR}/engine/text_escape.cpp
+  ${CMAKE_SOURCE_DIR}/engine/check.cpp)
 target_include_directories(p2m_fuzz_gltf SYSTEM PRIVATE ${P2M_FUZZ_TINYGLTF_DIR} ${P2M_FUZZ_STB_DIR})
 target_compile_options(p2m_fuzz_gltf PRIVATE ${P2M_FUZZ_FLAGS})
 target_link_options(p2m_fuzz_gltf PRIVATE ${P2M_FUZZ_FLAGS})
