@@ -6,6 +6,9 @@
 #include <imgui.h>
 
 #include <cstring>
+#include <string>
+
+#include "engine/render/gl_loader.h"
 
 namespace p2m::studio {
 
@@ -15,7 +18,11 @@ Result<Frontend> Frontend::create() {
   if (!renderer) return renderer.status();
   auto views = SceneViews::create();
   if (!views) return views.status();
-  return Frontend(std::move(*renderer), std::move(*views));
+  Frontend f(std::move(*renderer), std::move(*views));
+  // Software GL keeps framebuffer 0's pixels across swaps (see ui_canvas.h): draw there directly.
+  const std::string gl = render::gl_description();
+  f.canvas_ = UiCanvas(gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos);
+  return f;
 }
 
 Status Frontend::frame(Studio& studio, int fb_width, int fb_height) {

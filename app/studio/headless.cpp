@@ -68,7 +68,7 @@ int run_headless(Studio& studio, const StudioOptions& options) {
     int drawn = 0;
     double measured_s = 0, measure_from = -1;
     for (int frame = 0;; ++frame) {
-      const bool want_more = frame < options.frames || studio.training.busy();
+      const bool want_more = frame < options.frames || studio.training.busy() || studio.preview_pending();
       if (!want_more) break;
       if (seconds() > kMaxHeadlessSeconds) {
         code = fail("gave up after " + std::to_string(static_cast<int>(kMaxHeadlessSeconds)) + " s (training still " +

@@ -2,7 +2,9 @@
 #include "app/studio/studio.h"
 
 #include <algorithm>
+#include <chrono>
 #include <thread>
+#include <utility>
 
 #include "engine/clip_io.h"
 
@@ -75,6 +77,7 @@ bool Studio::apply_source(Result<SourceDocument> doc, const std::string& path) {
   settings.add_recent(path);
   frame_camera[0] = true;
   preview.reset();
+  ++preview_generation_;
   log.info("source: " + path + " (" + std::to_string(source->view.clip->skeleton.joint_count()) + " joints, " +
            std::to_string(m.frame_count()) + " frames)");
   repair();
@@ -92,6 +95,7 @@ bool Studio::apply_target(Result<TargetDocument> doc, const std::string& path) {
   settings.add_recent(path);
   frame_camera[1] = true;
   preview.reset();
+  ++preview_generation_;
   int poses = 0;
   for (const engine::Clip& c : target->poses) poses += c.motion.frame_count();
   log.info("target: " + path + " (" + std::to_string(target->view.clip->skeleton.joint_count()) + " joints, " +
@@ -164,17 +168,37 @@ void Studio::update(double dt_s) {
     else if (!training.busy()) log.info(std::string("training ") + session_state_name(training.state()) + " at step " + std::to_string(training.step()));
   }
   if (preview_changed && training.preview()) {
-    auto v = make_clip_view(training.preview());
-    if (v) {
-      preview = std::move(*v);
-      rebuild_strips();
-    } else {
-      log.warning("preview: " + v.message());
-    }
+    if (preview_job_.valid()) preview_waiting_ = training.preview();
+    else start_preview_job(training.preview());
   }
+  poll_preview_job();
 }
 
-void Studio::shutdown() { training.shutdown(); }
+void Studio::start_preview_job(std::shared_ptr<const engine::Clip> clip) {
+  preview_job_generation_ = preview_generation_;
+  preview_job_ = std::async(std::launch::async, [c = std::move(clip)]() mutable { return make_clip_view(std::move(c)); });
+}
+
+void Studio::poll_preview_job() {
+  if (!preview_job_.valid() || preview_job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  auto v = preview_job_.get();
+  if (preview_job_generation_ != preview_generation_) {
+    preview_waiting_.reset();  // made for files that have been replaced since
+    return;
+  }
+  if (v) {
+    preview = std::move(*v);
+    rebuild_strips();
+  } else {
+    log.warning("preview: " + v.message());
+  }
+  if (preview_waiting_) start_preview_job(std::exchange(preview_waiting_, nullptr));
+}
+
+void Studio::shutdown() {
+  training.shutdown();
+  if (preview_job_.valid()) preview_job_.wait();
+}
 
 const ClipView* Studio::view(Side side) const {
   if (side == Side::kSource) return source ? &source->view : nullptr;

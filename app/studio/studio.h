@@ -2,6 +2,7 @@
 // the log. No UI and no GL here; panels read it and call its actions, tests drive it directly.
 #pragma once
 
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,6 +36,8 @@ class Studio {
   void open_dropped(const std::string& path, float x_frac);
   bool loading() const { return !loads_.empty(); }
   void finish_loads();  // waits for every pending load and applies it (scripted runs, tests)
+  // A training preview is being turned into a view (FK, analysis, track) on a worker thread.
+  bool preview_pending() const { return preview_job_.valid(); }
   const std::vector<std::unique_ptr<FileLoad>>& loads() const { return loads_; }
   int failed_loads() const { return failed_loads_; }
   // Starts training once every pending load is applied (the window's start-up files).
@@ -81,9 +84,15 @@ class Studio {
   bool apply_source(Result<SourceDocument> doc, const std::string& path);
   bool apply_target(Result<TargetDocument> doc, const std::string& path);
   void apply_finished_loads();
+  void start_preview_job(std::shared_ptr<const engine::Clip> clip);
+  void poll_preview_job();
   void repair();
   void rebuild_strips();
   std::vector<std::unique_ptr<FileLoad>> loads_;
+  // Snapshot previews become ClipViews off the GUI thread; one at a time, the newest waits.
+  std::future<Result<ClipView>> preview_job_;
+  std::shared_ptr<const engine::Clip> preview_waiting_;
+  int preview_generation_ = 0, preview_job_generation_ = 0;  // a load or a new run drops older jobs
   int failed_loads_ = 0;
 };
 

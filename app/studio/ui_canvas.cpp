@@ -8,6 +8,7 @@
 namespace p2m::studio {
 
 struct UiCanvas::Impl {
+  bool direct = false;
   GLuint fbo = 0, colour = 0;
   int width = 0, height = 0;
   ~Impl() {
@@ -16,7 +17,8 @@ struct UiCanvas::Impl {
   }
 };
 
-UiCanvas::UiCanvas() : impl_(std::make_unique<Impl>()) {}
+UiCanvas::UiCanvas(bool direct) : impl_(std::make_unique<Impl>()) { impl_->direct = direct; }
+bool UiCanvas::direct() const { return impl_->direct; }
 UiCanvas::UiCanvas(UiCanvas&&) noexcept = default;
 UiCanvas& UiCanvas::operator=(UiCanvas&&) noexcept = default;
 UiCanvas::~UiCanvas() = default;
@@ -24,6 +26,14 @@ UiCanvas::~UiCanvas() = default;
 Status UiCanvas::bind(int width, int height, bool* resized) {
   Impl& m = *impl_;
   *resized = false;
+  if (m.direct) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    *resized = m.width != width || m.height != height;
+    m.width = width;
+    m.height = height;
+    glViewport(0, 0, width, height);
+    return Status::ok();
+  }
   if (!m.fbo) glGenFramebuffers(1, &m.fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   if (m.width != width || m.height != height || !m.colour) {
@@ -47,6 +57,7 @@ Status UiCanvas::bind(int width, int height, bool* resized) {
 
 void UiCanvas::present() {
   const Impl& m = *impl_;
+  if (m.direct) return;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);

@@ -28,7 +28,7 @@ Settings quick_settings(int steps) {
 // Polls like the GUI does until the session is no longer busy (bounded: a hung worker fails).
 bool run_until_idle(Studio& s, double limit_s = 600) {
   const auto start = std::chrono::steady_clock::now();
-  while (s.training.busy()) {
+  while (s.training.busy() || s.preview_pending()) {
     s.update(1.0 / 60.0);
     std::this_thread::yield();
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limit_s) return false;
