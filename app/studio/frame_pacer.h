@@ -25,7 +25,14 @@ class FramePacer {
  public:
   explicit FramePacer(double max_fps = 60) : interval_s_(1.0 / max_fps) {}
   // Whether to draw this turn of the loop; input makes ImGui need a few frames to settle.
-  bool should_draw(const ScreenState& state, bool input);
+  // A change that arrives before the frame budget allows (see drew) is drawn a turn later.
+  bool should_draw(const ScreenState& state, bool input, double now_s = 0);
+  // A frame was drawn from start_s to end_s. While sharing the cores with training, the next
+  // one waits so that drawing takes at most kTrainingDuty of the wall time: on a loaded
+  // machine a frame that took 100 ms is followed by 100 ms / duty - 100 ms of sleep, so the UI
+  // never takes a training thread's whole share of the CPU, however slow llvmpipe gets.
+  void drew(double start_s, double end_s, bool sharing_with_training);
+  static constexpr double kTrainingDuty = 0.3;
   // A turn of the loop starts (after its wait): turns are at least one frame slot apart.
   void begin_turn(double now_s) { last_turn_s_ = now_s; }
   // How long to wait for events before the next turn: to the next frame slot while something
@@ -34,10 +41,12 @@ class FramePacer {
   double interval_s() const { return interval_s_; }
 
  private:
-  // ImGui shows the effect of an input one or two frames later (hover, focus, popups).
+  // ImGui shows the effect of an input one or two frames later (hover, focus, popups): the
+  // input's frame and kSettleFrames - 1 more are drawn.
   static constexpr int kSettleFrames = 3;
   double interval_s_;
   double last_turn_s_ = -1e30;
+  double next_allowed_s_ = -1e30;
   ScreenState last_;
   bool drawn_once_ = false;
   int settle_ = 0;

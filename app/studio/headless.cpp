@@ -75,7 +75,7 @@ int run_headless(Studio& studio, const StudioOptions& options) {
                     session_state_name(studio.training.state()) + ")");
         break;
       }
-      const bool paced = studio.training.busy();
+      const bool paced = studio.training.busy() || studio.preview_pending();
       if (paced) std::this_thread::sleep_for(std::chrono::duration<double>(pacer.wait_s(seconds(), animating(studio))));
       const double turn = seconds();
       pacer.begin_turn(turn);
@@ -84,13 +84,14 @@ int run_headless(Studio& studio, const StudioOptions& options) {
       const bool measuring = studio.training.state() == SessionState::kRunning;
       if (measuring && measure_from < 0) measure_from = turn;
       if (!measuring && measure_from >= 0) measured_s += turn - measure_from, measure_from = -1;
-      if (paced && !pacer.should_draw(screen_state(studio), false)) continue;
+      if (paced && !pacer.should_draw(screen_state(studio), false, turn)) continue;
       const auto frame_start = Clock::now();
       if (Status s = frontend->draw(studio, options.width, options.height); !s) {
         code = fail(s.message());
         break;
       }
       finish_gl();  // the frame is only done when llvmpipe has drawn it
+      if (paced) pacer.drew(std::chrono::duration<double>(frame_start - start).count(), seconds(), studio.training.busy());
       if (measuring) {
         stats.add(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
         ++drawn;

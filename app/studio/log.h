@@ -20,6 +20,7 @@ class Log {
   void error(std::string text) { add(LogLevel::kError, std::move(text)); }
   const std::vector<LogEntry>& entries() const { return entries_; }
   int error_count() const { return errors_; }
+  std::size_t added() const { return added_; }  // every entry ever added (the kept ones are capped)
   void clear() { entries_.clear(), errors_ = 0; }
   // The log keeps the newest kMaxEntries so a flood of warnings cannot grow without bound.
   static constexpr size_t kMaxEntries = 2000;
@@ -27,10 +28,12 @@ class Log {
  private:
   void add(LogLevel level, std::string text) {
     if (level == LogLevel::kError) ++errors_;
+    ++added_;
     if (entries_.size() >= kMaxEntries) entries_.erase(entries_.begin());
     entries_.push_back({level, std::move(text)});
   }
   std::vector<LogEntry> entries_;
+  std::size_t added_ = 0;
   int errors_ = 0;
 };
 

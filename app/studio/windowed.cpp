@@ -68,7 +68,7 @@ int run_windowed(Studio& studio, const StudioOptions& options) {
       if (!measuring && measure_from >= 0) measured_s += now - measure_from, measure_from = -1;
       int fb_w = 0, fb_h = 0;
       window->get_framebuffer_size(&fb_w, &fb_h);
-      if (fb_w > 0 && fb_h > 0 && pacer.should_draw(screen_state(studio), input)) {
+      if (fb_w > 0 && fb_h > 0 && pacer.should_draw(screen_state(studio), input, now)) {
         const auto frame_start = Clock::now();
         window->begin_imgui_frame();
         if (Status s = frontend->draw(studio, fb_w, fb_h); !s) {
@@ -82,6 +82,7 @@ int run_windowed(Studio& studio, const StudioOptions& options) {
           else studio.log.info("screenshot " + path);
         }
         window->swap();
+        pacer.drew(std::chrono::duration<double>(frame_start - start).count(), seconds(), studio.training.busy());
         if (measuring) {
           stats.add(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
           ++drawn;
