@@ -125,3 +125,23 @@ TEST_CASE("exporting without a retargeted preview is a log error") {
   CHECK_FALSE(s.export_retargeted("/tmp/never.bvh"));
   CHECK(s.log.entries().back().text.find("nothing to export") != std::string::npos);
 }
+
+TEST_CASE("a load on a worker thread reports its progress and the newest request for a side wins") {
+  LoadProgress progress;
+  auto doc = load_source_document(kDog, &progress);
+  REQUIRE(doc);
+  CHECK(progress.read.load() == 1.0f);  // every row read
+  CHECK(progress.analysing.load());
+  CHECK(progress.fraction() == doctest::Approx(0.85f));
+
+  Studio s{Settings{}};
+  s.request_open(Side::kSource, kDog);
+  s.request_open(Side::kSource, kTrex);  // replaces the first before it is applied
+  s.request_open(Side::kTarget, "/no/such/file.bvh");
+  s.finish_loads();
+  REQUIRE(s.source);
+  CHECK(s.source->path == kTrex);
+  CHECK_FALSE(s.target);
+  CHECK(s.failed_loads() == 1);
+  CHECK(s.log.error_count() == 1);
+}
