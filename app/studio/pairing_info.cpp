@@ -24,16 +24,29 @@ PairingSide side_of(const retarget::SidePairing& s) {
 
 }  // namespace
 
+retarget::PairingOptions pairing_options(const PairingEdits& edits) {
+  retarget::PairingOptions o;
+  o.source.drop_joints = edits.source_drop;
+  o.target.drop_joints = edits.target_drop;
+  // Unknown role names cannot come from the panel; a hand-edited settings file's are skipped.
+  retarget::Role role{};
+  for (const auto& [name, joint] : edits.source_ee)
+    if (retarget::role_from_name(name, &role)) o.source.ee_map.emplace_back(role, joint);
+  for (const auto& [name, joint] : edits.target_ee)
+    if (retarget::role_from_name(name, &role)) o.target.ee_map.emplace_back(role, joint);
+  return o;
+}
+
 Result<PairingInfo> compute_pairing(const engine::Clip& source, const std::vector<engine::Clip>& target_poses,
                                     const PairingEdits& edits) {
-  retarget::PairingOptions options;
-  options.source.drop_joints = edits.source_drop;
-  options.target.drop_joints = edits.target_drop;
+  const retarget::PairingOptions options = pairing_options(edits);
   auto p = retarget::pair_skeletons(std::vector<engine::Clip>{source}, target_poses, options);
   if (!p) return p.status();
   PairingInfo info;
   info.source = side_of(p->source);
   info.target = side_of(p->target);
+  info.source.joints = source.skeleton.names();
+  info.target.joints = target_poses.front().skeleton.names();
   const engine::Skeleton& sk = p->source.reduced.skeleton;
   const engine::Skeleton& tk = p->target.reduced.skeleton;
   for (size_t i = 0; i < p->ee_roles.size() && i < p->source.end_effectors.size() && i < p->target.end_effectors.size(); ++i)

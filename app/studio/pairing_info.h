@@ -8,6 +8,7 @@
 #include "app/studio/training_session.h"
 #include "engine/clip.h"
 #include "engine/status.h"
+#include "retarget/pairing.h"
 
 namespace p2m::studio {
 
@@ -19,6 +20,7 @@ struct PairedChain {
 struct PairingSide {
   std::vector<PairedChain> chains;
   std::vector<std::string> dropped;
+  std::vector<std::string> joints;  // the file's own joints: candidates for an end-effector override
   double height = 0, leg_length = 0;
 };
 
@@ -34,6 +36,9 @@ struct PairingInfo {
   int final_slots = 0;
   std::string description;
 };
+
+// The edits as the pairing's options (drops and end-effector overrides per side).
+retarget::PairingOptions pairing_options(const PairingEdits& edits);
 
 // Pairs the source clip with all the target's pose sources (each side judged over all its files,
 // as training does); the edits drop joints by name.

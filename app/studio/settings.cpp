@@ -106,6 +106,12 @@ Result<Settings> load_settings(const std::string& path) {
     else if (key == "model") s.model_path = value;
     else if (key == "export") s.export_path = value;
     else if (key == "screenshot") s.screenshot_path = value;
+    else if (key == "source_drop") s.source_drop.push_back(value);
+    else if (key == "target_drop") s.target_drop.push_back(value);
+    else if (key == "source_ee" || key == "target_ee") {
+      ok = value.find('=') != std::string::npos && value.find('=') > 0 && value.back() != '=';
+      (key == "source_ee" ? s.source_ee : s.target_ee).push_back(value);
+    }
     else warnings.push_back(format_error(path, line_no, "unknown setting '" + key + "' skipped"));
     if (!ok) return Status::error(format_error(path, line_no, "bad value for '" + key + "'", "a valid value", "'" + value + "'"));
   }
@@ -129,6 +135,10 @@ Status save_settings(const std::string& path, const Settings& s) {
   o << "variant = " << s.variant << "\ntrain_steps = " << s.train_steps << "\ncompute_threads = " << s.compute_threads
     << "\npreview_every = " << s.preview_every << "\nbatch_size = " << s.batch_size << "\nwindow = " << s.window << "\n";
   o << "model = " << s.model_path << "\nexport = " << s.export_path << "\nscreenshot = " << s.screenshot_path << "\n";
+  for (const std::string& v : s.source_drop) o << "source_drop = " << v << "\n";
+  for (const std::string& v : s.target_drop) o << "target_drop = " << v << "\n";
+  for (const std::string& v : s.source_ee) o << "source_ee = " << v << "\n";
+  for (const std::string& v : s.target_ee) o << "target_ee = " << v << "\n";
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

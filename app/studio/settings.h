@@ -29,6 +29,8 @@ struct Settings {
   std::string model_path = "model.p2m";
   std::string export_path = "retargeted.bvh";
   std::string screenshot_path = "studio.png";
+  // The pairing edits (PairingEdits): dropped joints and end-effector overrides "role=joint".
+  std::vector<std::string> source_drop, target_drop, source_ee, target_ee;
 
   static constexpr int kMaxRecent = 10;
   void add_recent(const std::string& path);

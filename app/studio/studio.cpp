@@ -8,9 +8,33 @@
 
 namespace p2m::studio {
 
+namespace {
+
+std::vector<std::pair<std::string, std::string>> ee_from_settings(const std::vector<std::string>& v) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& s : v) {
+    const size_t eq = s.find('=');
+    if (eq != std::string::npos) out.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+  }
+  return out;
+}
+
+std::vector<std::string> ee_to_settings(const std::vector<std::pair<std::string, std::string>>& v) {
+  std::vector<std::string> out;
+  for (const auto& [role, joint] : v) out.push_back(role + "=" + joint);
+  return out;
+}
+
+}  // namespace
+
 Studio::Studio(Settings s) : settings(std::move(s)) {
   playback.loop = settings.loop;
   playback.speed = settings.speed;
+  // The pairing chosen last time comes back with the files it was made for.
+  pairing_edits.source_drop = settings.source_drop;
+  pairing_edits.target_drop = settings.target_drop;
+  pairing_edits.source_ee = ee_from_settings(settings.source_ee);
+  pairing_edits.target_ee = ee_from_settings(settings.target_ee);
 }
 
 int Studio::threads_for_training() const {
@@ -68,6 +92,10 @@ bool Studio::open_dropped(const std::string& path, float x_frac) {
 void Studio::set_pairing_edits(const PairingEdits& edits) {
   if (edits == pairing_edits) return;
   pairing_edits = edits;
+  settings.source_drop = edits.source_drop;
+  settings.target_drop = edits.target_drop;
+  settings.source_ee = ee_to_settings(edits.source_ee);
+  settings.target_ee = ee_to_settings(edits.target_ee);
   repair();
 }
 

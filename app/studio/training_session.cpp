@@ -3,6 +3,8 @@
 // worker owns it until the run ends and hands it back for saving and exporting.
 #include "app/studio/training_session.h"
 
+#include "app/studio/pairing_info.h"
+
 #include <chrono>
 #include <future>
 
@@ -35,12 +37,6 @@ using retarget::TrainingState;
 using retarget::TrainingWorker;
 
 namespace {
-
-retarget::SideOptions side_options(const std::vector<std::string>& drop) {
-  retarget::SideOptions o;
-  o.drop_joints = drop;
-  return o;
-}
 
 bool variant_from_name(const std::string& name, retarget::Variant* out) {
   if (name == "p2m") return *out = retarget::Variant::kP2m, true;
@@ -91,8 +87,7 @@ Status TrainingSession::start(TrainingRequest request) {
   if (request.window > 0) inputs.train.window = request.window;
   inputs.source_clips = std::move(request.source_clips);
   inputs.target_poses = std::move(request.target_poses);
-  inputs.pairing.source = side_options(request.pairing.source_drop);
-  inputs.pairing.target = side_options(request.pairing.target_drop);
+  inputs.pairing = pairing_options(request.pairing);
 
   impl_->worker.reset();
   impl_->trainer.reset();

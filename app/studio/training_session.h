@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/clip.h"
@@ -15,6 +16,8 @@ namespace p2m::studio {
 // Edits of the automatic pairing, kept as names so they survive reloading a file.
 struct PairingEdits {
   std::vector<std::string> source_drop, target_drop;  // joints whose subtree is dropped
+  // Role name ("hind-left", "tail", ...) -> the joint its chain ends at (retarget::SideOptions::ee_map).
+  std::vector<std::pair<std::string, std::string>> source_ee, target_ee;
   bool operator==(const PairingEdits&) const = default;
 };
 

@@ -44,6 +44,8 @@ TEST_CASE("settings round trip through the file keeps every field") {
   s.train_steps = 77;
   s.compute_threads = 3;
   s.batch_size = 4;
+  s.source_drop = {"Tail"};
+  s.target_ee = {"head=Bip01_Neck2", "tail=BN_Tail_02"};
   const std::string path = temp_path("sub/dir/studio.ini");  // the directory is created
   REQUIRE(save_settings(path, s));
   auto r = load_settings(path);
@@ -59,6 +61,9 @@ TEST_CASE("settings round trip through the file keeps every field") {
   CHECK(r->train_steps == 77);
   CHECK(r->compute_threads == 3);
   CHECK(r->batch_size == 4);
+  CHECK(r->source_drop == std::vector<std::string>{"Tail"});
+  CHECK(r->target_drop.empty());
+  CHECK(r->target_ee == std::vector<std::string>{"head=Bip01_Neck2", "tail=BN_Tail_02"});
   CHECK(r.warnings.empty());
 }
 

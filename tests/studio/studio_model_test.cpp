@@ -119,3 +119,33 @@ TEST_CASE("exporting without a retargeted preview is a log error") {
   CHECK_FALSE(s.export_retargeted("/tmp/never.bvh"));
   CHECK(s.log.entries().back().text.find("nothing to export") != std::string::npos);
 }
+
+TEST_CASE("an end-effector edit re-pairs with the chosen joint and is kept in the settings") {
+  Studio s{Settings{}};
+  REQUIRE(s.open_source(kDog));
+  REQUIRE(s.open_target(shared_data("zoo/truebones_Chicken_Walk.bvh")));
+  REQUIRE(s.pairing);
+  const auto head_of = [&](const PairingInfo& p) {
+    for (const Correspondence& c : p.end_effectors)
+      if (c.role == "head") return c.target_joint;
+    return std::string();
+  };
+  CHECK(head_of(*s.pairing) == "Bip01_Head");
+  PairingEdits e;
+  e.target_ee = {{"head", "Bip01_Neck2"}};
+  s.set_pairing_edits(e);
+  REQUIRE_MESSAGE(s.pairing, s.pairing_error);
+  CHECK(head_of(*s.pairing) == "Bip01_Neck2");
+  CHECK(std::find(s.pairing->target.joints.begin(), s.pairing->target.joints.end(), "Bip01_Head") !=
+        s.pairing->target.joints.end());  // every joint of the file stays choosable
+  CHECK(s.settings.target_ee == std::vector<std::string>{"head=Bip01_Neck2"});
+  // A studio started from these settings has the same edits.
+  Studio again{s.settings};
+  CHECK(again.pairing_edits == e);
+  // An override naming no joint is refused with the file named; the edits can be undone.
+  e.target_ee = {{"head", "NoSuchJoint"}};
+  s.set_pairing_edits(e);
+  CHECK_FALSE(s.pairing);
+  CHECK(s.pairing_error.find("truebones_Chicken_Walk.bvh") != std::string::npos);
+  CHECK(s.pairing_error.find("NoSuchJoint") != std::string::npos);
+}
