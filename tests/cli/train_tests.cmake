@@ -5,3 +5,10 @@ if(TARGET p2m_retarget)
                    ${CMAKE_SOURCE_DIR}/samples)
   set_tests_properties(cli:train_retarget_eval PROPERTIES LABELS cli TIMEOUT 600)
 endif()
+# The foot lock end to end: --cleanup off vs on, the written files measured by tests/eval/measure_feet.py.
+if(TARGET p2m_retarget)
+  add_test(NAME cli:cleanup_pins_feet
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/eval/check_cleanup.py $<TARGET_FILE:p2m>
+                   ${CMAKE_SOURCE_DIR}/samples)
+  set_tests_properties(cli:cleanup_pins_feet PROPERTIES LABELS cli TIMEOUT 300)
+endif()
