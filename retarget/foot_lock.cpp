@@ -80,6 +80,16 @@ Vec3 knee_axis(const engine::Skeleton& sk, const engine::Motion& motion, const s
   return engine::rotate(engine::conjugate(pose.rotations[chain[0]]), engine::normalize(best_axis));
 }
 
+// Soft reach: beyond `soft` of the leg's length the distance to the target is eased toward the full length
+// instead of clamped, so a knee straightening toward a target at the edge of reach slows down rather than
+// snapping (near full extension the knee moves as the square root of the distance left).
+Vec3 soft_target(Vec3 limb_root, Vec3 target, double length, double soft) {
+  const double d = engine::length(target - limb_root), d0 = soft * length;
+  if (soft >= 1 || d <= d0) return target;
+  const double eased = d0 + (length - d0) * (1 - std::exp(-(d - d0) / (length - d0)));
+  return limb_root + (target - limb_root) * (eased / d);
+}
+
 }  // namespace
 
 Status FootLockInput::validate() const {
@@ -293,7 +303,8 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     legs.push_back(std::move(leg));
   }
 
-  // Only legs whose foot has somewhere else to be ask anything of the root.
+  // Only legs whose foot has somewhere else to be ask anything of the root; it lowers them to within the
+  // soft reach too, so the easing only acts where no root height serves every leg.
   const double still = 1e-9 * in.height;
   std::vector<double> offsets(static_cast<size_t>(frames), 0.0);
   for (int t = 0; t < frames; ++t) {
@@ -305,7 +316,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       // A leg the input holds above its limb root (tucked up, reaching forward) sets no floor on the root.
       const bool hanging = (hip - foot)[up] > 0;
       reach.push_back({hip, leg.targets[t], hanging ? std::min(o.min_reach * leg.length, span) : 0.0,
-                       std::max(o.max_reach * leg.length, span)});
+                       std::min(o.max_reach, o.soft_reach) * leg.length});
     }
     offsets[t] = root_offset(reach, up);
   }
@@ -329,7 +340,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       for (size_t i = 0; i < leg.chain.size(); ++i) old_p[i] = wp[leg.chain[i]];
       engine::LegIkJob ik;
       ik.positions = old_p;
-      ik.target = leg.targets[t];
+      ik.target = soft_target(old_p.front(), leg.targets[t], leg.length, o.soft_reach);
       ik.bend_hint = engine::rotate(wr[leg.chain[0]], leg.knee_axis_local);
       ik.iterations = o.ik_iterations;
       ik.tolerance = o.ik_tolerance;

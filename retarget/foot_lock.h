@@ -26,9 +26,14 @@ struct FootLockOptions {
   // Feet out of contact are lifted to the ground where they would be under it.
   bool keep_swing_above_ground = true;
   // The root moves so every moved foot's leg spans, from its limb root to its target, between these
-  // fractions of its bone-length sum (or its length in the input pose, when that lies outside them).
+  // fractions of its bone-length sum (at most soft_reach, at least the input pose's own span when that is
+  // shorter than min_reach).
   double max_reach = 0.98;
   double min_reach = 0.4;
+  // Beyond this fraction of a leg's length the reach is eased (soft IK); 1 turns it off. On Fox retargets of
+  // D1_053 / D1_ex03 (600-step model) jitter went from 1.13x / 1.18x raw at 1 to 1.08x / 1.10x at 0.9
+  // (0.8: 1.09x, but slide and consistency worse); the feet stay within 0.005 H of their pins.
+  double soft_reach = 0.9;
   int root_smooth_frames = 3;  // radius (frames) of the smoothing of the root's offset
   int ik_iterations = engine::kLegIkIterations;
   double ik_tolerance = 1e-5;  // of each leg's length
