@@ -1,5 +1,6 @@
 // The Viewports panel: source and target side by side, each a texture drawn by SceneViews.
-// Drag to orbit, right-drag to pan, wheel to zoom, double-click to frame.
+// Drag to orbit, right-drag to pan, wheel to zoom, double-click to frame; toggles for the mesh
+// and the bones.
 #include <imgui.h>
 
 #include <cstdint>
@@ -23,6 +24,16 @@ void one_view(Studio& studio, UiFrame& frame, int side, float width, float heigh
     ImGui::Text("retargeted (step %d)", studio.training.preview_step());
   } else {
     ImGui::TextUnformatted(std::filesystem::path(v->clip->source).filename().string().c_str());
+  }
+  if (side == 1) {
+    // What both viewports draw: a glTF clip's skinned mesh, its bones, or both. On the label's
+    // line, small, so the images keep their height.
+    ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(2, 0));
+    ImGui::SameLine(0, 16);
+    ImGui::Checkbox("mesh", &studio.show_mesh);
+    ImGui::SameLine();
+    ImGui::Checkbox("bones", &studio.show_bones);
+    ImGui::PopStyleVar();
   }
   const float image_h = std::max(1.0f, height - ImGui::GetTextLineHeightWithSpacing());
   const int w = static_cast<int>(width), h = static_cast<int>(image_h);

@@ -2,6 +2,10 @@
 // engine/render Renderer: scene per frame from the playback clock, camera framed on load.
 #pragma once
 
+#include <map>
+#include <memory>
+#include <string>
+
 #include "app/studio/studio.h"
 #include "app/studio/viewport.h"
 #include "engine/render/renderer.h"
@@ -23,6 +27,17 @@ class SceneViews {
   SceneViews(render::Renderer r) : renderer_(std::move(r)) {}
   render::Renderer renderer_;
   ViewportTarget targets_[2];
+  // The track a side draws: the view's own, or a copy with the skinned mesh of the side's glTF
+  // file attached (when its skeleton is the clip's: the target's mesh moves the preview too).
+  const render::ClipTrack& track_for(Studio& studio, int side, const ClipView& v);
+  struct Meshed {
+    const render::ClipTrack* key = nullptr;  // the view's track it was made from
+    std::string mesh_path;
+    bool has_mesh = false;
+    render::ClipTrack track;
+  };
+  Meshed meshed_[2];
+  std::map<std::string, std::shared_ptr<const engine::SkinnedMesh>> meshes_;  // by file; null: it has none
   // The layout of the last track per side, so a whole clip stays framed on one stage.
   const render::ClipTrack* laid_out_[2] = {nullptr, nullptr};
   render::Layout layout_[2];

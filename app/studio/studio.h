@@ -55,6 +55,8 @@ class Studio {
   render::Camera camera[2];
   bool frame_camera[2] = {true, true};
   bool follow_camera = true;  // keep each skeleton centred as it travels
+  bool show_mesh = true;      // draw a glTF clip's skinned mesh in the viewports
+  bool show_bones = true;     // draw the bones (always, for a clip without a mesh)
   // The inspector's selection.
   Side inspect_side = Side::kSource;
   int selected_joint = 0;
