@@ -28,6 +28,8 @@ constexpr float kGapBetween = 0.5f;
 constexpr float kGhostScale = 0.7f;
 constexpr float kGhostFade = 0.6f;
 constexpr int kMaxLayoutSamples = 240;
+// A range whose X extent exceeds this many times its depth (and height) travels: lanes.
+constexpr float kLaneRatio = 3.0f;
 
 glm::vec3 to_display(engine::Vec3 p, engine::UpAxis up, float scale) {
   // Z-up data turns -90 degrees about X: (x, y, z) -> (x, z, -y), a proper rotation.
@@ -294,23 +296,31 @@ float align_to_motion(const std::vector<ClipTrack*>& tracks) {
 
 Layout layout_side_by_side(const std::vector<TrackSpan>& spans, const SceneOptions& options) {
   Layout out;
-  float cursor = 0, max_height = 0;
+  float max_height = 0;
   for (const TrackSpan& s : spans) max_height = std::max(max_height, s.track->height);
-  std::vector<Bounds> boxes;
+  std::vector<Bounds> raw;
+  bool travelling = spans.size() > 1;
   for (const TrackSpan& s : spans) {
     const int first = std::clamp(s.first_frame, 0, s.track->frame_count - 1);
     const int last = std::clamp(s.last_frame, first, s.track->frame_count - 1);
-    const Bounds b = track_bounds(*s.track, first, last, options);
-    const glm::vec3 offset(cursor - b.lo.x, 0, -b.centre().z);
-    cursor += b.size().x + kGapBetween * max_height;
-    out.offsets.push_back(offset);
-    boxes.push_back({b.lo + offset, b.hi + offset});
+    raw.push_back(track_bounds(*s.track, first, last, options));
+    travelling = travelling && raw.back().size().x > kLaneRatio * std::max(raw.back().size().z, max_height);
   }
-  const glm::vec3 centre_shift(-(cursor - kGapBetween * max_height) * 0.5f, 0, 0);
+  // Clips that travel far along X (align_to_motion makes the travel run along X) walk in
+  // parallel lanes, one behind the other, so the picture is one path long, not two; others
+  // stand side by side along X.
+  float cursor = 0;
+  for (const Bounds& b : raw) {
+    const glm::vec3 offset = travelling ? glm::vec3(-b.centre().x, 0, cursor - b.lo.z) : glm::vec3(cursor - b.lo.x, 0, -b.centre().z);
+    cursor += (travelling ? b.size().z : b.size().x) + kGapBetween * max_height;
+    out.offsets.push_back(offset);
+  }
+  const float extent = cursor - kGapBetween * max_height;
+  const glm::vec3 centre_shift = travelling ? glm::vec3(0, 0, -extent * 0.5f) : glm::vec3(-extent * 0.5f, 0, 0);
   for (size_t i = 0; i < spans.size(); ++i) {
     out.offsets[i] += centre_shift;
-    out.view.add(boxes[i].lo + centre_shift);
-    out.view.add(boxes[i].hi + centre_shift);
+    out.view.add(raw[i].lo + out.offsets[i]);
+    out.view.add(raw[i].hi + out.offsets[i]);
   }
   if (out.view.empty()) return out;
   const float m = kStageMargin * max_height;

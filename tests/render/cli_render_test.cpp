@@ -100,3 +100,36 @@ TEST_CASE("p2m render --out x.mp4 encodes a video when ffmpeg is installed") {
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
 }
+
+TEST_CASE("p2m render --target-mesh refuses a target whose skeleton is not the mesh's, leaving no file") {
+  const std::string out = scratch("wrong_mesh.png");
+  fs::remove(out);
+  std::string err;
+  CHECK(p2m_run("--input " + kDog + " --target " + kDog + " --target-mesh " + kFox + " --size 64x48 --out " + out, &err) != 0);
+  CHECK_FALSE(fs::exists(out));
+  CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  CHECK_MESSAGE(err.find("skeleton does not match the mesh of " + kFox + "; expected 24 joints (the mesh's skin), found 27") != std::string::npos, err);
+}
+
+TEST_CASE("p2m render --show: bad values and a mesh request without any mesh fail in one line") {
+  std::string err;
+  CHECK(p2m_run("--input " + kDog + " --show skin --size 64x48 --out " + scratch("show.png"), &err) != 0);
+  CHECK_MESSAGE(err.find("--show: bad value; expected mesh, bones or mesh,bones, found 'skin'") != std::string::npos, err);
+  CHECK(p2m_run("--input " + kDog + " --show mesh --size 64x48 --out " + scratch("show.png"), &err) != 0);
+  CHECK_MESSAGE(err.find("no clip has a mesh to show") != std::string::npos, err);
+  CHECK_FALSE(fs::exists(scratch("show.png")));
+}
+
+TEST_CASE("p2m render draws a Fox BVH with the Fox's mesh (--target-mesh), and --show bones drops it") {
+  // A BVH on the Fox's skeleton (what a retarget writes), made here with p2m convert.
+  const std::string bvh = scratch("fox_walk.bvh");
+  REQUIRE(std::system((binary("p2m") + " convert " + kFox + " " + bvh + " --animation Walk >/dev/null 2>&1").c_str()) == 0);
+  const std::string with_mesh = scratch("fox_mesh.png"), bones = scratch("fox_bones.png");
+  REQUIRE(p2m_run("--input " + kDog + " --target " + bvh + " --target-mesh " + kFox + " --size 160x120 --out " + with_mesh) == 0);
+  REQUIRE(p2m_run("--input " + kDog + " --target " + bvh + " --target-mesh " + kFox + " --show bones --size 160x120 --out " + bones) == 0);
+  CHECK(png_size(with_mesh) == std::pair{160, 120});
+  // The mesh changes the picture (same layout: only bones differ from bones-only otherwise).
+  std::ifstream a(with_mesh, std::ios::binary), b(bones, std::ios::binary);
+  const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+  CHECK(sa != sb);
+}

@@ -120,3 +120,43 @@ TEST_CASE("frame_at_time loops and rounds to the nearest frame") {
   CHECK(frame_at_time(t, 0.1) == 3);
   CHECK(frame_at_time(t, 11 / 30.0) == 1);
 }
+
+namespace {
+// The chain walking `frames` frames diagonally: 0.1 height per frame along x and along z.
+engine::Clip diagonal_chain(int frames) {
+  engine::Clip c = chain(1.0, engine::UpAxis::Y, frames);
+  engine::MotionDesc m = c.motion.desc();
+  for (int f = 0; f < frames; ++f) m.local_translations[static_cast<size_t>(f) * 3] = {0.1 * f, 0, 0.1 * f};
+  c.motion = *engine::Motion::build(m, c.skeleton);
+  return c;
+}
+}  // namespace
+
+TEST_CASE("align_to_motion turns a diagonal walk to run along +X, the way it goes") {
+  auto t = make_clip_track(diagonal_chain(40), analysis_of(engine::UpAxis::Y), {}, DisplayScale::kCommonHeight);
+  REQUIRE(t);
+  const float yaw = align_to_motion({&*t});
+  CHECK(yaw == doctest::Approx(0.25 * engine::kPi).epsilon(1e-4));  // +45 deg: from (1,0,1) to +X
+  const glm::vec3 travel = t->root_path.back() - t->root_path.front();
+  CHECK(travel.x == doctest::Approx(0.1 * 39 * std::sqrt(2.0)).epsilon(1e-4));
+  CHECK(std::abs(travel.z) < 1e-4f);
+  // The skeleton turned with it: the top joint stays above the root.
+  CHECK(t->position(10, 2).x == doctest::Approx(t->position(10, 0).x).epsilon(1e-4));
+}
+
+TEST_CASE("align_to_motion leaves a clip without a clear direction alone") {
+  auto t = make_clip_track(chain(1.0, engine::UpAxis::Y, 2), analysis_of(engine::UpAxis::Y), {}, DisplayScale::kCommonHeight);
+  REQUIRE(t);
+  CHECK(align_to_motion({&*t}) == 0.0f);  // moves 0.1 height: less than a third of its height
+}
+
+TEST_CASE("travelling clips are laid out in parallel lanes, one path long") {
+  auto a = make_clip_track(chain(1.0, engine::UpAxis::Y, 60), analysis_of(engine::UpAxis::Y), {}, DisplayScale::kCommonHeight);
+  auto b = make_clip_track(chain(1.0, engine::UpAxis::Y, 60), analysis_of(engine::UpAxis::Y), {}, DisplayScale::kCommonHeight);
+  REQUIRE(a);
+  REQUIRE(b);
+  const Layout l = layout_side_by_side({{&*a, 0, 59}, {&*b, 0, 59}}, SceneOptions{});
+  CHECK(l.offsets[0].x == doctest::Approx(l.offsets[1].x));  // same stretch of ground
+  CHECK(l.offsets[1].z > l.offsets[0].z + 0.4f);             // the second lane in front
+  CHECK(l.view.size().x < 6.5f);                             // one path (5.9) long, not two
+}
