@@ -125,8 +125,12 @@ def clip_metrics(pair, pred, gt, src):
     sk = pair.sk
     if pred.skeleton.names != gt.skeleton.names:
         raise ValueError(f"the prediction's joints {pred.skeleton.names} are not the ground truth's {gt.skeleton.names}")
-    if pred.frames != gt.frames:
-        raise ValueError(f"the prediction has {pred.frames} frames, the ground truth {gt.frames}")
+    if abs(pred.frames - gt.frames) > 2 or abs(pred.frame_time - gt.frame_time) > 1e-5:
+        raise ValueError(f"the prediction has {pred.frames} frames at {pred.frame_time:.6f} s, the ground truth "
+                         f"{gt.frames} at {gt.frame_time:.6f} s")
+    # Resampling to 30 fps may drop a last frame (LaFAN1's 0.033333 s): score the frames both have.
+    F = min(pred.frames, gt.frames, src.frames)
+    pred, gt, src = (bvh.Motion(x.skeleton, x.rotations[:F], x.translations[:F], x.frame_time) for x in (pred, gt, src))
     H = pair.H
     pr, pp = bvh.fk(pred)
     gr, gp = bvh.fk(gt)
