@@ -2,7 +2,7 @@
 """The paired ground-truth report of issue 14, in one command (Debian's python3 with numpy and matplotlib).
 
   tests/eval/report.py BUILD OUT [--steps N] [--models DIR] [--pairs dog,human] [--seeds2] [--threads K]
-                       [--retarget-p2m P2M]
+                       [--retarget-p2m P2M] [--no-train]
 
 Builds the paired data (make_paired.py) into OUT/paired, trains every model the tables need that is not
 already in --models (default OUT/models; two trainings at a time, --threads 1 each, the same --steps for
@@ -266,6 +266,7 @@ def main():
     ap.add_argument("--seeds2", action="store_true", help="a second seed for the dog's p2m and frame-level")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2, help="trainings at once")
+    ap.add_argument("--no-train", action="store_true", help="report only on the models already in --models")
     ap.add_argument("--retarget-p2m", help="the p2m that retargets (e.g. a build with `retarget --cleanup`); "
                                            "default BUILD's")
     a = ap.parse_args()
@@ -285,6 +286,11 @@ def main():
             infos[pair] = json.load(f)
 
     jobs = [(pair, v, s) for pair in pairs for v, s in RUNS[pair] + (SEED2[pair] if a.seeds2 else [])]
+    if a.no_train:  # only the models already trained (a finished run leaves NAME.seconds beside NAME.p2m)
+        missing = [j for j in jobs if not os.path.exists(os.path.join(models, f"{j[0]}-{j[1]}-s{j[2]}.seconds"))]
+        jobs = [j for j in jobs if j not in missing]
+        for p, v, s in missing:
+            print(f"not trained, left out: {p}-{v}-s{s}")
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(train, p2m, os.path.join(paired, p), infos[p], v, s, a.steps, a.threads, models)
                 for p, v, s in jobs]
