@@ -18,6 +18,9 @@ void write_metrics(JsonOut& j, const ClipMetrics& m) {
   j.field("jitter", m.jitter).field("source_jitter", m.source_jitter);
   j.field("jitter_root", m.jitter_root).field("jitter_root_relative", m.jitter_root_relative);
   j.field("contact_consistency", m.contact_consistency).field("foot_slide", m.foot_slide);
+  j.field("source_foot_slide", m.source_foot_slide).field("contact_height", m.contact_height);
+  j.field("penetration", m.penetration).field("source_contact", m.source_contact);
+  j.field("contact_entries", m.contact_entries);
   j.field("precision", m.precision).field("recall", m.recall);
   j.key("epsilons").begin_array();
   for (double e : m.epsilons) j.value(e);
@@ -60,23 +63,34 @@ int run_eval(const Args& args) {
     j.end_array();
     j.key("mean");
     write_metrics(j, mean);
+    // The contact metrics again, each clip weighted by its (frame, foot) contact entries.
+    const ContactWeighted w = contact_weighted(all);
+    j.key("contact_weighted").begin_object();
+    j.field("contact_consistency", w.contact_consistency).field("foot_slide", w.foot_slide);
+    j.field("source_foot_slide", w.source_foot_slide).field("contact_height", w.contact_height);
+    j.end_object();
     // The averages also at the top level, so scripts read `jitter` etc. directly.
     j.field("jitter", mean.jitter).field("contact_consistency", mean.contact_consistency);
     j.field("foot_slide", mean.foot_slide).field("precision", mean.precision).field("recall", mean.recall);
+    j.field("contact_height", mean.contact_height).field("penetration", mean.penetration);
+    j.field("source_contact", mean.source_contact);
     j.end_object();
     std::printf("%s\n", j.str().c_str());
     return 0;
   }
-  std::printf("%-44s %7s %9s %8s %9s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide", "precision",
-              "recall");
+  std::printf("%-44s %7s %9s %8s %9s %8s %8s %8s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide",
+              "planted", "under", "src_cont", "precision", "recall");
   auto row = [](const ClipMetrics& m) {
-    std::printf("%-44s %7d %9.4f %7.1f%% %9.4f %8.1f%% %6.1f%%\n", m.name.c_str(), m.frames, m.jitter,
-                100 * m.contact_consistency, m.foot_slide, 100 * m.precision, 100 * m.recall);
+    std::printf("%-44s %7d %9.4f %7.1f%% %9.4f %8.3f %7.1f%% %7.1f%% %8.1f%% %6.1f%%\n", m.name.c_str(), m.frames,
+                m.jitter, 100 * m.contact_consistency, m.foot_slide, m.contact_height, 100 * m.penetration,
+                100 * m.source_contact, 100 * m.precision, 100 * m.recall);
   };
   for (const auto& m : all) row(m);
   if (all.size() > 1) row(mean);
-  std::printf("(jitter and foot_slide x100 in units of the target's height H; precision/recall at epsilon %g H)\n",
-              epsilon);
+  std::printf("(jitter and foot_slide x100 in units of the target's height H; planted: mean |foot height| above the "
+              "target's ground / H on the source's contact frames; under: frames with a foot > %g H below it; "
+              "precision/recall at epsilon %g H)\n",
+              kPenetrationTolerance, epsilon);
   return 0;
 }
 

@@ -74,6 +74,10 @@ int run_train(const Args& args) {
   else if (variant == "frame-level") in.model = ModelConfig::for_variant(Variant::kFrameLevel);
   else if (variant == "no-gan") in.model = ModelConfig::for_variant(Variant::kNoGan);
   else return report_error(format_error("--variant", 0, "unknown variant", "p2m, frame-level or no-gan", "'" + variant + "'"));
+  const std::string root_height = args.get("--root-height", "grounded");
+  if (root_height == "integrated") in.model.grounded_root = false;
+  else if (root_height != "grounded")
+    return report_error(format_error("--root-height", 0, "unknown root height", "grounded or integrated", "'" + root_height + "'"));
   int steps = kDefaultSteps, seed = 1, threads = 0, batch = in.train.batch_size, every = 0, progress_every = 50;
   int window = in.train.window;
   double fps = in.train.fps;
@@ -171,6 +175,7 @@ const CommandRegistrar kRegister{Command{
         {"--seed", true, false, false, "random seed (default 1)"},
         {"--threads", true, false, false, "compute threads (default: all cores)"},
         {"--variant", true, false, false, "p2m (default), frame-level or no-gan"},
+        {"--root-height", true, false, false, "grounded (default: the root's height above the ground) or integrated (METHOD's vertical velocity)"},
         {"--resume", false, false, false, "continue the run saved in --out"},
         {"--batch", true, false, false, "windows per step (default 16)"},
         {"--fps", true, false, false, "the source is resampled to this rate (default 30)"},

@@ -30,6 +30,10 @@ struct ModelConfig {
   bool temporal_scaling = true;   // false: stride 1 and no upsampling (frame-level)
   float leaky_slope = 0.2f;
   float residual_scale = 0.1f;    // root and velocity slots: residual_scale * net + input
+  // The velocity slot's up channel holds the root's height above the ground (absolute, with the
+  // target's own statistics from its poses) instead of METHOD.md's integrated vertical velocity, and
+  // the ground losses hold planted feet on it. false: the method as written (it sinks and drifts).
+  bool grounded_root = true;
   // Pose discriminator (per frame, on the non-root non-velocity joints).
   int pose_joint_features = 64;   // shared per-joint feature 6 -> 64 -> 64
   int pose_whole_hidden = 128;    // whole-pose MLP 64 * J_d -> 128 -> 128 -> 1
@@ -57,6 +61,8 @@ struct LossWeights {
   float ee_offset = 5.0f;
   float ee_velocity = 100.0f;
   float contact = 5.0f;
+  float ground_contact = 5.0f;  // |foot height above the ground| / h where the source foot is in contact
+  float penetration = 5.0f;     // depth of a foot below the ground / h, every frame
   float gradient_penalty = 0.1f;
   float critic_scale = 0.5f;  // D loss = 0.5 * (mean D(fake) - mean D(real)) + GP
 };

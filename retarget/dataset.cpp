@@ -47,13 +47,14 @@ engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skel
   return m;
 }
 
-DomainInfo domain_info(const SidePairing& side, const NormStats& stats) {
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats, bool grounded) {
   DomainInfo d;
   const engine::Skeleton& sk = side.reduced.skeleton;
   d.skeleton.parents = sk.parents();
   for (int j = 0; j < sk.joint_count(); ++j)
     for (int c = 0; c < 3; ++c) d.skeleton.offsets.push_back(static_cast<float>(sk.rest_offset(j)[c]));
   d.skeleton.end_effectors = side.end_effectors;
+  if (grounded) d.skeleton.up_axis = engine::up_index(side.up);
   const int channels = static_cast<int>(stats.mean.size());
   d.mean = nn::Tensor::from(nn::Shape{channels}, stats.mean);
   d.std = nn::Tensor::from(nn::Shape{channels}, stats.std);
@@ -66,7 +67,7 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
                               const std::vector<ClipFeatures>& source_features,
                               const std::vector<std::string>& source_names,
                               const std::vector<ClipFeatures>& target_features, const NormStats& source_stats,
-                              const NormStats& target_stats, const TrainConfig& train) {
+                              const NormStats& target_stats, const TrainConfig& train, bool grounded) {
   Dataset d;
   d.window = train.window;
   d.feet = static_cast<int>(pairing.foot_roles.size());
@@ -101,8 +102,8 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
   if (d.target_window_count <= 0)
     return Status::error(format_error("target", 0, "the target files hold no usable poses", "at least one pose",
                                       "none"));
-  d.source_info = domain_info(pairing.source, source_stats);
-  d.target_info = domain_info(pairing.target, target_stats);
+  d.source_info = domain_info(pairing.source, source_stats, grounded);
+  d.target_info = domain_info(pairing.target, target_stats, grounded);
   return d;
 }
 

@@ -29,7 +29,8 @@ engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skel
 
 // The per-side constants of the losses: FK skeleton of the reduced skeleton, end-effectors in role order,
 // statistics as tensors, chain lengths and rest positions.
-DomainInfo domain_info(const SidePairing& side, const NormStats& stats);
+// With `grounded` the FK measures heights from the ground (ModelConfig::grounded_root).
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats, bool grounded = false);
 
 struct Dataset {
   std::vector<ClipFeatures> source;                  // normalised, one per usable clip
@@ -53,6 +54,7 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
                               const std::vector<ClipFeatures>& source_features,
                               const std::vector<std::string>& source_names,
                               const std::vector<ClipFeatures>& target_features, const NormStats& source_stats,
-                              const NormStats& target_stats, const TrainConfig& train);
+                              const NormStats& target_stats, const TrainConfig& train,
+                              bool grounded = false);
 
 }  // namespace p2m::retarget

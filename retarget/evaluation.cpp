@@ -1,9 +1,11 @@
-// Metrics of a model on one clip, computed on the reduced skeletons at the training rate.
+// Metrics of a model on one clip, computed on the written clip (the target's original skeleton) at the
+// training rate; the source side on the source's reduced skeleton, as the model reads it.
 #include "retarget/evaluation.h"
 
 #include <algorithm>
 
 #include "engine/analysis.h"
+#include "retarget/dataset.h"
 
 namespace p2m::retarget {
 
@@ -15,31 +17,53 @@ PoseSet model_pose_set(const Trainer& model) {
   return concat(sets);
 }
 
-Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip, const PoseSet& target_poses,
-                                  double epsilon) {
-  auto d = model.retarget_detailed(clip);
-  if (!d) return d.status();
+Result<ClipMetrics> evaluate_written(const Trainer& model, const engine::Clip& source_clip, const engine::Clip& written,
+                                     const PoseSet& target_poses, double epsilon) {
+  if (auto s = check_same_skeleton(model.source_skeleton(), source_clip, "the model's source skeleton"); !s) return s;
+  if (auto s = check_same_skeleton(model.target_skeleton(), written, "the model's target skeleton"); !s) return s;
   const Pairing& p = model.pairing();
-  const engine::Skeleton& ssk = p.source.reduced.skeleton;
-  const engine::Skeleton& tsk = p.target.reduced.skeleton;
   const double fps = model.train_config().fps, eps = model.train_config().contact_epsilon;
+  const engine::Skeleton& ssk = p.source.reduced.skeleton;
+  const engine::Motion source = reduced_motion(p.source.reduced, model.source_skeleton(), source_clip.motion, fps);
+  const engine::Motion& target = written.motion;
+  const std::string name = written.source.empty() ? written.name : written.source;
+  if (target.frame_count() != source.frame_count())
+    return Status::error(format_error(name, 0, "the retargeted clip does not match its source's length",
+                                      std::to_string(source.frame_count()) + " frames at " + std::to_string(fps) + " fps",
+                                      std::to_string(target.frame_count())));
+  const engine::Skeleton& tsk = model.target_skeleton();
+  std::vector<int> target_feet;  // the written skeleton's joints of the reduced feet
+  for (int f : p.target.feet) target_feet.push_back(p.target.reduced.original_of[f]);
   ClipMetrics m;
-  m.name = clip.source.empty() ? clip.name : clip.source;
-  m.frames = d->target_reduced.frame_count();
-  const PositionTrack target = world_track(tsk, d->target_reduced);
-  m.jitter = mean_jitter(target, p.target.height);
-  const JitterSplit split = jitter_split(target, p.target.height);
+  m.name = source_clip.source.empty() ? source_clip.name : source_clip.source;
+  m.frames = target.frame_count();
+  const PositionTrack track = world_track(tsk, target);
+  const double h = p.target.height;
+  const int up = engine::up_index(p.target.up);
+  m.jitter = mean_jitter(track, h);
+  const JitterSplit split = jitter_split(track, h);
   m.jitter_root = split.root;
   m.jitter_root_relative = split.root_relative;
-  m.source_jitter = mean_jitter(world_track(ssk, d->source_reduced), p.source.height);
-  const auto source_labels = engine::foot_contacts(ssk, d->source_reduced, p.source.feet, p.source.height, eps, fps);
-  const auto target_labels = engine::foot_contacts(tsk, d->target_reduced, p.target.feet, p.target.height, eps, fps);
+  const PositionTrack source_track = world_track(ssk, source);
+  m.source_jitter = mean_jitter(source_track, p.source.height);
+  const auto source_labels = engine::foot_contacts(ssk, source, p.source.feet, p.source.height, eps, fps);
+  const auto target_labels = engine::foot_contacts(tsk, target, target_feet, h, eps, fps);
   m.contact_consistency = contact_consistency(source_labels, target_labels);
-  m.foot_slide = foot_sliding(target, p.target.feet, source_labels, p.target.height, engine::up_index(p.target.up));
+  m.foot_slide = foot_sliding(track, target_feet, source_labels, h, up);
+  m.source_foot_slide = foot_sliding(source_track, p.source.feet, source_labels, p.source.height,
+                                     engine::up_index(p.source.up));
+  const GroundMetrics g = ground_metrics(track, target_feet, source_labels, model.target_ground(), h, up,
+                                         kPenetrationTolerance);
+  m.contact_height = g.contact_height;
+  m.penetration = g.penetration;
+  m.source_contact = g.source_contact;
+  m.contact_entries = g.contact_entries;
   m.epsilons = kPoseEpsilons;
   if (std::find(m.epsilons.begin(), m.epsilons.end(), epsilon) == m.epsilons.end()) m.epsilons.push_back(epsilon);
   std::sort(m.epsilons.begin(), m.epsilons.end());
-  const PoseSet retargeted = root_relative_poses(tsk, d->target_reduced, p.target.height);
+  // The poses as a reader of the written file sees them on the reduced skeleton the pose set uses.
+  const engine::Motion reduced = reduce_motion(p.target.reduced, tsk, target);
+  const PoseSet retargeted = root_relative_poses(p.target.reduced.skeleton, reduced, h);
   const PrecisionRecall pr = precision_recall(retargeted, target_poses, m.epsilons);
   m.precision_curve = pr.precision;
   m.recall_curve = pr.recall;
@@ -47,6 +71,13 @@ Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip
   m.precision = pr.precision[k];
   m.recall = pr.recall[k];
   return m;
+}
+
+Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip, const PoseSet& target_poses,
+                                  double epsilon) {
+  auto written = model.retarget(clip);
+  if (!written) return written.status();
+  return evaluate_written(model, clip, *written, target_poses, epsilon);
 }
 
 ClipMetrics mean_metrics(const std::vector<ClipMetrics>& clips) {
@@ -59,20 +90,33 @@ ClipMetrics mean_metrics(const std::vector<ClipMetrics>& clips) {
   m.recall_curve.assign(m.epsilons.size(), 0.0);
   for (const ClipMetrics& c : clips) {
     m.frames += c.frames;
-    m.jitter += c.jitter / n;
-    m.source_jitter += c.source_jitter / n;
-    m.jitter_root += c.jitter_root / n;
-    m.jitter_root_relative += c.jitter_root_relative / n;
-    m.contact_consistency += c.contact_consistency / n;
-    m.foot_slide += c.foot_slide / n;
-    m.precision += c.precision / n;
-    m.recall += c.recall / n;
+    m.contact_entries += c.contact_entries;
+    for (auto field : {&ClipMetrics::jitter, &ClipMetrics::source_jitter, &ClipMetrics::jitter_root,
+                       &ClipMetrics::jitter_root_relative, &ClipMetrics::contact_consistency, &ClipMetrics::foot_slide,
+                       &ClipMetrics::source_foot_slide, &ClipMetrics::contact_height, &ClipMetrics::penetration,
+                       &ClipMetrics::source_contact, &ClipMetrics::precision, &ClipMetrics::recall})
+      m.*field += c.*field / n;
     for (size_t i = 0; i < m.epsilons.size() && i < c.precision_curve.size(); ++i) {
       m.precision_curve[i] += c.precision_curve[i] / n;
       m.recall_curve[i] += c.recall_curve[i] / n;
     }
   }
   return m;
+}
+
+ContactWeighted contact_weighted(const std::vector<ClipMetrics>& clips) {
+  ContactWeighted w;
+  double total = 0;
+  for (const ClipMetrics& c : clips) total += c.contact_entries;
+  if (total <= 0) return w;
+  for (const ClipMetrics& c : clips) {
+    const double k = c.contact_entries / total;
+    w.contact_consistency += k * c.contact_consistency;
+    w.foot_slide += k * c.foot_slide;
+    w.source_foot_slide += k * c.source_foot_slide;
+    w.contact_height += k * c.contact_height;
+  }
+  return w;
 }
 
 }  // namespace p2m::retarget

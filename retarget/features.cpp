@@ -43,7 +43,8 @@ Motion resample(const Skeleton& skeleton, const Motion& motion, double fps) {
   return built ? *built : motion;
 }
 
-ClipFeatures motion_features(const Skeleton& skeleton, const Motion& input, double fps, bool with_velocity) {
+ClipFeatures motion_features(const Skeleton& skeleton, const Motion& input, double fps, bool with_velocity,
+                             RootAnchor anchor) {
   const bool same_rate = std::fabs(input.fps() - fps) <= 1e-6;
   const Motion motion = same_rate ? input : resample(skeleton, input, fps);
   ClipFeatures f;
@@ -58,10 +59,13 @@ ClipFeatures motion_features(const Skeleton& skeleton, const Motion& input, doub
       const auto six = engine::to_6d(motion.rotation(t, j));
       for (int c = 0; c < kChannelsPerSlot; ++c) row[j * kChannelsPerSlot + c] = static_cast<float>(six[c]);
     }
+    float* root = row + joints * kChannelsPerSlot;
     if (with_velocity && t + 1 < f.frames) {
       const Vec3 v = motion.root_translation(t + 1) - motion.root_translation(t);
-      for (int c = 0; c < 3; ++c) row[joints * kChannelsPerSlot + c] = static_cast<float>(v[c]);
+      for (int c = 0; c < 3; ++c) root[c] = static_cast<float>(v[c]);
     }
+    if (anchor.grounded())
+      root[anchor.up_axis] = static_cast<float>(motion.root_translation(t)[anchor.up_axis] - anchor.ground);
   }
   return f;
 }
@@ -97,7 +101,7 @@ NormStats compute_stats(const std::vector<ClipFeatures>& clips) {
   return s;
 }
 
-void couple_target_stats(const NormStats& source, NormStats* target, double ratio) {
+void couple_target_stats(const NormStats& source, NormStats* target, double ratio, int up_axis) {
   const int k = kChannelsPerSlot;
   assert(source.mean.size() >= 2 * k && target->mean.size() >= 2 * k &&
          "compute_stats on non-empty source and target clips before coupling them");
@@ -107,6 +111,7 @@ void couple_target_stats(const NormStats& source, NormStats* target, double rati
   }
   const size_t src_v = source.mean.size() - k, dst_v = target->mean.size() - k;
   for (int c = 0; c < k; ++c) {
+    if (c == up_axis) continue;
     target->mean[dst_v + c] = static_cast<float>(source.mean[src_v + c] * ratio);
     target->std[dst_v + c] = static_cast<float>(source.std[src_v + c] * ratio);
   }
@@ -213,7 +218,7 @@ ConstantJoints constant_joints(const std::vector<ClipFeatures>& clips, float tol
   return out;
 }
 
-Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& f, Vec3 root_start) {
+Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& f, Vec3 root_start, RootAnchor anchor) {
   const int joints = skeleton.joint_count();
   if (f.slots != joints + 1) {
     return Status::error(format_error("features", 0, "slot count does not match the skeleton",
@@ -231,7 +236,9 @@ Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& 
   d.local_translations.resize(static_cast<size_t>(f.frames) * joints);
   d.local_rotations.resize(d.local_translations.size());
   Vec3 root = root_start;
+  const int v = f.velocity_slot();
   for (int t = 0; t < f.frames; ++t) {
+    if (anchor.grounded()) root[anchor.up_axis] = anchor.ground + f.at(t, v, anchor.up_axis);
     for (int j = 0; j < joints; ++j) {
       std::array<double, 6> six{};
       for (int c = 0; c < kChannelsPerSlot; ++c) six[c] = f.at(t, j, c);
@@ -239,8 +246,7 @@ Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& 
       d.local_rotations[i] = engine::from_matrix(engine::matrix_from_6d(six));
       d.local_translations[i] = j == 0 ? root : skeleton.rest_offset(j);
     }
-    const int v = f.velocity_slot();
-    root += Vec3{f.at(t, v, 0), f.at(t, v, 1), f.at(t, v, 2)};
+    root += Vec3{f.at(t, v, 0), f.at(t, v, 1), f.at(t, v, 2)};  // the up component is overwritten next frame
   }
   return Motion::build(std::move(d), skeleton, "features");
 }

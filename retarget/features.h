@@ -19,8 +19,10 @@ constexpr double kFeatureFps = 30.0;
 constexpr float kMinStd = 1e-5f;
 
 // One clip's features, frame-major: data[frame * channels() + slot * 6 + c].
-// Slots 0..J-1 hold joint j's local rotation in 6D; slot J holds [vx vy vz 0 0 0], the root's
-// world displacement to the next frame (zero on the last frame, and zero for target poses).
+// Slots 0..J-1 hold joint j's local rotation in 6D; slot J holds the root: its two horizontal channels
+// the world displacement to the next frame (zero on the last frame, and zero for target poses), its up
+// channel the root's height above the creature's ground (absolute, so it cannot drift; target poses
+// have it too). Channels 3..5 are zero padding.
 struct ClipFeatures {
   int slots = 0;  // J + 1
   int frames = 0;
@@ -33,14 +35,23 @@ struct ClipFeatures {
   }
 };
 
+// Where the up channel of the velocity slot is measured from: the side's up axis (1 Y, 2 Z) and the up
+// coordinate of its ground (where its own clips put their feet). up_axis -1 is METHOD.md's original
+// slot, every channel a displacement (ModelConfig::grounded_root false).
+struct RootAnchor {
+  int up_axis = -1;
+  double ground = 0;
+  bool grounded() const { return up_axis >= 0; }
+};
+
 // The clip resampled at `fps` over the same duration (slerp rotations, lerp translations); the
 // last sample is at or before the clip's end. Frame count = floor(duration * fps) + 1.
 engine::Motion resample(const engine::Skeleton& skeleton, const engine::Motion& motion, double fps);
 
 // Features of a clip at `fps` (resampled first when the clip's rate differs by more than 1e-6).
-// `with_velocity` false gives a target pose set: the velocity slot is all zeros.
+// `with_velocity` false gives a target pose set: no horizontal displacement, only the root's height.
 ClipFeatures motion_features(const engine::Skeleton& skeleton, const engine::Motion& motion,
-                             double fps = kFeatureFps, bool with_velocity = true);
+                             double fps = kFeatureFps, bool with_velocity = true, RootAnchor anchor = {});
 
 // Per (slot, channel) mean and standard deviation (population) over every frame of every clip;
 // a std below kMinStd becomes 1 so constant channels pass through unscaled.
@@ -52,8 +63,10 @@ struct NormStats {
 NormStats compute_stats(const std::vector<ClipFeatures>& clips);
 
 // The coupling of METHOD.md section 1: the target's root-orientation statistics (slot 0) are the
-// source's, and its velocity statistics the source's scaled by h_T / h_S.
-void couple_target_stats(const NormStats& source, NormStats* target, double target_over_source_h);
+// source's, and its horizontal velocity statistics the source's scaled by h_T / h_S. The root height
+// (channel `up_axis` of the velocity slot) keeps the target's own statistics, from its poses: the
+// residual then maps the source's height, in its own spread, onto the target's.
+void couple_target_stats(const NormStats& source, NormStats* target, double target_over_source_h, int up_axis = 1);
 
 void normalise(const NormStats& stats, ClipFeatures* clip);
 void denormalise(const NormStats& stats, ClipFeatures* clip);
@@ -84,9 +97,10 @@ struct ConstantJoints {
 ConstantJoints constant_joints(const std::vector<ClipFeatures>& clips, float tolerance = 1e-6f);
 
 // Back to a Motion on `skeleton` (un-normalised features): rotations by Gram-Schmidt from 6D,
-// non-root translations = the skeleton's rest offsets, root translation = `root_start` plus the
-// cumulative sum of the velocity slot (p[0] = root_start, p[t+1] = p[t] + v[t]).
+// non-root translations = the skeleton's rest offsets; the root's horizontal translation is
+// `root_start`'s plus the cumulative sum of the velocity slot (p[0] = root_start, p[t+1] = p[t] + v[t]),
+// its up coordinate the ground plus the height channel.
 Result<engine::Motion> features_to_motion(const engine::Skeleton& skeleton, const ClipFeatures& features,
-                                          engine::Vec3 root_start);
+                                          engine::Vec3 root_start, RootAnchor anchor = {});
 
 }  // namespace p2m::retarget

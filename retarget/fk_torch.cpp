@@ -83,7 +83,18 @@ EndEffectorPositions end_effector_positions(const nn::Tensor& features, const Fk
   nn::Tensor both = chain_positions(features, sk);
   // Root translation at frame t: the velocity slot summed over frames before t.
   nn::Tensor vel = nn::permute(nn::slice(features, 1, 6 * j, 6 * j + 3), {0, 2, 1});  // [B, T, 3]
-  nn::Tensor root = nn::reshape(nn::sub(nn::cumsum(vel, 1), vel), nn::Shape{b, t, 1, 3});
+  nn::Tensor summed = nn::sub(nn::cumsum(vel, 1), vel);
+  if (sk.up_axis >= 0) {
+    // Up: the height itself, less the root offset the chain already carries.
+    std::vector<float> keep(3, 1.0f), take(3, 0.0f), shift(3, 0.0f);
+    keep[sk.up_axis] = 0.0f;
+    take[sk.up_axis] = 1.0f;
+    shift[sk.up_axis] = -sk.offsets[sk.up_axis];
+    const nn::Shape s3{1, 1, 3};
+    summed = nn::add(nn::add(nn::mul(summed, nn::Tensor::from(s3, keep)), nn::mul(vel, nn::Tensor::from(s3, take))),
+                     nn::Tensor::from(s3, shift));
+  }
+  nn::Tensor root = nn::reshape(summed, nn::Shape{b, t, 1, 3});
   EndEffectorPositions out;
   out.root_frame = nn::slice(both, 2, 0, e);
   out.global = nn::add(nn::slice(both, 2, e, 2 * e), root);

@@ -13,6 +13,9 @@ struct FkSkeleton {
   std::vector<int> parents;         // [J], parents[0] == -1, parents before children
   std::vector<float> offsets;       // [J * 3] rest offsets from the parent, file units
   std::vector<int> end_effectors;   // joints whose positions the losses use, in role order
+  // >= 0: the velocity slot's channel `up_axis` is the root's height above the ground (features.h
+  // RootAnchor), and global positions are measured from the ground; -1: every channel is integrated.
+  int up_axis = -1;
 };
 
 // Positions of the end-effectors, [B, T, E, 3].
@@ -28,7 +31,9 @@ nn::Tensor denormalise(const nn::Tensor& x, const nn::Tensor& mean, const nn::Te
 nn::Tensor rotation_from_6d(const nn::Tensor& six);
 
 // FK of the listed end-effectors from denormalised features. The root translation at frame t is the
-// sum of the velocity slot over frames < t (v[t] = p[t+1] - p[t]), so frame 0 sits at offset_0.
+// sum of the velocity slot over frames < t (v[t] = p[t+1] - p[t]), so frame 0 sits at offset_0; with a
+// grounded root (up_axis >= 0) the root's up coordinate is the height channel itself, so `global`'s up
+// coordinate is the height above the ground.
 EndEffectorPositions end_effector_positions(const nn::Tensor& features, const FkSkeleton& skeleton);
 
 // Rest-pose position of each listed end-effector (all rotations identity), [E * 3].

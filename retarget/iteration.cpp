@@ -129,6 +129,15 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
     out.ee_velocity = velocity.item();
     out.contact = contact.item();
   }
+  if (motion && batch.target_info.skeleton.up_axis >= 0) {
+    // The grounded root: planted feet on the target's ground, no foot under it. Not for frame-level,
+    // which copies the source's root and has no contact terms (METHOD section 5).
+    nn::Tensor planted = ground_contact_loss(ee_t.global, batch.target_info, batch.source_contacts, batch.feet);
+    nn::Tensor under = penetration_loss(ee_t.global, batch.target_info, batch.feet);
+    total = nn::add(total, nn::add(nn::mul_scalar(planted, w.ground_contact), nn::mul_scalar(under, w.penetration)));
+    out.ground_contact = planted.item();
+    out.penetration = under.item();
+  }
   if (gan) {
     nn::Tensor adv_pose = nn::neg(nn::mean(net.d_pose->forward(y)));
     total = nn::add(total, nn::mul_scalar(adv_pose, w.adversarial_pose));

@@ -58,6 +58,7 @@ struct Networks {
 struct IterationLosses {
   float adversarial_pose = 0, adversarial_motion = 0, cycle = 0, auto_encoding = 0;
   float ee_offset = 0, ee_velocity = 0, contact = 0, generator_total = 0;
+  float ground_contact = 0, penetration = 0;  // the grounded root's terms (ModelConfig::grounded_root)
   float critic_pose = 0, penalty_pose = 0, discriminator_pose_total = 0;
   float critic_motion = 0, penalty_motion = 0, discriminator_motion_total = 0;
 };

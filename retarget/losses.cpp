@@ -62,6 +62,35 @@ nn::Tensor contact_loss(const nn::Tensor& target_global, const DomainInfo& targe
   return nn::mul_scalar(nn::sum(nn::mul(speed, c)), static_cast<float>(1.0 / total));
 }
 
+namespace {
+
+// [B, T, F] of each foot's height above the ground / h_f.
+nn::Tensor foot_heights(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet) {
+  const int up = target.skeleton.up_axis;
+  assert(up >= 0 && "the ground losses need the grounded FK (DomainInfo::skeleton.up_axis >= 0)");
+  const int f = static_cast<int>(feet.size());
+  nn::Tensor y = nn::slice(nn::index_select(target_global, 2, feet), 3, up, up + 1);  // [B, T, F, 1]
+  std::vector<float> inv;
+  for (int k : feet) inv.push_back(target.chain_lengths[k] > 0 ? 1.0f / target.chain_lengths[k] : 1.0f);
+  return nn::mul(nn::reshape(y, nn::Shape{y.dim(0), y.dim(1), f}), nn::Tensor::from(nn::Shape{1, 1, f}, inv));
+}
+
+}  // namespace
+
+nn::Tensor ground_contact_loss(const nn::Tensor& target_global, const DomainInfo& target, const nn::Tensor& contacts,
+                               const std::vector<int>& feet) {
+  nn::Tensor c = contacts.detach();
+  double total = 0.0;
+  for (int64_t i = 0; i < c.numel(); ++i) total += c.data()[i];
+  if (total <= 0.0) return nn::Tensor::scalar(0.0f);
+  return nn::mul_scalar(nn::sum(nn::mul(nn::abs(foot_heights(target_global, target, feet)), c)),
+                        static_cast<float>(1.0 / total));
+}
+
+nn::Tensor penetration_loss(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet) {
+  return nn::mean(nn::leaky_relu(nn::neg(foot_heights(target_global, target, feet)), 0.0f));
+}
+
 nn::Tensor critic_loss(const nn::Tensor& d_real, const nn::Tensor& d_fake, float scale) {
   return nn::mul_scalar(nn::sub(nn::mean(d_fake), nn::mean(d_real)), scale);
 }

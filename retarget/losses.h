@@ -37,6 +37,13 @@ nn::Tensor ee_velocity_loss(const nn::Tensor& target_global, const DomainInfo& t
 nn::Tensor contact_loss(const nn::Tensor& target_global, const DomainInfo& target, const nn::Tensor& contacts,
                         const std::vector<int>& feet);
 
+// The grounded root's terms; `target_global` [B, T, E, 3] from the grounded FK (its up coordinate is the
+// height above the target's ground). Planted feet: sum_{t, f} c_t |up_f| / h_f / sum c_t with the source's
+// labels (0 when no contact). Penetration: mean over (B, T, F) of max(0, -up_f) / h_f.
+nn::Tensor ground_contact_loss(const nn::Tensor& target_global, const DomainInfo& target, const nn::Tensor& contacts,
+                               const std::vector<int>& feet);
+nn::Tensor penetration_loss(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet);
+
 // Critic objective: scale * (mean D(fake) - mean D(real)).
 nn::Tensor critic_loss(const nn::Tensor& d_real, const nn::Tensor& d_fake, float scale);
 

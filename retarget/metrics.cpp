@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <limits>
 
 #include "engine/kinematics.h"
@@ -70,6 +71,47 @@ double foot_sliding(const PositionTrack& tr, const std::vector<int>& feet, const
       ++n;
     }
   return n == 0 ? 0.0 : 100.0 * sum / (static_cast<double>(n) * height);
+}
+
+double ground_height(const PositionTrack& tr, const std::vector<int>& feet, int up_axis) {
+  if (tr.frames == 0 || feet.empty()) return 0.0;
+  std::vector<double> lowest(static_cast<size_t>(tr.frames));
+  for (int t = 0; t < tr.frames; ++t) {
+    double low = std::numeric_limits<double>::infinity();
+    for (int f : feet) low = std::min(low, tr.at(t, f)[up_axis]);
+    lowest[static_cast<size_t>(t)] = low;
+  }
+  const size_t mid = lowest.size() / 2;
+  std::nth_element(lowest.begin(), lowest.begin() + static_cast<std::ptrdiff_t>(mid), lowest.end());
+  if (lowest.size() % 2 == 1) return lowest[mid];
+  const double upper = lowest[mid];
+  return 0.5 * (upper + *std::max_element(lowest.begin(), lowest.begin() + static_cast<std::ptrdiff_t>(mid)));
+}
+
+GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& feet,
+                             const std::vector<unsigned char>& labels, double ground, double height, int up_axis,
+                             double tolerance) {
+  const size_t k = feet.size();
+  assert(labels.size() == static_cast<size_t>(tr.frames) * k && "one label per frame and foot");
+  GroundMetrics g;
+  if (tr.frames == 0 || k == 0 || !(height > 0)) return g;
+  double sum = 0;
+  int below = 0;
+  for (int t = 0; t < tr.frames; ++t) {
+    bool under = false;
+    for (size_t i = 0; i < k; ++i) {
+      const double h = (tr.at(t, feet[i])[up_axis] - ground) / height;
+      if (h < -tolerance) under = true;
+      if (!labels[static_cast<size_t>(t) * k + i]) continue;
+      sum += std::fabs(h);
+      ++g.contact_entries;
+    }
+    below += under ? 1 : 0;
+  }
+  g.contact_height = g.contact_entries ? sum / g.contact_entries : 0.0;
+  g.penetration = static_cast<double>(below) / tr.frames;
+  g.source_contact = static_cast<double>(g.contact_entries) / (static_cast<double>(tr.frames) * k);
+  return g;
 }
 
 PoseSet root_relative_poses(const engine::Skeleton& sk, const engine::Motion& m, double height) {

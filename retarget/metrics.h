@@ -46,6 +46,23 @@ double contact_consistency(const std::vector<unsigned char>& source_labels,
 double foot_sliding(const PositionTrack& track, const std::vector<int>& feet,
                     const std::vector<unsigned char>& labels, double height, int up_axis);
 
+// The ground of a creature: where its own poses put their feet. Per frame the lowest foot's height
+// (`up_axis` component), then the median over frames, so a few poses in the air (a jump) or lying with a
+// foot tucked under do not move it. 0 for an empty track or no feet.
+double ground_height(const PositionTrack& track, const std::vector<int>& feet, int up_axis);
+
+// The grounding metrics of METHOD section 6 on a target track, judged by the SOURCE's contact labels
+// (labels[frame * feet.size() + k] for the target foot feet[k]); heights relative to `ground`, / H.
+struct GroundMetrics {
+  double contact_height = 0;  // mean |foot height above the ground| / H over labelled (frame, foot)
+  double penetration = 0;     // share of frames with some foot more than `tolerance` H below the ground
+  double source_contact = 0;  // share of (frame, foot) labelled in contact
+  int contact_entries = 0;    // how many (frame, foot) were labelled (the weight of a clip in a mean)
+};
+GroundMetrics ground_metrics(const PositionTrack& track, const std::vector<int>& feet,
+                             const std::vector<unsigned char>& labels, double ground, double height, int up_axis,
+                             double tolerance = 0.02);
+
 // Poses in the root's frame (root translation and rotation removed) divided by H, root joint
 // excluded: pose k is poses[k * (joints - 1) + j - 1].
 struct PoseSet {

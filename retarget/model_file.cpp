@@ -26,7 +26,8 @@ constexpr float IterationLosses::*kLossFields[] = {
     &IterationLosses::auto_encoding,    &IterationLosses::ee_offset,            &IterationLosses::ee_velocity,
     &IterationLosses::contact,          &IterationLosses::generator_total,      &IterationLosses::critic_pose,
     &IterationLosses::penalty_pose,     &IterationLosses::discriminator_pose_total, &IterationLosses::critic_motion,
-    &IterationLosses::penalty_motion,   &IterationLosses::discriminator_motion_total};
+    &IterationLosses::penalty_motion,   &IterationLosses::discriminator_motion_total, &IterationLosses::ground_contact,
+    &IterationLosses::penetration};
 
 class Writer {
  public:
@@ -189,6 +190,7 @@ void put_model_config(Writer& w, const ModelConfig& c) {
   w.f32(c.pose_head_scale);
   w.f32(c.pose_head_init_std);
   w.i32(c.motion_last_channels);
+  w.u8(c.grounded_root);
 }
 
 ModelConfig get_model_config(Reader& r) {
@@ -209,13 +211,14 @@ ModelConfig get_model_config(Reader& r) {
   c.pose_head_scale = r.finite_f32("pose head scale");
   c.pose_head_init_std = r.finite_f32("pose head init std");
   c.motion_last_channels = r.i32_in(0, 4096, "motion last channels");
+  c.grounded_root = r.u8();
   return c;
 }
 
 void put_train_config(Writer& w, const TrainConfig& t) {
   const LossWeights& x = t.weights;
   for (float v : {x.adversarial_pose, x.adversarial_motion, x.cycle, x.auto_encoding, x.ee_offset, x.ee_velocity,
-                  x.contact, x.gradient_penalty, x.critic_scale})
+                  x.contact, x.ground_contact, x.penetration, x.gradient_penalty, x.critic_scale})
     w.f32(v);
   w.u8(t.motion_adversarial_for_g);
   w.u32(static_cast<uint32_t>(t.gradient_penalty_form));
@@ -235,7 +238,8 @@ TrainConfig get_train_config(Reader& r) {
   TrainConfig t;
   LossWeights& x = t.weights;
   for (float* v : {&x.adversarial_pose, &x.adversarial_motion, &x.cycle, &x.auto_encoding, &x.ee_offset,
-                   &x.ee_velocity, &x.contact, &x.gradient_penalty, &x.critic_scale})
+                   &x.ee_velocity, &x.contact, &x.ground_contact, &x.penetration, &x.gradient_penalty,
+                   &x.critic_scale})
     *v = r.finite_f32("loss weight");
   t.motion_adversarial_for_g = r.u8();
   t.gradient_penalty_form = static_cast<GradientPenaltyForm>(r.enum_below(2, "gradient penalty form"));
@@ -524,6 +528,8 @@ std::vector<uint8_t> encode_model(const ModelFile& m) {
   w.count(m.target_poses.size());
   for (const auto& f : m.target_poses) put_features(w, f);
   w.vec3(m.target_root_rest);
+  w.f64(m.source_ground);
+  w.f64(m.target_ground);
   put_params(w, m.generator);
   put_params(w, m.pose);
   put_params(w, m.motion);
@@ -611,6 +617,9 @@ Result<ModelFile> decode_model(const std::vector<uint8_t>& buf, const std::strin
   m.target_poses.resize(r.count(16));
   for (auto& f : m.target_poses) f = get_features(r, dst_slots);
   m.target_root_rest = r.vec3();
+  m.source_ground = r.f64();
+  m.target_ground = r.f64();
+  if (!std::isfinite(m.source_ground) || !std::isfinite(m.target_ground)) r.fail("ground height is not finite");
   m.generator = get_params(r, "generator weights");
   m.pose = get_params(r, "pose discriminator weights");
   m.motion = get_params(r, "motion discriminator weights");

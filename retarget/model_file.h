@@ -21,7 +21,8 @@
 namespace p2m::retarget {
 
 constexpr char kModelMagic[8] = {'P', '2', 'M', '\0', 'M', 'O', 'D', 'L'};
-constexpr uint32_t kModelVersion = 1;
+// 2: the ground heights, and the velocity slot's up channel holds the root's height above the ground.
+constexpr uint32_t kModelVersion = 2;
 
 // One ParamStore with its Adam state, as stored: names and shapes check the rebuilt networks.
 struct StoredParams {
@@ -41,7 +42,9 @@ struct ModelFile {
   NormStats source_stats, target_stats;
   ConstantJoints target_constant;                     // fixed at the generator output (un-normalised 6D)
   std::vector<ClipFeatures> target_poses;             // un-normalised reduced target poses (for eval)
-  engine::Vec3 target_root_rest;                      // where a retargeted root starts (up component used)
+  engine::Vec3 target_root_rest;                      // the target poses' mean root position
+  // Up coordinate of each side's ground: where its own clips / poses put their feet (ground_height).
+  double source_ground = 0, target_ground = 0;
   StoredParams generator, pose, motion;
   int step = 0;
   std::vector<LossRecord> history;

@@ -9,6 +9,7 @@
 
 #include "engine/analysis.h"
 #include "retarget/dataset.h"
+#include "retarget/metrics.h"
 #include "retarget/model_file.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
@@ -164,15 +165,27 @@ void restore_store(nn::ParamStore& s, nn::Adam& a, const std::vector<float>& v, 
   a.set_steps(steps);
 }
 
+// Where a side's own clips put its feet: ground_height over all their frames together.
+double side_ground(const SidePairing& side, const std::vector<engine::Motion>& motions) {
+  PositionTrack all;
+  all.joints = side.reduced.skeleton.joint_count();
+  for (const engine::Motion& m : motions) {
+    const PositionTrack t = world_track(side.reduced.skeleton, m);
+    all.frames += t.frames;
+    all.p.insert(all.p.end(), t.p.begin(), t.p.end());
+  }
+  return ground_height(all, side.feet, engine::up_index(side.up));
+}
+
 // Target pose sources pooled on the reduced skeleton; every pose of every file counts.
 Result<std::vector<ClipFeatures>> target_features(const Pairing& pairing, const engine::Skeleton& original,
-                                                  const std::vector<engine::Clip>& poses) {
+                                                  const std::vector<engine::Clip>& poses, RootAnchor anchor) {
   std::vector<ClipFeatures> out;
   int frames = 0;
   for (const engine::Clip& c : poses) {
     if (c.motion.frame_count() == 0) continue;
     const engine::Motion m = reduced_motion(pairing.target.reduced, original, c.motion, 0);
-    ClipFeatures f = motion_features(pairing.target.reduced.skeleton, m, m.fps(), false);
+    ClipFeatures f = motion_features(pairing.target.reduced.skeleton, m, m.fps(), false, anchor);
     if (!all_finite(f.data.data(), static_cast<int64_t>(f.data.size())))
       return Status::error(format_error(clip_label(c), 0, "a pose has non-finite values", "finite numbers", "NaN or Inf"));
     frames += f.frames;
@@ -186,6 +199,16 @@ Result<std::vector<ClipFeatures>> target_features(const Pairing& pairing, const 
 }
 
 }  // namespace
+
+// The anchors of both sides' velocity slots (none: the method's integrated slot).
+static RootAnchor source_anchor(const ModelFile& m) {
+  if (!m.model.grounded_root) return {};
+  return {engine::up_index(m.pairing.source.up), m.source_ground};
+}
+static RootAnchor target_anchor(const ModelFile& m) {
+  if (!m.model.grounded_root) return {};
+  return {engine::up_index(m.pairing.target.up), m.target_ground};
+}
 
 Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Trainer::~Trainer() = default;
@@ -203,22 +226,32 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
     if (auto s = check_finite(c); !s) return s;
   }
   std::vector<engine::Motion> motions;
-  std::vector<ClipFeatures> feats;
   std::vector<std::string> names;
   for (const engine::Clip& c : in.source_clips) {
     motions.push_back(reduced_motion(m.pairing.source.reduced, m.source_skeleton, c.motion, m.train.fps));
-    feats.push_back(motion_features(m.pairing.source.reduced.skeleton, motions.back(), m.train.fps, true));
     names.push_back(clip_label(c));
   }
-  auto poses = target_features(m.pairing, m.target_skeleton, in.target_poses);
+  if (!use_stored_stats) {
+    // Each side's ground from its own data: the source's clips, the target's poses.
+    impl.m.source_ground = side_ground(m.pairing.source, motions);
+    std::vector<engine::Motion> pose_motions;
+    for (const engine::Clip& c : in.target_poses)
+      if (c.motion.frame_count() > 0)
+        pose_motions.push_back(reduced_motion(m.pairing.target.reduced, m.target_skeleton, c.motion, 0));
+    impl.m.target_ground = side_ground(m.pairing.target, pose_motions);
+  }
+  std::vector<ClipFeatures> feats;
+  for (const engine::Motion& rm : motions)
+    feats.push_back(motion_features(m.pairing.source.reduced.skeleton, rm, m.train.fps, true, source_anchor(m)));
+  auto poses = target_features(m.pairing, m.target_skeleton, in.target_poses, target_anchor(m));
   if (!poses) return poses.status();
   NormStats src = m.source_stats, dst = m.target_stats;
   if (!use_stored_stats) {
     src = compute_stats(feats);
     dst = compute_stats(*poses);
-    couple_target_stats(src, &dst, m.pairing.target_over_source_h());
+    couple_target_stats(src, &dst, m.pairing.target_over_source_h(), target_anchor(m).up_axis);
   }
-  auto data = build_dataset(m.pairing, motions, feats, names, *poses, src, dst, m.train);
+  auto data = build_dataset(m.pairing, motions, feats, names, *poses, src, dst, m.train, m.model.grounded_root);
   if (!data) return data.status();
   impl.data = std::move(*data);
   impl.m.source_stats = src;
@@ -368,12 +401,15 @@ const TrainConfig& Trainer::train_config() const { return impl_->m.train; }
 bool Trainer::can_train() const { return impl_->data.has_value(); }
 const engine::Skeleton& Trainer::source_skeleton() const { return impl_->m.source_skeleton; }
 const engine::Skeleton& Trainer::target_skeleton() const { return impl_->m.target_skeleton; }
+double Trainer::source_ground() const { return impl_->m.source_ground; }
+double Trainer::target_ground() const { return impl_->m.target_ground; }
 const std::vector<engine::Clip>& Trainer::source_clips() const { return impl_->source_clips; }
 
 std::vector<engine::Motion> Trainer::target_pose_motions() const {
   std::vector<engine::Motion> out;
   for (const ClipFeatures& f : impl_->m.target_poses) {
-    auto m = features_to_motion(impl_->m.pairing.target.reduced.skeleton, f, impl_->m.target_root_rest);
+    auto m = features_to_motion(impl_->m.pairing.target.reduced.skeleton, f, impl_->m.target_root_rest,
+                                target_anchor(impl_->m));
     if (m) out.push_back(std::move(*m));
   }
   return out;
@@ -397,7 +433,8 @@ Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) cons
                                       std::to_string(clip.motion.frame_count())));
   RetargetDetail out;
   out.source_reduced = reduced_motion(m.pairing.source.reduced, m.source_skeleton, clip.motion, m.train.fps);
-  const ClipFeatures raw = motion_features(m.pairing.source.reduced.skeleton, out.source_reduced, m.train.fps, true);
+  const ClipFeatures raw =
+      motion_features(m.pairing.source.reduced.skeleton, out.source_reduced, m.train.fps, true, source_anchor(m));
   ClipFeatures x = raw;
   normalise(m.source_stats, &x);
   // Fully convolutional: pad in time (repeating the last frame) to a length the strided layers divide,
@@ -442,7 +479,7 @@ Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) cons
   engine::Vec3 start = out.source_reduced.root_translation(0) * ratio;
   const int up = engine::up_index(m.pairing.target.up);
   start[up] = m.target_root_rest[up];
-  auto motion = features_to_motion(m.pairing.target.reduced.skeleton, out_f, start);
+  auto motion = features_to_motion(m.pairing.target.reduced.skeleton, out_f, start, target_anchor(m));
   if (!motion) return Status::error(format_error(clip_label(clip), 0, "retarget failed: " + motion.message()));
   out.target_reduced = std::move(*motion);
   out.clip.source = clip.source;

@@ -87,6 +87,9 @@ class Trainer {
 
   const engine::Skeleton& source_skeleton() const;  // the original skeletons
   const engine::Skeleton& target_skeleton() const;
+  // Up coordinate of each side's ground (where its own clips / poses put their feet), world units.
+  double source_ground() const;
+  double target_ground() const;
   const std::vector<engine::Clip>& source_clips() const;  // empty for a loaded model
   // The target's training poses on its reduced skeleton (one motion per pose source), for precision/recall.
   std::vector<engine::Motion> target_pose_motions() const;

@@ -121,6 +121,43 @@ TEST_CASE("target poses have an all-zero velocity slot") {
     for (int c = 0; c < 6; ++c) CHECK(f.at(t, 2, c) == 0.0f);
 }
 
+TEST_CASE("a grounded velocity slot holds the root's height above the ground, for target poses too") {
+  const auto sk = two_joints();
+  // Y up, ground at y = -0.5: heights 0.5, 0.5, 2.5; the horizontal displacement stays.
+  const auto m = motion_of(sk, 30.0, {{0, 0, 0}, {1, 0, 0}, {1, 2, 3}}, {{}, {}, {}});
+  const RootAnchor anchor{1, -0.5};
+  const ClipFeatures f = motion_features(sk, m, 30.0, true, anchor);
+  CHECK(f.at(0, 2, 0) == 1.0f);
+  CHECK(f.at(1, 2, 2) == 3.0f);
+  CHECK(f.at(0, 2, 1) == 0.5f);
+  CHECK(f.at(1, 2, 1) == 0.5f);
+  CHECK(f.at(2, 2, 1) == 2.5f);
+  const ClipFeatures poses = motion_features(sk, m, 30.0, false, anchor);
+  CHECK(poses.at(2, 2, 1) == 2.5f);
+  CHECK(poses.at(0, 2, 0) == 0.0f);
+  CHECK(poses.at(1, 2, 2) == 0.0f);
+  // Back: the horizontal path from the start, the height from the ground, exactly the input.
+  auto back = features_to_motion(sk, f, {0, 123, 0}, anchor);
+  REQUIRE(back);
+  CHECK(max_position_error(sk, m, *back) < 1e-6);
+}
+
+TEST_CASE("a grounded up channel keeps the target's own statistics in the coupling") {
+  NormStats src, dst;
+  src.mean.assign(18, 0.0f);
+  src.std.assign(18, 1.0f);
+  dst = src;
+  src.mean[12] = 4.0f;  // velocity x
+  src.mean[13] = 6.0f;  // height (Y up)
+  src.std[13] = 2.0f;
+  dst.mean[13] = 1.5f;  // the target poses' own mean height
+  dst.std[13] = 0.25f;
+  couple_target_stats(src, &dst, 0.5, 1);
+  CHECK(dst.mean[12] == 2.0f);
+  CHECK(dst.mean[13] == 1.5f);
+  CHECK(dst.std[13] == 0.25f);
+}
+
 TEST_CASE("normalisation statistics are the population mean and std over all clips' frames") {
   ClipFeatures a = constant_clip(2, 2, 0.0f), b = constant_clip(2, 1, 0.0f);
   // Channel 0 takes 1, 3 (clip a) and 5 (clip b): mean 3, std sqrt((4 + 0 + 4) / 3).

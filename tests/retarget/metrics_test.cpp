@@ -94,6 +94,40 @@ TEST_CASE("foot sliding averages the ground-plane displacement of labelled frame
   CHECK(foot_sliding(tr, {0}, {0, 0, 0, 0}, 2.0, 1) == 0.0);
 }
 
+TEST_CASE("the ground is the median over frames of the lowest foot") {
+  // Two feet (joints 0 and 1) over 5 frames; lowest per frame: 0.1, 0.0, 0.2, -3 (a foot tucked under
+  // a lying body), 0.1 -> sorted -3, 0, 0.1, 0.1, 0.2: median 0.1 (Y up).
+  const PositionTrack tr{5, 2, {{0, 0.1, 0}, {0, 0.5, 0}, {0, 0.0, 0}, {0, 0.3, 0}, {0, 0.4, 0}, {0, 0.2, 0},
+                                {0, -3, 0}, {0, 1, 0}, {0, 0.1, 0}, {0, 0.1, 0}}};
+  CHECK(ground_height(tr, {0, 1}, 1) == doctest::Approx(0.1));
+  // Four frames: lowest 0.1, 0.0, 0.2, -3 -> the mean of the middle two (0.0 and 0.1).
+  const PositionTrack even{4, 2, {tr.p.begin(), tr.p.begin() + 8}};
+  CHECK(ground_height(even, {0, 1}, 1) == doctest::Approx(0.05));
+  CHECK(ground_height(tr, {}, 1) == 0.0);
+}
+
+TEST_CASE("grounding metrics: planted height, penetration and source contact share by hand") {
+  // H = 2, ground 0.1, Z up. Two feet over 4 frames; heights (z) foot 0: 0.1, 0.3, 0.0, 0.1;
+  // foot 1: 0.14, 0.1, 0.1, -0.5. Source labels: foot 0 on frames 1, 2; foot 1 on frame 3.
+  // |h - ground| / H on labelled entries: 0.1, 0.05, 0.3 -> mean 0.15. Below ground by more than
+  // 0.02 H = 0.04: frame 2 (foot 0 at -0.1 -> -0.05 H) and frame 3 (foot 1 at -0.3 H): 2 of 4 frames.
+  // Frame 0: foot 1 at +0.02 H, not below. Labelled: 3 of 8 entries.
+  const PositionTrack tr{4, 2, {{0, 0, 0.1}, {0, 0, 0.14}, {0, 0, 0.3}, {0, 0, 0.1}, {0, 0, 0.0}, {0, 0, 0.1},
+                                {0, 0, 0.1}, {0, 0, -0.5}}};
+  const std::vector<unsigned char> labels = {0, 0, 1, 0, 1, 0, 0, 1};
+  const GroundMetrics g = ground_metrics(tr, {0, 1}, labels, 0.1, 2.0, 2);
+  CHECK(g.contact_height == doctest::Approx(0.15));
+  CHECK(g.penetration == doctest::Approx(0.5));
+  CHECK(g.source_contact == doctest::Approx(3.0 / 8.0));
+  CHECK(g.contact_entries == 3);
+  // A stricter tolerance (0.01 H = 0.02): frame 0's foot 1 is above, still 2 frames.
+  CHECK(ground_metrics(tr, {0, 1}, labels, 0.1, 2.0, 2, 0.01).penetration == doctest::Approx(0.5));
+  // No labels: no planted height, nothing in contact.
+  const GroundMetrics none = ground_metrics(tr, {0, 1}, std::vector<unsigned char>(8, 0), 0.1, 2.0, 2);
+  CHECK(none.contact_height == 0.0);
+  CHECK(none.source_contact == 0.0);
+}
+
 TEST_CASE("nearest distances find the closest pose and ignore the query's order") {
   const auto d = nearest_distances(poses_1d({0.05, 0.5, 2.0}), poses_1d({1.0, 0.0}));
   REQUIRE(d.size() == 3);

@@ -190,6 +190,30 @@ TEST_CASE("the root translation at frame t is the denormalised velocity summed o
   }
 }
 
+TEST_CASE("with a grounded root the up coordinate of the global positions is the height channel, not a sum") {
+  FkSkeleton sk;
+  sk.parents = {-1, 0};
+  sk.offsets = {1, 2, 3, 0, -1.5f, 0};  // the foot hangs 1.5 below the root
+  sk.end_effectors = {0, 1};
+  sk.up_axis = 1;
+  const int t = 3;
+  nn::Tensor f = nn::Tensor::zeros(nn::Shape{1, 18, t});
+  for (int k = 0; k < t; ++k) {
+    f.data()[0 * t + k] = 1;
+    f.data()[4 * t + k] = 1;
+    f.data()[6 * t + k] = 1;
+    f.data()[10 * t + k] = 1;
+    f.data()[12 * t + k] = 1.0f;              // vx 1 per frame: summed
+    f.data()[13 * t + k] = float(2 + k);      // heights 2, 3, 4 above the ground: taken as they are
+  }
+  EndEffectorPositions p = end_effector_positions(f, sk);
+  for (int k = 0; k < t; ++k) {
+    CHECK(p.global.data()[(k * 2 + 0) * 3 + 0] == doctest::Approx(1.0f + k));
+    CHECK(p.global.data()[(k * 2 + 0) * 3 + 1] == doctest::Approx(2.0f + k));  // the root at its height
+    CHECK(p.global.data()[(k * 2 + 1) * 3 + 1] == doctest::Approx(0.5f + k));  // the foot 1.5 below it
+  }
+}
+
 TEST_CASE("chain lengths skip the root's and the end-effector's own offsets") {
   FkSkeleton sk;
   sk.parents = {-1, 0, 1, 2};

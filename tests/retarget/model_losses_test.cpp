@@ -58,6 +58,19 @@ TEST_CASE("the contact loss is the foot speed over h where the source foot is in
   CHECK(contact_loss(et, t, none, {0}).item() == 0.0f);
 }
 
+TEST_CASE("the planted-foot loss is |height| / h on the source's contact frames, the penetration loss the depth") {
+  DomainInfo t = unit_domain(2, 2.0f);
+  t.skeleton.up_axis = 2;
+  // Two end-effectors, the second a foot, Z up; its heights over 3 frames: 0.4, -1, 0.
+  nn::Tensor et = nn::Tensor::from(nn::Shape{1, 3, 2, 3}, {9, 9, 9, 0, 0, 0.4f, 9, 9, 9, 0, 0, -1, 9, 9, 9, 0, 0, 0});
+  nn::Tensor c = nn::Tensor::from(nn::Shape{1, 3, 1}, {1, 1, 0});
+  // Contact on frames 0 and 1: (0.4 / 2 + 1 / 2) / 2.
+  CHECK(ground_contact_loss(et, t, c, {1}).item() == doctest::Approx(0.35));
+  CHECK(ground_contact_loss(et, t, nn::Tensor::zeros(nn::Shape{1, 3, 1}), {1}).item() == 0.0f);
+  // Only frame 1 is below: (1 / 2) / 3 frames.
+  CHECK(penetration_loss(et, t, {1}).item() == doctest::Approx(0.5 / 3.0));
+}
+
 TEST_CASE("the critic loss is half of mean fake minus mean real") {
   nn::Tensor real = nn::Tensor::from(nn::Shape{2}, {1, 3}), fake = nn::Tensor::from(nn::Shape{2}, {-1, 0});
   CHECK(critic_loss(real, fake, 0.5f).item() == doctest::Approx(0.5 * (-0.5 - 2.0)));

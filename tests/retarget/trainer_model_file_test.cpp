@@ -100,11 +100,11 @@ TEST_CASE("a corrupted byte in a model file is a checksum mismatch") {
 
 TEST_CASE("a model file of another version names both versions") {
   std::vector<uint8_t> b = saved_model();
-  const uint32_t v = 3;
+  const uint32_t v = 1;  // the format before the grounded root
   std::memcpy(b.data() + 8, &v, 4);
   auto m = decode(b);
   REQUIRE_FALSE(m);
-  CHECK(m.message() == "model.p2m: version 3 not supported; expected 1, found 3");
+  CHECK(m.message() == "model.p2m: version 1 not supported; expected 2, found 1");
 }
 
 TEST_CASE("a file that is not a model is refused by its magic") {

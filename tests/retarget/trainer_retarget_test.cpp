@@ -192,3 +192,41 @@ TEST_CASE("evaluation reports bounded metrics for a clip") {
   // Precision grows with the threshold.
   for (size_t i = 1; i < m->precision_curve.size(); ++i) CHECK(m->precision_curve[i] >= m->precision_curve[i - 1]);
 }
+
+TEST_CASE("eval's numbers are those of the BVH that retarget writes, read back") {
+  Trainer& t = trained();
+  const PoseSet poses = model_pose_set(t);
+  const engine::Clip source = test::load_shared_clip("dog/D1_053_KAN01_002.bvh");
+  auto direct = evaluate_clip(t, source, poses);
+  REQUIRE_MESSAGE(direct, direct.message());
+  auto written = t.retarget(source);
+  REQUIRE(written);
+  const std::string path = test::temp_path("eval_roundtrip.bvh");
+  REQUIRE(engine::save_clip(path, *written));
+  auto back = engine::load_clip(path);
+  REQUIRE_MESSAGE(back, back.message());
+  std::remove(path.c_str());
+  auto read = evaluate_written(t, source, *back, poses);
+  REQUIRE_MESSAGE(read, read.message());
+  // The BVH keeps about six significant digits: the metrics agree to well below their own scale.
+  CHECK(read->frames == direct->frames);
+  CHECK(read->jitter == doctest::Approx(direct->jitter).epsilon(1e-3));
+  CHECK(read->contact_height == doctest::Approx(direct->contact_height).epsilon(1e-3));
+  CHECK(read->penetration == doctest::Approx(direct->penetration).epsilon(1e-3));
+  CHECK(read->foot_slide == doctest::Approx(direct->foot_slide).epsilon(1e-3));
+  CHECK(read->contact_consistency == doctest::Approx(direct->contact_consistency).epsilon(0.01));
+  CHECK(read->source_contact == direct->source_contact);
+  CHECK(read->precision == doctest::Approx(direct->precision).epsilon(0.02));
+  // This walk has the dog's feet on the ground most of the time (a clip that can fail the contact metrics).
+  CHECK(direct->source_contact > 0.4);
+}
+
+TEST_CASE("evaluation refuses a written clip whose length is not its source's") {
+  Trainer& t = trained();
+  const engine::Clip source = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  auto written = t.retarget(source);
+  REQUIRE(written);
+  auto m = evaluate_written(t, first_frames(source, 100), *written, model_pose_set(t));
+  REQUIRE_FALSE(m);
+  CHECK(m.message().find("does not match its source's length") != std::string::npos);
+}
