@@ -2,6 +2,7 @@
 // averaged, as a table or JSON.
 #include <cstdio>
 
+#include "app/cleanup_option.h"
 #include "app/command.h"
 #include "app/json_out.h"
 #include "engine/clip_io.h"
@@ -39,14 +40,16 @@ int run_eval(const Args& args) {
   if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
   double epsilon = kDefaultPoseEpsilon;
   if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
-  auto model = Trainer::load_model(model_path);
+  RetargetOptions options;
+  if (auto s = parse_cleanup(args, &options); !s) return report_error(s.message());
+  auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
-  const PoseSet poses = model_pose_set(**model);
+  const PoseSet poses = model_pose_set(*model);
   std::vector<ClipMetrics> all;
   for (const std::string& in : inputs) {
     auto clip = engine::load_clip(in);
     if (!clip) return report_error(clip.message());
-    auto m = evaluate_clip(**model, *clip, poses, epsilon);
+    auto m = evaluate_clip(*model, *clip, poses, epsilon, options);
     if (!m) return report_error(m.message());
     all.push_back(std::move(*m));
   }
@@ -54,10 +57,10 @@ int run_eval(const Args& args) {
   if (args.has("--json")) {
     JsonOut j;
     j.begin_object().field("model", model_path).field("epsilon", epsilon);
-    j.field("variant", model.value()->model_config().variant == Variant::kP2m
-                           ? "p2m"
-                           : (model.value()->model_config().variant == Variant::kFrameLevel ? "frame-level" : "no-gan"));
-    j.field("step", (*model)->step_count());
+    const Variant v = model->spec().model.variant;
+    j.field("variant", v == Variant::kP2m ? "p2m" : (v == Variant::kFrameLevel ? "frame-level" : "no-gan"));
+    j.field("step", model->spec().step).field("cleanup", options.cleanup);
+    j.field("root_height", model->spec().model.grounded_root ? "grounded" : "integrated");
     j.key("clips").begin_array();
     for (const auto& m : all) write_metrics(j, m);
     j.end_array();
@@ -97,12 +100,13 @@ int run_eval(const Args& args) {
 const CommandRegistrar kRegister{Command{
     "eval",
     "metrics of a trained model on source clips (jitter, contacts, foot sliding, precision/recall)",
-    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E]",
+    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E] [--cleanup on|off]",
     {
         {"--model", true, false, false, "a model written by p2m train"},
         {"--input", true, true, true, "clips of the model's source skeleton"},
         {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
         {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.25)"},
+        {"--cleanup", true, false, false, "on (default: grounding and foot lock, as retarget writes) or off (the raw network output)"},
     },
     run_eval}};
 

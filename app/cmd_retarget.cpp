@@ -2,9 +2,10 @@
 // result on the target's own skeleton.
 #include <cstdio>
 
+#include "app/cleanup_option.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
-#include "retarget/trainer.h"
+#include "retarget/model.h"
 
 namespace p2m::app {
 namespace {
@@ -23,26 +24,29 @@ int run_retarget(const Args& args) {
     return report_error("retarget: --model MODEL.p2m, --input CLIP and --out OUT.bvh are required");
   if (!ends_with(out, ".bvh") && !ends_with(out, ".BVH"))
     return report_error(format_error(out, 0, "unsupported output format", "a .bvh file", "'" + out + "'"));
-  auto model = Trainer::load_model(model_path);
+  RetargetOptions options;
+  if (auto s = parse_cleanup(args, &options); !s) return report_error(s.message());
+  auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   auto clip = engine::load_clip(input);
   if (!clip) return report_error(clip.message());
-  auto result = (*model)->retarget(*clip);
+  auto result = model->retarget(*clip, options);
   if (!result) return report_error(result.message());
   if (auto s = engine::save_clip(out, *result); !s) return report_error(s.message());
   std::printf("wrote %s: %d frames at %g fps on %s (%d joints)\n", out.c_str(), result->motion.frame_count(),
-              result->motion.fps(), (*model)->pairing().target.source.c_str(), result->skeleton.joint_count());
+              result->motion.fps(), model->pairing().target.source.c_str(), result->skeleton.joint_count());
   return 0;
 }
 
 const CommandRegistrar kRegister{Command{
     "retarget",
     "retarget a source clip with a trained model",
-    "p2m retarget --model MODEL.p2m --input CLIP --out OUT.bvh",
+    "p2m retarget --model MODEL.p2m --input CLIP --out OUT.bvh [--cleanup on|off]",
     {
         {"--model", true, false, false, "a model written by p2m train"},
         {"--input", true, false, false, "a clip of the model's source skeleton (BVH, glTF/GLB)"},
         {"--out", true, false, false, "the retargeted clip (BVH) on the target's skeleton"},
+        {"--cleanup", true, false, false, "on (default: grounding and foot lock) or off (the raw network output)"},
     },
     run_retarget}};
 

@@ -9,7 +9,7 @@
 
 namespace p2m::retarget {
 
-PoseSet model_pose_set(const Trainer& model) {
+PoseSet model_pose_set(const Model& model) {
   std::vector<PoseSet> sets;
   const engine::Skeleton& sk = model.pairing().target.reduced.skeleton;
   for (const engine::Motion& m : model.target_pose_motions())
@@ -17,12 +17,12 @@ PoseSet model_pose_set(const Trainer& model) {
   return concat(sets);
 }
 
-Result<ClipMetrics> evaluate_written(const Trainer& model, const engine::Clip& source_clip, const engine::Clip& written,
+Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& source_clip, const engine::Clip& written,
                                      const PoseSet& target_poses, double epsilon) {
   if (auto s = check_same_skeleton(model.source_skeleton(), source_clip, "the model's source skeleton"); !s) return s;
   if (auto s = check_same_skeleton(model.target_skeleton(), written, "the model's target skeleton"); !s) return s;
   const Pairing& p = model.pairing();
-  const double fps = model.train_config().fps, eps = model.train_config().contact_epsilon;
+  const double fps = model.spec().train.fps, eps = model.spec().train.contact_epsilon;
   const engine::Skeleton& ssk = p.source.reduced.skeleton;
   const engine::Motion source = reduced_motion(p.source.reduced, model.source_skeleton(), source_clip.motion, fps);
   const engine::Motion& target = written.motion;
@@ -73,9 +73,9 @@ Result<ClipMetrics> evaluate_written(const Trainer& model, const engine::Clip& s
   return m;
 }
 
-Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip, const PoseSet& target_poses,
-                                  double epsilon) {
-  auto written = model.retarget(clip);
+Result<ClipMetrics> evaluate_clip(const Model& model, const engine::Clip& clip, const PoseSet& target_poses,
+                                  double epsilon, RetargetOptions options) {
+  auto written = model.retarget(clip, options);
   if (!written) return written.status();
   return evaluate_written(model, clip, *written, target_poses, epsilon);
 }

@@ -10,7 +10,7 @@
 #include "engine/clip.h"
 #include "engine/status.h"
 #include "retarget/metrics.h"
-#include "retarget/trainer.h"
+#include "retarget/model.h"
 
 namespace p2m::retarget {
 
@@ -48,17 +48,17 @@ struct ContactWeighted {
 };
 
 // The model's target poses as a pose set (root-relative, / H_T), computed once per evaluation.
-PoseSet model_pose_set(const Trainer& model);
+PoseSet model_pose_set(const Model& model);
 
 // Metrics of `written`, a clip on the model's target skeleton (what `p2m retarget` writes, or that file
 // read back), as the retarget of `source_clip`. The frame counts must agree (both at the training rate).
-Result<ClipMetrics> evaluate_written(const Trainer& model, const engine::Clip& source_clip,
+Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& source_clip,
                                      const engine::Clip& written, const PoseSet& target_poses,
                                      double epsilon = kDefaultPoseEpsilon);
 
-// Retargets `clip` and evaluates what would be written.
-Result<ClipMetrics> evaluate_clip(const Trainer& model, const engine::Clip& clip, const PoseSet& target_poses,
-                                  double epsilon = kDefaultPoseEpsilon);
+// Retargets `clip` (with `options`: raw or cleaned) and evaluates what would be written.
+Result<ClipMetrics> evaluate_clip(const Model& model, const engine::Clip& clip, const PoseSet& target_poses,
+                                  double epsilon = kDefaultPoseEpsilon, RetargetOptions options = {});
 
 // Mean of every field over clips (curves averaged pointwise).
 ClipMetrics mean_metrics(const std::vector<ClipMetrics>& clips);

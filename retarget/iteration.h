@@ -63,6 +63,12 @@ struct IterationLosses {
   float critic_motion = 0, penalty_motion = 0, discriminator_motion_total = 0;
 };
 
+// One step's losses as the run's history keeps them.
+struct LossRecord {
+  int step = 0;
+  IterationLosses losses;
+};
+
 // One G step (all generator losses, one Adam step of G and F), then the pose and motion D steps
 // (critic loss + gradient penalty each, on fakes through the history pool). Deterministic for a given
 // Rng state and nn::num_threads().

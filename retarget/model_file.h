@@ -16,7 +16,7 @@
 #include "retarget/config.h"
 #include "retarget/features.h"
 #include "retarget/pairing.h"
-#include "retarget/trainer.h"
+#include "retarget/iteration.h"
 
 namespace p2m::retarget {
 

@@ -13,7 +13,6 @@
 #include "retarget/model_file.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
-#include "retarget/retarget_clip.h"
 
 namespace p2m::retarget {
 namespace {
@@ -28,13 +27,6 @@ uint64_t splitmix64(uint64_t x) {
 // Each step draws from its own generator, a function of (seed, step) alone: resuming at step N needs no
 // generator state, and a rolled-back step is retried with the same numbers.
 nn::Rng step_rng(uint64_t seed, int step) { return nn::Rng(splitmix64(seed ^ splitmix64(static_cast<uint64_t>(step) + 1))); }
-nn::Rng init_rng(uint64_t seed) { return nn::Rng(splitmix64(seed), 0x5eed1717ULL); }
-
-int resolve_threads(int t) {
-  if (t > 0) return std::min(t, nn::kMaxThreads);
-  const int hw = static_cast<int>(std::thread::hardware_concurrency());
-  return std::clamp(hw, 1, nn::kMaxThreads);
-}
 
 Status check_config(const TrainConfig& t, const std::string& where) {
   auto bad = [&](const std::string& what, const std::string& expected, const std::string& found) {
@@ -48,39 +40,6 @@ Status check_config(const TrainConfig& t, const std::string& where) {
     return bad("learning rate out of range", "a positive number", std::to_string(t.learning_rate));
   if (t.threads < 0 || t.threads > nn::kMaxThreads)
     return bad("thread count out of range", "0.." + std::to_string(nn::kMaxThreads), std::to_string(t.threads));
-  return Status::ok();
-}
-
-StoredParams store_params(const nn::ParamStore& store, const nn::Adam& adam) {
-  StoredParams p;
-  p.names = store.names();
-  for (const nn::Tensor& t : store.params()) {
-    std::vector<int> s;
-    for (int d = 0; d < t.rank(); ++d) s.push_back(t.dim(d));
-    p.shapes.push_back(std::move(s));
-  }
-  p.values.assign(store.values(), store.values() + store.size());
-  auto& a = const_cast<nn::Adam&>(adam);
-  p.adam_steps = a.steps();
-  if (static_cast<int64_t>(a.m().size()) == store.size()) {
-    p.adam_m = a.m();
-    p.adam_v = a.v();
-  }
-  return p;
-}
-
-Status restore_params(nn::ParamStore& store, nn::Adam& adam, const StoredParams& p, const std::string& file,
-                      const char* what) {
-  const StoredParams built = store_params(store, adam);
-  if (built.names != p.names || built.shapes != p.shapes || built.values.size() != p.values.size())
-    return Status::error(format_error(file, 0, std::string(what) + " do not match the networks the file describes",
-                                      std::to_string(built.values.size()) + " weights in " +
-                                          std::to_string(built.names.size()) + " tensors",
-                                      std::to_string(p.values.size()) + " in " + std::to_string(p.names.size())));
-  std::copy(p.values.begin(), p.values.end(), store.values());
-  adam.m() = p.adam_m;
-  adam.v() = p.adam_v;
-  adam.set_steps(p.adam_steps);
   return Status::ok();
 }
 
@@ -118,27 +77,16 @@ const char* training_state_name(TrainingState s) {
 }
 
 struct Trainer::Impl {
-  ModelFile m;  // everything the file stores except the live weights, pool and history (kept below)
-  std::unique_ptr<Networks> net;
+  std::optional<Model> model;  // the file's description and the networks (live weights)
   std::unique_ptr<HistoryPool> pool;
   std::optional<Dataset> data;
   std::vector<engine::Clip> source_clips;
   std::vector<LossRecord> history;
   int step = 0;
   double divergence_limit = 1e6;
-  int threads = 1;
 
-  Status build_networks(const std::string& where) {
-    nn::Rng rng = init_rng(m.train.seed);
-    auto n = Networks::build(m.pairing.source.reduced.topology_parents(), m.pairing.target.reduced.topology_parents(),
-                             m.model, m.train, rng, m.pairing.source.reduced.chain_continues,
-                             m.pairing.target.reduced.chain_continues);
-    if (!n) return Status::error(format_error(where, 0, n.message()));
-    net = std::move(*n);
-    pool = std::make_unique<HistoryPool>(m.train.history_size, m.train.history_probability);
-    threads = resolve_threads(m.train.threads);
-    return Status::ok();
-  }
+  ModelFile& spec() { return model->spec(); }
+  const ModelFile& spec() const { return model->spec(); }
 };
 
 namespace {
@@ -200,23 +148,14 @@ Result<std::vector<ClipFeatures>> target_features(const Pairing& pairing, const 
 
 }  // namespace
 
-// The anchors of both sides' velocity slots (none: the method's integrated slot).
-static RootAnchor source_anchor(const ModelFile& m) {
-  if (!m.model.grounded_root) return {};
-  return {engine::up_index(m.pairing.source.up), m.source_ground};
-}
-static RootAnchor target_anchor(const ModelFile& m) {
-  if (!m.model.grounded_root) return {};
-  return {engine::up_index(m.pairing.target.up), m.target_ground};
-}
-
 Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Trainer::~Trainer() = default;
 
 // Shared by create and resume: checks the inputs against `skeletons` (the first clips, or the model's),
 // builds features, statistics and the dataset. With `stored`, the run's own statistics are reused.
 static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool use_stored_stats) {
-  const ModelFile& m = impl.m;
+  ModelFile& spec = impl.spec();
+  const ModelFile& m = spec;
   for (const engine::Clip& c : in.source_clips) {
     if (auto s = check_same_skeleton(m.source_skeleton, c, "the model's source skeleton"); !s) return s;
     if (auto s = check_finite(c); !s) return s;
@@ -233,12 +172,12 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
   }
   if (!use_stored_stats) {
     // Each side's ground from its own data: the source's clips, the target's poses.
-    impl.m.source_ground = side_ground(m.pairing.source, motions);
+    spec.source_ground = side_ground(m.pairing.source, motions);
     std::vector<engine::Motion> pose_motions;
     for (const engine::Clip& c : in.target_poses)
       if (c.motion.frame_count() > 0)
         pose_motions.push_back(reduced_motion(m.pairing.target.reduced, m.target_skeleton, c.motion, 0));
-    impl.m.target_ground = side_ground(m.pairing.target, pose_motions);
+    spec.target_ground = side_ground(m.pairing.target, pose_motions);
   }
   std::vector<ClipFeatures> feats;
   for (const engine::Motion& rm : motions)
@@ -254,10 +193,10 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
   auto data = build_dataset(m.pairing, motions, feats, names, *poses, src, dst, m.train, m.model.grounded_root);
   if (!data) return data.status();
   impl.data = std::move(*data);
-  impl.m.source_stats = src;
-  impl.m.target_stats = dst;
-  impl.m.target_poses = std::move(*poses);
-  impl.m.target_constant = constant_joints(impl.m.target_poses);
+  spec.source_stats = src;
+  spec.target_stats = dst;
+  spec.target_poses = std::move(*poses);
+  spec.target_constant = constant_joints(spec.target_poses);
   // The retargeted root starts at the target poses' mean root position (its height is what matters).
   engine::Vec3 root{};
   int n = 0;
@@ -265,7 +204,7 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
     const engine::Motion rm = reduced_motion(m.pairing.target.reduced, m.target_skeleton, c.motion, 0);
     for (int f = 0; f < rm.frame_count(); ++f, ++n) root += rm.root_translation(f);
   }
-  impl.m.target_root_rest = n ? root / n : engine::Vec3{};
+  spec.target_root_rest = n ? root / n : engine::Vec3{};
   impl.source_clips = in.source_clips;
   impl.divergence_limit = in.divergence_limit;
   return Status::ok();
@@ -298,36 +237,36 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
     if (pairing) break;
   }
   if (!pairing) return pairing.status();
+  ModelFile spec;
+  spec.model = in.model;
+  spec.train = in.train;
+  spec.pairing_options = in.pairing;
+  spec.source_skeleton = s0.skeleton;
+  spec.target_skeleton = t0->skeleton;
+  spec.pairing = std::move(*pairing);
+  auto model = Model::build(std::move(spec), clip_label(s0));
+  if (!model) return model.status();
   auto impl = std::make_unique<Impl>();
-  impl->m.model = in.model;
-  impl->m.train = in.train;
-  impl->m.pairing_options = in.pairing;
-  impl->m.source_skeleton = s0.skeleton;
-  impl->m.target_skeleton = t0->skeleton;
-  impl->m.pairing = std::move(*pairing);
+  impl->model = std::move(*model);
+  impl->pool = std::make_unique<HistoryPool>(in.train.history_size, in.train.history_probability);
   if (auto s = prepare_data(*impl, in, false); !s) return s;
-  if (auto s = impl->build_networks(clip_label(s0)); !s) return s;
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
 static Result<std::unique_ptr<Trainer::Impl>> impl_from_file(const std::string& path) {
-  auto file = read_model_file(path);
-  if (!file) return file.status();
+  auto model = Model::load(path);
+  if (!model) return model.status();
   auto impl = std::make_unique<Trainer::Impl>();
-  impl->m = std::move(*file);
-  if (auto s = impl->build_networks(path); !s) return s;
-  Networks& n = *impl->net;
-  if (auto s = restore_params(n.generator_params, *n.opt_generators, impl->m.generator, path, "generator weights"); !s) return s;
-  if (auto s = restore_params(n.pose_params, *n.opt_pose, impl->m.pose, path, "pose discriminator weights"); !s) return s;
-  if (auto s = restore_params(n.motion_params, *n.opt_motion, impl->m.motion, path, "motion discriminator weights"); !s)
-    return s;
-  restore_pool(impl->pool->pose, impl->m.pool_pose);
-  restore_pool(impl->pool->motion, impl->m.pool_motion);
-  impl->step = impl->m.step;
-  impl->history = std::move(impl->m.history);
-  impl->m.generator = impl->m.pose = impl->m.motion = StoredParams{};  // live copies are in the networks
-  impl->m.pool_pose.clear();
-  impl->m.pool_motion.clear();
+  impl->model = std::move(*model);
+  ModelFile& m = impl->spec();
+  impl->pool = std::make_unique<HistoryPool>(m.train.history_size, m.train.history_probability);
+  restore_pool(impl->pool->pose, m.pool_pose);
+  restore_pool(impl->pool->motion, m.pool_motion);
+  impl->step = m.step;
+  impl->history = std::move(m.history);
+  m.history.clear();
+  m.pool_pose.clear();
+  m.pool_motion.clear();
   return impl;
 }
 
@@ -342,8 +281,7 @@ Result<std::unique_ptr<Trainer>> Trainer::resume(const std::string& path, Traine
   if (!impl) return impl.status();
   if (in.source_clips.empty()) return Status::error(format_error("train", 0, "no source clips", "at least one", "none"));
   // The run continues with the file's configuration; only the thread count may change.
-  (*impl)->m.train.threads = in.train.threads;
-  (*impl)->threads = resolve_threads(in.train.threads);
+  (*impl)->model->set_threads(in.train.threads);
   if (auto s = prepare_data(**impl, in, true); !s) return s;
   return std::unique_ptr<Trainer>(new Trainer(std::move(*impl)));
 }
@@ -352,16 +290,16 @@ Status Trainer::step() {
   Impl& s = *impl_;
   if (!s.data) return Status::error(format_error("train", 0, "this model was loaded without its training data",
                                                  "a trainer from create() or resume()", "a loaded model"));
-  nn::set_num_threads(s.threads);
-  Networks& n = *s.net;
+  nn::set_num_threads(s.model->threads());
+  Networks& n = s.model->networks();
   StepBackup b;
   backup_store(n.generator_params, *n.opt_generators, &b.g, &b.gm, &b.gv, &b.gs);
   backup_store(n.pose_params, *n.opt_pose, &b.p, &b.pm, &b.pv, &b.ps);
   backup_store(n.motion_params, *n.opt_motion, &b.mo, &b.mm, &b.mv, &b.ms);
   b.pool = *s.pool;
 
-  nn::Rng rng = step_rng(s.m.train.seed, s.step);
-  const Batch batch = s.data->sample(s.m.train.batch_size, rng);
+  nn::Rng rng = step_rng(s.spec().train.seed, s.step);
+  const Batch batch = s.data->sample(s.spec().train.batch_size, rng);
   const IterationLosses l = train_iteration(n, batch, *s.pool, rng);
 
   std::string problem;
@@ -395,110 +333,36 @@ const LossRecord& Trainer::last_losses() const {
   return impl_->history.empty() ? kNone : impl_->history.back();
 }
 const std::vector<LossRecord>& Trainer::history() const { return impl_->history; }
-const Pairing& Trainer::pairing() const { return impl_->m.pairing; }
-const ModelConfig& Trainer::model_config() const { return impl_->m.model; }
-const TrainConfig& Trainer::train_config() const { return impl_->m.train; }
+const Pairing& Trainer::pairing() const { return impl_->spec().pairing; }
+const ModelConfig& Trainer::model_config() const { return impl_->spec().model; }
+const TrainConfig& Trainer::train_config() const { return impl_->spec().train; }
 bool Trainer::can_train() const { return impl_->data.has_value(); }
-const engine::Skeleton& Trainer::source_skeleton() const { return impl_->m.source_skeleton; }
-const engine::Skeleton& Trainer::target_skeleton() const { return impl_->m.target_skeleton; }
-double Trainer::source_ground() const { return impl_->m.source_ground; }
-double Trainer::target_ground() const { return impl_->m.target_ground; }
+const engine::Skeleton& Trainer::source_skeleton() const { return impl_->spec().source_skeleton; }
+const engine::Skeleton& Trainer::target_skeleton() const { return impl_->spec().target_skeleton; }
 const std::vector<engine::Clip>& Trainer::source_clips() const { return impl_->source_clips; }
-
-std::vector<engine::Motion> Trainer::target_pose_motions() const {
-  std::vector<engine::Motion> out;
-  for (const ClipFeatures& f : impl_->m.target_poses) {
-    auto m = features_to_motion(impl_->m.pairing.target.reduced.skeleton, f, impl_->m.target_root_rest,
-                                target_anchor(impl_->m));
-    if (m) out.push_back(std::move(*m));
-  }
-  return out;
-}
+const Model& Trainer::model() const { return *impl_->model; }
+std::vector<engine::Motion> Trainer::target_pose_motions() const { return impl_->model->target_pose_motions(); }
 
 std::vector<float> Trainer::weights() const {
-  const Networks& n = *impl_->net;
+  const Networks& n = impl_->model->networks();
   std::vector<float> w;
   for (const nn::ParamStore* s : {&n.generator_params, &n.pose_params, &n.motion_params})
     w.insert(w.end(), s->values(), s->values() + s->size());
   return w;
 }
 
-Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip) const {
-  const Impl& s = *impl_;
-  const ModelFile& m = s.m;
-  if (auto st = check_same_skeleton(m.source_skeleton, clip, "the model's source skeleton"); !st) return st;
-  if (auto st = check_finite(clip); !st) return st;
-  if (clip.motion.frame_count() < 2)
-    return Status::error(format_error(clip_label(clip), 0, "too few frames to retarget", "at least 2",
-                                      std::to_string(clip.motion.frame_count())));
-  RetargetDetail out;
-  out.source_reduced = reduced_motion(m.pairing.source.reduced, m.source_skeleton, clip.motion, m.train.fps);
-  const ClipFeatures raw =
-      motion_features(m.pairing.source.reduced.skeleton, out.source_reduced, m.train.fps, true, source_anchor(m));
-  ClipFeatures x = raw;
-  normalise(m.source_stats, &x);
-  // Fully convolutional: pad in time (repeating the last frame) to a length the strided layers divide,
-  // at least one training window, and crop afterwards.
-  int multiple = 1;
-  if (m.model.temporal_scaling)
-    for (int l = 0; l < m.model.layers; ++l) multiple *= m.model.encoder_stride;
-  const int frames = x.frames;
-  int padded = std::max(frames, m.train.window);
-  padded = (padded + multiple - 1) / multiple * multiple;
-  const int cs = x.channels();
-  nn::Tensor input = nn::Tensor::empty(nn::Shape{1, cs, padded});
-  for (int c = 0; c < cs; ++c)
-    for (int t = 0; t < padded; ++t) input.data()[static_cast<size_t>(c) * padded + t] = x.data[static_cast<size_t>(std::min(t, frames - 1)) * cs + c];
-  nn::Tensor y;
-  {
-    nn::set_num_threads(s.threads);
-    nn::NoGradGuard no_grad;
-    y = s.net->g->forward(input);
-  }
-  ClipFeatures out_f;
-  out_f.slots = m.pairing.target.reduced.skeleton.joint_count() + 1;
-  out_f.frames = frames;
-  out_f.fps = m.train.fps;
-  const int ct = out_f.channels();
-  out_f.data.resize(static_cast<size_t>(frames) * ct);
-  for (int c = 0; c < ct; ++c)
-    for (int t = 0; t < frames; ++t) out_f.data[static_cast<size_t>(t) * ct + c] = y.data()[static_cast<size_t>(c) * padded + t];
-  denormalise(m.target_stats, &out_f);
-  const int tv = out_f.velocity_slot(), sv = raw.velocity_slot();
-  const double ratio = m.pairing.target_over_source_h();
-  for (int t = 0; t < frames; ++t) {
-    float* row = out_f.data.data() + static_cast<size_t>(t) * ct;
-    for (size_t k = 0; k < m.target_constant.joints.size(); ++k)
-      for (int c = 0; c < kChannelsPerSlot; ++c) row[m.target_constant.joints[k] * kChannelsPerSlot + c] = m.target_constant.values[k][c];
-    if (m.model.variant == Variant::kFrameLevel) {
-      // METHOD section 5: the frame-level baseline copies the source root rotation and scales its velocity.
-      for (int c = 0; c < kChannelsPerSlot; ++c) row[c] = raw.at(t, 0, c);
-      for (int c = 0; c < 3; ++c) row[tv * kChannelsPerSlot + c] = static_cast<float>(raw.at(t, sv, c) * ratio);
-    }
-  }
-  engine::Vec3 start = out.source_reduced.root_translation(0) * ratio;
-  const int up = engine::up_index(m.pairing.target.up);
-  start[up] = m.target_root_rest[up];
-  auto motion = features_to_motion(m.pairing.target.reduced.skeleton, out_f, start, target_anchor(m));
-  if (!motion) return Status::error(format_error(clip_label(clip), 0, "retarget failed: " + motion.message()));
-  out.target_reduced = std::move(*motion);
-  out.clip.source = clip.source;
-  out.clip.name = clip.name.empty() ? "retargeted" : clip.name + " (retargeted)";
-  out.clip.skeleton = m.target_skeleton;
-  out.clip.motion = expand_to_original(m.pairing.target.reduced, m.target_skeleton, out.target_reduced);
-  return out;
+Result<RetargetDetail> Trainer::retarget_detailed(const engine::Clip& clip, RetargetOptions options) const {
+  return impl_->model->retarget_detailed(clip, options);
 }
 
-Result<engine::Clip> Trainer::retarget(const engine::Clip& clip) const {
-  auto d = retarget_detailed(clip);
-  if (!d) return d.status();
-  return std::move(d->clip);
+Result<engine::Clip> Trainer::retarget(const engine::Clip& clip, RetargetOptions options) const {
+  return impl_->model->retarget(clip, options);
 }
 
 Status Trainer::save(const std::string& path) const {
   const Impl& s = *impl_;
-  ModelFile f = s.m;
-  const Networks& n = *s.net;
+  ModelFile f = s.spec();
+  const Networks& n = s.model->networks();
   f.generator = store_params(n.generator_params, *n.opt_generators);
   f.pose = store_params(n.pose_params, *n.opt_pose);
   f.motion = store_params(n.motion_params, *n.opt_motion);

@@ -15,6 +15,7 @@
 #include "engine/status.h"
 #include "retarget/config.h"
 #include "retarget/iteration.h"
+#include "retarget/model.h"
 #include "retarget/pairing.h"
 
 namespace p2m::retarget {
@@ -27,11 +28,6 @@ struct TrainerInputs {
   TrainConfig train;
   // A step whose generator or critic loss exceeds this in magnitude counts as divergence.
   double divergence_limit = 1e6;
-};
-
-struct LossRecord {
-  int step = 0;
-  IterationLosses losses;
 };
 
 enum class TrainingState { kIdle, kRunning, kPaused, kStopped, kFinished, kFailed };
@@ -51,13 +47,6 @@ struct TrainingSnapshot {
   std::shared_ptr<const engine::Clip> preview_source;  // the source clip the preview retargets
   int preview_step = -1;              // the step the preview was made at
   std::string checkpoint_message;     // the last checkpoint written (or why it failed)
-};
-
-// A retarget with its intermediate motions, for metrics: both on the reduced skeletons at train fps.
-struct RetargetDetail {
-  engine::Motion source_reduced;  // the input on the source's reduced skeleton, resampled
-  engine::Motion target_reduced;  // the output on the target's reduced skeleton
-  engine::Clip clip;              // the output on the target's original skeleton
 };
 
 class Trainer {
@@ -81,15 +70,13 @@ class Trainer {
   const TrainConfig& train_config() const;
   bool can_train() const;  // false for a model loaded without its dataset
 
-  // Retargets a clip of the source skeleton (any length) into a clip of the target skeleton.
-  Result<engine::Clip> retarget(const engine::Clip& source_clip) const;
-  Result<RetargetDetail> retarget_detailed(const engine::Clip& source_clip) const;
+  // The inference half: what retarget and eval use (Model::retarget). The two below forward to it.
+  const Model& model() const;
+  Result<engine::Clip> retarget(const engine::Clip& source_clip, RetargetOptions options = {}) const;
+  Result<RetargetDetail> retarget_detailed(const engine::Clip& source_clip, RetargetOptions options = {}) const;
 
   const engine::Skeleton& source_skeleton() const;  // the original skeletons
   const engine::Skeleton& target_skeleton() const;
-  // Up coordinate of each side's ground (where its own clips / poses put their feet), world units.
-  double source_ground() const;
-  double target_ground() const;
   const std::vector<engine::Clip>& source_clips() const;  // empty for a loaded model
   // The target's training poses on its reduced skeleton (one motion per pose source), for precision/recall.
   std::vector<engine::Motion> target_pose_motions() const;

@@ -92,7 +92,7 @@ void TrainingWorker::publish(TrainingState state, const std::string& message, bo
   s->preview_source = options_.preview_input;
   s->checkpoint_message = checkpoint_message_;
   if (make_preview && options_.preview_input) {
-    auto clip = trainer_->retarget(*options_.preview_input);
+    auto clip = trainer_->model().retarget(*options_.preview_input);
     if (clip) {
       s->preview = std::make_shared<const engine::Clip>(std::move(*clip));
       s->preview_step = s->step;

@@ -247,7 +247,7 @@ Status TrainingSession::load_model(const std::string& path) {
 
 Result<engine::Clip> TrainingSession::retarget(const engine::Clip& source) const {
   if (!impl_->trainer) return Status::error(format_error("retarget", 0, "no model", "a finished run or a loaded model", "none"));
-  return impl_->trainer->retarget(source);
+  return impl_->trainer->model().retarget(source);  // the Model, with its cleanup, as p2m retarget writes
 }
 
 }  // namespace p2m::studio

@@ -178,9 +178,9 @@ TEST_CASE("a resume refuses inputs of other skeletons than the model's") {
 }
 
 TEST_CASE("evaluation reports bounded metrics for a clip") {
-  const PoseSet poses = model_pose_set(trained());
+  const PoseSet poses = model_pose_set(trained().model());
   CHECK(poses.count == 40);  // every frame of trex_poses.bvh
-  auto m = evaluate_clip(trained(), test::load_shared_clip("dog/D1_010_KAN01_002.bvh"), poses);
+  auto m = evaluate_clip(trained().model(), test::load_shared_clip("dog/D1_010_KAN01_002.bvh"), poses);
   REQUIRE_MESSAGE(m, m.message());
   CHECK(m->frames == 78);
   CHECK(m->jitter >= 0);
@@ -195,9 +195,9 @@ TEST_CASE("evaluation reports bounded metrics for a clip") {
 
 TEST_CASE("eval's numbers are those of the BVH that retarget writes, read back") {
   Trainer& t = trained();
-  const PoseSet poses = model_pose_set(t);
+  const PoseSet poses = model_pose_set(t.model());
   const engine::Clip source = test::load_shared_clip("dog/D1_053_KAN01_002.bvh");
-  auto direct = evaluate_clip(t, source, poses);
+  auto direct = evaluate_clip(t.model(), source, poses);
   REQUIRE_MESSAGE(direct, direct.message());
   auto written = t.retarget(source);
   REQUIRE(written);
@@ -206,7 +206,7 @@ TEST_CASE("eval's numbers are those of the BVH that retarget writes, read back")
   auto back = engine::load_clip(path);
   REQUIRE_MESSAGE(back, back.message());
   std::remove(path.c_str());
-  auto read = evaluate_written(t, source, *back, poses);
+  auto read = evaluate_written(t.model(), source, *back, poses);
   REQUIRE_MESSAGE(read, read.message());
   // The BVH keeps about six significant digits: the metrics agree to well below their own scale.
   CHECK(read->frames == direct->frames);
@@ -226,7 +226,7 @@ TEST_CASE("evaluation refuses a written clip whose length is not its source's") 
   const engine::Clip source = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
   auto written = t.retarget(source);
   REQUIRE(written);
-  auto m = evaluate_written(t, first_frames(source, 100), *written, model_pose_set(t));
+  auto m = evaluate_written(t.model(), first_frames(source, 100), *written, model_pose_set(t.model()));
   REQUIRE_FALSE(m);
   CHECK(m.message().find("does not match its source's length") != std::string::npos);
 }

@@ -1,0 +1,251 @@
+// Inference: the networks a model file describes, and retarget() as its named steps top to bottom.
+#include "retarget/model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "engine/analysis.h"
+#include "engine/kinematics.h"
+#include "retarget/dataset.h"
+#include "retarget/metrics.h"
+#include "retarget/nn/autograd.h"
+#include "retarget/nn/parallel.h"
+#include "retarget/retarget_clip.h"
+
+namespace p2m::retarget {
+namespace {
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+int resolve_threads(int t) {
+  if (t > 0) return std::min(t, nn::kMaxThreads);
+  const int hw = static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(hw, 1, nn::kMaxThreads);
+}
+
+std::string clip_label(const engine::Clip& c) { return c.source.empty() ? c.name : c.source; }
+
+}  // namespace
+
+StoredParams store_params(const nn::ParamStore& store, const nn::Adam& adam) {
+  StoredParams p;
+  p.names = store.names();
+  for (const nn::Tensor& t : store.params()) {
+    std::vector<int> s;
+    for (int d = 0; d < t.rank(); ++d) s.push_back(t.dim(d));
+    p.shapes.push_back(std::move(s));
+  }
+  p.values.assign(store.values(), store.values() + store.size());
+  auto& a = const_cast<nn::Adam&>(adam);
+  p.adam_steps = a.steps();
+  if (static_cast<int64_t>(a.m().size()) == store.size()) {
+    p.adam_m = a.m();
+    p.adam_v = a.v();
+  }
+  return p;
+}
+
+Status restore_params(nn::ParamStore& store, nn::Adam& adam, const StoredParams& p, const std::string& file,
+                      const char* what) {
+  const StoredParams built = store_params(store, adam);
+  if (built.names != p.names || built.shapes != p.shapes || built.values.size() != p.values.size())
+    return Status::error(format_error(file, 0, std::string(what) + " do not match the networks the file describes",
+                                      std::to_string(built.values.size()) + " weights in " +
+                                          std::to_string(built.names.size()) + " tensors",
+                                      std::to_string(p.values.size()) + " in " + std::to_string(p.names.size())));
+  std::copy(p.values.begin(), p.values.end(), store.values());
+  adam.m() = p.adam_m;
+  adam.v() = p.adam_v;
+  adam.set_steps(p.adam_steps);
+  return Status::ok();
+}
+
+Model::Model(ModelFile spec, std::unique_ptr<Networks> net, int threads)
+    : spec_(std::move(spec)), net_(std::move(net)), threads_(threads) {}
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(Model&&) noexcept = default;
+Model::~Model() = default;
+
+void Model::set_threads(int threads) {
+  spec_.train.threads = threads;
+  threads_ = resolve_threads(threads);
+}
+
+Result<Model> Model::build(ModelFile spec, const std::string& where) {
+  // The networks' initial weights are a function of the seed alone (a fresh run and its resume agree).
+  nn::Rng rng(splitmix64(spec.train.seed), 0x5eed1717ULL);
+  auto n = Networks::build(spec.pairing.source.reduced.topology_parents(), spec.pairing.target.reduced.topology_parents(),
+                           spec.model, spec.train, rng, spec.pairing.source.reduced.chain_continues,
+                           spec.pairing.target.reduced.chain_continues);
+  if (!n) return Status::error(format_error(where, 0, n.message()));
+  Networks& net = **n;
+  if (!spec.generator.names.empty()) {
+    if (auto s = restore_params(net.generator_params, *net.opt_generators, spec.generator, where, "generator weights"); !s)
+      return s;
+    if (auto s = restore_params(net.pose_params, *net.opt_pose, spec.pose, where, "pose discriminator weights"); !s)
+      return s;
+    if (auto s = restore_params(net.motion_params, *net.opt_motion, spec.motion, where, "motion discriminator weights"); !s)
+      return s;
+    spec.generator = spec.pose = spec.motion = StoredParams{};  // the live copies are in the networks
+  }
+  const int threads = resolve_threads(spec.train.threads);
+  return Model(std::move(spec), std::move(*n), threads);
+}
+
+Result<Model> Model::load(const std::string& path) {
+  auto file = read_model_file(path);
+  if (!file) return file.status();
+  return build(std::move(*file), path);
+}
+
+std::vector<engine::Motion> Model::target_pose_motions() const {
+  std::vector<engine::Motion> out;
+  for (const ClipFeatures& f : spec_.target_poses) {
+    auto m = features_to_motion(spec_.pairing.target.reduced.skeleton, f, spec_.target_root_rest, target_anchor(spec_));
+    if (m) out.push_back(std::move(*m));
+  }
+  return out;
+}
+
+// ---- the steps ----
+
+RootAnchor source_anchor(const ModelFile& m) {
+  if (!m.model.grounded_root) return {};
+  return {engine::up_index(m.pairing.source.up), m.source_ground};
+}
+
+RootAnchor target_anchor(const ModelFile& m) {
+  if (!m.model.grounded_root) return {};
+  return {engine::up_index(m.pairing.target.up), m.target_ground};
+}
+
+nn::Tensor to_network_layout(const ClipFeatures& x, int multiple, int min_frames) {
+  const int frames = x.frames, cs = x.channels();
+  int padded = std::max(frames, min_frames);
+  padded = (padded + multiple - 1) / multiple * multiple;
+  nn::Tensor input = nn::Tensor::empty(nn::Shape{1, cs, padded});
+  for (int c = 0; c < cs; ++c)
+    for (int t = 0; t < padded; ++t)
+      input.data()[static_cast<size_t>(c) * padded + t] = x.data[static_cast<size_t>(std::min(t, frames - 1)) * cs + c];
+  return input;
+}
+
+nn::Tensor run_generator(const Generator& g, const nn::Tensor& input, int threads) {
+  nn::set_num_threads(threads);
+  nn::NoGradGuard no_grad;
+  return g.forward(input);
+}
+
+ClipFeatures from_network_layout(const nn::Tensor& y, int frames, double fps, const NormStats& stats) {
+  ClipFeatures out;
+  out.slots = y.dim(1) / kChannelsPerSlot;
+  out.frames = frames;
+  out.fps = fps;
+  const int ct = out.channels(), padded = y.dim(2);
+  out.data.resize(static_cast<size_t>(frames) * ct);
+  for (int c = 0; c < ct; ++c)
+    for (int t = 0; t < frames; ++t) out.data[static_cast<size_t>(t) * ct + c] = y.data()[static_cast<size_t>(c) * padded + t];
+  denormalise(stats, &out);
+  return out;
+}
+
+void apply_constraints(const ModelFile& m, const ClipFeatures& raw, ClipFeatures* out) {
+  const int ct = out->channels(), tv = out->velocity_slot(), sv = raw.velocity_slot();
+  const double ratio = m.pairing.target_over_source_h();
+  for (int t = 0; t < out->frames; ++t) {
+    float* row = out->data.data() + static_cast<size_t>(t) * ct;
+    for (size_t k = 0; k < m.target_constant.joints.size(); ++k)
+      for (int c = 0; c < kChannelsPerSlot; ++c)
+        row[m.target_constant.joints[k] * kChannelsPerSlot + c] = m.target_constant.values[k][c];
+    if (m.model.variant == Variant::kFrameLevel) {
+      // A grounded root's height is copied scaled like its velocity: the source's height in the target's size.
+      for (int c = 0; c < kChannelsPerSlot; ++c) row[c] = raw.at(t, 0, c);
+      for (int c = 0; c < 3; ++c) row[tv * kChannelsPerSlot + c] = static_cast<float>(raw.at(t, sv, c) * ratio);
+    }
+  }
+}
+
+Result<engine::Motion> target_motion(const ModelFile& m, const ClipFeatures& out, const engine::Motion& source_reduced) {
+  engine::Vec3 start = source_reduced.root_translation(0) * m.pairing.target_over_source_h();
+  const int up = engine::up_index(m.pairing.target.up);
+  start[up] = m.target_root_rest[up];  // used only by the integrated root
+  return features_to_motion(m.pairing.target.reduced.skeleton, out, start, target_anchor(m));
+}
+
+engine::Motion ground_clip(const ModelFile& m, const engine::Motion& motion, const std::vector<unsigned char>& labels) {
+  const SidePairing& t = m.pairing.target;
+  const int up = engine::up_index(t.up);
+  const PositionTrack track = world_track(t.reduced.skeleton, motion);
+  const size_t k = t.feet.size();
+  std::vector<double> planted;
+  for (int f = 0; f < track.frames; ++f)
+    for (size_t i = 0; i < k; ++i)
+      if (static_cast<size_t>(f) * k + i < labels.size() && labels[static_cast<size_t>(f) * k + i])
+        planted.push_back(track.at(f, t.feet[i])[up]);
+  if (planted.empty()) return motion;
+  const size_t mid = planted.size() / 2;
+  std::nth_element(planted.begin(), planted.begin() + static_cast<std::ptrdiff_t>(mid), planted.end());
+  const double offset = m.target_ground - planted[mid];
+  engine::MotionDesc d = motion.desc();
+  for (int f = 0; f < d.frame_count; ++f) d.local_translations[static_cast<size_t>(f) * d.joint_count][up] += offset;
+  auto built = engine::Motion::build(std::move(d), t.reduced.skeleton, "grounding");
+  return built ? *built : motion;  // a finite offset on a valid motion cannot fail
+}
+
+engine::Clip expand_to_file(const ModelFile& m, const engine::Motion& target_reduced, const engine::Clip& source) {
+  engine::Clip clip;
+  clip.source = source.source;
+  clip.name = source.name.empty() ? "retargeted" : source.name + " (retargeted)";
+  clip.skeleton = m.target_skeleton;
+  clip.motion = expand_to_original(m.pairing.target.reduced, m.target_skeleton, target_reduced);
+  return clip;
+}
+
+// ---- the pipeline ----
+
+Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, RetargetOptions options) const {
+  const ModelFile& m = spec_;
+  if (auto st = check_same_skeleton(m.source_skeleton, clip, "the model's source skeleton"); !st) return st;
+  if (auto st = check_finite(clip); !st) return st;
+  if (clip.motion.frame_count() < 2)
+    return Status::error(format_error(clip_label(clip), 0, "too few frames to retarget", "at least 2",
+                                      std::to_string(clip.motion.frame_count())));
+  RetargetDetail out;
+  out.source_reduced = reduced_motion(m.pairing.source.reduced, m.source_skeleton, clip.motion, m.train.fps);
+  const ClipFeatures raw =
+      motion_features(m.pairing.source.reduced.skeleton, out.source_reduced, m.train.fps, true, source_anchor(m));
+  ClipFeatures x = raw;
+  normalise(m.source_stats, &x);
+  // Fully convolutional: any length the strided layers divide, at least one training window.
+  int multiple = 1;
+  if (m.model.temporal_scaling)
+    for (int l = 0; l < m.model.layers; ++l) multiple *= m.model.encoder_stride;
+  const nn::Tensor input = to_network_layout(x, multiple, m.train.window);
+  const nn::Tensor y = run_generator(*net_->g, input, threads_);
+  ClipFeatures features = from_network_layout(y, x.frames, m.train.fps, m.target_stats);
+  apply_constraints(m, raw, &features);
+  auto motion = target_motion(m, features, out.source_reduced);
+  if (!motion) return Status::error(format_error(clip_label(clip), 0, "retarget failed: " + motion.message()));
+  out.target_reduced = std::move(*motion);
+  if (options.cleanup) {
+    const auto labels = engine::foot_contacts(m.pairing.source.reduced.skeleton, out.source_reduced, m.pairing.source.feet,
+                                              m.pairing.source.height, m.train.contact_epsilon, m.train.fps);
+    out.target_reduced = ground_clip(m, out.target_reduced, labels);
+  }
+  out.clip = expand_to_file(m, out.target_reduced, clip);
+  return out;
+}
+
+Result<engine::Clip> Model::retarget(const engine::Clip& clip, RetargetOptions options) const {
+  auto d = retarget_detailed(clip, options);
+  if (!d) return d.status();
+  return std::move(d->clip);
+}
+
+}  // namespace p2m::retarget
