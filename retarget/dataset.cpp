@@ -47,19 +47,33 @@ engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skel
   return m;
 }
 
-DomainInfo domain_info(const SidePairing& side, const NormStats& stats, bool grounded) {
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const RootAnchor& anchor) {
   DomainInfo d;
   const engine::Skeleton& sk = side.reduced.skeleton;
   d.skeleton.parents = sk.parents();
   for (int j = 0; j < sk.joint_count(); ++j)
     for (int c = 0; c < 3; ++c) d.skeleton.offsets.push_back(static_cast<float>(sk.rest_offset(j)[c]));
   d.skeleton.end_effectors = side.end_effectors;
-  if (grounded) d.skeleton.up_axis = engine::up_index(side.up);
+  if (anchor.grounded()) {
+    d.skeleton.up_axis = anchor.up_axis;
+    const engine::Mat3 c = engine::to_matrix(anchor.frame);
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) d.skeleton.root_frame.push_back(static_cast<float>(c[r][k]));
+  }
   const int channels = static_cast<int>(stats.mean.size());
   d.mean = nn::Tensor::from(nn::Shape{channels}, stats.mean);
   d.std = nn::Tensor::from(nn::Shape{channels}, stats.std);
   d.chain_lengths = chain_lengths(d.skeleton);
   d.rest_positions = rest_positions(d.skeleton);
+  if (!d.skeleton.root_frame.empty()) {
+    // In the canonical body frame, like the FK's root-frame positions: offset_0 + C (P0 - offset_0).
+    const engine::Vec3 o = sk.rest_offset(0);
+    for (size_t e = 0; e + 2 < d.rest_positions.size(); e += 3) {
+      const engine::Vec3 p{d.rest_positions[e], d.rest_positions[e + 1], d.rest_positions[e + 2]};
+      const engine::Vec3 q = o + engine::rotate(anchor.frame, p - o);
+      for (int a = 0; a < 3; ++a) d.rest_positions[e + a] = static_cast<float>(q[a]);
+    }
+  }
   return d;
 }
 
@@ -67,7 +81,8 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
                               const std::vector<ClipFeatures>& source_features,
                               const std::vector<std::string>& source_names,
                               const std::vector<ClipFeatures>& target_features, const NormStats& source_stats,
-                              const NormStats& target_stats, const TrainConfig& train, bool grounded) {
+                              const NormStats& target_stats, const TrainConfig& train,
+                              const RootAnchor& source_anchor, const RootAnchor& target_anchor) {
   Dataset d;
   d.window = train.window;
   d.feet = static_cast<int>(pairing.foot_roles.size());
@@ -102,8 +117,8 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
   if (d.target_window_count <= 0)
     return Status::error(format_error("target", 0, "the target files hold no usable poses", "at least one pose",
                                       "none"));
-  d.source_info = domain_info(pairing.source, source_stats, grounded);
-  d.target_info = domain_info(pairing.target, target_stats, grounded);
+  d.source_info = domain_info(pairing.source, source_stats, source_anchor);
+  d.target_info = domain_info(pairing.target, target_stats, target_anchor);
   return d;
 }
 

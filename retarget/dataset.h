@@ -29,8 +29,9 @@ engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skel
 
 // The per-side constants of the losses: FK skeleton of the reduced skeleton, end-effectors in role order,
 // statistics as tensors, chain lengths and rest positions.
-// With `grounded` the FK measures heights from the ground (ModelConfig::grounded_root).
-DomainInfo domain_info(const SidePairing& side, const NormStats& stats, bool grounded = false);
+// With a grounded anchor the FK measures heights from the ground and turns the root by the side's body
+// frame (ModelConfig::grounded_root; features.h RootAnchor).
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const RootAnchor& anchor = {});
 
 struct Dataset {
   std::vector<ClipFeatures> source;                  // normalised, one per usable clip
@@ -55,6 +56,6 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
                               const std::vector<std::string>& source_names,
                               const std::vector<ClipFeatures>& target_features, const NormStats& source_stats,
                               const NormStats& target_stats, const TrainConfig& train,
-                              bool grounded = false);
+                              const RootAnchor& source_anchor = {}, const RootAnchor& target_anchor = {});
 
 }  // namespace p2m::retarget

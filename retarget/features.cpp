@@ -1,6 +1,8 @@
 // Features <-> motion, normalisation statistics, windows and constant-joint detection.
 #include "retarget/features.h"
 
+#include "engine/kinematics.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -56,7 +58,8 @@ ClipFeatures motion_features(const Skeleton& skeleton, const Motion& input, doub
   for (int t = 0; t < f.frames; ++t) {
     float* row = f.data.data() + static_cast<size_t>(t) * f.channels();
     for (int j = 0; j < joints; ++j) {
-      const auto six = engine::to_6d(motion.rotation(t, j));
+      const Quat r = j == 0 && anchor.grounded() ? motion.rotation(t, 0) * engine::conjugate(anchor.frame) : motion.rotation(t, j);
+      const auto six = engine::to_6d(r);
       for (int c = 0; c < kChannelsPerSlot; ++c) row[j * kChannelsPerSlot + c] = static_cast<float>(six[c]);
     }
     float* root = row + joints * kChannelsPerSlot;
@@ -218,6 +221,21 @@ ConstantJoints constant_joints(const std::vector<ClipFeatures>& clips, float tol
   return out;
 }
 
+Quat body_frame(const Skeleton& skeleton, const Motion& reference, int head, int up_axis) {
+  if (reference.frame_count() == 0 || head < 0 || head >= skeleton.joint_count()) return {};
+  const engine::WorldPose w = engine::world_pose(skeleton, reference, 0);
+  Vec3 f = w.positions[head] - w.positions[0];
+  f[up_axis] = 0;
+  const int forward_axis = (up_axis + 1) % 3;  // Y up: Z forward; Z up: X forward
+  const int side_axis = (up_axis + 2) % 3;
+  // The yaw taking f to the canonical forward: angle measured about the up axis from forward toward side.
+  const double angle = std::atan2(f[side_axis], f[forward_axis]);
+  Vec3 up{};
+  up[up_axis] = 1;
+  const Quat yaw = engine::length(f) > 0 ? engine::axis_angle(up, -angle) : Quat{};
+  return engine::normalize(yaw * w.rotations[0]);
+}
+
 Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& f, Vec3 root_start, RootAnchor anchor) {
   const int joints = skeleton.joint_count();
   if (f.slots != joints + 1) {
@@ -244,6 +262,7 @@ Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& 
       for (int c = 0; c < kChannelsPerSlot; ++c) six[c] = f.at(t, j, c);
       const size_t i = static_cast<size_t>(t) * joints + j;
       d.local_rotations[i] = engine::from_matrix(engine::matrix_from_6d(six));
+      if (j == 0 && anchor.grounded()) d.local_rotations[i] = engine::normalize(d.local_rotations[i] * anchor.frame);
       d.local_translations[i] = j == 0 ? root : skeleton.rest_offset(j);
     }
     root += Vec3{f.at(t, v, 0), f.at(t, v, 1), f.at(t, v, 2)};  // the up component is overwritten next frame

@@ -38,11 +38,20 @@ struct ClipFeatures {
 // Where the up channel of the velocity slot is measured from: the side's up axis (1 Y, 2 Z) and the up
 // coordinate of its ground (where its own clips put their feet). up_axis -1 is METHOD.md's original
 // slot, every channel a displacement (ModelConfig::grounded_root false).
+// `frame` is the side's body frame C (world <- canonical: standing, facing +Z when Y is up): slot 0 holds
+// R_root * C^-1, the root's rotation away from that body frame, so that the residual that copies the
+// source's root onto the target copies a turn or a tilt, not the source file's axis conventions.
 struct RootAnchor {
   int up_axis = -1;
   double ground = 0;
+  engine::Quat frame{};
   bool grounded() const { return up_axis >= 0; }
 };
+
+// The body frame C of a skeleton in a reference pose: the root's world rotation there, turned about the
+// up axis so that the pose's forward (root -> `head` end-effector, on the ground plane) becomes the
+// canonical forward (the axis after the up axis, cyclically: +Z for Y up, +X for Z up).
+engine::Quat body_frame(const engine::Skeleton& skeleton, const engine::Motion& reference, int head, int up_axis);
 
 // The clip resampled at `fps` over the same duration (slerp rotations, lerp translations); the
 // last sample is at or before the clip's end. Frame count = floor(duration * fps) + 1.

@@ -97,7 +97,23 @@ EndEffectorPositions end_effector_positions(const nn::Tensor& features, const Fk
   nn::Tensor root = nn::reshape(summed, nn::Shape{b, t, 1, 3});
   EndEffectorPositions out;
   out.root_frame = nn::slice(both, 2, 0, e);
-  out.global = nn::add(nn::slice(both, 2, e, 2 * e), root);
+  if (sk.root_frame.empty()) {
+    out.global = nn::add(nn::slice(both, 2, e, 2 * e), root);
+    return out;
+  }
+  // With a body frame: q = C (p_rf - offset_0) in the canonical frame, then the slot's rotation D applied
+  // (global = offset_0 + D q + root), as nn ops so both are differentiated.
+  const nn::Tensor offset0 = nn::Tensor::from(nn::Shape{1, 1, 1, 3}, {sk.offsets[0], sk.offsets[1], sk.offsets[2]});
+  // Frames flattened to N = B T (tensors hold at most 4 dimensions).
+  const int n = b * t;
+  const nn::Tensor c = nn::Tensor::from(nn::Shape{1, 1, 3, 3}, sk.root_frame);
+  nn::Tensor rel = nn::reshape(nn::sub(out.root_frame, offset0), nn::Shape{n, e, 1, 3});
+  nn::Tensor q = nn::sum(nn::mul(c, rel), -1);  // [N, E, 3]: row r of C dotted with the offset
+  out.root_frame = nn::add(nn::reshape(q, nn::Shape{b, t, e, 3}), offset0);
+  nn::Tensor six = nn::permute(nn::slice(features, 1, 0, 6), {0, 2, 1});        // [B, T, 6]
+  nn::Tensor d = nn::reshape(rotation_from_6d(six), nn::Shape{n, 1, 3, 3});     // rows of D
+  nn::Tensor turned = nn::sum(nn::mul(d, nn::reshape(q, nn::Shape{n, e, 1, 3})), -1);
+  out.global = nn::add(nn::add(nn::reshape(turned, nn::Shape{b, t, e, 3}), offset0), root);
   return out;
 }
 

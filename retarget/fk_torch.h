@@ -16,6 +16,9 @@ struct FkSkeleton {
   // >= 0: the velocity slot's channel `up_axis` is the root's height above the ground (features.h
   // RootAnchor), and global positions are measured from the ground; -1: every channel is integrated.
   int up_axis = -1;
+  // The body frame C (features.h RootAnchor), row-major 3x3; empty: identity. Slot 0 then holds
+  // R_root C^-1: FK applies C before it, and the root-frame positions are in the canonical body frame.
+  std::vector<float> root_frame;
 };
 
 // Positions of the end-effectors, [B, T, E, 3].

@@ -117,12 +117,12 @@ std::vector<engine::Motion> Model::target_pose_motions() const {
 
 RootAnchor source_anchor(const ModelFile& m) {
   if (!m.model.grounded_root) return {};
-  return {engine::up_index(m.pairing.source.up), m.source_ground};
+  return {engine::up_index(m.pairing.source.up), m.source_ground, m.source_frame};
 }
 
 RootAnchor target_anchor(const ModelFile& m) {
   if (!m.model.grounded_root) return {};
-  return {engine::up_index(m.pairing.target.up), m.target_ground};
+  return {engine::up_index(m.pairing.target.up), m.target_ground, m.target_frame};
 }
 
 nn::Tensor to_network_layout(const ClipFeatures& x, int multiple, int min_frames) {

@@ -530,6 +530,8 @@ std::vector<uint8_t> encode_model(const ModelFile& m) {
   w.vec3(m.target_root_rest);
   w.f64(m.source_ground);
   w.f64(m.target_ground);
+  for (const engine::Quat& q : {m.source_frame, m.target_frame})
+    for (double v : {q.w, q.x, q.y, q.z}) w.f64(v);
   put_params(w, m.generator);
   put_params(w, m.pose);
   put_params(w, m.motion);
@@ -619,6 +621,10 @@ Result<ModelFile> decode_model(const std::vector<uint8_t>& buf, const std::strin
   m.target_root_rest = r.vec3();
   m.source_ground = r.f64();
   m.target_ground = r.f64();
+  for (engine::Quat* q : {&m.source_frame, &m.target_frame}) {
+    for (double* v : {&q->w, &q->x, &q->y, &q->z}) *v = r.f64();
+    if (!engine::is_finite(*q) || std::fabs(engine::dot(*q, *q) - 1.0) > 1e-6) r.fail("body frame is not a unit quaternion");
+  }
   if (!std::isfinite(m.source_ground) || !std::isfinite(m.target_ground)) r.fail("ground height is not finite");
   m.generator = get_params(r, "generator weights");
   m.pose = get_params(r, "pose discriminator weights");

@@ -45,6 +45,8 @@ struct ModelFile {
   engine::Vec3 target_root_rest;                      // the target poses' mean root position
   // Up coordinate of each side's ground: where its own clips / poses put their feet (ground_height).
   double source_ground = 0, target_ground = 0;
+  // Each side's body frame (features.h body_frame) from its reference pose.
+  engine::Quat source_frame{}, target_frame{};
   StoredParams generator, pose, motion;
   int step = 0;
   std::vector<LossRecord> history;

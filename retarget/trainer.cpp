@@ -125,6 +125,16 @@ double side_ground(const SidePairing& side, const std::vector<engine::Motion>& m
   return ground_height(all, side.feet, engine::up_index(side.up));
 }
 
+// A side's body frame (features.h body_frame) from the first frame of `motion` on its reduced skeleton.
+engine::Quat side_frame(const Pairing& pairing, const SidePairing& side, const engine::Skeleton& original,
+                        const engine::Motion& motion) {
+  const engine::Motion m = reduced_motion(side.reduced, original, motion, 0);
+  int head = -1;
+  for (size_t i = 0; i < pairing.ee_roles.size(); ++i)
+    if (pairing.ee_roles[i] == Role::kHead) head = side.end_effectors[i];
+  return body_frame(side.reduced.skeleton, m, head, engine::up_index(side.up));
+}
+
 // Target pose sources pooled on the reduced skeleton; every pose of every file counts.
 Result<std::vector<ClipFeatures>> target_features(const Pairing& pairing, const engine::Skeleton& original,
                                                   const std::vector<engine::Clip>& poses, RootAnchor anchor) {
@@ -190,7 +200,7 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
     dst = compute_stats(*poses);
     couple_target_stats(src, &dst, m.pairing.target_over_source_h(), target_anchor(m).up_axis);
   }
-  auto data = build_dataset(m.pairing, motions, feats, names, *poses, src, dst, m.train, m.model.grounded_root);
+  auto data = build_dataset(m.pairing, motions, feats, names, *poses, src, dst, m.train, source_anchor(m), target_anchor(m));
   if (!data) return data.status();
   impl.data = std::move(*data);
   spec.source_stats = src;
@@ -229,11 +239,13 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
     return Status::error(format_error(clip_label(in.target_poses.front()), 0, "the target files hold no usable poses",
                                       "at least one frame or keyframe", "none"));
   Result<Pairing> pairing = Status::error("no pairing");
+  const engine::Clip* reference = &s0;
   for (const engine::Clip& c : in.source_clips) {
     if (c.motion.frame_count() == 0 || !check_same_skeleton(s0.skeleton, c, "")) continue;  // reported later
     auto p = pair_skeletons(c.skeleton, c.motion, t0->skeleton, t0->motion, in.pairing, clip_label(c), clip_label(*t0));
     const bool first = &c == &in.source_clips.front();
     if (p || first) pairing = std::move(p);
+    reference = &c;
     if (pairing) break;
   }
   if (!pairing) return pairing.status();
@@ -244,6 +256,9 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
   spec.source_skeleton = s0.skeleton;
   spec.target_skeleton = t0->skeleton;
   spec.pairing = std::move(*pairing);
+  // The body frames from the poses the pairing read (its reference: standing, feet on the ground).
+  spec.source_frame = side_frame(spec.pairing, spec.pairing.source, s0.skeleton, reference->motion);
+  spec.target_frame = side_frame(spec.pairing, spec.pairing.target, t0->skeleton, t0->motion);
   auto model = Model::build(std::move(spec), clip_label(s0));
   if (!model) return model.status();
   auto impl = std::make_unique<Impl>();

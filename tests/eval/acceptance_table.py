@@ -1,27 +1,56 @@
 #!/usr/bin/env python3
-"""Prints the acceptance table of issue 4 from the OUT_DIR of run_acceptance.sh (standard library only).
+"""Prints the acceptance table of issue 12 from the OUT_DIR of run_acceptance.sh (standard library only).
 
   tests/eval/acceptance_table.py OUT_DIR
 
-Columns: training seconds, mean jitter (x100, / H) and its split into the root's own path and the
-positions relative to the root, contact consistency, foot sliding, precision at 0.2 / 0.225 / 0.25 / 0.275 H
-and recall at 0.25 H (below 0.2 H every run scores 0); then the acceptance ratios per target (jitter against frame-level, contact points
-above frame-level, precision against no-gan).
+One row per (target, variant, cleanup) and held-out clip, then the mean over the contact-rich walks
+(D1_053_KAN01_002, D1_ex03_KAN02_012). Columns, all on the clip as written: jitter (x100, / H) and its root
+part, contact consistency, foot slide on the source's contact frames as a multiple of the dog's own,
+contact_height (mean |planted foot height above the target's ground| / H), penetration (frames with a foot
+more than 0.02 H under it), source_contact (share of the dog's (frame, foot) in contact), precision at 0.25 H.
+Then the issue's targets on the walks: raw contact_height <= 0.06, penetration <= 5 %, consistency >= 0.85
+and 5 points above frame-level; cleaned contact_height <= 0.03, penetration <= 1 %, slide <= 2x, consistency
+>= 0.92.
 """
 import json
 import os
 import sys
 
-TARGETS = ("fox", "elephant")
+TARGETS = ("fox", "elephant", "chicken")
 VARIANTS = ("p2m", "frame-level", "no-gan")
+CLEANUPS = ("off", "on")
+WALKS = ("D1_053_KAN01_002", "D1_ex03_KAN02_012")
 
 
-def load(out, name):
-    with open(os.path.join(out, name + ".json")) as f:
-        j = json.load(f)
-    with open(os.path.join(out, name + ".seconds")) as f:
-        j["seconds"] = f.read().strip()
-    return j
+def short(clip):
+    return os.path.splitext(os.path.basename(clip))[0]
+
+
+def load(out, name, cleanup):
+    path = os.path.join(out, f"{name}.cleanup-{cleanup}.json")
+    with open(path) as f:
+        return json.load(f)
+
+
+def slide_ratio(c):
+    return c["foot_slide"] / c["source_foot_slide"] if c["source_foot_slide"] > 0 else float("nan")
+
+
+def walk_mean(clips):
+    walks = [c for c in clips if short(c["clip"]) in WALKS]
+    if not walks:
+        return None
+    keys = ("jitter", "jitter_root", "contact_consistency", "contact_height", "penetration", "source_contact",
+            "precision", "foot_slide", "source_foot_slide")
+    m = {k: sum(c[k] for c in walks) / len(walks) for k in keys}
+    m["clip"] = "walks (mean)"
+    return m
+
+
+def row(target, variant, cleanup, c):
+    print(f"{target:9} {variant:12} {cleanup:4} {short(c['clip']):18} {c['jitter']:7.3f} {c['jitter_root']:6.3f} "
+          f"{100 * c['contact_consistency']:6.1f}% {slide_ratio(c):6.2f}x {c['contact_height']:7.3f} "
+          f"{100 * c['penetration']:6.1f}% {100 * c['source_contact']:6.1f}% {100 * c['precision']:6.1f}%")
 
 
 def main():
@@ -29,33 +58,36 @@ def main():
         print("usage: acceptance_table.py OUT_DIR", file=sys.stderr)
         return 2
     out = sys.argv[1]
-    print(f"{'target':9} {'variant':12} {'train s':>7} {'jitter':>7} {'root':>6} {'rel':>6} {'contact':>8} "
-          f"{'slide':>6} {'p@.2':>6} {'p@.225':>6} {'p@.25':>6} {'p@.275':>6} {'r@.25':>6}")
-    rows = {}
+    print(f"{'target':9} {'variant':12} {'clean':4} {'clip':18} {'jitter':>7} {'root':>6} {'contact':>7} "
+          f"{'slide':>7} {'planted':>7} {'under':>7} {'src_c':>7} {'p@.25':>7}")
+    walks = {}
     for target in TARGETS:
         for variant in VARIANTS:
-            name = f"{target}-{variant}"
-            try:
-                j = load(out, name)
-            except OSError:
-                continue
-            m = j["mean"]
-            prec = dict(zip(m["epsilons"], m["precision_curve"]))
-            rec = dict(zip(m["epsilons"], m["recall_curve"]))
-            rows[name] = (m, prec)
-            print(f"{target:9} {variant:12} {j['seconds']:>7} {m['jitter']:7.3f} {m.get('jitter_root', 0):6.3f} "
-                  f"{m.get('jitter_root_relative', 0):6.3f} {100 * m['contact_consistency']:7.1f}% "
-                  f"{m['foot_slide']:6.3f} {100 * prec[0.2]:5.1f}% {100 * prec[0.225]:5.1f}% {100 * prec[0.25]:5.1f}% "
-                  f"{100 * prec[0.275]:5.1f}% {100 * rec[0.25]:5.1f}%")
+            for cleanup in CLEANUPS:
+                name = f"{target}-{variant}"
+                try:
+                    j = load(out, name, cleanup)
+                except OSError:
+                    continue
+                for c in j["clips"]:
+                    row(target, variant, cleanup, c)
+                m = walk_mean(j["clips"])
+                if m:
+                    row(target, variant, cleanup, m)
+                    walks[(target, variant, cleanup)] = m
+    print()
     for target in TARGETS:
-        names = [f"{target}-{v}" for v in VARIANTS]
-        if not all(n in rows for n in names):
-            continue
-        (p, pp), (f, _), (_, np_) = (rows[n] for n in names)
-        print(f"{target}: jitter {p['jitter'] / f['jitter']:.2f}x frame-level (needs <= 0.5), root-relative "
-              f"{p['jitter_root_relative'] / f['jitter_root_relative']:.2f}x; contact {100 * p['contact_consistency']:.1f}% "
-              f"({100 * (p['contact_consistency'] - f['contact_consistency']):+.1f} points); precision@0.25H "
-              f"{100 * pp[0.25]:.1f}% vs no-gan {100 * np_[0.25]:.1f}%")
+        p_raw, f_raw = walks.get((target, "p2m", "off")), walks.get((target, "frame-level", "off"))
+        p_on = walks.get((target, "p2m", "on"))
+        if p_raw:
+            gap = 100 * (p_raw["contact_consistency"] - f_raw["contact_consistency"]) if f_raw else float("nan")
+            print(f"{target} raw p2m on the walks: contact_height {p_raw['contact_height']:.3f} H (<= 0.06), "
+                  f"penetration {100 * p_raw['penetration']:.1f} % (<= 5), consistency "
+                  f"{100 * p_raw['contact_consistency']:.1f} % (>= 85, {gap:+.1f} points over frame-level, >= +5)")
+        if p_on:
+            print(f"{target} cleaned p2m on the walks: contact_height {p_on['contact_height']:.3f} H (<= 0.03), "
+                  f"penetration {100 * p_on['penetration']:.1f} % (<= 1), slide {slide_ratio(p_on):.2f}x the dog's "
+                  f"(<= 2), consistency {100 * p_on['contact_consistency']:.1f} % (>= 92)")
     return 0
 
 

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
-# Acceptance evaluation of issue 4 (not run in CI): trains the method and its two baselines on 6 of the 8
-# MANN dog clips for the Fox and the elephant, evaluates each on the 2 held-out clips, prints a table.
+# Acceptance evaluation of issue 12 (not run in CI): trains the method and its two baselines on the MANN dog
+# clips that are not held out, for the Fox, the elephant and a chicken (a biped target), evaluates each on
+# the held-out clips raw (--cleanup off: the network's output) and cleaned (--cleanup on), on the clips
+# as written, and prints every metric (acceptance_table.py).
 #
-#   tests/eval/run_acceptance.sh BUILD_DIR OUT_DIR          # default settings (the CLI's default budget)
-#   STEPS=400 tests/eval/run_acceptance.sh BUILD_DIR OUT_DIR # a smaller budget (say so when reporting)
+#   tests/eval/run_acceptance.sh BUILD_DIR OUT_DIR                  # default settings (the CLI's default budget)
+#   STEPS=400 tests/eval/run_acceptance.sh BUILD_DIR OUT_DIR        # a smaller budget (say so when reporting)
+#   TARGETS="fox" VARIANTS="p2m frame-level" ...                    # a subset
+#   ROOT_HEIGHT=integrated ...                                      # METHOD's integrated root (the "before")
 #
-# Held out (never trained on): D1_010_KAN01_004 (run) and D1_009_KAN01_002 (walk/trot).
+# Held out (never trained on): D1_010_KAN01_004 (a run: the dog's feet are rarely planted) and the two
+# contact-rich walks D1_053_KAN01_002 and D1_ex03_KAN02_012 (the dog in contact half the time or more).
 set -euo pipefail
 BUILD=${1:?usage: run_acceptance.sh BUILD_DIR OUT_DIR}
 OUT=${2:?usage: run_acceptance.sh BUILD_DIR OUT_DIR}
@@ -15,27 +20,37 @@ P2M=$BUILD/bin/p2m
 THREADS=${THREADS:-2}
 mkdir -p "$OUT"
 
-TRAIN=(D1_004_KAN01_001 D1_007_KAN01_001 D1_008_KAN01_001 D1_010_KAN01_002 D1_053_KAN01_002 D1_ex03_KAN02_012)
-HELD=(D1_010_KAN01_004 D1_009_KAN01_002)
+TRAIN=(D1_004_KAN01_001 D1_007_KAN01_001 D1_008_KAN01_001 D1_009_KAN01_002 D1_010_KAN01_002)
+HELD=(D1_010_KAN01_004 D1_053_KAN01_002 D1_ex03_KAN02_012)
 SRC=(); for c in "${TRAIN[@]}"; do SRC+=("$DATA/dog/$c.bvh"); done
 EVAL=(); for c in "${HELD[@]}"; do EVAL+=("$DATA/dog/$c.bvh"); done
-declare -A TARGETS=([fox]="$DATA/gltf/Fox.glb" [elephant]="$DATA/zoo/ganimator_Elephant_idle1.bvh")
+declare -A POSES=(
+  [fox]="$DATA/gltf/Fox.glb"
+  [elephant]="$DATA/zoo/ganimator_Elephant_idle1.bvh"
+  [chicken]="$DATA/zoo/truebones_Chicken_Walk.bvh $DATA/zoo/truebones_Chicken_IdlePecking.bvh"
+)
 
 STEP_ARGS=()
 if [[ -n "${STEPS:-}" ]]; then STEP_ARGS=(--steps "$STEPS"); fi
+ROOT_ARGS=(--root-height "${ROOT_HEIGHT:-grounded}")
 
-for target in fox elephant; do
-  for variant in p2m frame-level no-gan; do
+for target in ${TARGETS:-fox elephant chicken}; do
+  for variant in ${VARIANTS:-p2m frame-level no-gan}; do
     name=$target-$variant
-    if [[ ! -f "$OUT/$name.json" ]]; then
+    if [[ ! -f "$OUT/$name.p2m" || ! -f "$OUT/$name.seconds" ]]; then
       start=$(date +%s)
-      "$P2M" train --source "${SRC[@]}" --target "${TARGETS[$target]}" --out "$OUT/$name.p2m" \
-        --variant "$variant" --threads "$THREADS" "${STEP_ARGS[@]}" --progress-every 100 > "$OUT/$name.train.log"
+      # shellcheck disable=SC2086
+      "$P2M" train --source "${SRC[@]}" --target ${POSES[$target]} --out "$OUT/$name.p2m" \
+        --variant "$variant" --threads "$THREADS" "${STEP_ARGS[@]}" "${ROOT_ARGS[@]}" --progress-every 100 \
+        > "$OUT/$name.train.log"
       end=$(date +%s)
       echo "$((end - start))" > "$OUT/$name.seconds"
-      "$P2M" eval --model "$OUT/$name.p2m" --input "${EVAL[@]}" --json > "$OUT/$name.json"
-      "$P2M" retarget --model "$OUT/$name.p2m" --input "${EVAL[0]}" --out "$OUT/$name.run.bvh" > /dev/null
     fi
+    for cleanup in off on; do
+      json=$OUT/$name.cleanup-$cleanup.json
+      [[ -f "$json" ]] || "$P2M" eval --model "$OUT/$name.p2m" --input "${EVAL[@]}" --cleanup "$cleanup" --json > "$json"
+    done
+    [[ -f "$OUT/$name.walk.bvh" ]] || "$P2M" retarget --model "$OUT/$name.p2m" --input "${EVAL[1]}" --out "$OUT/$name.walk.bvh" > /dev/null
     echo "done $name ($(cat "$OUT/$name.seconds") s)"
   done
 done

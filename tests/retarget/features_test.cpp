@@ -142,6 +142,33 @@ TEST_CASE("a grounded velocity slot holds the root's height above the ground, fo
   CHECK(max_position_error(sk, m, *back) < 1e-6);
 }
 
+TEST_CASE("a body frame: slot 0 holds R C^-1, the way back multiplies C again; the reference faces +Z") {
+  const engine::Clip clip = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  const engine::Skeleton& sk = clip.skeleton;
+  int head = -1;
+  for (int j = 0; j < sk.joint_count(); ++j)
+    if (sk.name(j) == "Head_End") head = j;
+  REQUIRE(head >= 0);
+  const engine::Quat c = body_frame(sk, clip.motion, head, 1);
+  // In the reference pose itself, R C^-1 is a pure turn about Y taking +Z to the pose's forward.
+  const engine::Quat d = clip.motion.rotation(0, 0) * engine::conjugate(c);
+  const engine::Vec3 fwd = engine::rotate(d, {0, 0, 1});
+  const engine::WorldPose w = engine::world_pose(sk, clip.motion, 0);
+  engine::Vec3 want = w.positions[head] - w.positions[0];
+  want.y = 0;
+  want = engine::normalize(want);
+  CHECK(fwd.y == doctest::Approx(0.0).scale(1.0));
+  CHECK(engine::length(fwd - want) < 1e-9);
+  CHECK(engine::length(engine::rotate(d, {0, 1, 0}) - engine::Vec3{0, 1, 0}) < 1e-9);
+  const RootAnchor anchor{1, 3.0, c};
+  const ClipFeatures f = motion_features(sk, clip.motion, clip.motion.fps(), true, anchor);
+  const auto six = engine::to_6d(d);
+  for (int k = 0; k < 6; ++k) CHECK(f.at(0, 0, k) == doctest::Approx(six[k]).epsilon(1e-6));
+  auto back = features_to_motion(sk, f, clip.motion.root_translation(0), anchor);
+  REQUIRE(back);
+  CHECK(max_position_error(sk, clip.motion, *back) < 1e-3);
+}
+
 TEST_CASE("a grounded up channel keeps the target's own statistics in the coupling") {
   NormStats src, dst;
   src.mean.assign(18, 0.0f);

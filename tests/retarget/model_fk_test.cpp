@@ -149,6 +149,34 @@ TEST_CASE("differentiable FK matches engine FK on a real dog frame (root-relativ
   }
 }
 
+TEST_CASE("with a body frame C, FK of slot 0 = R C^-1 gives the global positions of R, root-frame ones turned by C") {
+  auto clip = engine::read_bvh_file(test::shared_data("dog/D1_010_KAN01_002.bvh"));
+  REQUIRE_MESSAGE(clip, clip.message());
+  const int frame = std::min(40, clip->motion.frame_count() - 1);
+  const FkSkeleton plain = fk_skeleton(clip->skeleton);
+  const nn::Tensor f = features_of(*clip, frame, 1);
+  const EndEffectorPositions want = end_effector_positions(f, plain);
+  const engine::Quat c = engine::normalize(engine::axis_angle({0, 1, 0}, 1.1) * engine::axis_angle({1, 0, 0}, -0.4));
+  FkSkeleton framed = plain;
+  const engine::Mat3 cm = engine::to_matrix(c);
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) framed.root_frame.push_back(static_cast<float>(cm[r][k]));
+  nn::Tensor g = f.clone();
+  const auto six = engine::to_6d(clip->motion.rotation(frame, 0) * engine::conjugate(c));
+  for (int k = 0; k < 6; ++k) g.data()[k] = static_cast<float>(six[k]);
+  const EndEffectorPositions got = end_effector_positions(g, framed);
+  const int j = clip->skeleton.joint_count();
+  const engine::Vec3 o{plain.offsets[0], plain.offsets[1], plain.offsets[2]};
+  for (int q = 0; q < j; ++q) {
+    const engine::Vec3 rf{want.root_frame.data()[q * 3], want.root_frame.data()[q * 3 + 1], want.root_frame.data()[q * 3 + 2]};
+    const engine::Vec3 turned = o + engine::rotate(c, rf - o);
+    for (int a = 0; a < 3; ++a) {
+      CHECK(got.global.data()[q * 3 + a] == doctest::Approx(want.global.data()[q * 3 + a]).scale(100.0).epsilon(1e-4));
+      CHECK(got.root_frame.data()[q * 3 + a] == doctest::Approx(turned[a]).scale(100.0).epsilon(1e-4));
+    }
+  }
+}
+
 TEST_CASE("root-frame FK undoes the root rotation of the real frame") {
   auto clip = engine::read_bvh_file(test::shared_data("dog/D1_010_KAN01_002.bvh"));
   REQUIRE_MESSAGE(clip, clip.message());
