@@ -2,7 +2,6 @@
 // averaged, as a table or JSON.
 #include <cstdio>
 
-#include "app/cleanup_option.h"
 #include "app/command.h"
 #include "app/json_out.h"
 #include "engine/clip_io.h"
@@ -41,7 +40,7 @@ int run_eval(const Args& args) {
   double epsilon = kDefaultPoseEpsilon;
   if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
   RetargetOptions options;
-  if (auto s = parse_cleanup(args, &options); !s) return report_error(s.message());
+  if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   const PoseSet poses = model_pose_set(*model);

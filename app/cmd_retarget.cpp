@@ -2,9 +2,9 @@
 // result on the target's own skeleton.
 #include <cstdio>
 
-#include "app/cleanup_option.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
+#include "app/args.h"
 #include "retarget/model.h"
 
 namespace p2m::app {
@@ -25,7 +25,7 @@ int run_retarget(const Args& args) {
   if (!ends_with(out, ".bvh") && !ends_with(out, ".BVH"))
     return report_error(format_error(out, 0, "unsupported output format", "a .bvh file", "'" + out + "'"));
   RetargetOptions options;
-  if (auto s = parse_cleanup(args, &options); !s) return report_error(s.message());
+  if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   auto clip = engine::load_clip(input);

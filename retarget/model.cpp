@@ -8,6 +8,7 @@
 #include "engine/analysis.h"
 #include "engine/kinematics.h"
 #include "retarget/dataset.h"
+#include "retarget/foot_lock_retarget.h"
 #include "retarget/metrics.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
@@ -239,6 +240,14 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
     out.target_reduced = ground_clip(m, out.target_reduced, labels);
   }
   out.clip = expand_to_file(m, out.target_reduced, clip);
+  if (options.cleanup) {
+    // 6. Foot lock, on the file's skeleton (its legs and IK work on the joints the file has).
+    auto locked = lock_retargeted_feet(m.pairing, out.source_reduced, m.train.fps, m.train.contact_epsilon,
+                                       m.target_skeleton, out.clip.motion, m.target_ground);
+    if (!locked) return Status::error(format_error(clip_label(clip), 0, locked.message()));
+    out.clip.motion = std::move(*locked);
+    out.target_reduced = reduce_motion(m.pairing.target.reduced, m.target_skeleton, out.clip.motion);
+  }
   return out;
 }
 

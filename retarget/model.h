@@ -104,7 +104,8 @@ Result<engine::Motion> target_motion(const ModelFile& spec, const ClipFeatures& 
 engine::Motion ground_clip(const ModelFile& spec, const engine::Motion& target_reduced,
                            const std::vector<unsigned char>& labels);
 
-// 7. Expand to the file's skeleton: the reduced motion written on the target's own joints.
+// 6. Expand to the file's skeleton: the reduced motion written on the target's own joints. With cleanup
+// the foot lock (foot_lock_retarget.h) then runs on that motion: its legs and IK are the file's joints.
 engine::Clip expand_to_file(const ModelFile& spec, const engine::Motion& target_reduced, const engine::Clip& source);
 
 }  // namespace p2m::retarget

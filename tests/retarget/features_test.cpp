@@ -142,7 +142,7 @@ TEST_CASE("a grounded velocity slot holds the root's height above the ground, fo
   CHECK(max_position_error(sk, m, *back) < 1e-6);
 }
 
-TEST_CASE("a body frame: slot 0 holds R C^-1, the way back multiplies C again; the reference faces +Z") {
+TEST_CASE("a body frame: slot 0 holds R C^-1, the way back multiplies C again, the reference faces +Z") {
   const engine::Clip clip = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
   const engine::Skeleton& sk = clip.skeleton;
   int head = -1;

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "engine/analysis.h"
@@ -178,12 +179,12 @@ TEST_CASE("Model::retarget is its steps composed, and cleanup off is the network
   const engine::Motion by_steps = *target_motion(m, out, raw.source_reduced);
   for (int f = 0; f < by_steps.frame_count(); f += 7)
     CHECK(engine::length(by_steps.root_translation(f) - raw.target_reduced.root_translation(f)) < 1e-6);
-  // Cleanup on differs from raw only by what grounding did (one vertical offset), then the expansion.
+  // Cleanup on: grounding then the foot lock; the planted feet end up on the ground.
   const RetargetDetail cleaned = *model.retarget_detailed(dog);
-  const int up = engine::up_index(m.pairing.target.up);
-  const double offset = cleaned.target_reduced.root_translation(0)[up] - raw.target_reduced.root_translation(0)[up];
-  CHECK(cleaned.target_reduced.root_translation(40)[up] - raw.target_reduced.root_translation(40)[up] ==
-        doctest::Approx(offset));
+  const auto labels = engine::foot_contacts(m.pairing.source.reduced.skeleton, cleaned.source_reduced, m.pairing.source.feet,
+                                            m.pairing.source.height, m.train.contact_epsilon, m.train.fps);
+  CHECK(std::fabs(lowest_planted_median(m, cleaned.target_reduced, labels) - m.target_ground) <
+        0.01 * m.pairing.target.height);
 }
 
 TEST_CASE("a Model loaded from the file retargets exactly as the Trainer that saved it") {
