@@ -18,6 +18,9 @@ void write_metrics(JsonOut& j, const ClipMetrics& m) {
   j.field("jitter", m.jitter).field("source_jitter", m.source_jitter);
   j.field("jitter_root", m.jitter_root).field("jitter_root_relative", m.jitter_root_relative);
   j.field("contact_consistency", m.contact_consistency).field("foot_slide", m.foot_slide);
+  j.field("source_foot_slide", m.source_foot_slide).field("contact_height", m.contact_height);
+  j.field("penetration", m.penetration).field("source_contact", m.source_contact);
+  j.field("contact_entries", m.contact_entries);
   j.field("precision", m.precision).field("recall", m.recall);
   j.key("epsilons").begin_array();
   for (double e : m.epsilons) j.value(e);
@@ -61,47 +64,59 @@ int run_eval(const Args& args) {
   if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
   double epsilon = kDefaultPoseEpsilon;
   if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
-  bool cleanup = true;
-  if (auto s = parse_on_off_option(args, "--cleanup", &cleanup); !s) return report_error(s.message());
-  auto model = Trainer::load_model(model_path);
+  RetargetOptions options;
+  if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
+  auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
-  const PoseSet poses = model_pose_set(**model);
+  const PoseSet poses = model_pose_set(*model);
   std::vector<ClipMetrics> all;
   for (const std::string& in : inputs) {
     auto clip = engine::load_clip(in);
     if (!clip) return report_error(clip.message());
-    auto m = evaluate_clip(**model, *clip, poses, epsilon, cleanup);
+    auto m = evaluate_clip(*model, *clip, poses, epsilon, options);
     if (!m) return report_error(m.message());
     all.push_back(std::move(*m));
   }
   const ClipMetrics mean = mean_metrics(all);
   if (args.has("--json")) {
     JsonOut j;
-    j.begin_object().field("model", model_path).field("epsilon", epsilon).field("cleanup", cleanup);
-    j.field("variant", variant_name(model.value()->model_config().variant));
-    j.field("step", (*model)->step_count());
+    j.begin_object().field("model", model_path).field("epsilon", epsilon);
+    j.field("variant", variant_name(model->spec().model.variant));
+    j.field("step", model->spec().step).field("cleanup", options.cleanup);
+    j.field("root_height", model->spec().model.grounded_root ? "grounded" : "integrated");
     j.key("clips").begin_array();
     for (const auto& m : all) write_metrics(j, m);
     j.end_array();
     j.key("mean");
     write_metrics(j, mean);
+    // The contact metrics again, each clip weighted by its (frame, foot) contact entries.
+    const ContactWeighted w = contact_weighted(all);
+    j.key("contact_weighted").begin_object();
+    j.field("contact_consistency", w.contact_consistency).field("foot_slide", w.foot_slide);
+    j.field("source_foot_slide", w.source_foot_slide).field("contact_height", w.contact_height);
+    j.end_object();
     // The averages also at the top level, so scripts read `jitter` etc. directly.
     j.field("jitter", mean.jitter).field("contact_consistency", mean.contact_consistency);
     j.field("foot_slide", mean.foot_slide).field("precision", mean.precision).field("recall", mean.recall);
+    j.field("contact_height", mean.contact_height).field("penetration", mean.penetration);
+    j.field("source_contact", mean.source_contact);
     j.end_object();
     std::printf("%s\n", j.str().c_str());
     return 0;
   }
-  std::printf("%-44s %7s %9s %8s %9s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide", "precision",
-              "recall");
+  std::printf("%-44s %7s %9s %8s %9s %8s %8s %8s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide",
+              "planted", "under", "src_cont", "precision", "recall");
   auto row = [](const ClipMetrics& m) {
-    std::printf("%-44s %7d %9.4f %7.1f%% %9.4f %8.1f%% %6.1f%%\n", m.name.c_str(), m.frames, m.jitter,
-                100 * m.contact_consistency, m.foot_slide, 100 * m.precision, 100 * m.recall);
+    std::printf("%-44s %7d %9.4f %7.1f%% %9.4f %8.3f %7.1f%% %7.1f%% %8.1f%% %6.1f%%\n", m.name.c_str(), m.frames,
+                m.jitter, 100 * m.contact_consistency, m.foot_slide, m.contact_height, 100 * m.penetration,
+                100 * m.source_contact, 100 * m.precision, 100 * m.recall);
   };
   for (const auto& m : all) row(m);
   if (all.size() > 1) row(mean);
-  std::printf("(jitter and foot_slide x100 in units of the target's height H; precision/recall at epsilon %g H)\n",
-              epsilon);
+  std::printf("(jitter and foot_slide x100 in units of the target's height H; planted: mean |foot height| above the "
+              "target's ground / H on the source's contact frames; under: frames with a foot > %g H below it; "
+              "precision/recall at epsilon %g H)\n",
+              kPenetrationTolerance, epsilon);
   return 0;
 }
 
@@ -115,7 +130,7 @@ const CommandRegistrar kRegister{Command{
         {"--input", true, true, true, "clips of the model's source skeleton"},
         {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
         {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.25)"},
-        {"--cleanup", true, false, false, "on (default): score the foot-locked motion retarget writes; off: the raw one"},
+        {"--cleanup", true, false, false, "on (default: grounding and foot lock, as retarget writes) or off (the raw network output)"},
         {"--history", false, false, false, "print the model's loss history as JSON (one object per step) instead"},
     },
     run_eval}};

@@ -11,7 +11,8 @@
 
 #include "app/command.h"
 #include "engine/clip_io.h"
-#include "retarget/trainer.h"
+#include "app/args.h"
+#include "retarget/model.h"
 
 namespace p2m::app {
 namespace {
@@ -29,7 +30,7 @@ bool is_output_type(const std::string& path) { return lower_extension(path) == "
 
 // The glTF the model's target skeleton came from: --target-asset, else the target file the model
 // stores (as given to `p2m train`, tried from here and from the model's folder). Empty: a BVH target.
-Result<std::string> find_target_asset(const Args& args, const Trainer& model, const std::string& model_path) {
+Result<std::string> find_target_asset(const Args& args, const Model& model, const std::string& model_path) {
   if (args.has("--target-asset")) {
     const std::string a = args.get("--target-asset");
     if (!is_gltf(a)) return Status::error(format_error(a, 0, "--target-asset is not a glTF file", "a .glb or .gltf file"));
@@ -45,11 +46,11 @@ Result<std::string> find_target_asset(const Args& args, const Trainer& model, co
 }
 
 // One clip: load, retarget, write (atomically). The retarget itself is the one line in the middle.
-Result<engine::Clip> retarget_one(const Trainer& model, const std::string& input, const std::string& out,
-                                  const engine::SaveOptions& save, bool cleanup) {
+Result<engine::Clip> retarget_one(const Model& model, const std::string& input, const std::string& out,
+                                  const engine::SaveOptions& save, const RetargetOptions& options) {
   auto clip = engine::load_clip(input);
   if (!clip) return clip.status();
-  auto result = model.retarget(*clip, cleanup);
+  auto result = model.retarget(*clip, options);
   if (!result) return result.status();
   result->name = clip->name;  // the exported animation carries the source clip's name
   if (auto s = engine::save_clip(out, *result, save); !s) return s;
@@ -115,23 +116,23 @@ int run_retarget(const Args& args) {
         return report_error(format_error(in, 0, "two inputs would write the same output", "distinct file names", outputs.back()));
     }
   }
-  bool cleanup = true;
-  if (auto s = parse_on_off_option(args, "--cleanup", &cleanup); !s) return report_error(s.message());
-  auto model = Trainer::load_model(model_path);
+  RetargetOptions options;
+  if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
+  auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   bool wants_gltf = false;
   for (const std::string& o : outputs) wants_gltf = wants_gltf || is_gltf(o);
   if (wants_gltf) {
-    auto asset = find_target_asset(args, **model, model_path);
+    auto asset = find_target_asset(args, *model, model_path);
     if (!asset) return report_error(asset.message());
     save.target_asset = *asset;
   }
 
   if (!out.empty()) {
-    auto result = retarget_one(**model, inputs[0], out, save, cleanup);
+    auto result = retarget_one(*model, inputs[0], out, save, options);
     if (!result) return report_error(result.message());
     std::printf("wrote %s: %d frames at %g fps on %s (%d joints)\n", out.c_str(), result->motion.frame_count(),
-                result->motion.fps(), (*model)->pairing().target.source.c_str(), result->skeleton.joint_count());
+                result->motion.fps(), model->pairing().target.source.c_str(), result->skeleton.joint_count());
     return 0;
   }
   Progress progress(inputs.size());
@@ -139,7 +140,7 @@ int run_retarget(const Args& args) {
   long frames = 0;
   const auto start = std::chrono::steady_clock::now();
   for (size_t k = 0; k < inputs.size(); ++k) {
-    auto result = retarget_one(**model, inputs[k], outputs[k], save, cleanup);
+    auto result = retarget_one(*model, inputs[k], outputs[k], save, options);
     if (result) frames += result->motion.frame_count();
     else ++failed, progress.error(result.message());
     progress.done(k + 1, fs::path(inputs[k]).filename().string() + (result ? " -> " + outputs[k] : " failed"));
@@ -164,7 +165,7 @@ const CommandRegistrar kRegister{Command{
         {"--target-asset", true, false, false, "glTF output: the target's glTF/GLB (default: the file the model was trained on)"},
         {"--replace-animations", false, false, false, "glTF output: drop the target asset's own animations"},
         {"--root-motion", true, false, false, "keep (default) or in-place: remove the root's travel on the ground"},
-        {"--cleanup", true, false, false, "on (default): pin the feet where the source's are in contact (foot lock); off: raw"},
+        {"--cleanup", true, false, false, "on (default: grounding and foot lock) or off (the raw network output)"},
     },
     run_retarget}};
 

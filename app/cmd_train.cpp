@@ -78,6 +78,10 @@ int run_train(const Args& args) {
   if (!variant_from_name(variant, &chosen))
     return report_error(format_error("--variant", 0, "unknown variant", variant_choices(), "'" + variant + "'"));
   in.model = ModelConfig::for_variant(chosen);
+  const std::string root_height = args.get("--root-height", "grounded");
+  if (root_height == "integrated") in.model.grounded_root = false;
+  else if (root_height != "grounded")
+    return report_error(format_error("--root-height", 0, "unknown root height", "grounded or integrated", "'" + root_height + "'"));
   int steps = kDefaultSteps, seed = 1, threads = 0, batch = in.train.batch_size, every = 0, progress_every = 50;
   int window = in.train.window;
   double fps = in.train.fps;
@@ -180,6 +184,7 @@ const CommandRegistrar kRegister{Command{
         {"--seed", true, false, false, "random seed (default 1)"},
         {"--threads", true, false, false, "compute threads (default: all cores)"},
         {"--variant", true, false, false, variant_choices() + " (default " + variant_name(Variant::kP2m) + ")"},
+        {"--root-height", true, false, false, "grounded (default: the root's height above the ground) or integrated (METHOD's vertical velocity)"},
         {"--resume", false, false, false, "continue the run saved in --out"},
         {"--ablate", true, true, false, "contact (no contact loss), ee (no end-effector losses) or dm-to-g (G gets no "
                                          "gradient from D_M); repeatable"},

@@ -83,10 +83,37 @@ EndEffectorPositions end_effector_positions(const nn::Tensor& features, const Fk
   nn::Tensor both = chain_positions(features, sk);
   // Root translation at frame t: the velocity slot summed over frames before t.
   nn::Tensor vel = nn::permute(nn::slice(features, 1, 6 * j, 6 * j + 3), {0, 2, 1});  // [B, T, 3]
-  nn::Tensor root = nn::reshape(nn::sub(nn::cumsum(vel, 1), vel), nn::Shape{b, t, 1, 3});
+  nn::Tensor summed = nn::sub(nn::cumsum(vel, 1), vel);
+  if (sk.up_axis >= 0) {
+    // Up: the height itself, less the root offset the chain already carries.
+    std::vector<float> keep(3, 1.0f), take(3, 0.0f), shift(3, 0.0f);
+    keep[sk.up_axis] = 0.0f;
+    take[sk.up_axis] = 1.0f;
+    shift[sk.up_axis] = -sk.offsets[sk.up_axis];
+    const nn::Shape s3{1, 1, 3};
+    summed = nn::add(nn::add(nn::mul(summed, nn::Tensor::from(s3, keep)), nn::mul(vel, nn::Tensor::from(s3, take))),
+                     nn::Tensor::from(s3, shift));
+  }
+  nn::Tensor root = nn::reshape(summed, nn::Shape{b, t, 1, 3});
   EndEffectorPositions out;
   out.root_frame = nn::slice(both, 2, 0, e);
-  out.global = nn::add(nn::slice(both, 2, e, 2 * e), root);
+  if (sk.root_frame.empty()) {
+    out.global = nn::add(nn::slice(both, 2, e, 2 * e), root);
+    return out;
+  }
+  // With a body frame: q = C (p_rf - offset_0) in the canonical frame, then the slot's rotation D applied
+  // (global = offset_0 + D q + root), as nn ops so both are differentiated.
+  const nn::Tensor offset0 = nn::Tensor::from(nn::Shape{1, 1, 1, 3}, {sk.offsets[0], sk.offsets[1], sk.offsets[2]});
+  // Frames flattened to N = B T (tensors hold at most 4 dimensions).
+  const int n = b * t;
+  const nn::Tensor c = nn::Tensor::from(nn::Shape{1, 1, 3, 3}, sk.root_frame);
+  nn::Tensor rel = nn::reshape(nn::sub(out.root_frame, offset0), nn::Shape{n, e, 1, 3});
+  nn::Tensor q = nn::sum(nn::mul(c, rel), -1);  // [N, E, 3]: row r of C dotted with the offset
+  out.root_frame = nn::add(nn::reshape(q, nn::Shape{b, t, e, 3}), offset0);
+  nn::Tensor six = nn::permute(nn::slice(features, 1, 0, 6), {0, 2, 1});        // [B, T, 6]
+  nn::Tensor d = nn::reshape(rotation_from_6d(six), nn::Shape{n, 1, 3, 3});     // rows of D
+  nn::Tensor turned = nn::sum(nn::mul(d, nn::reshape(q, nn::Shape{n, e, 1, 3})), -1);
+  out.global = nn::add(nn::add(nn::reshape(turned, nn::Shape{b, t, e, 3}), offset0), root);
   return out;
 }
 

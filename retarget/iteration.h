@@ -59,8 +59,15 @@ struct Networks {
 struct IterationLosses {
   float adversarial_pose = 0, adversarial_motion = 0, cycle = 0, auto_encoding = 0;
   float ee_offset = 0, ee_velocity = 0, contact = 0, generator_total = 0;
+  float ground_contact = 0, penetration = 0;  // the grounded root's terms (ModelConfig::grounded_root)
   float critic_pose = 0, penalty_pose = 0, discriminator_pose_total = 0;
   float critic_motion = 0, penalty_motion = 0, discriminator_motion_total = 0;
+};
+
+// One step's losses as the run's history keeps them.
+struct LossRecord {
+  int step = 0;
+  IterationLosses losses;
 };
 
 // The one list of loss terms: the model file stores them in this order (changing it changes
@@ -88,6 +95,8 @@ inline constexpr LossTerm kLossTerms[] = {
     {&IterationLosses::critic_motion, "critic_motion", "critic motion", nullptr, 4, false},
     {&IterationLosses::penalty_motion, "penalty_motion", "GP motion", nullptr, 4, false},
     {&IterationLosses::discriminator_motion_total, "discriminator_motion_total", "D motion", "D_M", 4, true},
+    {&IterationLosses::ground_contact, "ground_contact", "ground contact", "gnd", 4, false},
+    {&IterationLosses::penetration, "penetration", "penetration", "pen", 4, false},
 };
 inline constexpr int kLossTermCount = static_cast<int>(std::size(kLossTerms));
 static_assert(sizeof(IterationLosses) == sizeof(float) * std::size(kLossTerms),

@@ -16,7 +16,7 @@
 #include "retarget/config.h"
 #include "retarget/features.h"
 #include "retarget/pairing.h"
-#include "retarget/trainer.h"
+#include "retarget/iteration.h"
 
 namespace p2m::retarget {
 
@@ -26,8 +26,11 @@ constexpr char kModelMagic[8] = {'P', '2', 'M', '\0', 'M', 'O', 'D', 'L'};
 // the version where a section changed, filling what an old file lacks with what that version
 // implied), and tests/data/models/ keeps one small file of each version that tests load. A version
 // outside the range is refused with a message naming it and what to do.
-constexpr uint32_t kModelVersion = 1;
-constexpr uint32_t kOldestModelVersion = 1;
+// 2: the ground heights and body frames; the velocity slot's up channel holds the root's height above
+// the ground. Version 1 files cannot be migrated (their root height is an integrated velocity the
+// networks were trained on), so they are refused with what to do.
+constexpr uint32_t kModelVersion = 2;
+constexpr uint32_t kOldestModelVersion = 2;
 
 // One ParamStore with its Adam state, as stored: names and shapes check the rebuilt networks.
 struct StoredParams {
@@ -47,7 +50,11 @@ struct ModelFile {
   NormStats source_stats, target_stats;
   ConstantJoints target_constant;                     // fixed at the generator output (un-normalised 6D)
   std::vector<ClipFeatures> target_poses;             // un-normalised reduced target poses (for eval)
-  engine::Vec3 target_root_rest;                      // where a retargeted root starts (up component used)
+  engine::Vec3 target_root_rest;                      // the target poses' mean root position
+  // Up coordinate of each side's ground: where its own clips / poses put their feet (ground_height).
+  double source_ground = 0, target_ground = 0;
+  // Each side's body frame (features.h body_frame) from its reference pose.
+  engine::Quat source_frame{}, target_frame{};
   StoredParams generator, pose, motion;
   int step = 0;
   std::vector<LossRecord> history;

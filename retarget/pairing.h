@@ -29,6 +29,9 @@ struct PairingOptions {
 
 // A skeleton cut down to its paired chains, re-rooted at the first branching joint (a chain of
 // single-child joints above it, e.g. glTF armature roots, is folded into the root's transform).
+// The up axis of every reduced skeleton and reduced motion (ReducedSkeleton::to_canonical).
+constexpr engine::UpAxis kReducedUp = engine::UpAxis::Y;
+
 struct ReducedSkeleton {
   engine::Skeleton skeleton;       // canonical order: children sorted by Role
   std::vector<int> original_of;    // reduced joint -> original joint

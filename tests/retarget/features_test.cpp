@@ -121,6 +121,70 @@ TEST_CASE("target poses have an all-zero velocity slot") {
     for (int c = 0; c < 6; ++c) CHECK(f.at(t, 2, c) == 0.0f);
 }
 
+TEST_CASE("a grounded velocity slot holds the root's height above the ground, for target poses too") {
+  const auto sk = two_joints();
+  // Y up, ground at y = -0.5: heights 0.5, 0.5, 2.5; the horizontal displacement stays.
+  const auto m = motion_of(sk, 30.0, {{0, 0, 0}, {1, 0, 0}, {1, 2, 3}}, {{}, {}, {}});
+  const RootAnchor anchor{1, -0.5};
+  const ClipFeatures f = motion_features(sk, m, 30.0, true, anchor);
+  CHECK(f.at(0, 2, 0) == 1.0f);
+  CHECK(f.at(1, 2, 2) == 3.0f);
+  CHECK(f.at(0, 2, 1) == 0.5f);
+  CHECK(f.at(1, 2, 1) == 0.5f);
+  CHECK(f.at(2, 2, 1) == 2.5f);
+  const ClipFeatures poses = motion_features(sk, m, 30.0, false, anchor);
+  CHECK(poses.at(2, 2, 1) == 2.5f);
+  CHECK(poses.at(0, 2, 0) == 0.0f);
+  CHECK(poses.at(1, 2, 2) == 0.0f);
+  // Back: the horizontal path from the start, the height from the ground, exactly the input.
+  auto back = features_to_motion(sk, f, {0, 123, 0}, anchor);
+  REQUIRE(back);
+  CHECK(max_position_error(sk, m, *back) < 1e-6);
+}
+
+TEST_CASE("a body frame: slot 0 holds R C^-1, the way back multiplies C again, the reference faces +Z") {
+  const engine::Clip clip = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  const engine::Skeleton& sk = clip.skeleton;
+  int head = -1;
+  for (int j = 0; j < sk.joint_count(); ++j)
+    if (sk.name(j) == "Head_End") head = j;
+  REQUIRE(head >= 0);
+  const engine::Quat c = body_frame(sk, clip.motion, head, 1);
+  // In the reference pose itself, R C^-1 is a pure turn about Y taking +Z to the pose's forward.
+  const engine::Quat d = clip.motion.rotation(0, 0) * engine::conjugate(c);
+  const engine::Vec3 fwd = engine::rotate(d, {0, 0, 1});
+  const engine::WorldPose w = engine::world_pose(sk, clip.motion, 0);
+  engine::Vec3 want = w.positions[head] - w.positions[0];
+  want.y = 0;
+  want = engine::normalize(want);
+  CHECK(fwd.y == doctest::Approx(0.0).scale(1.0));
+  CHECK(engine::length(fwd - want) < 1e-9);
+  CHECK(engine::length(engine::rotate(d, {0, 1, 0}) - engine::Vec3{0, 1, 0}) < 1e-9);
+  const RootAnchor anchor{1, 3.0, c};
+  const ClipFeatures f = motion_features(sk, clip.motion, clip.motion.fps(), true, anchor);
+  const auto six = engine::to_6d(d);
+  for (int k = 0; k < 6; ++k) CHECK(f.at(0, 0, k) == doctest::Approx(six[k]).epsilon(1e-6));
+  auto back = features_to_motion(sk, f, clip.motion.root_translation(0), anchor);
+  REQUIRE(back);
+  CHECK(max_position_error(sk, clip.motion, *back) < 1e-3);
+}
+
+TEST_CASE("a grounded up channel keeps the target's own statistics in the coupling") {
+  NormStats src, dst;
+  src.mean.assign(18, 0.0f);
+  src.std.assign(18, 1.0f);
+  dst = src;
+  src.mean[12] = 4.0f;  // velocity x
+  src.mean[13] = 6.0f;  // height (Y up)
+  src.std[13] = 2.0f;
+  dst.mean[13] = 1.5f;  // the target poses' own mean height
+  dst.std[13] = 0.25f;
+  couple_target_stats(src, &dst, 0.5, 1);
+  CHECK(dst.mean[12] == 2.0f);
+  CHECK(dst.mean[13] == 1.5f);
+  CHECK(dst.std[13] == 0.25f);
+}
+
 TEST_CASE("normalisation statistics are the population mean and std over all clips' frames") {
   ClipFeatures a = constant_clip(2, 2, 0.0f), b = constant_clip(2, 1, 0.0f);
   // Channel 0 takes 1, 3 (clip a) and 5 (clip b): mean 3, std sqrt((4 + 0 + 4) / 3).

@@ -101,13 +101,13 @@ TEST_CASE("a corrupted byte in a model file is a checksum mismatch") {
 
 TEST_CASE("a model file of another version names both versions") {
   std::vector<uint8_t> b = saved_model();
-  const uint32_t v = 3;
+  const uint32_t v = 1;  // the format before the grounded root
   std::memcpy(b.data() + 8, &v, 4);
   auto m = decode(b);
   REQUIRE_FALSE(m);
   CHECK(m.message() ==
         "model.p2m: model file version 3 is newer than this build reads: open it with the p2m that wrote it, or train "
-        "the model again with this one (p2m train); expected version 1, found version 3");
+        "the model again with this one (p2m train); expected version 2, found version 3");
 }
 
 TEST_CASE("a file that is not a model is refused by its magic") {

@@ -178,9 +178,9 @@ TEST_CASE("a resume refuses inputs of other skeletons than the model's") {
 }
 
 TEST_CASE("evaluation reports bounded metrics for a clip") {
-  const PoseSet poses = model_pose_set(trained());
+  const PoseSet poses = model_pose_set(trained().model());
   CHECK(poses.count == 40);  // every frame of trex_poses.bvh
-  auto m = evaluate_clip(trained(), test::load_shared_clip("dog/D1_010_KAN01_002.bvh"), poses);
+  auto m = evaluate_clip(trained().model(), test::load_shared_clip("dog/D1_010_KAN01_002.bvh"), poses);
   REQUIRE_MESSAGE(m, m.message());
   CHECK(m->frames == 78);
   CHECK(m->jitter >= 0);
@@ -191,4 +191,42 @@ TEST_CASE("evaluation reports bounded metrics for a clip") {
   CHECK(m->precision_curve.size() == m->epsilons.size());
   // Precision grows with the threshold.
   for (size_t i = 1; i < m->precision_curve.size(); ++i) CHECK(m->precision_curve[i] >= m->precision_curve[i - 1]);
+}
+
+TEST_CASE("eval's numbers are those of the BVH that retarget writes, read back") {
+  Trainer& t = trained();
+  const PoseSet poses = model_pose_set(t.model());
+  const engine::Clip source = test::load_shared_clip("dog/D1_053_KAN01_002.bvh");
+  auto direct = evaluate_clip(t.model(), source, poses);
+  REQUIRE_MESSAGE(direct, direct.message());
+  auto written = t.retarget(source);
+  REQUIRE(written);
+  const std::string path = test::temp_path("eval_roundtrip.bvh");
+  REQUIRE(engine::save_clip(path, *written));
+  auto back = engine::load_clip(path);
+  REQUIRE_MESSAGE(back, back.message());
+  std::remove(path.c_str());
+  auto read = evaluate_written(t.model(), source, *back, poses);
+  REQUIRE_MESSAGE(read, read.message());
+  // The BVH keeps about six significant digits: the metrics agree to well below their own scale.
+  CHECK(read->frames == direct->frames);
+  CHECK(read->jitter == doctest::Approx(direct->jitter).epsilon(1e-3));
+  CHECK(read->contact_height == doctest::Approx(direct->contact_height).epsilon(1e-3));
+  CHECK(read->penetration == doctest::Approx(direct->penetration).epsilon(1e-3));
+  CHECK(read->foot_slide == doctest::Approx(direct->foot_slide).epsilon(1e-3));
+  CHECK(read->contact_consistency == doctest::Approx(direct->contact_consistency).epsilon(0.01));
+  CHECK(read->source_contact == direct->source_contact);
+  CHECK(read->precision == doctest::Approx(direct->precision).epsilon(0.02));
+  // This walk has the dog's feet on the ground most of the time (a clip that can fail the contact metrics).
+  CHECK(direct->source_contact > 0.4);
+}
+
+TEST_CASE("evaluation refuses a written clip whose length is not its source's") {
+  Trainer& t = trained();
+  const engine::Clip source = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  auto written = t.retarget(source);
+  REQUIRE(written);
+  auto m = evaluate_written(t.model(), first_frames(source, 100), *written, model_pose_set(t.model()));
+  REQUIRE_FALSE(m);
+  CHECK(m.message().find("does not match its source's length") != std::string::npos);
 }
