@@ -3,7 +3,7 @@
 #include "retarget/model_file.h"
 
 #include "engine/atomic_file.h"
-#include "retarget/pairing_roles.h"
+#include "engine/side_analysis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +15,7 @@ namespace p2m::retarget {
 namespace {
 
 // Enum counts for the range checks of stored values, each taken from its enum (or its list).
-constexpr uint32_t kRoleCount = std::size(detail::kAllRoles);
+constexpr uint32_t kRoleCount = std::size(engine::kAllRoles);
 constexpr uint32_t kUpAxisCount = static_cast<uint32_t>(engine::UpAxis::Z) + 1;  // Y, Z
 
 constexpr uint64_t kMaxModelBytes = uint64_t(1) << 32;
