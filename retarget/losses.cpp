@@ -67,7 +67,7 @@ namespace {
 // [B, T, F] of each foot's height above the ground / h_f.
 nn::Tensor foot_heights(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet) {
   const int up = target.skeleton.up_axis;
-  assert(up >= 0 && "the ground losses need the grounded FK (DomainInfo::skeleton.up_axis >= 0)");
+  P2M_CHECK(up >= 0, "the ground losses need the grounded FK (DomainInfo::skeleton.up_axis >= 0)");
   const int f = static_cast<int>(feet.size());
   nn::Tensor y = nn::slice(nn::index_select(target_global, 2, feet), 3, up, up + 1);  // [B, T, F, 1]
   std::vector<float> inv;

@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include "engine/check.h"
 #include <limits>
 
+#include "engine/check.h"
 #include "engine/kinematics.h"
 
 namespace p2m::retarget {
@@ -92,7 +92,7 @@ GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& fe
                              const std::vector<unsigned char>& labels, double ground, double height, int up_axis,
                              double tolerance) {
   const size_t k = feet.size();
-  assert(labels.size() == static_cast<size_t>(tr.frames) * k && "one label per frame and foot");
+  P2M_CHECK(labels.size() == static_cast<size_t>(tr.frames) * k, "one label per frame and foot");
   GroundMetrics g;
   if (tr.frames == 0 || k == 0 || !(height > 0)) return g;
   double sum = 0;
