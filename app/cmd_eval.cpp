@@ -32,10 +32,10 @@ void write_metrics(JsonOut& j, const ClipMetrics& m) {
 }
 
 // The model file's loss history, one object per step (what the studio plots), for reports.
-int print_history(const std::string& model_path, const Trainer& t) {
+int print_history(const std::string& model_path, const Model& model) {
   JsonOut j;
-  j.begin_object().field("model", model_path).field("step", t.step_count()).key("history").begin_array();
-  for (const LossRecord& r : t.history()) {
+  j.begin_object().field("model", model_path).field("step", model.spec().step).key("history").begin_array();
+  for (const LossRecord& r : model.spec().history) {
     const IterationLosses& l = r.losses;
     j.begin_object().field("step", r.step).field("generator_total", double(l.generator_total));
     j.field("cycle", double(l.cycle)).field("auto_encoding", double(l.auto_encoding));
@@ -57,9 +57,9 @@ int run_eval(const Args& args) {
   const std::vector<std::string>& inputs = args.all("--input");
   if (args.has("--history")) {
     if (model_path.empty()) return report_error("eval: --history needs --model MODEL.p2m");
-    auto model = Trainer::load_model(model_path);
+    auto model = Model::load(model_path);
     if (!model) return report_error(model.message());
-    return print_history(model_path, **model);
+    return print_history(model_path, *model);
   }
   if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
   double epsilon = kDefaultPoseEpsilon;
