@@ -2,7 +2,6 @@
 #include "app/studio/studio.h"
 
 #include <algorithm>
-#include <chrono>
 #include <thread>
 #include <utility>
 
