@@ -2,6 +2,7 @@
 #include "app/studio/studio.h"
 
 #include <algorithm>
+#include <chrono>
 #include <thread>
 #include <utility>
 

@@ -2,7 +2,6 @@
 // the log. No UI and no GL here; panels read it and call its actions, tests drive it directly.
 #pragma once
 
-#include <chrono>
 #include <future>
 #include <memory>
 #include <optional>
