@@ -50,7 +50,7 @@ RUNS = {
     "dog": [("p2m", 1), ("frame-level", 1), ("no-gan", 1), ("no-dm-to-g", 1), ("no-contact", 1), ("no-ee", 1)],
     "human": [("p2m", 1), ("no-gan", 1)],
 }
-SEED2 = {"dog": [("p2m", 2), ("frame-level", 2)], "human": []}
+SEED2 = {"dog": [("p2m", 2), ("frame-level", 2)], "human": []}  # with --no-train: those trained
 
 COLUMNS = [("angle_error", "angle err (deg)", "{:.2f}"), ("angle_error_body", "angle err w/o root", "{:.2f}"),
            ("rr_error", "root-rel err x1000/H²", "{:.2f}"),
