@@ -121,3 +121,16 @@ TEST_CASE("a model file older than this build reads is refused with its version 
                           0) == 0);
   CHECK(m.message().find("found version " + v) != std::string::npos);
 }
+
+TEST_CASE("every kept file of a version older than this build reads is refused, naming its version") {
+  // Version 1 integrated the root's height; version 2 stores it above the ground (no migration exists).
+  for (uint32_t v = 1; v < kOldestModelVersion; ++v) {
+    CAPTURE(v);
+    const std::string path = fixture_path(v);
+    REQUIRE_MESSAGE(std::filesystem::exists(path), "keep the file of every past version: " << path);
+    auto m = decode_model(read_bytes(path), "old.p2m");
+    REQUIRE_FALSE(m);
+    CHECK(m.message().find("model file version " + std::to_string(v) + " is older than this build reads") !=
+          std::string::npos);
+  }
+}
