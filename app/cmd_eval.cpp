@@ -36,14 +36,9 @@ int print_history(const std::string& model_path, const Model& model) {
   JsonOut j;
   j.begin_object().field("model", model_path).field("step", model.spec().step).key("history").begin_array();
   for (const LossRecord& r : model.spec().history) {
-    const IterationLosses& l = r.losses;
-    j.begin_object().field("step", r.step).field("generator_total", double(l.generator_total));
-    j.field("cycle", double(l.cycle)).field("auto_encoding", double(l.auto_encoding));
-    j.field("ee_offset", double(l.ee_offset)).field("ee_velocity", double(l.ee_velocity));
-    j.field("contact", double(l.contact)).field("adversarial_pose", double(l.adversarial_pose));
-    j.field("adversarial_motion", double(l.adversarial_motion));
-    j.field("discriminator_pose_total", double(l.discriminator_pose_total));
-    j.field("discriminator_motion_total", double(l.discriminator_motion_total)).end_object();
+    j.begin_object().field("step", r.step);
+    for (const LossTerm& term : kLossTerms) j.field(term.name, double(r.losses.*term.field));
+    j.end_object();
   }
   j.end_array().end_object();
   std::printf("%s\n", j.str().c_str());

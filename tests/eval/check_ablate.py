@@ -4,7 +4,8 @@
   tests/eval/check_ablate.py P2M SAMPLES_DIR
 
 Two steps on the project's samples per ablation; the generator's total must be the weighted sum of its terms
-with METHOD's weights (cycle 1, auto-encoding 0.1, ee offset 5, ee velocity 100, contact 5, adversarial 0.1)
+with METHOD's weights (cycle 1, auto-encoding 0.1, ee offset 5, ee velocity 100, contact 5, adversarial 0.1; the grounded root's
+ground contact 5 and penetration 5)
 and the ablated term's weight 0 (dm-to-g: the D_M term is not computed at all); an unknown ablation is one
 error line and exit 1 with no model file.
 """
@@ -15,7 +16,7 @@ import sys
 import tempfile
 
 W = {"cycle": 1, "auto_encoding": 0.1, "ee_offset": 5, "ee_velocity": 100, "contact": 5, "adversarial_pose": 0.1,
-     "adversarial_motion": 0.1}
+     "adversarial_motion": 0.1, "ground_contact": 5, "penetration": 5}
 ABLATED = {None: [], "contact": ["contact"], "ee": ["ee_offset", "ee_velocity"], "dm-to-g": ["adversarial_motion"]}
 failures = []
 

@@ -106,8 +106,8 @@ TEST_CASE("a model file of another version names both versions") {
   auto m = decode(b);
   REQUIRE_FALSE(m);
   CHECK(m.message() ==
-        "model.p2m: model file version 3 is newer than this build reads: open it with the p2m that wrote it, or train "
-        "the model again with this one (p2m train); expected version 2, found version 3");
+        "model.p2m: model file version 1 is older than this build reads: train the model again (p2m train), or open it "
+        "with an older p2m; expected version 2, found version 1");
 }
 
 TEST_CASE("a file that is not a model is refused by its magic") {
