@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/check.h"
 #include "engine/kinematics.h"
 
 namespace p2m::retarget {
@@ -332,7 +333,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     std::copy_n(desc.local_rotations.begin() + static_cast<std::ptrdiff_t>(base), joints, lr.begin());
     lt[0][up] += offsets[t];
     engine::ForwardKinematicsJob fk{&sk, lt, lr, wp, wr};
-    fk.run();
+    P2M_CHECK(fk.run(), "foot_lock sizes its FK buffers from the validated skeleton");
     for (const Leg& leg : legs) {
       if (engine::length(wp[leg.chain.back()] - leg.targets[t]) <= o.ik_tolerance * leg.length) continue;
       old_p.resize(leg.chain.size());

@@ -12,17 +12,13 @@
 #include "retarget/metrics.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/rng.h"
 #include "retarget/retarget_clip.h"
 
 namespace p2m::retarget {
 namespace {
 
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+using nn::splitmix64;
 
 int resolve_threads(int t) {
   if (t > 0) return std::min(t, nn::kMaxThreads);

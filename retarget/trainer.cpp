@@ -13,16 +13,12 @@
 #include "retarget/model_file.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/rng.h"
 
 namespace p2m::retarget {
 namespace {
 
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+using nn::splitmix64;
 
 // Each step draws from its own generator, a function of (seed, step) alone: resuming at step N needs no
 // generator state, and a rolled-back step is retried with the same numbers.
