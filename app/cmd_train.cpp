@@ -99,7 +99,7 @@ int run_train(const Args& args) {
   in.train.window = window;
   in.train.fps = static_cast<float>(fps);
   if (auto s = parse_pairing_options(args, &in.pairing); !s) return report_error(s.message());
-  // Ablations of METHOD section 5 on the full method: a term's weight set to 0, or G not trained against D_M.
+  // Ablations of docs/method.md §9 on the full method: a term's weight set to 0, or G not trained against D_M.
   for (const std::string& a : args.all("--ablate")) {
     if (a == "contact") in.train.weights.contact = 0;
     else if (a == "ee") in.train.weights.ee_offset = in.train.weights.ee_velocity = 0;
@@ -184,7 +184,7 @@ const CommandRegistrar kRegister{Command{
         {"--seed", true, false, false, "random seed (default 1)"},
         {"--threads", true, false, false, "compute threads (default: all cores)"},
         {"--variant", true, false, false, variant_choices() + " (default " + variant_name(Variant::kP2m) + ")"},
-        {"--root-height", true, false, false, "grounded (default: the root's height above the ground) or integrated (METHOD's vertical velocity)"},
+        {"--root-height", true, false, false, "grounded (default: the root's height above the ground) or integrated (the original method's integrated vertical velocity)"},
         {"--resume", false, false, false, "continue the run saved in --out"},
         {"--ablate", true, true, false, "contact (no contact loss), ee (no end-effector losses) or dm-to-g (G gets no "
                                          "gradient from D_M); repeatable"},

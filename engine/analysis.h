@@ -1,4 +1,4 @@
-// Motion analysis: foot contact labels (METHOD.md section 4) and the root trajectory; the
+// Motion analysis: foot contact labels (docs/method.md §5) and the root trajectory; the
 // skeleton's chains, feet, height, axes and units come from engine/side_analysis.h.
 #pragma once
 

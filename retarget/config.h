@@ -67,7 +67,7 @@ struct ModelConfig {
   float leaky_slope = 0.2f;
   float residual_scale = 0.1f;    // root and velocity slots: residual_scale * net + input
   // The velocity slot's up channel holds the root's height above the ground (absolute, with the
-  // target's own statistics from its poses) instead of METHOD.md's integrated vertical velocity, and
+  // target's own statistics from its poses) instead of the integrated vertical velocity of the original method (docs/method.md §1), and
   // the ground losses hold planted feet on it. false: the method as written (it sinks and drifts).
   bool grounded_root = true;
   // Pose discriminator (per frame, on the non-root non-velocity joints).

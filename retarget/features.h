@@ -36,7 +36,7 @@ struct ClipFeatures {
 };
 
 // Where the up channel of the velocity slot is measured from: the side's up axis (1 Y, 2 Z) and the up
-// coordinate of its ground (where its own clips put their feet). up_axis -1 is METHOD.md's original
+// coordinate of its ground (where its own clips put their feet). up_axis -1 is the original (docs/method.md §1)
 // slot, every channel a displacement (ModelConfig::grounded_root false).
 // `frame` is the side's body frame C (world <- canonical: standing, facing +Z when Y is up): slot 0 holds
 // R_root * C^-1, the root's rotation away from that body frame, so that the residual that copies the

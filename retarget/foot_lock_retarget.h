@@ -26,7 +26,7 @@ std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<
 
 // The cleaned motion of a retarget. `source_reduced` is the input on the source's reduced skeleton at
 // `fps` (RetargetDetail::source_reduced), frame for frame with `target_motion`, the output on the
-// target's original skeleton; the source's labels use `contact_epsilon` (METHOD section 4).
+// target's original skeleton; the source's labels use `contact_epsilon` (docs/method.md §5).
 Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine::Motion& source_reduced, double fps,
                                             double contact_epsilon, const engine::Skeleton& target_skeleton,
                                             const engine::Motion& target_motion, double ground_height,

@@ -131,7 +131,7 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   }
   if (motion && batch.target_info.skeleton.up_axis >= 0) {
     // The grounded root: planted feet on the target's ground, no foot under it. Not for frame-level,
-    // which copies the source's root and has no contact terms (METHOD section 5).
+    // which copies the source's root and has no contact terms (docs/method.md §9).
     nn::Tensor planted = ground_contact_loss(ee_t.global, batch.target_info, batch.source_contacts, batch.feet);
     nn::Tensor under = penetration_loss(ee_t.global, batch.target_info, batch.feet);
     total = nn::add(total, nn::add(nn::mul_scalar(planted, w.ground_contact), nn::mul_scalar(under, w.penetration)));

@@ -51,7 +51,7 @@ double foot_sliding(const PositionTrack& track, const std::vector<int>& feet,
 // foot tucked under do not move it. 0 for an empty track or no feet.
 double ground_height(const PositionTrack& track, const std::vector<int>& feet, int up_axis);
 
-// The grounding metrics of METHOD section 6 on a target track, judged by the SOURCE's contact labels
+// The grounding metrics of docs/method.md §8 on a target track, judged by the SOURCE's contact labels
 // (labels[frame * feet.size() + k] for the target foot feet[k]); heights relative to `ground`, / H.
 struct GroundMetrics {
   double contact_height = 0;  // mean |foot height above the ground| / H over labelled (frame, foot)

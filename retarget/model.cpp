@@ -239,7 +239,7 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
   }
   out.clip = expand_to_file(m, out.target_reduced, clip);
   if (options.cleanup) {
-    // 6. Foot lock, on the file's skeleton (its legs and IK work on the joints the file has).
+    // 7. Foot lock (after step 6, the expansion), on the file's skeleton (its legs and IK work on the joints the file has).
     auto locked = lock_retargeted_feet(m.pairing, out.source_reduced, m.train.fps, m.train.contact_epsilon,
                                        m.target_skeleton, out.clip.motion, m.target_ground);
     if (!locked) return Status::error(format_error(clip_label(clip), 0, locked.message()));

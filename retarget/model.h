@@ -89,7 +89,7 @@ nn::Tensor run_generator(const Generator& g, const nn::Tensor& input, int thread
 ClipFeatures from_network_layout(const nn::Tensor& y, int frames, double fps, const NormStats& stats);
 
 // 3. Constraints: joints that never move in the target's poses take their constant value; the
-// frame-level baseline's root copies the source's rotation and its scaled velocity (METHOD section 5).
+// frame-level baseline's root copies the source's rotation and its scaled velocity (docs/method.md §9).
 void apply_constraints(const ModelFile& spec, const ClipFeatures& source_raw, ClipFeatures* out);
 
 // 4. Features to motion on the target's reduced skeleton: the horizontal path starts at the source's

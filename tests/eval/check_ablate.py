@@ -4,7 +4,7 @@
   tests/eval/check_ablate.py P2M SAMPLES_DIR
 
 Two steps on the project's samples per ablation; the generator's total must be the weighted sum of its terms
-with METHOD's weights (cycle 1, auto-encoding 0.1, ee offset 5, ee velocity 100, contact 5, adversarial 0.1; the grounded root's
+with the default weights (docs/method.md §5) (cycle 1, auto-encoding 0.1, ee offset 5, ee velocity 100, contact 5, adversarial 0.1; the grounded root's
 ground contact 5 and penetration 5)
 and the ablated term's weight 0 (dm-to-g: the D_M term is not computed at all); an unknown ablation is one
 error line and exit 1 with no model file.

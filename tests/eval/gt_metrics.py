@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The metrics of METHOD section 6 with ground truth, on BVH files as written (numpy only, independent of the C++).
+"""The metrics of docs/method.md §8 with ground truth, on BVH files as written (numpy only, independent of the C++).
 
   tests/eval/gt_metrics.py PAIR_DIR PRED_DIR [--json]
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Foot metrics of a written retarget, measured independently of p2m: its own BVH reader and forward
-kinematics (plain Python), the contact detector of METHOD.md section 4 and the metrics of section 6.
+kinematics (plain Python), the contact detector of docs/method.md §5 and the metrics of §8.
 
     measure_feet.py --source DOG.bvh --target OUT.bvh --poses POSES.bvh... \
         --feet SRC_FOOT=TGT_FOOT ... --source-head NAME --target-head NAME [--fps 30] [--json]
@@ -131,7 +131,7 @@ def hdist(a, b, up):
 
 
 def labels(track, height, eps):
-    """METHOD section 4: 1 when the foot moved less than eps * H since the previous frame (frame 0: 0)."""
+    """docs/method.md §5: 1 when the foot moved less than eps * H since the previous frame (frame 0: 0)."""
     return [0] + [1 if dist(track[t], track[t - 1]) / height < eps else 0 for t in range(1, len(track))]
 
 

@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-# Variant name -> p2m train options. The ablations are the full method less one part (METHOD section 5).
+# Variant name -> p2m train options. The ablations are the full method less one part (docs/method.md §9).
 VARIANTS = {
     "p2m": ["--variant", "p2m"],
     "frame-level": ["--variant", "frame-level"],
