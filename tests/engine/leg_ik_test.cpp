@@ -110,7 +110,7 @@ TEST_CASE("LegRotationJob writes the solve back: FK of the new rotations gives t
   std::vector<Quat> wr(n);
   ForwardKinematicsJob fk{&*sk, lt, lr, wp, wr};
   REQUIRE(fk.validate());
-  fk.run();
+  REQUIRE(fk.run());
   const std::vector<int> chain = {1, 2, 3, 4, 5};
   std::vector<Vec3> old_p, new_p(chain.size());
   for (int j : chain) old_p.push_back(wp[j]);
@@ -125,7 +125,7 @@ TEST_CASE("LegRotationJob writes the solve back: FK of the new rotations gives t
   LegRotationJob back{&*sk, chain, old_p, new_p, wr, lr};
   REQUIRE(back.validate());
   back.run();
-  fk.run();
+  REQUIRE(fk.run());
   for (size_t i = 0; i < chain.size(); ++i) CHECK(dist(wp[chain[i]], new_p[i]) < 1e-9);
   CHECK(dist(wp[5], target) < 1e-5);
   // The pelvis and the hip position do not move.
