@@ -50,23 +50,6 @@ Affine node_affine(const tinygltf::Node& n) {
   return x;
 }
 
-void decompose(const Mat3& a, Quat* rotation, Vec3* scale) {
-  Vec3 col[3];
-  for (int c = 0; c < 3; ++c) col[c] = {a[0][c], a[1][c], a[2][c]};
-  Vec3 s{length(col[0]), length(col[1]), length(col[2])};
-  if (dot(cross(col[0], col[1]), col[2]) < 0) s.x = -s.x;  // a mirror is kept in the x scale
-  const Vec3 x = normalize(col[0] * (s.x < 0 ? -1.0 : 1.0));
-  const Vec3 y = normalize(col[1] - x * dot(x, col[1]));
-  const Vec3 z = cross(x, y);
-  Mat3 r;
-  for (int i = 0; i < 3; ++i) {
-    r[i][0] = x[i];
-    r[i][1] = y[i];
-    r[i][2] = z[i];
-  }
-  *rotation = from_matrix(r);
-  *scale = s;
-}
 
 double rest_extent(const Skeleton& sk) {
   const WorldPose rest = world_pose(sk, Motion::rest_pose(sk), 0);

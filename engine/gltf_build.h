@@ -25,8 +25,6 @@ struct Affine {
 Affine operator*(const Affine& a, const Affine& b);
 Affine inverse(const Affine& a);                  // a must be invertible (checked by the caller's asset)
 Affine node_affine(const tinygltf::Node& node);   // the node's own TRS or matrix
-// Rotation and per-axis scale of a linear map without shear (columns re-orthonormalised).
-void decompose(const Mat3& a, Quat* rotation, Vec3* scale);
 
 // Diagonal of the rest pose's bounding box (at least 1e-9): the yardstick for "moves" and "same".
 double rest_extent(const Skeleton& skeleton);

@@ -373,26 +373,6 @@ double uniform_scale(Vec3 s, bool* uniform) {
   return std::cbrt(ax * ay * az);
 }
 
-// Splits a linear map into rotation and per-axis scale (no shear expected; columns are
-// re-orthonormalised so a slightly sheared matrix still yields a rotation).
-void decompose(const Mat3& a, Quat* rotation, Vec3* scale) {
-  Vec3 col[3];
-  for (int c = 0; c < 3; ++c) col[c] = {a[0][c], a[1][c], a[2][c]};
-  Vec3 s{length(col[0]), length(col[1]), length(col[2])};
-  if (dot(cross(col[0], col[1]), col[2]) < 0) s.x = -s.x;  // a mirror: keep it in the x scale
-  const Vec3 x = normalize(col[0] * (s.x < 0 ? -1.0 : 1.0));
-  const Vec3 y = normalize(col[1] - x * dot(x, col[1]));
-  const Vec3 z = cross(x, y);
-  Mat3 r;
-  for (int i = 0; i < 3; ++i) {
-    r[i][0] = x[i];
-    r[i][1] = y[i];
-    r[i][2] = z[i];
-  }
-  *rotation = from_matrix(r);
-  *scale = s;
-}
-
 Result<Trs> node_rest_trs(const tinygltf::Node& n, int index, const Fail& fail, std::vector<std::string>* warnings,
                           const std::string& file) {
   const std::string nname = "node " + str(index);
@@ -415,7 +395,7 @@ Result<Trs> node_rest_trs(const tinygltf::Node& n, int index, const Fail& fail, 
     Mat3 a;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) a[r][c] = m[std::size_t(c * 4 + r)];
-    decompose(a, &x.r, &x.s);
+    decompose_rotation_scale(a, &x.r, &x.s);
     x.t = {m[12], m[13], m[14]};
     if (!n.translation.empty() || !n.rotation.empty() || !n.scale.empty())
       warnings->push_back(file + ": " + nname + " has both a matrix and TRS; the matrix is used");
@@ -458,7 +438,7 @@ void evaluate_pose(const Mapping& map, const std::vector<Trs>& node_trs, Vec3* t
       for (int b : jm.between) prefix = prefix * to_affine(node_trs[std::size_t(b)]);
       Quat prefix_rotation;
       Vec3 prefix_scale;
-      decompose(prefix.linear, &prefix_rotation, &prefix_scale);
+      decompose_rotation_scale(prefix.linear, &prefix_rotation, &prefix_scale);
       t = prefix.linear * t + prefix.translation;
       r = prefix_rotation * r;
       sigma *= uniform_scale(prefix_scale, &uniform);

@@ -266,7 +266,7 @@ std::vector<gltf_build::NodeTrack> joint_tracks(const tinygltf::Model& m, const 
       const Affine local = gltf_build::inverse(parent_world) * world[size_t(n)];
       Vec3 scale;
       gltf_build::NodeTrack& tr = tracks[size_t(track_of[size_t(n)])];
-      gltf_build::decompose(local.linear, &tr.rotations[size_t(f)], &scale);
+      decompose_rotation_scale(local.linear, &tr.rotations[size_t(f)], &scale);
       tr.translations[size_t(f)] = local.translation;
     }
   }
@@ -297,7 +297,7 @@ void matrix_to_trs(tinygltf::Node* n) {
   const Affine a = gltf_build::node_affine(*n);
   Quat r;
   Vec3 s;
-  gltf_build::decompose(a.linear, &r, &s);
+  decompose_rotation_scale(a.linear, &r, &s);
   n->matrix.clear();
   n->translation = {a.translation.x, a.translation.y, a.translation.z};
   n->rotation = {r.x, r.y, r.z, r.w};

@@ -198,4 +198,22 @@ Mat3 matrix_from_6d(const std::array<double, 6>& d) {
   return m;
 }
 
+void decompose_rotation_scale(const Mat3& a, Quat* rotation, Vec3* scale) {
+  Vec3 col[3];
+  for (int c = 0; c < 3; ++c) col[c] = {a[0][c], a[1][c], a[2][c]};
+  Vec3 s{length(col[0]), length(col[1]), length(col[2])};
+  if (dot(cross(col[0], col[1]), col[2]) < 0) s.x = -s.x;  // a mirror: keep it in the x scale
+  const Vec3 x = normalize(col[0] * (s.x < 0 ? -1.0 : 1.0));
+  const Vec3 y = normalize(col[1] - x * dot(x, col[1]));
+  const Vec3 z = cross(x, y);
+  Mat3 r;
+  for (int i = 0; i < 3; ++i) {
+    r[i][0] = x[i];
+    r[i][1] = y[i];
+    r[i][2] = z[i];
+  }
+  *rotation = from_matrix(r);
+  *scale = s;
+}
+
 }  // namespace p2m::engine
