@@ -19,14 +19,7 @@ using namespace p2m::retarget;
 
 namespace {
 
-Trainer& trained() {
-  static std::unique_ptr<Trainer> t = [] {
-    auto x = test::make_trainer(test::tiny_inputs());
-    REQUIRE(x->step());
-    return x;
-  }();
-  return *t;
-}
+Trainer& trained() { return test::trained_tiny(); }
 
 ClipFeatures counting(int slots, int frames) {
   ClipFeatures f;

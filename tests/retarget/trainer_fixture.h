@@ -41,6 +41,16 @@ inline std::unique_ptr<retarget::Trainer> make_trainer(retarget::TrainerInputs i
 }
 
 // CTest runs every test case as its own process, two at a time: the process id keeps their files apart.
+// The tiny run after one step, made once per test binary (every test that only reads it shares it).
+inline retarget::Trainer& trained_tiny() {
+  static std::unique_ptr<retarget::Trainer> t = [] {
+    auto x = make_trainer(tiny_inputs());
+    REQUIRE(x->step());
+    return x;
+  }();
+  return *t;
+}
+
 inline std::string temp_path(const std::string& name) {
   return binary("") + "../" + std::to_string(::getpid()) + "_" + name;
 }

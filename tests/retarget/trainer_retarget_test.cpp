@@ -14,14 +14,7 @@ using namespace p2m::retarget;
 
 namespace {
 
-Trainer& trained() {
-  static std::unique_ptr<Trainer> t = [] {
-    auto x = test::make_trainer(test::tiny_inputs());
-    REQUIRE(x->step());
-    return x;
-  }();
-  return *t;
-}
+Trainer& trained() { return test::trained_tiny(); }
 
 // The largest distance, over frames, between a kept joint in the reduced motion and the same joint in
 // its expansion onto the original skeleton.
