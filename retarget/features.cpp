@@ -221,9 +221,10 @@ ConstantJoints constant_joints(const std::vector<ClipFeatures>& clips, float tol
   return out;
 }
 
-Quat body_frame(const Skeleton& skeleton, const Motion& reference, int head, int up_axis) {
-  if (reference.frame_count() == 0 || head < 0 || head >= skeleton.joint_count()) return {};
-  const engine::WorldPose w = engine::world_pose(skeleton, reference, 0);
+namespace {
+
+// The root's world rotation turned about the up axis so that the pose faces the canonical forward.
+Quat facing_forward(const engine::WorldPose& w, int head, int up_axis) {
   Vec3 f = w.positions[head] - w.positions[0];
   f[up_axis] = 0;
   const int forward_axis = (up_axis + 1) % 3;  // Y up: Z forward; Z up: X forward
@@ -234,6 +235,33 @@ Quat body_frame(const Skeleton& skeleton, const Motion& reference, int head, int
   up[up_axis] = 1;
   const Quat yaw = engine::length(f) > 0 ? engine::axis_angle(up, -angle) : Quat{};
   return engine::normalize(yaw * w.rotations[0]);
+}
+
+}  // namespace
+
+Quat body_frame(const Skeleton& skeleton, const std::vector<Motion>& motions, int head, int up_axis) {
+  if (head < 0 || head >= skeleton.joint_count()) return {};
+  std::vector<std::pair<double, Quat>> frames;  // (how high the root stands, facing forward)
+  for (const Motion& m : motions)
+    for (int t = 0; t < m.frame_count(); ++t) {
+      const engine::WorldPose w = engine::world_pose(skeleton, m, t);
+      double lowest = w.positions[0][up_axis];
+      for (const Vec3& p : w.positions) lowest = std::min(lowest, p[up_axis]);
+      frames.emplace_back(w.positions[0][up_axis] - lowest, facing_forward(w, head, up_axis));
+    }
+  if (frames.empty()) return {};
+  double tallest = 0;
+  for (const auto& f : frames) tallest = std::max(tallest, f.first);
+  // Rotations near each other average well as sign-aligned quaternions, normalised.
+  Quat sum{0, 0, 0, 0};
+  const Quat* first = nullptr;
+  for (const auto& [stands, q] : frames) {
+    if (stands < kStandingShare * tallest) continue;
+    if (!first) first = &q;
+    const double sign = engine::dot(q, *first) < 0 ? -1.0 : 1.0;
+    sum.w += sign * q.w, sum.x += sign * q.x, sum.y += sign * q.y, sum.z += sign * q.z;
+  }
+  return engine::normalize(sum);
 }
 
 Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& f, Vec3 root_start, RootAnchor anchor) {

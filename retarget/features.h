@@ -48,10 +48,17 @@ struct RootAnchor {
   bool grounded() const { return up_axis >= 0; }
 };
 
-// The body frame C of a skeleton in a reference pose: the root's world rotation there, turned about the
-// up axis so that the pose's forward (root -> `head` end-effector, on the ground plane) becomes the
-// canonical forward (the axis after the up axis, cyclically: +Z for Y up, +X for Z up).
-engine::Quat body_frame(const engine::Skeleton& skeleton, const engine::Motion& reference, int head, int up_axis);
+// A frame counts as standing (for body_frame) when its root stands at least this share of the tallest
+// frame's height above its own lowest joint: sitting, lying and rolling frames fall below it.
+constexpr double kStandingShare = 0.8;
+
+// The body frame C of a side, over all its frames: per standing frame, the root's world rotation turned
+// about the up axis so that the pose's forward (root -> `head` end-effector, on the ground plane) becomes
+// the canonical forward (the axis after the up axis, cyclically: +Z for Y up, +X for Z up); the mean of
+// those rotations. One frame is a poor reference: a clip that starts sitting, or a leap of a run, would
+// tilt every retarget by that pose's tilt. Identity when there are no frames or no head.
+engine::Quat body_frame(const engine::Skeleton& skeleton, const std::vector<engine::Motion>& motions, int head,
+                        int up_axis);
 
 // The clip resampled at `fps` over the same duration (slerp rotations, lerp translations); the
 // last sample is at or before the clip's end. Frame count = floor(duration * fps) + 1.

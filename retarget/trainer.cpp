@@ -121,14 +121,17 @@ double side_ground(const SidePairing& side, const std::vector<engine::Motion>& m
   return ground_height(all, side.feet, engine::up_index(kReducedUp));  // reduced: canonical, Y-up
 }
 
-// A side's body frame (features.h body_frame) from the first frame of `motion` on its reduced skeleton.
+// A side's body frame (features.h body_frame) over all the side's files on its reduced skeleton.
 engine::Quat side_frame(const Pairing& pairing, const SidePairing& side, const engine::Skeleton& original,
-                        const engine::Motion& motion) {
-  const engine::Motion m = reduced_motion(side.reduced, original, motion, 0);
+                        const std::vector<engine::Clip>& files) {
+  std::vector<engine::Motion> motions;
+  for (const engine::Clip& f : files)
+    motions.push_back(reduced_motion(side.reduced, original,
+                                     f.motion.frame_count() > 0 ? f.motion : engine::Motion::rest_pose(original), 0));
   int head = -1;
   for (size_t i = 0; i < pairing.ee_roles.size(); ++i)
     if (pairing.ee_roles[i] == Role::kHead) head = side.end_effectors[i];
-  return body_frame(side.reduced.skeleton, m, head, engine::up_index(kReducedUp));  // reduced: Y-up
+  return body_frame(side.reduced.skeleton, motions, head, engine::up_index(kReducedUp));  // reduced: Y-up
 }
 
 // Target pose sources pooled on the reduced skeleton; every pose of every file counts.
@@ -238,8 +241,6 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
   for (const engine::Clip& c : in.target_poses)
     if (auto s = check_same_skeleton(t0->skeleton, c, "the model's target skeleton"); !s) return s;
   Result<Pairing> pairing = pair_skeletons(in.source_clips, in.target_poses, in.pairing);
-  // The body frames from a standing pose of each side (the first clip with frames stands in for the source).
-  const engine::Clip* reference = &s0;
   if (!pairing) return pairing.status();
   ModelFile spec;
   spec.model = in.model;
@@ -248,9 +249,9 @@ Result<std::unique_ptr<Trainer>> Trainer::create(TrainerInputs in) {
   spec.source_skeleton = s0.skeleton;
   spec.target_skeleton = t0->skeleton;
   spec.pairing = std::move(*pairing);
-  // The body frames from the poses the pairing read (its reference: standing, feet on the ground).
-  spec.source_frame = side_frame(spec.pairing, spec.pairing.source, s0.skeleton, reference->motion);
-  spec.target_frame = side_frame(spec.pairing, spec.pairing.target, t0->skeleton, t0->motion);
+  // The body frames over all the files of each side (features.h body_frame: standing frames only).
+  spec.source_frame = side_frame(spec.pairing, spec.pairing.source, s0.skeleton, in.source_clips);
+  spec.target_frame = side_frame(spec.pairing, spec.pairing.target, t0->skeleton, in.target_poses);
   auto model = Model::build(std::move(spec), clip_label(s0));
   if (!model) return model.status();
   auto impl = std::make_unique<Impl>();

@@ -52,6 +52,17 @@ double max_position_error(const engine::Skeleton& sk, const engine::Motion& a, c
   return worst;
 }
 
+// The first `n` frames of a motion.
+engine::Motion first_frames(const engine::Skeleton& sk, const engine::Motion& m, int n) {
+  engine::MotionDesc d = m.desc();
+  d.frame_count = n;
+  d.local_translations.resize(static_cast<size_t>(n) * d.joint_count);
+  d.local_rotations.resize(d.local_translations.size());
+  auto cut = engine::Motion::build(std::move(d), sk);
+  REQUIRE(cut);
+  return *cut;
+}
+
 ClipFeatures constant_clip(int slots, int frames, float value) {
   ClipFeatures f;
   f.slots = slots;
@@ -142,15 +153,13 @@ TEST_CASE("a grounded velocity slot holds the root's height above the ground, fo
   CHECK(max_position_error(sk, m, *back) < 1e-6);
 }
 
-TEST_CASE("a body frame: slot 0 holds R C^-1, the way back multiplies C again, the reference faces +Z") {
+TEST_CASE("a body frame: slot 0 holds R C^-1, the way back multiplies C again, a one-frame side faces +Z") {
   const engine::Clip clip = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
   const engine::Skeleton& sk = clip.skeleton;
-  int head = -1;
-  for (int j = 0; j < sk.joint_count(); ++j)
-    if (sk.name(j) == "Head_End") head = j;
+  const int head = sk.find("Head_End");
   REQUIRE(head >= 0);
-  const engine::Quat c = body_frame(sk, clip.motion, head, 1);
-  // In the reference pose itself, R C^-1 is a pure turn about Y taking +Z to the pose's forward.
+  const engine::Quat c = body_frame(sk, {first_frames(sk, clip.motion, 1)}, head, 1);
+  // In a side of one pose, R C^-1 of that pose is a pure turn about Y taking +Z to the pose's forward.
   const engine::Quat d = clip.motion.rotation(0, 0) * engine::conjugate(c);
   const engine::Vec3 fwd = engine::rotate(d, {0, 0, 1});
   const engine::WorldPose w = engine::world_pose(sk, clip.motion, 0);
@@ -167,6 +176,28 @@ TEST_CASE("a body frame: slot 0 holds R C^-1, the way back multiplies C again, t
   auto back = features_to_motion(sk, f, clip.motion.root_translation(0), anchor);
   REQUIRE(back);
   CHECK(max_position_error(sk, clip.motion, *back) < 1e-3);
+}
+
+// D1_004 starts with the dog sitting (Hips -> Neck pitched ~42 deg up where standing is ~-5 deg, measured
+// with tests/eval/bvh.py). Its first frame tilted every retarget of session 4's models; the body frame of
+// a side must come from its standing frames, whatever order the files come in.
+TEST_CASE("the body frame of a side ignores sitting frames and the order of its files") {
+  const engine::Clip sits = test::load_shared_clip("dog/D1_004_KAN01_001.bvh");
+  const engine::Clip walks = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  const engine::Skeleton& sk = sits.skeleton;
+  const int head = sk.find("Head_End");
+  REQUIRE(head >= 0);
+  const auto angle = [](engine::Quat a, engine::Quat b) {
+    return 2 * std::acos(std::min(1.0, std::abs(engine::dot(a, b)))) * 180 / 3.14159265358979;
+  };
+  const engine::Quat walking = body_frame(sk, {walks.motion}, head, 1);
+  const engine::Quat both = body_frame(sk, {sits.motion, walks.motion}, head, 1);
+  const engine::Quat swapped = body_frame(sk, {walks.motion, sits.motion}, head, 1);
+  const engine::Quat sitting_pose = body_frame(sk, {first_frames(sk, sits.motion, 1)}, head, 1);
+  CHECK(angle(both, swapped) < 1e-3);  // degrees; only rounding differs
+  CHECK(angle(both, walking) < 5.0);
+  MESSAGE("walking vs both " << angle(both, walking) << " deg, sitting pose vs walking " << angle(sitting_pose, walking));
+  CHECK(angle(sitting_pose, walking) > 20.0);  // the premise: one sitting frame is far off
 }
 
 TEST_CASE("a grounded up channel keeps the target's own statistics in the coupling") {
