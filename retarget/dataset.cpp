@@ -122,6 +122,28 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
   return d;
 }
 
+void turn_window(float* window, int channels, int frames, double angle, int up_axis, const float* mean,
+                 const float* std) {
+  engine::Vec3 up{};
+  up[up_axis] = 1;
+  const engine::Mat3 turn = engine::to_matrix(engine::axis_angle(up, angle));
+  const auto value = [&](int c, int t) { return window[static_cast<size_t>(c) * frames + t] * std[c] + mean[c]; };
+  const auto store = [&](int c, int t, double v) {
+    window[static_cast<size_t>(c) * frames + t] = static_cast<float>((v - mean[c]) / std[c]);
+  };
+  const int velocity = channels - kChannelsPerSlot;
+  for (int t = 0; t < frames; ++t) {
+    // Slot 0 holds the first two rows of the root's rotation; the rows of turn * R mix all three.
+    const engine::Vec3 r0{value(0, t), value(1, t), value(2, t)}, r1{value(3, t), value(4, t), value(5, t)};
+    const engine::Vec3 rows[3] = {r0, r1, engine::cross(r0, r1)};
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < 3; ++k)
+        store(3 * i + k, t, turn[i][0] * rows[0][k] + turn[i][1] * rows[1][k] + turn[i][2] * rows[2][k]);
+    const engine::Vec3 v{value(velocity, t), value(velocity + 1, t), value(velocity + 2, t)};
+    for (int i = 0; i < 3; ++i) store(velocity + i, t, turn[i][0] * v[0] + turn[i][1] * v[1] + turn[i][2] * v[2]);
+  }
+}
+
 Batch Dataset::sample(int batch, nn::Rng& rng) const {
   Batch b;
   const int cs = source.front().channels();
@@ -132,7 +154,10 @@ Batch Dataset::sample(int batch, nn::Rng& rng) const {
   b.source_contacts = nn::Tensor::empty(nn::Shape{batch, t, feet});
   for (int i = 0; i < batch; ++i) {
     const WindowRef& w = source_windows[rng.below(static_cast<uint32_t>(source_windows.size()))];
-    copy_window(source[w.clip], w.start, t, b.source.data() + static_cast<size_t>(i) * cs * t);
+    float* window = b.source.data() + static_cast<size_t>(i) * cs * t;
+    copy_window(source[w.clip], w.start, t, window);
+    const double turn = 2.0 * 3.14159265358979323846 * rng.uniform();
+    turn_window(window, cs, t, turn, engine::up_index(kReducedUp), source_info.mean.data(), source_info.std.data());
     const std::vector<unsigned char>& c = contacts[w.clip];
     float* dst = b.source_contacts.data() + static_cast<size_t>(i) * t * feet;
     for (int k = 0; k < t * feet; ++k) dst[k] = c[static_cast<size_t>(w.start) * feet + k];

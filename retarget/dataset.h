@@ -33,6 +33,13 @@ engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skel
 // frame (ModelConfig::grounded_root; features.h RootAnchor).
 DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const RootAnchor& anchor = {});
 
+// Turns a normalised window [channels, frames] (channel-major, as in a batch) about the up axis by
+// `angle` radians, as if the clip had been recorded facing elsewhere: the root's orientation (slot 0)
+// is premultiplied by the turn and the velocity slot's displacement turned; the height and the joints'
+// local rotations do not change. `mean`/`std` are the window's normalisation statistics.
+void turn_window(float* window, int channels, int frames, double angle, int up_axis, const float* mean,
+                 const float* std);
+
 struct Dataset {
   std::vector<ClipFeatures> source;                  // normalised, one per usable clip
   std::vector<std::vector<unsigned char>> contacts;  // per source clip, [frame * F + f] (F = foot roles)
@@ -44,7 +51,9 @@ struct Dataset {
   DomainInfo source_info, target_info;
   std::vector<int> feet_in_ee;                       // indices into the end-effector list
 
-  // B source windows and B target pose windows drawn uniformly with `rng`.
+  // B source windows and B target pose windows drawn uniformly with `rng`. Each source window is turned
+  // about the up axis by a random angle (turn_window): the headings the clips happen to walk in are not
+  // the creature's, and a held-out clip walking another way must not be new to the networks.
   Batch sample(int batch, nn::Rng& rng) const;
 };
 

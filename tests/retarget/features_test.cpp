@@ -8,6 +8,7 @@
 #include "clip_loading.h"
 #include "engine/analysis.h"
 #include "engine/kinematics.h"
+#include "retarget/dataset.h"
 #include "retarget/features.h"
 
 using namespace p2m;
@@ -316,4 +317,39 @@ TEST_CASE("features_to_motion rejects features of another skeleton") {
   auto r = features_to_motion(sk, constant_clip(5, 2, 0), {});
   REQUIRE_FALSE(r);
   CHECK(r.message().find("slot count") != std::string::npos);
+}
+
+// The training batches turn each source window about the up axis (dataset.h turn_window). Independent
+// expectation: the features of the same clip turned in world space (root rotation and path premultiplied).
+TEST_CASE("turning a normalised window equals the features of the clip recorded facing elsewhere") {
+  const engine::Clip clip = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  const engine::Skeleton& sk = clip.skeleton;
+  const RootAnchor anchor{1, 2.5, engine::normalize(engine::Quat{0.9, 0.1, 0.3, -0.2})};
+  const double angle = 2.2;
+  const engine::Quat turn = engine::axis_angle({0, 1, 0}, angle);
+  engine::MotionDesc d = clip.motion.desc();
+  for (int t = 0; t < d.frame_count; ++t) {
+    const size_t i = static_cast<size_t>(t) * d.joint_count;
+    d.local_rotations[i] = turn * d.local_rotations[i];
+    d.local_translations[i] = engine::rotate(turn, d.local_translations[i]);
+  }
+  auto turned = engine::Motion::build(std::move(d), sk);
+  REQUIRE(turned);
+  ClipFeatures a = motion_features(sk, clip.motion, 30, true, anchor);
+  ClipFeatures b = motion_features(sk, *turned, 30, true, anchor);
+  const NormStats stats = compute_stats({a, b});
+  normalise(stats, &a);
+  normalise(stats, &b);
+  const int c = a.channels(), frames = 64;
+  std::vector<float> window(static_cast<size_t>(c) * frames), want(window.size());
+  copy_window(a, 10, frames, window.data());
+  copy_window(b, 10, frames, want.data());
+  turn_window(window.data(), c, frames, angle, 1, stats.mean.data(), stats.std.data());
+  double worst = 0;
+  for (size_t k = 0; k < window.size(); ++k) worst = std::max(worst, double(std::abs(window[k] - want[k])));
+  CHECK(worst < 1e-3);
+  // Only the root and velocity slots change: a joint's local rotation is the same.
+  std::vector<float> joint(window.size());
+  copy_window(a, 10, frames, joint.data());
+  CHECK(joint[static_cast<size_t>(6 * 3) * frames + 5] == window[static_cast<size_t>(6 * 3) * frames + 5]);
 }
