@@ -104,7 +104,8 @@ int run_train(const Args& args) {
     if (a == "contact") in.train.weights.contact = 0;
     else if (a == "ee") in.train.weights.ee_offset = in.train.weights.ee_velocity = 0;
     else if (a == "dm-to-g") in.train.motion_adversarial_for_g = false;
-    else return report_error(format_error("--ablate", 0, "unknown ablation", "contact, ee or dm-to-g", "'" + a + "'"));
+    else if (a == "root") in.train.weights.root = 0;
+    else return report_error(format_error("--ablate", 0, "unknown ablation", "contact, ee, dm-to-g or root", "'" + a + "'"));
   }
   if (every == 0) every = std::max(100, steps / 10);
   const std::string preview = args.get("--preview");
@@ -186,8 +187,8 @@ const CommandRegistrar kRegister{Command{
         {"--variant", true, false, false, variant_choices() + " (default " + variant_name(Variant::kP2m) + ")"},
         {"--root-height", true, false, false, "grounded (default: the root's height above the ground) or integrated (the original method's integrated vertical velocity)"},
         {"--resume", false, false, false, "continue the run saved in --out"},
-        {"--ablate", true, true, false, "contact (no contact loss), ee (no end-effector losses) or dm-to-g (G gets no "
-                                         "gradient from D_M); repeatable"},
+        {"--ablate", true, true, false, "contact (no contact loss), ee (no end-effector losses), dm-to-g (G gets no "
+                                         "gradient from D_M) or root (no root loss); repeatable"},
         {"--batch", true, false, false, "windows per step (default 16)"},
         {"--fps", true, false, false, "the source is resampled to this rate (default 30)"},
         {"--window", true, false, false, "frames per training window, a multiple of 4 (default 64)"},

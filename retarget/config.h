@@ -99,6 +99,7 @@ struct LossWeights {
   float contact = 5.0f;
   float ground_contact = 5.0f;  // |foot height above the ground| / h where the source foot is in contact
   float penetration = 5.0f;     // depth of a foot below the ground / h, every frame
+  float root = 2.0f;            // the root's orientation and travel against the source's (ours, docs/method.md §5)
   float gradient_penalty = 0.1f;
   float critic_scale = 0.5f;  // D loss = 0.5 * (mean D(fake) - mean D(real)) + GP
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/analysis.h"
+#include "engine/kinematics.h"
 
 namespace p2m::retarget {
 
@@ -47,7 +48,28 @@ engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skel
   return m;
 }
 
-DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const RootAnchor& anchor) {
+std::vector<float> standing_end_effectors(const SidePairing& side, const std::vector<engine::Motion>& motions,
+                                          const RootAnchor& anchor) {
+  const engine::Skeleton& sk = side.reduced.skeleton;
+  const engine::Vec3 o = sk.rest_offset(0);
+  std::vector<engine::Vec3> sum(side.end_effectors.size());
+  int n = 0;
+  for (const auto& [m, t] : standing_frames(sk, motions, engine::up_index(kReducedUp))) {
+    const engine::WorldPose w = engine::world_pose(sk, motions[static_cast<size_t>(m)], t);
+    // The slot's rotation r = R_root C^-1 undone: the pose in the canonical body frame, heading removed.
+    const engine::Quat undo = engine::conjugate(engine::normalize(w.rotations[0] * engine::conjugate(anchor.frame)));
+    for (size_t e = 0; e < sum.size(); ++e)
+      sum[e] = sum[e] + o + engine::rotate(undo, w.positions[side.end_effectors[e]] - w.positions[0]);
+    ++n;
+  }
+  std::vector<float> out;
+  for (const engine::Vec3& p : sum)
+    for (int a = 0; a < 3; ++a) out.push_back(static_cast<float>(n > 0 ? p[a] / n : 0.0));
+  return out;
+}
+
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const RootAnchor& anchor,
+                       const std::vector<engine::Motion>& standing) {
   DomainInfo d;
   const engine::Skeleton& sk = side.reduced.skeleton;
   d.skeleton.parents = sk.parents();
@@ -64,14 +86,18 @@ DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const Ro
   d.mean = nn::Tensor::from(nn::Shape{channels}, stats.mean);
   d.std = nn::Tensor::from(nn::Shape{channels}, stats.std);
   d.chain_lengths = chain_lengths(d.skeleton);
-  d.rest_positions = rest_positions(d.skeleton);
+  if (!standing.empty()) {
+    d.reference_positions = standing_end_effectors(side, standing, anchor);
+    return d;
+  }
+  d.reference_positions = rest_positions(d.skeleton);
   if (!d.skeleton.root_frame.empty()) {
     // In the canonical body frame, like the FK's root-frame positions: offset_0 + C (P0 - offset_0).
     const engine::Vec3 o = sk.rest_offset(0);
-    for (size_t e = 0; e + 2 < d.rest_positions.size(); e += 3) {
-      const engine::Vec3 p{d.rest_positions[e], d.rest_positions[e + 1], d.rest_positions[e + 2]};
+    for (size_t e = 0; e + 2 < d.reference_positions.size(); e += 3) {
+      const engine::Vec3 p{d.reference_positions[e], d.reference_positions[e + 1], d.reference_positions[e + 2]};
       const engine::Vec3 q = o + engine::rotate(anchor.frame, p - o);
-      for (int a = 0; a < 3; ++a) d.rest_positions[e + a] = static_cast<float>(q[a]);
+      for (int a = 0; a < 3; ++a) d.reference_positions[e + a] = static_cast<float>(q[a]);
     }
   }
   return d;
@@ -117,8 +143,13 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
   if (d.target_window_count <= 0)
     return Status::error(format_error("target", 0, "the target files hold no usable poses", "at least one pose",
                                       "none"));
-  d.source_info = domain_info(pairing.source, source_stats, source_anchor);
-  d.target_info = domain_info(pairing.target, target_stats, target_anchor);
+  // The end-effector offsets are measured from each side's mean standing pose (not the file's rest
+  // pose: MANN's is the dog lying flat, legs forward, while the Fox's bind pose stands).
+  std::vector<engine::Motion> pose_motions;
+  for (const ClipFeatures& f : target_features)
+    if (auto m = features_to_motion(pairing.target.reduced.skeleton, f, {}, target_anchor)) pose_motions.push_back(std::move(*m));
+  d.source_info = domain_info(pairing.source, source_stats, source_anchor, source_motions);
+  d.target_info = domain_info(pairing.target, target_stats, target_anchor, pose_motions);
   return d;
 }
 

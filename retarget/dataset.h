@@ -28,10 +28,19 @@ engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skel
                               const engine::Motion& motion, double fps);
 
 // The per-side constants of the losses: FK skeleton of the reduced skeleton, end-effectors in role order,
-// statistics as tensors, chain lengths and rest positions.
+// statistics as tensors, chain lengths and the end-effectors' reference positions P0: with `standing`
+// (the side's reduced motions) the mean of their standing frames (features.h standing_frames) in the
+// canonical body frame (standing_end_effectors), else the rest pose.
 // With a grounded anchor the FK measures heights from the ground and turns the root by the side's body
 // frame (ModelConfig::grounded_root; features.h RootAnchor).
-DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const RootAnchor& anchor = {});
+DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const RootAnchor& anchor = {},
+                       const std::vector<engine::Motion>& standing = {});
+
+// The mean position of each end-effector over the standing frames of `motions` (the side's reduced
+// motions), in the root frame of the loss FK (fk_torch.h EndEffectorPositions::root_frame): root at its
+// rest offset, the slot's rotation R_root C^-1 undone, so the heading does not count. [E * 3].
+std::vector<float> standing_end_effectors(const SidePairing& side, const std::vector<engine::Motion>& motions,
+                                          const RootAnchor& anchor);
 
 // Turns a normalised window [channels, frames] (channel-major, as in a batch) about the up axis by
 // `angle` radians, as if the clip had been recorded facing elsewhere: the root's orientation (slot 0)

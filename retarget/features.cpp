@@ -239,29 +239,37 @@ Quat facing_forward(const engine::WorldPose& w, int head, int up_axis) {
 
 }  // namespace
 
-Quat body_frame(const Skeleton& skeleton, const std::vector<Motion>& motions, int head, int up_axis) {
-  if (head < 0 || head >= skeleton.joint_count()) return {};
-  std::vector<std::pair<double, Quat>> frames;  // (how high the root stands, facing forward)
-  for (const Motion& m : motions)
-    for (int t = 0; t < m.frame_count(); ++t) {
-      const engine::WorldPose w = engine::world_pose(skeleton, m, t);
+std::vector<std::pair<int, int>> standing_frames(const Skeleton& skeleton, const std::vector<Motion>& motions,
+                                                 int up_axis) {
+  std::vector<std::pair<int, int>> frames;
+  std::vector<double> stands;  // how high the root stands above the frame's lowest joint
+  for (size_t i = 0; i < motions.size(); ++i)
+    for (int t = 0; t < motions[i].frame_count(); ++t) {
+      const engine::WorldPose w = engine::world_pose(skeleton, motions[i], t);
       double lowest = w.positions[0][up_axis];
       for (const Vec3& p : w.positions) lowest = std::min(lowest, p[up_axis]);
-      frames.emplace_back(w.positions[0][up_axis] - lowest, facing_forward(w, head, up_axis));
+      frames.emplace_back(static_cast<int>(i), t);
+      stands.push_back(w.positions[0][up_axis] - lowest);
     }
-  if (frames.empty()) return {};
-  double tallest = 0;
-  for (const auto& f : frames) tallest = std::max(tallest, f.first);
+  const double tallest = stands.empty() ? 0.0 : *std::max_element(stands.begin(), stands.end());
+  std::vector<std::pair<int, int>> out;
+  for (size_t k = 0; k < frames.size(); ++k)
+    if (stands[k] >= kStandingShare * tallest) out.push_back(frames[k]);
+  return out;
+}
+
+Quat body_frame(const Skeleton& skeleton, const std::vector<Motion>& motions, int head, int up_axis) {
+  if (head < 0 || head >= skeleton.joint_count()) return {};
   // Rotations near each other average well as sign-aligned quaternions, normalised.
-  Quat sum{0, 0, 0, 0};
-  const Quat* first = nullptr;
-  for (const auto& [stands, q] : frames) {
-    if (stands < kStandingShare * tallest) continue;
-    if (!first) first = &q;
-    const double sign = engine::dot(q, *first) < 0 ? -1.0 : 1.0;
+  Quat sum{0, 0, 0, 0}, first{};
+  bool any = false;
+  for (const auto& [m, t] : standing_frames(skeleton, motions, up_axis)) {
+    const Quat q = facing_forward(engine::world_pose(skeleton, motions[static_cast<size_t>(m)], t), head, up_axis);
+    if (!any) first = q, any = true;
+    const double sign = engine::dot(q, first) < 0 ? -1.0 : 1.0;
     sum.w += sign * q.w, sum.x += sign * q.x, sum.y += sign * q.y, sum.z += sign * q.z;
   }
-  return engine::normalize(sum);
+  return any ? engine::normalize(sum) : Quat{};
 }
 
 Result<Motion> features_to_motion(const Skeleton& skeleton, const ClipFeatures& f, Vec3 root_start, RootAnchor anchor) {

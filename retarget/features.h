@@ -52,6 +52,11 @@ struct RootAnchor {
 // frame's height above its own lowest joint: sitting, lying and rolling frames fall below it.
 constexpr double kStandingShare = 0.8;
 
+// The frames of `motions` in which the side stands, as (motion, frame) pairs: its root at least
+// kStandingShare of the tallest frame's height above that frame's lowest joint.
+std::vector<std::pair<int, int>> standing_frames(const engine::Skeleton& skeleton,
+                                                 const std::vector<engine::Motion>& motions, int up_axis);
+
 // The body frame C of a side, over all its frames: per standing frame, the root's world rotation turned
 // about the up axis so that the pose's forward (root -> `head` end-effector, on the ground plane) becomes
 // the canonical forward (the axis after the up axis, cyclically: +Z for Y up, +X for Z up); the mean of

@@ -119,6 +119,11 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   nn::Tensor offset = ee_offset_loss(ee_t.root_frame, batch.target_info, ee_s.root_frame, batch.source_info);
   nn::Tensor total = nn::add(nn::mul_scalar(cycle, w.cycle), nn::mul_scalar(autoenc, w.auto_encoding));
   total = nn::add(total, nn::mul_scalar(offset, w.ee_offset));
+  if (w.root > 0) {
+    nn::Tensor root = root_loss(y, x, batch.target_info.skeleton.up_axis);
+    total = nn::add(total, nn::mul_scalar(root, w.root));
+    out.root = root.item();
+  }
   out.cycle = cycle.item();
   out.auto_encoding = autoenc.item();
   out.ee_offset = offset.item();

@@ -62,6 +62,7 @@ struct IterationLosses {
   float ground_contact = 0, penetration = 0;  // the grounded root's terms (ModelConfig::grounded_root)
   float critic_pose = 0, penalty_pose = 0, discriminator_pose_total = 0;
   float critic_motion = 0, penalty_motion = 0, discriminator_motion_total = 0;
+  float root = 0;  // the root's orientation and travel against the source's (root_loss)
 };
 
 // One step's losses as the run's history keeps them.
@@ -79,6 +80,7 @@ struct LossTerm {
   const char* progress;  // the CLI progress line's tag; nullptr: not printed there
   int digits;            // decimals on the progress line
   bool plotted;          // shown by default in the studio's plot
+  uint32_t since = 1;    // the first model file version that stores it (older files read 0)
 };
 inline constexpr LossTerm kLossTerms[] = {
     {&IterationLosses::adversarial_pose, "adversarial_pose", "adv pose", "advP", 3, false},
@@ -97,6 +99,7 @@ inline constexpr LossTerm kLossTerms[] = {
     {&IterationLosses::discriminator_motion_total, "discriminator_motion_total", "D motion", "D_M", 4, true},
     {&IterationLosses::ground_contact, "ground_contact", "ground contact", "gnd", 4, false},
     {&IterationLosses::penetration, "penetration", "penetration", "pen", 4, false},
+    {&IterationLosses::root, "root", "root", "root", 4, false, 3},
 };
 inline constexpr int kLossTermCount = static_cast<int>(std::size(kLossTerms));
 static_assert(sizeof(IterationLosses) == sizeof(float) * std::size(kLossTerms),

@@ -3,6 +3,7 @@
 #include "retarget/losses.h"
 
 #include "engine/check.h"
+#include "retarget/features.h"
 
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
@@ -17,8 +18,8 @@ nn::Tensor inverse_lengths(const DomainInfo& d) {
   return nn::Tensor::from(nn::Shape{1, 1, static_cast<int>(inv.size()), 1}, inv);
 }
 
-nn::Tensor rest(const DomainInfo& d) {
-  return nn::Tensor::from(nn::Shape{1, 1, static_cast<int>(d.rest_positions.size() / 3), 3}, d.rest_positions);
+nn::Tensor reference(const DomainInfo& d) {
+  return nn::Tensor::from(nn::Shape{1, 1, static_cast<int>(d.reference_positions.size() / 3), 3}, d.reference_positions);
 }
 
 nn::Tensor frame_delta(const nn::Tensor& p) {
@@ -32,8 +33,8 @@ nn::Tensor l1_loss(const nn::Tensor& a, const nn::Tensor& b) { return nn::mean(n
 
 nn::Tensor ee_offset_loss(const nn::Tensor& target_root_frame, const DomainInfo& target,
                           const nn::Tensor& source_root_frame, const DomainInfo& source) {
-  nn::Tensor t = nn::mul(nn::sub(target_root_frame, rest(target)), inverse_lengths(target));
-  nn::Tensor s = nn::mul(nn::sub(source_root_frame, rest(source)), inverse_lengths(source));
+  nn::Tensor t = nn::mul(nn::sub(target_root_frame, reference(target)), inverse_lengths(target));
+  nn::Tensor s = nn::mul(nn::sub(source_root_frame, reference(source)), inverse_lengths(source));
   return nn::mean(nn::sum(nn::square(nn::sub(t, s)), -1));
 }
 
@@ -89,6 +90,21 @@ nn::Tensor ground_contact_loss(const nn::Tensor& target_global, const DomainInfo
 
 nn::Tensor penetration_loss(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet) {
   return nn::mean(nn::leaky_relu(nn::neg(foot_heights(target_global, target, feet)), 0.0f));
+}
+
+nn::Tensor root_loss(const nn::Tensor& y, const nn::Tensor& x, int height_channel) {
+  const int cy = y.dim(1), cx = x.dim(1);
+  P2M_CHECK(y.rank() == 3 && x.rank() == 3 && y.dim(0) == x.dim(0) && y.dim(2) == x.dim(2) && cy >= 12 && cx >= 12,
+            "root_loss: [B, C, T] features of both sides, each with a root and a velocity slot");
+  nn::Tensor sum = nn::sum(nn::square(nn::sub(nn::slice(y, 1, 0, 6), nn::slice(x, 1, 0, 6))));
+  int channels = 6;
+  for (int c = 0; c < 3; ++c) {
+    if (c == height_channel) continue;
+    const int ty = cy - kChannelsPerSlot + c, tx = cx - kChannelsPerSlot + c;
+    sum = nn::add(sum, nn::sum(nn::square(nn::sub(nn::slice(y, 1, ty, ty + 1), nn::slice(x, 1, tx, tx + 1)))));
+    ++channels;
+  }
+  return nn::mul_scalar(sum, 1.0f / static_cast<float>(static_cast<int64_t>(channels) * y.dim(0) * y.dim(2)));
 }
 
 nn::Tensor critic_loss(const nn::Tensor& d_real, const nn::Tensor& d_fake, float scale) {

@@ -216,7 +216,7 @@ ModelConfig get_model_config(Reader& r) {
 void put_train_config(Writer& w, const TrainConfig& t) {
   const LossWeights& x = t.weights;
   for (float v : {x.adversarial_pose, x.adversarial_motion, x.cycle, x.auto_encoding, x.ee_offset, x.ee_velocity,
-                  x.contact, x.ground_contact, x.penetration, x.gradient_penalty, x.critic_scale})
+                  x.contact, x.ground_contact, x.penetration, x.gradient_penalty, x.critic_scale, x.root})
     w.f32(v);
   w.u8(t.motion_adversarial_for_g);
   w.u32(static_cast<uint32_t>(t.gradient_penalty_form));
@@ -231,7 +231,7 @@ void put_train_config(Writer& w, const TrainConfig& t) {
   w.pod<uint64_t>(t.seed);
 }
 
-TrainConfig get_train_config(Reader& r) {
+TrainConfig get_train_config(Reader& r, uint32_t version) {
   r.section("train config");
   TrainConfig t;
   LossWeights& x = t.weights;
@@ -239,6 +239,7 @@ TrainConfig get_train_config(Reader& r) {
                    &x.ee_velocity, &x.contact, &x.ground_contact, &x.penetration, &x.gradient_penalty,
                    &x.critic_scale})
     *v = r.finite_f32("loss weight");
+  x.root = version >= 3 ? r.finite_f32("loss weight") : 0.0f;
   t.motion_adversarial_for_g = r.u8();
   t.gradient_penalty_form = static_cast<GradientPenaltyForm>(r.enum_below(kGradientPenaltyFormCount, "gradient penalty form"));
   for (float* v : {&t.gradient_penalty_eps, &t.learning_rate, &t.adam_beta1, &t.adam_beta2, &t.adam_eps})
@@ -591,7 +592,7 @@ Result<ModelFile> decode_model(const std::vector<uint8_t>& buf, const std::strin
   Reader r(buf, kHeaderBytes, buf.size() - 8, name);
   ModelFile m;
   m.model = get_model_config(r);
-  m.train = get_train_config(r);
+  m.train = get_train_config(r, version);
   r.section("pairing options");
   m.pairing_options.source = get_side_options(r);
   m.pairing_options.target = get_side_options(r);
@@ -640,10 +641,13 @@ Result<ModelFile> decode_model(const std::vector<uint8_t>& buf, const std::strin
   m.motion = get_params(r, "motion discriminator weights");
   r.section("progress");
   m.step = r.i32_in(0, 1 << 30, "step count");
-  m.history.resize(r.count(4 + 4 * std::size(kLossTerms)));
+  size_t stored_terms = 0;
+  for (const LossTerm& term : kLossTerms) stored_terms += term.since <= version;
+  m.history.resize(r.count(4 + 4 * stored_terms));
   for (LossRecord& rec : m.history) {
     rec.step = r.i32();
-    for (const LossTerm& term : kLossTerms) rec.losses.*term.field = r.f32();
+    for (const LossTerm& term : kLossTerms)
+      if (term.since <= version) rec.losses.*term.field = r.f32();
   }
   r.section("history pool");
   m.pool_pose = get_pool(r);

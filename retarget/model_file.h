@@ -29,7 +29,9 @@ constexpr char kModelMagic[8] = {'P', '2', 'M', '\0', 'M', 'O', 'D', 'L'};
 // 2: the ground heights and body frames; the velocity slot's up channel holds the root's height above
 // the ground. Version 1 files cannot be migrated (their root height is an integrated velocity the
 // networks were trained on), so they are refused with what to do.
-constexpr uint32_t kModelVersion = 2;
+// 3: the root loss (LossWeights::root) and its history term; a version-2 file reads both as 0 (it was
+// trained without the term).
+constexpr uint32_t kModelVersion = 3;
 constexpr uint32_t kOldestModelVersion = 2;
 
 // One ParamStore with its Adam state, as stored: names and shapes check the rebuilt networks.

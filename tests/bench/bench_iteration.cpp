@@ -37,7 +37,7 @@ DomainInfo domain(const std::vector<int>& parents_with_velocity, std::vector<int
   d.mean = nn::Tensor::zeros(nn::Shape{c});
   d.std = nn::Tensor::ones(nn::Shape{c});
   d.chain_lengths = chain_lengths(d.skeleton);
-  d.rest_positions = rest_positions(d.skeleton);
+  d.reference_positions = rest_positions(d.skeleton);
   return d;
 }
 

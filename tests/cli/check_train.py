@@ -80,14 +80,14 @@ data_c[len(data) // 2] ^= 0x55
 corrupt.write_bytes(bytes(data_c))
 truncated.write_bytes(bytes(data[:len(data) // 3]))
 data_v = bytearray(data)
-data_v[8:12] = (3).to_bytes(4, 'little')
+data_v[8:12] = (99).to_bytes(4, 'little')  # a version from the future
 version.write_bytes(bytes(data_v))
 expect_error('corrupted model', ['retarget', '--model', corrupt, '--input', source, '--out', tmp / 'c.bvh'],
              'checksum mismatch', tmp / 'c.bvh')
 expect_error('truncated model', ['retarget', '--model', truncated, '--input', source, '--out', tmp / 't.bvh'],
              'truncated', tmp / 't.bvh')
 expect_error('model of another version', ['eval', '--model', version, '--input', source],
-             'model file version 3 is newer than this build reads', tmp / 'none')
+             'model file version 99 is newer than this build reads', tmp / 'none')
 expect_error('eval a clip of another skeleton', ['eval', '--model', model, '--input', target],
              "not the model's source skeleton", tmp / 'none')
 

@@ -5,8 +5,8 @@
 
 Two steps on the project's samples per ablation; the generator's total must be the weighted sum of its terms
 with the default weights (docs/method.md §5) (cycle 1, auto-encoding 0.1, ee offset 5, ee velocity 100, contact 5, adversarial 0.1; the grounded root's
-ground contact 5 and penetration 5)
-and the ablated term's weight 0 (dm-to-g: the D_M term is not computed at all); an unknown ablation is one
+ground contact 5 and penetration 5; the root loss 2)
+and the ablated term's weight 0 (dm-to-g and root: the term is not computed at all); an unknown ablation is one
 error line and exit 1 with no model file.
 """
 import json
@@ -16,8 +16,9 @@ import sys
 import tempfile
 
 W = {"cycle": 1, "auto_encoding": 0.1, "ee_offset": 5, "ee_velocity": 100, "contact": 5, "adversarial_pose": 0.1,
-     "adversarial_motion": 0.1, "ground_contact": 5, "penetration": 5}
-ABLATED = {None: [], "contact": ["contact"], "ee": ["ee_offset", "ee_velocity"], "dm-to-g": ["adversarial_motion"]}
+     "adversarial_motion": 0.1, "ground_contact": 5, "penetration": 5, "root": 2}
+ABLATED = {None: [], "contact": ["contact"], "ee": ["ee_offset", "ee_velocity"], "dm-to-g": ["adversarial_motion"],
+           "root": ["root"]}
 failures = []
 
 
@@ -45,8 +46,12 @@ def main():
                 check(abs(r["generator_total"] - want) <= 1e-4 * max(1, abs(want)),
                       f"{ablation}: step {r['step']} G total {r['generator_total']:.6f} = weighted sum without "
                       f"{zero or 'nothing'} {want:.6f}")
-                if zero and ablation != "dm-to-g":
+                if zero and ablation not in ("dm-to-g", "root"):
                     check(abs(full - want) > 1e-5, f"{ablation}: the ablated term counted {full - want:.2g} (not 0)")
+            if ablation == "root":
+                check(all(r["root"] == 0 for r in h), "root: no root term in the G step")
+            else:
+                check(all(r["root"] != 0 for r in h), f"{ablation}: the root term is in the G step")
             if ablation == "dm-to-g":
                 check(all(r["adversarial_motion"] == 0 for r in h), "dm-to-g: no D_M term in the G step")
             else:

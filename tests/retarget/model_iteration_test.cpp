@@ -28,7 +28,7 @@ DomainInfo domain(const std::vector<int>& parents, std::vector<int> ee, float sc
   d.mean = nn::Tensor::zeros(nn::Shape{(j + 1) * 6});
   d.std = nn::Tensor::ones(nn::Shape{(j + 1) * 6});
   d.chain_lengths = chain_lengths(d.skeleton);
-  d.rest_positions = rest_positions(d.skeleton);
+  d.reference_positions = rest_positions(d.skeleton);
   return d;
 }
 

@@ -16,7 +16,7 @@ namespace {
 DomainInfo unit_domain(int ees, float h) {
   DomainInfo d;
   d.chain_lengths.assign(ees, h);
-  d.rest_positions.assign(3 * ees, 0.0f);
+  d.reference_positions.assign(3 * ees, 0.0f);
   return d;
 }
 
@@ -35,8 +35,8 @@ TEST_CASE("the end-effector offset loss compares positions in units of chain len
   nn::Tensor es = nn::Tensor::from(nn::Shape{1, 1, 1, 3}, {0, 3, 0});
   CHECK(ee_offset_loss(et, t, es, s).item() == doctest::Approx(1.0 + 9.0));
   // Rest positions are subtracted first.
-  t.rest_positions = {2, 0, 0};
-  s.rest_positions = {0, 3, 0};
+  t.reference_positions = {2, 0, 0};
+  s.reference_positions = {0, 3, 0};
   CHECK(ee_offset_loss(et, t, es, s).item() == doctest::Approx(0.0));
 }
 

@@ -140,7 +140,7 @@ TEST_CASE("grounding moves the whole clip by one offset that puts the planted fe
   const double offset = g.root_translation(0)[up] - d.target_reduced.root_translation(0)[up];
   for (int f = 0; f < g.frame_count(); ++f) {
     CHECK(g.root_translation(f)[up] - d.target_reduced.root_translation(f)[up] == doctest::Approx(offset));
-    CHECK(g.rotation(f, 3).w == d.target_reduced.rotation(f, 3).w);
+    CHECK(g.rotation(f, 3).w == doctest::Approx(d.target_reduced.rotation(f, 3).w).scale(1.0).epsilon(1e-12));  // build renormalises
   }
   // No contact at all: nothing to ground on, the clip is kept.
   const engine::Motion same = ground_clip(m, d.target_reduced, std::vector<unsigned char>(labels.size(), 0));
