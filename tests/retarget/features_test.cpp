@@ -326,17 +326,8 @@ TEST_CASE("turning a normalised window equals the features of the clip recorded 
   const engine::Skeleton& sk = clip.skeleton;
   const RootAnchor anchor{1, 2.5, engine::normalize(engine::Quat{0.9, 0.1, 0.3, -0.2})};
   const double angle = 2.2;
-  const engine::Quat turn = engine::axis_angle({0, 1, 0}, angle);
-  engine::MotionDesc d = clip.motion.desc();
-  for (int t = 0; t < d.frame_count; ++t) {
-    const size_t i = static_cast<size_t>(t) * d.joint_count;
-    d.local_rotations[i] = turn * d.local_rotations[i];
-    d.local_translations[i] = engine::rotate(turn, d.local_translations[i]);
-  }
-  auto turned = engine::Motion::build(std::move(d), sk);
-  REQUIRE(turned);
   ClipFeatures a = motion_features(sk, clip.motion, 30, true, anchor);
-  ClipFeatures b = motion_features(sk, *turned, 30, true, anchor);
+  ClipFeatures b = motion_features(sk, test::turned_about_up(sk, clip.motion, angle), 30, true, anchor);
   const NormStats stats = compute_stats({a, b});
   normalise(stats, &a);
   normalise(stats, &b);

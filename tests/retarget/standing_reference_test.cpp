@@ -13,23 +13,6 @@
 using namespace p2m;
 using namespace p2m::retarget;
 
-namespace {
-
-engine::Motion turned(const engine::Skeleton& sk, const engine::Motion& m, double angle) {
-  const engine::Quat turn = engine::axis_angle({0, 1, 0}, angle);
-  engine::MotionDesc d = m.desc();
-  for (int t = 0; t < d.frame_count; ++t) {
-    const size_t i = static_cast<size_t>(t) * d.joint_count;
-    d.local_rotations[i] = turn * d.local_rotations[i];
-    d.local_translations[i] = engine::rotate(turn, d.local_translations[i]);
-  }
-  auto out = engine::Motion::build(std::move(d), sk);
-  REQUIRE(out);
-  return *out;
-}
-
-}  // namespace
-
 TEST_CASE("the standing reference of a side is its standing pose in the body frame, whatever its heading") {
   const engine::Clip dog = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
   const engine::Clip fox = test::load_shared_clip("gltf/Fox.glb");
@@ -59,7 +42,7 @@ TEST_CASE("the standing reference of a side is its standing pose in the body fra
 
   // The clip's heading does not count.
   const std::vector<float> a = standing_end_effectors(side, {m}, anchor);
-  const std::vector<float> b = standing_end_effectors(side, {turned(sk, m, 2.0)}, anchor);
+  const std::vector<float> b = standing_end_effectors(side, {test::turned_about_up(sk, m, 2.0)}, anchor);
   double worst = 0;
   for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, double(std::abs(a[k] - b[k])));
   CHECK(worst < 1e-3 * side.height);
