@@ -166,12 +166,16 @@ void turn_window(float* window, int channels, int frames, double angle, int up_a
   for (int t = 0; t < frames; ++t) {
     // Slot 0 holds the first two rows of the root's rotation; the rows of turn * R mix all three.
     const engine::Vec3 r0{value(0, t), value(1, t), value(2, t)}, r1{value(3, t), value(4, t), value(5, t)};
-    const engine::Vec3 rows[3] = {r0, r1, engine::cross(r0, r1)};
+    const engine::Vec3 r2 = engine::cross(r0, r1);
+    engine::Mat3 r;
+    r[0] = {r0.x, r0.y, r0.z};
+    r[1] = {r1.x, r1.y, r1.z};
+    r[2] = {r2.x, r2.y, r2.z};
+    const engine::Mat3 turned = turn * r;
     for (int i = 0; i < 2; ++i)
-      for (int k = 0; k < 3; ++k)
-        store(3 * i + k, t, turn[i][0] * rows[0][k] + turn[i][1] * rows[1][k] + turn[i][2] * rows[2][k]);
-    const engine::Vec3 v{value(velocity, t), value(velocity + 1, t), value(velocity + 2, t)};
-    for (int i = 0; i < 3; ++i) store(velocity + i, t, turn[i][0] * v[0] + turn[i][1] * v[1] + turn[i][2] * v[2]);
+      for (int k = 0; k < 3; ++k) store(3 * i + k, t, turned[i][k]);
+    const engine::Vec3 v = turn * engine::Vec3{value(velocity, t), value(velocity + 1, t), value(velocity + 2, t)};
+    for (int i = 0; i < 3; ++i) store(velocity + i, t, v[i]);
   }
 }
 
@@ -187,7 +191,7 @@ Batch Dataset::sample(int batch, nn::Rng& rng) const {
     const WindowRef& w = source_windows[rng.below(static_cast<uint32_t>(source_windows.size()))];
     float* window = b.source.data() + static_cast<size_t>(i) * cs * t;
     copy_window(source[w.clip], w.start, t, window);
-    const double turn = 2.0 * 3.14159265358979323846 * rng.uniform();
+    const double turn = 2.0 * engine::kPi * rng.uniform();
     turn_window(window, cs, t, turn, engine::up_index(kReducedUp), source_info.mean.data(), source_info.std.data());
     const std::vector<unsigned char>& c = contacts[w.clip];
     float* dst = b.source_contacts.data() + static_cast<size_t>(i) * t * feet;

@@ -189,7 +189,7 @@ TEST_CASE("the body frame of a side ignores sitting frames and the order of its 
   const int head = sk.find("Head_End");
   REQUIRE(head >= 0);
   const auto angle = [](engine::Quat a, engine::Quat b) {
-    return 2 * std::acos(std::min(1.0, std::abs(engine::dot(a, b)))) * 180 / 3.14159265358979;
+    return 2 * std::acos(std::min(1.0, std::abs(engine::dot(a, b)))) * 180 / engine::kPi;
   };
   const engine::Quat walking = body_frame(sk, {walks.motion}, head, 1);
   const engine::Quat both = body_frame(sk, {sits.motion, walks.motion}, head, 1);
