@@ -1,4 +1,4 @@
-// Foot contacts and root trajectories; one file's skeleton analysis through analyse_side.
+// Foot contacts and root trajectories; one file's skeleton analysis through analyze_side.
 #include "engine/analysis.h"
 
 #include <algorithm>
@@ -10,7 +10,7 @@ namespace p2m::engine {
 
 SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion, const std::string& file,
                                   std::optional<UpAxis> known_up) {
-  auto a = analyse_side({SideFile{&sk, &motion, file, known_up}});
+  auto a = analyze_side({SideFile{&sk, &motion, file, known_up}});
   // One file without overrides cannot fail: its skeleton is its own, nothing names a joint.
   return a ? std::move(*a) : SkeletonAnalysis{};
 }

@@ -13,7 +13,7 @@
 namespace p2m::engine {
 
 // The analysis of one file on its own (engine/side_analysis.h has the rules); the pairing
-// analyses each side over all its files together.
+// analyzes each side over all its files together.
 using SkeletonAnalysis = SideAnalysis;
 // `known_up`: the file format fixes the up axis (glTF is +Y up), so it is not guessed.
 SkeletonAnalysis analyze_skeleton(const Skeleton& skeleton, const Motion& motion, const std::string& file = "clip",

@@ -43,7 +43,7 @@ struct NodeTrack {
   bool hold_scale = false;
   Vec3 scale{1, 1, 1};
 };
-// Adds a LINEAR animation with one shared time input (min/max set); quaternions are normalised and
+// Adds a LINEAR animation with one shared time input (min/max set); quaternions are normalized and
 // kept in one hemisphere from key to key, so interpolation takes the short way.
 void add_animation(tinygltf::Model* model, const std::string& name, double frame_time_s, int frames,
                    const std::vector<NodeTrack>& tracks);

@@ -44,7 +44,7 @@ struct Decoded {
 };
 
 // Decodes accessor `index` (expected `type`, component types from `allowed`) into doubles, every
-// byte range checked. Integer components are decoded as normalised when the accessor says so
+// byte range checked. Integer components are decoded as normalized when the accessor says so
 // or `force_normalized`. `what` names the use in messages ("mesh 0 primitive 1 POSITION").
 Result<Decoded> decode_accessor(const tinygltf::Model& m, int index, int type, const std::vector<int>& allowed,
                                 bool force_normalized, const std::string& what, const Fail& fail);

@@ -1,6 +1,6 @@
 // glTF skinned meshes: tinygltf's model (loaded with the same checks as the skeleton reader),
 // every accessor decoded through the bounds-checked decoder, then per-vertex influences reduced
-// to four, normalised and mapped from skin slots to skeleton joints.
+// to four, normalized and mapped from skin slots to skeleton joints.
 #include "engine/gltf_mesh.h"
 
 #include <algorithm>
@@ -27,7 +27,7 @@ namespace {
 
 using namespace gltf_detail;
 
-// Weights summing to within this of one are renormalised silently (quantised 8-bit weights are
+// Weights summing to within this of one are renormalized silently (quantised 8-bit weights are
 // off by up to ~1e-2 / 255 per influence); further off, a warning says how many vertices.
 constexpr double kWeightSumTolerance = 2e-3;
 // |det| below this fraction of the product of the column lengths: a singular bind matrix.
@@ -152,7 +152,7 @@ Status read_influences(const tinygltf::Model& m, const tinygltf::Primitive& prim
   }
 }
 
-// Four largest influences, renormalised, as skeleton joints.
+// Four largest influences, renormalized, as skeleton joints.
 void reduce(std::vector<Influence> in, const std::vector<int>& skeleton_of_slot, std::uint16_t* joints, float* weights,
             WeightReport* report) {
   // The same joint listed twice counts once, with the weights added.
@@ -356,10 +356,10 @@ Status read_primitive(Context& cx, int mesh_index, int prim_index, const std::ve
     reduce(std::move(influences[v]), skeleton_of_slot, &p.joints[v * kMaxInfluences], &p.weights[v * kMaxInfluences], &report);
   if (report.over_four)
     cx.warnings->push_back(cx.file + ": " + p.name + ": " + str(std::uint64_t(report.over_four)) +
-                           " vertices have more than 4 joint influences; the 4 largest are kept and renormalised");
+                           " vertices have more than 4 joint influences; the 4 largest are kept and renormalized");
   if (report.off_sum)
     cx.warnings->push_back(cx.file + ": " + p.name + ": weights of " + str(std::uint64_t(report.off_sum)) +
-                           " vertices do not sum to 1; normalised");
+                           " vertices do not sum to 1; normalized");
   if (report.all_zero)
     cx.warnings->push_back(cx.file + ": " + p.name + ": " + str(std::uint64_t(report.all_zero)) +
                            " vertices have no non-zero weight; bound to the root joint '" + cx.mesh->joint_names[0] + "'");

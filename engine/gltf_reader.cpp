@@ -280,7 +280,7 @@ Result<const unsigned char*> view_range(const tinygltf::Model& m, int view_index
 }
 
 // Decodes accessor `index` (expected `type`, component types from `allowed`) into doubles.
-// Integer components are decoded as normalised when the accessor says so or `force_normalized`.
+// Integer components are decoded as normalized when the accessor says so or `force_normalized`.
 Result<Decoded> decode_accessor(const tinygltf::Model& m, int index, int type, const std::vector<int>& allowed,
                                 bool force_normalized, const std::string& what, const Fail& fail) {
   if (index < 0 || std::size_t(index) >= m.accessors.size())

@@ -55,7 +55,7 @@ Quat axis_angle(Vec3 unit_axis, double angle_rad);
 Mat3 to_matrix(Quat q);
 Quat from_matrix(const Mat3& m);  // m must be a rotation; the result has w >= 0
 // Splits a linear map into rotation and per-axis scale (no shear expected; the columns are
-// re-orthonormalised so a slightly sheared matrix still yields a rotation; a mirror is kept in x).
+// re-orthonormalized so a slightly sheared matrix still yields a rotation; a mirror is kept in x).
 void decompose_rotation_scale(const Mat3& a, Quat* rotation, Vec3* scale);
 Quat slerp(Quat a, Quat b, double t);  // shortest path
 double angle_between_rad(Quat a, Quat b);

@@ -638,7 +638,7 @@ std::string side_label(const std::vector<SideFile>& files) {
 
 }  // namespace
 
-Result<SideAnalysis> analyse_side(const std::vector<SideFile>& files, const SideOverrides& overrides) {
+Result<SideAnalysis> analyze_side(const std::vector<SideFile>& files, const SideOverrides& overrides) {
   if (files.empty()) return Status::error(format_error("analysis", 0, "no files for a side", "at least one", "none"));
   const Skeleton& sk = *files.front().skeleton;
   for (const SideFile& f : files) {

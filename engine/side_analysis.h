@@ -74,9 +74,9 @@ struct SideAnalysis {
   bool has_roles() const { return roles.is_ok(); }
 };
 
-// Analyses one side. Fails only on bad input (no files, files of different skeletons, an override
-// naming no joint); a skeleton without roles (a crab, a single chain) is analysed with `roles`
+// Analyzes one side. Fails only on bad input (no files, files of different skeletons, an override
+// naming no joint); a skeleton without roles (a crab, a single chain) is analyzed with `roles`
 // holding the refusal.
-Result<SideAnalysis> analyse_side(const std::vector<SideFile>& files, const SideOverrides& overrides = {});
+Result<SideAnalysis> analyze_side(const std::vector<SideFile>& files, const SideOverrides& overrides = {});
 
 }  // namespace p2m::engine

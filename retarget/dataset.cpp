@@ -41,7 +41,7 @@ Status check_finite(const engine::Clip& clip) {
   return Status::ok();
 }
 
-engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skeleton& original,
+engine::Motion reduce_and_resample(const ReducedSkeleton& reduced, const engine::Skeleton& original,
                               const engine::Motion& motion, double fps) {
   engine::Motion m = reduce_motion(reduced, original, motion);
   if (fps > 0 && std::fabs(m.fps() - fps) > 1e-6) m = resample(reduced.skeleton, m, fps);
@@ -124,7 +124,7 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
       continue;
     }
     ClipFeatures f = source_features[i];
-    normalise(source_stats, &f);
+    normalize(source_stats, &f);
     d.source.push_back(std::move(f));
     d.contacts.push_back(engine::foot_contacts(sk, source_motions[i], pairing.source.feet, pairing.source.height,
                                                train.contact_epsilon, train.fps));
@@ -138,7 +138,7 @@ Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::
   d.source_windows = window_starts(d.source, train.window, 1);
 
   std::vector<ClipFeatures> poses = target_features;
-  for (ClipFeatures& p : poses) normalise(target_stats, &p);
+  for (ClipFeatures& p : poses) normalize(target_stats, &p);
   d.target_window_count = shuffled_pose_windows(poses, train.window, train.seed, &d.target_windows);
   if (d.target_window_count <= 0)
     return Status::error(format_error("target", 0, "the target files hold no usable poses", "at least one pose",
@@ -189,10 +189,10 @@ Batch Dataset::sample(int batch, nn::Rng& rng) const {
   b.source_contacts = nn::Tensor::empty(nn::Shape{batch, t, feet});
   for (int i = 0; i < batch; ++i) {
     const WindowRef& w = source_windows[rng.below(static_cast<uint32_t>(source_windows.size()))];
-    float* window = b.source.data() + static_cast<size_t>(i) * cs * t;
-    copy_window(source[w.clip], w.start, t, window);
+    float* slot = b.source.data() + static_cast<size_t>(i) * cs * t;
+    copy_window(source[w.clip], w.start, t, slot);
     const double turn = 2.0 * engine::kPi * rng.uniform();
-    turn_window(window, cs, t, turn, engine::up_index(kReducedUp), source_info.mean.data(), source_info.std.data());
+    turn_window(slot, cs, t, turn, engine::up_index(kReducedUp), source_info.mean.data(), source_info.std.data());
     const std::vector<unsigned char>& c = contacts[w.clip];
     float* dst = b.source_contacts.data() + static_cast<size_t>(i) * t * feet;
     for (int k = 0; k < t * feet; ++k) dst[k] = c[static_cast<size_t>(w.start) * feet + k];

@@ -1,4 +1,4 @@
-// The training data of one run: both sides' reduced, resampled, normalised features, the source's foot
+// The training data of one run: both sides' reduced, resampled, normalized features, the source's foot
 // contact labels, the windows cut from them, and the batches train_iteration reads.
 #pragma once
 
@@ -24,7 +24,7 @@ Status check_finite(const engine::Clip& clip);
 
 // A clip's motion on its side's reduced skeleton, resampled at `fps` (fps <= 0 keeps the clip's rate:
 // target poses are unordered, so they are never interpolated).
-engine::Motion reduced_motion(const ReducedSkeleton& reduced, const engine::Skeleton& original,
+engine::Motion reduce_and_resample(const ReducedSkeleton& reduced, const engine::Skeleton& original,
                               const engine::Motion& motion, double fps);
 
 // The per-side constants of the losses: FK skeleton of the reduced skeleton, end-effectors in role order,
@@ -37,23 +37,23 @@ DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const Ro
                        const std::vector<engine::Motion>& standing = {});
 
 // The mean position of each end-effector over the standing frames of `motions` (the side's reduced
-// motions), in the root frame of the loss FK (fk_torch.h EndEffectorPositions::root_frame): root at its
+// motions), in the root frame of the loss FK (fk_tensor.h EndEffectorPositions::root_frame): root at its
 // rest offset, the slot's rotation R_root C^-1 undone, so the heading does not count. [E * 3].
 std::vector<float> standing_end_effectors(const SidePairing& side, const std::vector<engine::Motion>& motions,
                                           const RootAnchor& anchor);
 
-// Turns a normalised window [channels, frames] (channel-major, as in a batch) about the up axis by
+// Turns a normalized window [channels, frames] (channel-major, as in a batch) about the up axis by
 // `angle` radians, as if the clip had been recorded facing elsewhere: the root's orientation (slot 0)
 // is premultiplied by the turn and the velocity slot's displacement turned; the height and the joints'
-// local rotations do not change. `mean`/`std` are the window's normalisation statistics.
+// local rotations do not change. `mean`/`std` are the window's normalization statistics.
 void turn_window(float* window, int channels, int frames, double angle, int up_axis, const float* mean,
                  const float* std);
 
 struct Dataset {
-  std::vector<ClipFeatures> source;                  // normalised, one per usable clip
+  std::vector<ClipFeatures> source;                  // normalized, one per usable clip
   std::vector<std::vector<unsigned char>> contacts;  // per source clip, [frame * F + f] (F = foot roles)
   std::vector<WindowRef> source_windows;
-  std::vector<float> target_windows;                 // [N, C_T, T], normalised
+  std::vector<float> target_windows;                 // [N, C_T, T], normalized
   int target_window_count = 0;
   int window = kWindowFrames;
   int feet = 0;
@@ -66,8 +66,8 @@ struct Dataset {
   Batch sample(int batch, nn::Rng& rng) const;
 };
 
-// Features, labels and windows. `source_motions` are reduced and resampled at train.fps (reduced_motion),
-// `source_features` / `target_features` their un-normalised features; `source_names` name the clips
+// Features, labels and windows. `source_motions` are reduced and resampled at train.fps (reduce_and_resample),
+// `source_features` / `target_features` their un-normalized features; `source_names` name the clips
 // in messages. Clips shorter than one window are skipped; none left is an error.
 Result<Dataset> build_dataset(const Pairing& pairing, const std::vector<engine::Motion>& source_motions,
                               const std::vector<ClipFeatures>& source_features,

@@ -24,7 +24,7 @@ Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& sou
   const Pairing& p = model.pairing();
   const double fps = model.spec().train.fps, eps = model.spec().train.contact_epsilon;
   const engine::Skeleton& ssk = p.source.reduced.skeleton;
-  const engine::Motion source = reduced_motion(p.source.reduced, model.source_skeleton(), source_clip.motion, fps);
+  const engine::Motion source = reduce_and_resample(p.source.reduced, model.source_skeleton(), source_clip.motion, fps);
   const engine::Motion& target = written.motion;
   const std::string name = written.source.empty() ? written.name : written.source;
   if (target.frame_count() != source.frame_count())

@@ -1,4 +1,4 @@
-// Features <-> motion, normalisation statistics, windows and constant-joint detection.
+// Features <-> motion, normalization statistics, windows and constant-joint detection.
 #include "retarget/features.h"
 
 #include "engine/kinematics.h"
@@ -120,7 +120,7 @@ void couple_target_stats(const NormStats& source, NormStats* target, double rati
   }
 }
 
-void normalise(const NormStats& s, ClipFeatures* clip) {
+void normalize(const NormStats& s, ClipFeatures* clip) {
   const int channels = clip->channels();
   for (int t = 0; t < clip->frames; ++t) {
     float* row = clip->data.data() + static_cast<size_t>(t) * channels;
@@ -128,7 +128,7 @@ void normalise(const NormStats& s, ClipFeatures* clip) {
   }
 }
 
-void denormalise(const NormStats& s, ClipFeatures* clip) {
+void denormalize(const NormStats& s, ClipFeatures* clip) {
   const int channels = clip->channels();
   for (int t = 0; t < clip->frames; ++t) {
     float* row = clip->data.data() + static_cast<size_t>(t) * channels;
@@ -260,7 +260,7 @@ std::vector<std::pair<int, int>> standing_frames(const Skeleton& skeleton, const
 
 Quat body_frame(const Skeleton& skeleton, const std::vector<Motion>& motions, int head, int up_axis) {
   if (head < 0 || head >= skeleton.joint_count()) return {};
-  // Rotations near each other average well as sign-aligned quaternions, normalised.
+  // Rotations near each other average well as sign-aligned quaternions, normalized.
   Quat sum{0, 0, 0, 0}, first{};
   bool any = false;
   for (const auto& [m, t] : standing_frames(skeleton, motions, up_axis)) {

@@ -1,5 +1,5 @@
 // Motion features of docs/method.md §1: per frame, 6D local rotations of every joint (slot 0
-// the root) plus a velocity slot; normalisation, windows, constant joints, and the way back.
+// the root) plus a velocity slot; normalization, windows, constant joints, and the way back.
 #pragma once
 
 #include <array>
@@ -89,8 +89,8 @@ NormStats compute_stats(const std::vector<ClipFeatures>& clips);
 // residual then maps the source's height, in its own spread, onto the target's.
 void couple_target_stats(const NormStats& source, NormStats* target, double target_over_source_h, int up_axis = 1);
 
-void normalise(const NormStats& stats, ClipFeatures* clip);
-void denormalise(const NormStats& stats, ClipFeatures* clip);
+void normalize(const NormStats& stats, ClipFeatures* clip);
+void denormalize(const NormStats& stats, ClipFeatures* clip);
 
 // Windows of `length` frames at stride `stride` inside each clip, never across clips.
 struct WindowRef {
@@ -117,7 +117,7 @@ struct ConstantJoints {
 };
 ConstantJoints constant_joints(const std::vector<ClipFeatures>& clips, float tolerance = 1e-6f);
 
-// Back to a Motion on `skeleton` (un-normalised features): rotations by Gram-Schmidt from 6D,
+// Back to a Motion on `skeleton` (un-normalized features): rotations by Gram-Schmidt from 6D,
 // non-root translations = the skeleton's rest offsets; the root's horizontal translation is
 // `root_start`'s plus the cumulative sum of the velocity slot (p[0] = root_start, p[t+1] = p[t] + v[t]),
 // its up coordinate the ground plus the height channel.

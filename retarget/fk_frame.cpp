@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "retarget/fk_torch.h"
+#include "retarget/fk_tensor.h"
 
 namespace p2m::retarget {
 namespace {

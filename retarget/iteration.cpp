@@ -109,10 +109,10 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   EndEffectorPositions ee_s;
   {
     nn::NoGradGuard constant;  // the source side is data
-    ee_s = end_effector_positions(denormalise(x, batch.source_info.mean, batch.source_info.std),
+    ee_s = end_effector_positions(denormalize(x, batch.source_info.mean, batch.source_info.std),
                                   batch.source_info.skeleton);
   }
-  EndEffectorPositions ee_t = end_effector_positions(denormalise(y, batch.target_info.mean, batch.target_info.std),
+  EndEffectorPositions ee_t = end_effector_positions(denormalize(y, batch.target_info.mean, batch.target_info.std),
                                                      batch.target_info.skeleton);
   nn::Tensor cycle = l1_loss(x_cycle, x);
   nn::Tensor autoenc = l1_loss(x_auto, x);

@@ -19,10 +19,10 @@ namespace p2m::retarget {
 // What train_iteration reads. Channels are slot-major: slot s owns channels [6 s, 6 s + 6); slot 0 is
 // the root orientation (6D), slots 1..J-1 the other joints, slot J the root velocity [vx vy vz 0 0 0].
 struct Batch {
-  nn::Tensor source;           // [B, (J_S + 1) * 6, T] normalised source windows
-  nn::Tensor target_poses;     // [B, (J_T + 1) * 6, T] normalised target poses (velocity slot zero)
+  nn::Tensor source;           // [B, (J_S + 1) * 6, T] normalized source windows
+  nn::Tensor target_poses;     // [B, (J_T + 1) * 6, T] normalized target poses (velocity slot zero)
   nn::Tensor source_contacts;  // [B, T, F] source foot contact labels in {0, 1}, F = feet.size()
-  DomainInfo source_info;      // statistics to denormalise, offsets, end-effectors, h, rest positions
+  DomainInfo source_info;      // statistics to denormalize, offsets, end-effectors, h, rest positions
   DomainInfo target_info;      // the same for the target; end-effectors paired with the source's by index
   std::vector<int> feet;       // which entries of the end-effector lists are feet (contact loss)
 };

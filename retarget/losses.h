@@ -6,17 +6,17 @@
 #include <vector>
 
 #include "retarget/config.h"
-#include "retarget/fk_torch.h"
+#include "retarget/fk_tensor.h"
 #include "retarget/nn/rng.h"
 #include "retarget/nn/tensor.h"
 
 namespace p2m::retarget {
 
 // One skeleton's constants for the losses. end_effectors of both sides are paired by index (by role,
-// feet first); chain_lengths and reference_positions follow that order (see fk_torch.h for helpers).
+// feet first); chain_lengths and reference_positions follow that order (see fk_tensor.h for helpers).
 struct DomainInfo {
   FkSkeleton skeleton;
-  nn::Tensor mean, std;                // [C] normalisation statistics of this side's features
+  nn::Tensor mean, std;                // [C] normalization statistics of this side's features
   std::vector<float> chain_lengths;    // h_e per end-effector
   std::vector<float> reference_positions;  // P0_e per end-effector, [E * 3] (dataset.h domain_info)
 };
@@ -44,11 +44,11 @@ nn::Tensor ground_contact_loss(const nn::Tensor& target_global, const DomainInfo
                                const std::vector<int>& feet);
 nn::Tensor penetration_loss(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet);
 
-// mean over (B, channels, T) of (y - x)^2 in normalised units on the root's orientation (slot 0) and the
+// mean over (B, channels, T) of (y - x)^2 in normalized units on the root's orientation (slot 0) and the
 // velocity slot's displacement channels, all but `height_channel` (the grounded root's height; -1: none).
-// The coupled statistics (docs/method.md §1) make equal normalised values mean "the target's root turns
+// The coupled statistics (docs/method.md §1) make equal normalized values mean "the target's root turns
 // and travels as the source's, scaled by h_T / h_S"; this holds G's root residual to that.
-nn::Tensor root_loss(const nn::Tensor& target_normalised, const nn::Tensor& source_normalised, int height_channel);
+nn::Tensor root_loss(const nn::Tensor& target_normalized, const nn::Tensor& source_normalized, int height_channel);
 
 // Critic objective: scale * (mean D(fake) - mean D(real)).
 nn::Tensor critic_loss(const nn::Tensor& d_real, const nn::Tensor& d_fake, float scale);

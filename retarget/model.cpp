@@ -148,7 +148,7 @@ ClipFeatures from_network_layout(const nn::Tensor& y, int frames, double fps, co
   out.data.resize(static_cast<size_t>(frames) * ct);
   for (int c = 0; c < ct; ++c)
     for (int t = 0; t < frames; ++t) out.data[static_cast<size_t>(t) * ct + c] = y.data()[static_cast<size_t>(c) * padded + t];
-  denormalise(stats, &out);
+  denormalize(stats, &out);
   return out;
 }
 
@@ -216,11 +216,11 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
   RetargetDetail out;
   // A clip in another up axis or unit than the training source's is first brought into its frame.
   const engine::Motion in_frame = to_side_frame(m.pairing.source, clip.skeleton, clip.motion);
-  out.source_reduced = reduced_motion(m.pairing.source.reduced, m.source_skeleton, in_frame, m.train.fps);
+  out.source_reduced = reduce_and_resample(m.pairing.source.reduced, m.source_skeleton, in_frame, m.train.fps);
   const ClipFeatures raw =
       motion_features(m.pairing.source.reduced.skeleton, out.source_reduced, m.train.fps, true, source_anchor(m));
   ClipFeatures x = raw;
-  normalise(m.source_stats, &x);
+  normalize(m.source_stats, &x);
   // Fully convolutional: any length the strided layers divide, at least one training window.
   int multiple = 1;
   if (m.model.temporal_scaling)

@@ -78,14 +78,14 @@ Status restore_params(nn::ParamStore& store, nn::Adam& adam, const StoredParams&
 RootAnchor source_anchor(const ModelFile& spec);
 RootAnchor target_anchor(const ModelFile& spec);
 
-// 1. To network layout: normalised features as a [1, C, T'] tensor, padded in time by repeating the last
+// 1. To network layout: normalized features as a [1, C, T'] tensor, padded in time by repeating the last
 // frame to at least `min_frames` and a multiple of `multiple` (what the strided layers divide).
-nn::Tensor to_network_layout(const ClipFeatures& normalised, int multiple, int min_frames);
+nn::Tensor to_network_layout(const ClipFeatures& normalized, int multiple, int min_frames);
 
 // 2. G: the generator's forward pass without a graph, on `threads` compute threads.
 nn::Tensor run_generator(const Generator& g, const nn::Tensor& input, int threads);
 
-// The way back from the network: the first `frames` frames of [1, C, T'] as un-normalised features.
+// The way back from the network: the first `frames` frames of [1, C, T'] as un-normalized features.
 ClipFeatures from_network_layout(const nn::Tensor& y, int frames, double fps, const NormStats& stats);
 
 // 3. Constraints: joints that never move in the target's poses take their constant value; the

@@ -50,8 +50,8 @@ struct ModelFile {
   engine::Skeleton source_skeleton, target_skeleton;  // the originals, as read from the files
   Pairing pairing;                                    // stored: the weights belong to these reduced skeletons
   NormStats source_stats, target_stats;
-  ConstantJoints target_constant;                     // fixed at the generator output (un-normalised 6D)
-  std::vector<ClipFeatures> target_poses;             // un-normalised reduced target poses (for eval)
+  ConstantJoints target_constant;                     // fixed at the generator output (un-normalized 6D)
+  std::vector<ClipFeatures> target_poses;             // un-normalized reduced target poses (for eval)
   engine::Vec3 target_root_rest;                      // the target poses' mean root position
   // Up coordinate of each side's ground: where its own clips / poses put their feet (ground_height).
   double source_ground = 0, target_ground = 0;

@@ -44,7 +44,7 @@ class Decoder {
 };
 
 // Decoder(Encoder(x)) with the root orientation and velocity slots as residuals of the input's:
-// out slot 0 = scale * net + x slot 0, out last slot = scale * net + x last slot (normalised space).
+// out slot 0 = scale * net + x slot 0, out last slot = scale * net + x last slot (normalized space).
 class Generator {
  public:
   Generator(std::shared_ptr<const Encoder> encoder, std::shared_ptr<const Decoder> decoder, float residual_scale)

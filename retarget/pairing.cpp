@@ -1,5 +1,5 @@
 // Pairing a source with a target creature: matching roles, reduced skeletons and motions.
-// The analysis of each side (roles, feet, axes, height) is engine::analyse_side.
+// The analysis of each side (roles, feet, axes, height) is engine::analyze_side.
 #include "retarget/pairing.h"
 
 #include <algorithm>
@@ -115,7 +115,7 @@ SidePairing build_side(const Skeleton& sk, const SideAnalysis& raw, const std::v
     s.chain_lengths.push_back(h[ee_of(r)]);
   }
   for (Role r : foot_roles) s.feet.push_back(ee_of(r));
-  s.height = raw.height;  // the side's own H (engine::analyse_side), whatever the other side is
+  s.height = raw.height;  // the side's own H (engine::analyze_side), whatever the other side is
   s.leg_length = 0.5 * (h[ee_of(Role::kHindLeft)] + h[ee_of(Role::kHindRight)]);
   return s;
 }
@@ -210,11 +210,11 @@ std::vector<int> ReducedSkeleton::topology_parents() const {
 namespace {
 
 // One side's analysis over all its files (those of another skeleton are refused, naming the file).
-Result<SideAnalysis> analyse(const std::vector<engine::Clip>& clips, const SideOptions& options, const char* side) {
+Result<SideAnalysis> analyze(const std::vector<engine::Clip>& clips, const SideOptions& options, const char* side) {
   if (clips.empty()) return Status::error(format_error(side, 0, "no files", "at least one clip or pose file", "none"));
   std::vector<engine::SideFile> files;
   for (const engine::Clip& c : clips) files.push_back({&c.skeleton, &c.motion, c.source.empty() ? c.name : c.source});
-  return engine::analyse_side(files, options);
+  return engine::analyze_side(files, options);
 }
 
 std::string role_list(const SideAnalysis& a) {
@@ -234,9 +234,9 @@ std::vector<int> level_slots(const TopologyPlan& plan) {
 
 Result<Pairing> pair_skeletons(const std::vector<engine::Clip>& source, const std::vector<engine::Clip>& target,
                                const PairingOptions& options) {
-  auto src = analyse(source, options.source, "source");
+  auto src = analyze(source, options.source, "source");
   if (!src) return src.status();
-  auto dst = analyse(target, options.target, "target");
+  auto dst = analyze(target, options.target, "target");
   if (!dst) return dst.status();
   // A side without roles is the file at fault; its message lists its chains.
   if (!src->has_roles()) return src->roles;

@@ -77,8 +77,8 @@ struct Pairing {
 };
 
 // Pairs two creatures, each given by all its clips or pose files (of one skeleton per side; files
-// without frames count by their rest pose). Each side is analysed over all its files together
-// (engine::analyse_side). On failure the message names the file whose chains cannot be matched
+// without frames count by their rest pose). Each side is analyzed over all its files together
+// (engine::analyze_side). On failure the message names the file whose chains cannot be matched
 // and lists those chains.
 Result<Pairing> pair_skeletons(const std::vector<engine::Clip>& source, const std::vector<engine::Clip>& target,
                                const PairingOptions& options = {});
@@ -95,7 +95,7 @@ engine::Motion reduce_motion(const ReducedSkeleton& reduced, const engine::Skele
 
 // A motion of the side's skeleton in another frame brought into the frame the side was paired
 // in: a Z-up clip in metres retargeted by a model trained on a Y-up clip in cm. The turn comes
-// from the clip's own up axis (engine::analyse_side), the scale from its bone lengths against the
+// from the clip's own up axis (engine::analyze_side), the scale from its bone lengths against the
 // reduced skeleton's. Unchanged when both already agree.
 engine::Motion to_side_frame(const SidePairing& side, const engine::Skeleton& skeleton, const engine::Motion& motion);
 

@@ -87,27 +87,32 @@ struct Trainer::Impl {
 
 namespace {
 
-// Everything one step may change, so a failed step can be undone.
-struct StepBackup {
-  std::vector<float> g, p, mo, gm, gv, pm, pv, mm, mv;
-  int64_t gs = 0, ps = 0, ms = 0;
-  HistoryPool pool;
+// One parameter group and its Adam state, as they were before a step.
+struct GroupBackup {
+  std::vector<float> values, adam_m, adam_v;
+  int64_t adam_steps = 0;
 };
 
-void backup_store(const nn::ParamStore& s, nn::Adam& a, std::vector<float>* v, std::vector<float>* m,
-                  std::vector<float>* vv, int64_t* steps) {
-  v->assign(s.values(), s.values() + s.size());
-  *m = a.m();
-  *vv = a.v();
-  *steps = a.steps();
+GroupBackup backup_group(const nn::ParamStore& s, nn::Adam& a) {
+  GroupBackup b;
+  b.values.assign(s.values(), s.values() + s.size());
+  b.adam_m = a.m();
+  b.adam_v = a.v();
+  b.adam_steps = a.steps();
+  return b;
 }
-void restore_store(nn::ParamStore& s, nn::Adam& a, const std::vector<float>& v, const std::vector<float>& m,
-                   const std::vector<float>& vv, int64_t steps) {
-  std::copy(v.begin(), v.end(), s.values());
-  a.m() = m;
-  a.v() = vv;
-  a.set_steps(steps);
+void restore_group(nn::ParamStore& s, nn::Adam& a, const GroupBackup& b) {
+  std::copy(b.values.begin(), b.values.end(), s.values());
+  a.m() = b.adam_m;
+  a.v() = b.adam_v;
+  a.set_steps(b.adam_steps);
 }
+
+// Everything one step may change, so a failed step can be undone.
+struct StepBackup {
+  GroupBackup generators, pose_discriminator, motion_discriminator;
+  HistoryPool pool;
+};
 
 // Where a side's own clips put its feet: ground_height over all their frames together.
 double side_ground(const SidePairing& side, const std::vector<engine::Motion>& motions) {
@@ -126,7 +131,7 @@ engine::Quat side_frame(const Pairing& pairing, const SidePairing& side, const e
                         const std::vector<engine::Clip>& files) {
   std::vector<engine::Motion> motions;
   for (const engine::Clip& f : files)
-    motions.push_back(reduced_motion(side.reduced, original,
+    motions.push_back(reduce_and_resample(side.reduced, original,
                                      f.motion.frame_count() > 0 ? f.motion : engine::Motion::rest_pose(original), 0));
   int head = -1;
   for (size_t i = 0; i < pairing.ee_roles.size(); ++i)
@@ -141,7 +146,7 @@ Result<std::vector<ClipFeatures>> target_features(const Pairing& pairing, const 
   int frames = 0;
   for (const engine::Clip& c : poses) {
     if (c.motion.frame_count() == 0) continue;
-    const engine::Motion m = reduced_motion(pairing.target.reduced, original, c.motion, 0);
+    const engine::Motion m = reduce_and_resample(pairing.target.reduced, original, c.motion, 0);
     ClipFeatures f = motion_features(pairing.target.reduced.skeleton, m, m.fps(), false, anchor);
     if (!all_finite(f.data.data(), static_cast<int64_t>(f.data.size())))
       return Status::error(format_error(clip_label(c), 0, "a pose has non-finite values", "finite numbers", "NaN or Inf"));
@@ -176,7 +181,7 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
   std::vector<engine::Motion> motions;
   std::vector<std::string> names;
   for (const engine::Clip& c : in.source_clips) {
-    motions.push_back(reduced_motion(m.pairing.source.reduced, m.source_skeleton, c.motion, m.train.fps));
+    motions.push_back(reduce_and_resample(m.pairing.source.reduced, m.source_skeleton, c.motion, m.train.fps));
     names.push_back(clip_label(c));
   }
   if (!use_stored_stats) {
@@ -185,7 +190,7 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
     std::vector<engine::Motion> pose_motions;
     for (const engine::Clip& c : in.target_poses)
       if (c.motion.frame_count() > 0)
-        pose_motions.push_back(reduced_motion(m.pairing.target.reduced, m.target_skeleton, c.motion, 0));
+        pose_motions.push_back(reduce_and_resample(m.pairing.target.reduced, m.target_skeleton, c.motion, 0));
     spec.target_ground = side_ground(m.pairing.target, pose_motions);
   }
   std::vector<ClipFeatures> feats;
@@ -210,7 +215,7 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
   engine::Vec3 root{};
   int n = 0;
   for (const engine::Clip& c : in.target_poses) {
-    const engine::Motion rm = reduced_motion(m.pairing.target.reduced, m.target_skeleton, c.motion, 0);
+    const engine::Motion rm = reduce_and_resample(m.pairing.target.reduced, m.target_skeleton, c.motion, 0);
     for (int f = 0; f < rm.frame_count(); ++f, ++n) root += rm.root_translation(f);
   }
   spec.target_root_rest = n ? root / n : engine::Vec3{};
@@ -300,11 +305,8 @@ Status Trainer::step() {
                                                  "a trainer from create() or resume()", "a loaded model"));
   nn::set_num_threads(s.model->threads());
   Networks& n = s.model->networks();
-  StepBackup b;
-  backup_store(n.generator_params, *n.opt_generators, &b.g, &b.gm, &b.gv, &b.gs);
-  backup_store(n.pose_params, *n.opt_pose, &b.p, &b.pm, &b.pv, &b.ps);
-  backup_store(n.motion_params, *n.opt_motion, &b.mo, &b.mm, &b.mv, &b.ms);
-  b.pool = *s.pool;
+  const StepBackup b{backup_group(n.generator_params, *n.opt_generators), backup_group(n.pose_params, *n.opt_pose),
+                     backup_group(n.motion_params, *n.opt_motion), *s.pool};
 
   nn::Rng rng = step_rng(s.spec().train.seed, s.step);
   const Batch batch = s.data->sample(s.spec().train.batch_size, rng);
@@ -322,9 +324,9 @@ Status Trainer::step() {
                           !all_finite(n.motion_params.values(), n.motion_params.size())))
     problem = "a weight became NaN or infinite";
   if (!problem.empty()) {
-    restore_store(n.generator_params, *n.opt_generators, b.g, b.gm, b.gv, b.gs);
-    restore_store(n.pose_params, *n.opt_pose, b.p, b.pm, b.pv, b.ps);
-    restore_store(n.motion_params, *n.opt_motion, b.mo, b.mm, b.mv, b.ms);
+    restore_group(n.generator_params, *n.opt_generators, b.generators);
+    restore_group(n.pose_params, *n.opt_pose, b.pose_discriminator);
+    restore_group(n.motion_params, *n.opt_motion, b.motion_discriminator);
     *s.pool = b.pool;
     return Status::error(format_error("training", 0,
                                       "diverged at step " + std::to_string(s.step + 1) + ": " + problem +

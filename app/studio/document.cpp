@@ -25,7 +25,7 @@ Result<SourceDocument> load_source_document(const std::string& path, LoadProgres
   if (progress) options.progress = &progress->read;
   auto clip = engine::load_clip(path, options);
   if (!clip) return clip.status();
-  if (progress) progress->analysing = true;
+  if (progress) progress->analyzing = true;
   auto view = make_clip_view(std::make_shared<const engine::Clip>(std::move(*clip)));
   if (!view) return view.status();
   SourceDocument d;
@@ -39,7 +39,7 @@ Result<TargetDocument> load_target_document(const std::string& path, LoadProgres
   if (progress) options.progress = &progress->read;
   auto poses = engine::load_pose_sources(path, options);
   if (!poses) return poses.status();
-  if (progress) progress->analysing = true;
+  if (progress) progress->analyzing = true;
   if (poses->empty()) return Status::error(format_error(path, 0, "no poses", "at least one pose", "none"));
   TargetDocument d;
   d.path = path;

@@ -38,9 +38,9 @@ struct TargetDocument {
 // (BVH; glTF reads in one go), then the analysis and display track (FK over every frame).
 struct LoadProgress {
   std::atomic<float> read{0};
-  std::atomic<bool> analysing{false};
+  std::atomic<bool> analyzing{false};
   float fraction() const {
-    return analysing.load(std::memory_order_relaxed) ? 0.85f : 0.7f * read.load(std::memory_order_relaxed);
+    return analyzing.load(std::memory_order_relaxed) ? 0.85f : 0.7f * read.load(std::memory_order_relaxed);
   }
 };
 

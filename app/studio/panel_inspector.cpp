@@ -23,7 +23,7 @@ int frame_now(const Studio& studio, Side side, const ClipView& v) {
   return side == Side::kSource ? studio.playback.frame() : frame_of(v, studio.playback.time_s());
 }
 
-// Top-down root paths of both sides on one square, each normalised to its own extent.
+// Top-down root paths of both sides on one square, each normalized to its own extent.
 void trajectory_map(const Studio& studio, float size) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p0 = ImGui::GetCursorScreenPos();

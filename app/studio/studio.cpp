@@ -105,7 +105,7 @@ bool Studio::apply_source(Result<SourceDocument> doc, const std::string& path) {
   ++preview_generation_;
   log.info("source: " + path + " (" + std::to_string(source->view.clip->skeleton.joint_count()) + " joints, " +
            std::to_string(m.frame_count()) + " frames)");
-  repair();
+  recompute_pairing();
   return true;
 }
 
@@ -125,7 +125,7 @@ bool Studio::apply_target(Result<TargetDocument> doc, const std::string& path) {
   for (const engine::Clip& c : target->poses) poses += c.motion.frame_count();
   log.info("target: " + path + " (" + std::to_string(target->view.clip->skeleton.joint_count()) + " joints, " +
            std::to_string(poses) + " poses)");
-  repair();
+  recompute_pairing();
   return true;
 }
 
@@ -136,10 +136,10 @@ void Studio::set_pairing_edits(const PairingEdits& edits) {
   settings.target_drop = edits.target_drop;
   settings.source_ee = ee_to_settings(edits.source_ee);
   settings.target_ee = ee_to_settings(edits.target_ee);
-  repair();
+  recompute_pairing();
 }
 
-void Studio::repair() {
+void Studio::recompute_pairing() {
   pairing.reset();
   pairing_error.clear();
   if (source && target) {

@@ -88,7 +88,7 @@ class Studio {
   void apply_finished_loads();
   void start_preview_job(std::shared_ptr<const engine::Clip> clip);
   void poll_preview_job();
-  void repair();
+  void recompute_pairing();
   void rebuild_strips();
   std::vector<std::unique_ptr<FileLoad>> loads_;
   // Snapshot previews become ClipViews off the GUI thread; one at a time, the newest waits.

@@ -117,10 +117,10 @@ TEST_CASE("the Fox: its texture, one primitive, 24 joints") {
   CHECK(m->primitives[0].uvs.size() == m->primitives[0].positions.size() / 3 * 2);
 }
 
-TEST_CASE("weights that do not sum to one are normalised with a warning") {
+TEST_CASE("weights that do not sum to one are normalized with a warning") {
   auto m = read_gltf_mesh(fixture("gltf/mesh_weights_half.gltf"));
   REQUIRE_MESSAGE(m, m.message());
-  CHECK(has_warning(m.warnings, "weights of 2 vertices do not sum to 1; normalised"));
+  CHECK(has_warning(m.warnings, "weights of 2 vertices do not sum to 1; normalized"));
   const MeshPrimitive& p = m->primitives[0];
   CHECK(p.weights[0] == doctest::Approx(1));      // 0.5 alone
   CHECK(p.weights[2 * 4] == doctest::Approx(0.5));  // 0.25 + 0.25
@@ -134,12 +134,12 @@ TEST_CASE("a vertex without any weight binds to the root with a warning") {
   CHECK(m->primitives[0].weights[0] == 1.0f);
 }
 
-TEST_CASE("more than four influences (JOINTS_1/WEIGHTS_1): the four largest, renormalised") {
+TEST_CASE("more than four influences (JOINTS_1/WEIGHTS_1): the four largest, renormalized") {
   // v0: j0 .1, j1 .3, j2 .05, j3 .15 (set 0), j4 .25, j5 .15 (set 1). Kept: j1 .3, j4 .25,
-  // j3 .15, j5 .15, renormalised by their sum .85.
+  // j3 .15, j5 .15, renormalized by their sum .85.
   auto m = read_gltf_mesh(fixture("gltf/mesh_six_weights.gltf"));
   REQUIRE_MESSAGE(m, m.message());
-  CHECK(has_warning(m.warnings, "1 vertices have more than 4 joint influences; the 4 largest are kept and renormalised"));
+  CHECK(has_warning(m.warnings, "1 vertices have more than 4 joint influences; the 4 largest are kept and renormalized"));
   const MeshPrimitive& p = m->primitives[0];
   const std::vector<int> joints(p.joints.begin(), p.joints.begin() + 4);
   CHECK(joints == std::vector<int>{1, 4, 3, 5});

@@ -276,7 +276,7 @@ TEST_CASE("CUBICSPLINE follows the Hermite curve with tangents scaled by the key
   CHECK(near(m.translation(2, 0), {1, 0, 0}));  // not the out-tangent (7,7,7)
 }
 
-TEST_CASE("normalised SHORT rotation keys decode as signed: (0,0,-23170,23170) is -90 degrees about z") {
+TEST_CASE("normalized SHORT rotation keys decode as signed: (0,0,-23170,23170) is -90 degrees about z") {
   auto a = read_fixture("normalized_short.gltf", 1.0);
   REQUIRE_MESSAGE(a, a.message());
   const Motion& m = a->animations[0].motion;

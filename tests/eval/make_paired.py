@@ -108,7 +108,7 @@ for s in ("Left", "Right"):
 PAIRS = {
     "dog": dict(spec=DOG, leg_ratio=DOG_LEG, order="ZYX", reference="dog/pan_dog_std.bvh",
                 # Held out: a walk/trot and the long walking clip (feet planted >= 50 % of frames).
-                # The long walk first: p2m analyses a skeleton on its first clip's first frame, and D1_004
+                # The long walk first: p2m analyzed a skeleton on its first clip's first frame, and D1_004
                 # starts seated with the tail on the ground.
                 train=[("dog/D1_053_KAN01_002.bvh", None), ("dog/D1_004_KAN01_001.bvh", None),
                        ("dog/D1_007_KAN01_001.bvh", None), ("dog/D1_008_KAN01_001.bvh", None),

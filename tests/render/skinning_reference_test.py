@@ -35,7 +35,7 @@ def load_glb(path):
     return doc, binary
 
 
-def accessor(doc, binary, index, normalise=False):
+def accessor(doc, binary, index, normalize=False):
     a = doc["accessors"][index]
     view = doc["bufferViews"][a["bufferView"]]
     dtype = np.dtype(COMPONENT[a["componentType"]]).newbyteorder("<")
@@ -44,7 +44,7 @@ def accessor(doc, binary, index, normalise=False):
     start = view.get("byteOffset", 0) + a.get("byteOffset", 0)
     rows = [np.frombuffer(binary, dtype, n, start + i * stride) for i in range(a["count"])]
     out = np.array(rows, dtype=np.float64)
-    if (normalise or a.get("normalized")) and a["componentType"] in NORM:
+    if (normalize or a.get("normalized")) and a["componentType"] in NORM:
         out = np.maximum(out / NORM[a["componentType"]], -1.0)
     return out
 
@@ -97,7 +97,7 @@ def skin(doc, binary, animation, frame):
         s = anim["samplers"][ch["sampler"]]
         assert s.get("interpolation", "LINEAR") == "LINEAR"
         times = accessor(doc, binary, s["input"])[:, 0]
-        values = accessor(doc, binary, s["output"], normalise=True)
+        values = accessor(doc, binary, s["output"], normalize=True)
         trs[node][path] = sample(times, values, t, path == "rotation")
 
     def local(i):
@@ -131,7 +131,7 @@ def skin(doc, binary, animation, frame):
             s = 0
             while "JOINTS_%d" % s in a:
                 j = accessor(doc, binary, a["JOINTS_%d" % s]).astype(int)
-                w = accessor(doc, binary, a["WEIGHTS_%d" % s], normalise=True)
+                w = accessor(doc, binary, a["WEIGHTS_%d" % s], normalize=True)
                 for c in range(4):
                     blend += w[:, c, None, None] * joints[j[:, c]]
                 s += 1

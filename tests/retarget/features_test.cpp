@@ -217,7 +217,7 @@ TEST_CASE("a grounded up channel keeps the target's own statistics in the coupli
   CHECK(dst.std[13] == 0.25f);
 }
 
-TEST_CASE("normalisation statistics are the population mean and std over all clips' frames") {
+TEST_CASE("normalization statistics are the population mean and std over all clips' frames") {
   ClipFeatures a = constant_clip(2, 2, 0.0f), b = constant_clip(2, 1, 0.0f);
   // Channel 0 takes 1, 3 (clip a) and 5 (clip b): mean 3, std sqrt((4 + 0 + 4) / 3).
   a.data[0] = 1;
@@ -228,9 +228,9 @@ TEST_CASE("normalisation statistics are the population mean and std over all cli
   CHECK(s.std[0] == doctest::Approx(std::sqrt(8.0 / 3.0)));
   CHECK(s.mean[1] == 0.0f);
   CHECK(s.std[1] == 1.0f);  // constant channel: std < 1e-5 -> 1
-  normalise(s, &a);
+  normalize(s, &a);
   CHECK(a.data[0] == doctest::Approx(-2.0 / std::sqrt(8.0 / 3.0)));
-  denormalise(s, &a);
+  denormalize(s, &a);
   CHECK(a.data[0] == doctest::Approx(1.0));
 }
 
@@ -321,7 +321,7 @@ TEST_CASE("features_to_motion rejects features of another skeleton") {
 
 // The training batches turn each source window about the up axis (dataset.h turn_window). Independent
 // expectation: the features of the same clip turned in world space (root rotation and path premultiplied).
-TEST_CASE("turning a normalised window equals the features of the clip recorded facing elsewhere") {
+TEST_CASE("turning a normalized window equals the features of the clip recorded facing elsewhere") {
   const engine::Clip clip = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
   const engine::Skeleton& sk = clip.skeleton;
   const RootAnchor anchor{1, 2.5, engine::normalize(engine::Quat{0.9, 0.1, 0.3, -0.2})};
@@ -329,8 +329,8 @@ TEST_CASE("turning a normalised window equals the features of the clip recorded 
   ClipFeatures a = motion_features(sk, clip.motion, 30, true, anchor);
   ClipFeatures b = motion_features(sk, test::turned_about_up(sk, clip.motion, angle), 30, true, anchor);
   const NormStats stats = compute_stats({a, b});
-  normalise(stats, &a);
-  normalise(stats, &b);
+  normalize(stats, &a);
+  normalize(stats, &b);
   const int c = a.channels(), frames = 64;
   std::vector<float> window(static_cast<size_t>(c) * frames), want(window.size());
   copy_window(a, 10, frames, window.data());

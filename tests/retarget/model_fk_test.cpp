@@ -5,7 +5,7 @@
 
 #include "engine/bvh_reader.h"
 #include "engine/kinematics.h"
-#include "retarget/fk_torch.h"
+#include "retarget/fk_tensor.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
 #include "tests/nn/gradcheck.h"
@@ -191,7 +191,7 @@ TEST_CASE("root-frame FK undoes the root rotation of the real frame") {
   }
 }
 
-TEST_CASE("the root translation at frame t is the denormalised velocity summed over frames before t") {
+TEST_CASE("the root translation at frame t is the denormalized velocity summed over frames before t") {
   FkSkeleton sk;
   sk.parents = {-1, 0};
   sk.offsets = {1, 2, 3, 0, 1, 0};
@@ -204,12 +204,12 @@ TEST_CASE("the root translation at frame t is the denormalised velocity summed o
     f.data()[6 * t + k] = 1;
     f.data()[10 * t + k] = 1;
   }
-  // Normalised velocity vx = k + 1; stats mean 0.5, std 2 on that channel -> denormalised 2k + 2.5.
+  // Normalized velocity vx = k + 1; stats mean 0.5, std 2 on that channel -> denormalized 2k + 2.5.
   for (int k = 0; k < t; ++k) f.data()[12 * t + k] = float(k + 1);
   nn::Tensor mean = nn::Tensor::zeros(nn::Shape{18}), std = nn::Tensor::ones(nn::Shape{18});
   mean.data()[12] = 0.5f;
   std.data()[12] = 2.0f;
-  EndEffectorPositions p = end_effector_positions(denormalise(f, mean, std), sk);
+  EndEffectorPositions p = end_effector_positions(denormalize(f, mean, std), sk);
   const float want_x[3] = {0.0f, 2.5f, 2.5f + 4.5f};
   for (int k = 0; k < t; ++k) {
     CHECK(p.global.data()[(k * 2 + 0) * 3 + 0] == doctest::Approx(1.0f + want_x[k]));

@@ -55,7 +55,7 @@ TEST_CASE("to network layout: channel-major, padded with the last frame to a mul
   CHECK(to_network_layout(f, 1, 1).dim(2) == 5);
 }
 
-TEST_CASE("from network layout crops to the clip and denormalises per channel") {
+TEST_CASE("from network layout crops to the clip and denormalizes per channel") {
   nn::Tensor y = nn::Tensor::zeros(nn::Shape{1, 12, 8});
   y.data()[5 * 8 + 1] = 2.0f;  // channel 5, frame 1
   NormStats s;
@@ -140,7 +140,7 @@ TEST_CASE("grounding moves the whole clip by one offset that puts the planted fe
   const double offset = g.root_translation(0)[up] - d.target_reduced.root_translation(0)[up];
   for (int f = 0; f < g.frame_count(); ++f) {
     CHECK(g.root_translation(f)[up] - d.target_reduced.root_translation(f)[up] == doctest::Approx(offset));
-    CHECK(g.rotation(f, 3).w == doctest::Approx(d.target_reduced.rotation(f, 3).w).scale(1.0).epsilon(1e-12));  // build renormalises
+    CHECK(g.rotation(f, 3).w == doctest::Approx(d.target_reduced.rotation(f, 3).w).scale(1.0).epsilon(1e-12));  // build renormalizes
   }
   // No contact at all: nothing to ground on, the clip is kept.
   const engine::Motion same = ground_clip(m, d.target_reduced, std::vector<unsigned char>(labels.size(), 0));
@@ -165,7 +165,7 @@ TEST_CASE("Model::retarget is its steps composed, and cleanup off is the network
   const ClipFeatures src = motion_features(m.pairing.source.reduced.skeleton, raw.source_reduced, m.train.fps, true,
                                            source_anchor(m));
   ClipFeatures x = src;
-  normalise(m.source_stats, &x);
+  normalize(m.source_stats, &x);
   const nn::Tensor y = run_generator(*model.networks().g, to_network_layout(x, 4, m.train.window), 1);
   ClipFeatures out = from_network_layout(y, x.frames, m.train.fps, m.target_stats);
   apply_constraints(m, src, &out);

@@ -156,7 +156,7 @@ TEST_CASE("the side analysis is judged over all files: one clip's answer holds f
     const engine::Clip& c = files(dog(name)).front();
     together.push_back({&c.skeleton, &c.motion, c.source});
   }
-  auto all = engine::analyse_side(together);
+  auto all = engine::analyze_side(together);
   REQUIRE(all);
   REQUIRE(all->has_roles());
   const engine::Skeleton& sk = *together.front().skeleton;
@@ -167,7 +167,7 @@ TEST_CASE("the side analysis is judged over all files: one clip's answer holds f
   CHECK(all->limbs.at(engine::Role::kHead).back() == sk.find("Head_End"));
   CHECK(all->file.find("and 8 more files") != std::string::npos);
   for (const engine::SideFile& f : together) {
-    auto one = engine::analyse_side({f});
+    auto one = engine::analyze_side({f});
     REQUIRE(one);
     INFO(f.file);
     CHECK(one->feet == all->feet);
@@ -178,7 +178,7 @@ TEST_CASE("the side analysis is judged over all files: one clip's answer holds f
   // Files of another skeleton in one side are refused, naming the file.
   const engine::Clip& fox = files(test::shared_data("gltf/Fox.glb")).front();
   together.push_back({&fox.skeleton, &fox.motion, fox.source});
-  auto mixed = engine::analyse_side(together);
+  auto mixed = engine::analyze_side(together);
   REQUIRE_FALSE(mixed);
   CHECK(mixed.message().rfind(fox.source + ": not the skeleton of", 0) == 0);
 }

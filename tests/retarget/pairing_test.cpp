@@ -152,7 +152,7 @@ TEST_CASE("chain lengths h and height H follow docs/method.md §2 on the dog, by
   CHECK(p->source.chain_lengths[0] == doctest::Approx(up_leg + 34.0));
   // Head site: Spine 0 + Spine1 19 + Neck |(22.5, 0.6, 0)| + Head |(14, 0.0308777, 0)|.
   const double head = 19.0 + std::sqrt(22.5 * 22.5 + 0.36) + std::sqrt(14.0 * 14.0 + 0.0308777 * 0.0308777);
-  // H is the side's own (engine::analyse_side): the shorter hind leg, not the front leg that runs
+  // H is the side's own (engine::analyze_side): the shorter hind leg, not the front leg that runs
   // along the spine, plus the head; the right hip (5.98425, -7.66598, -4.78879) is the shorter.
   const double hind = std::sqrt(5.98425 * 5.98425 + 7.66598 * 7.66598 + 4.78879 * 4.78879) + 34.0;
   CHECK(p->source.height == doctest::Approx(hind + head));

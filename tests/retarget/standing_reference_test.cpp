@@ -20,7 +20,7 @@ TEST_CASE("the standing reference of a side is its standing pose in the body fra
   REQUIRE_MESSAGE(p, p.message());
   const SidePairing& side = p->source;
   const engine::Skeleton& sk = side.reduced.skeleton;
-  const engine::Motion m = reduced_motion(side.reduced, dog.skeleton, dog.motion, 0);
+  const engine::Motion m = reduce_and_resample(side.reduced, dog.skeleton, dog.motion, 0);
   const RootAnchor anchor{1, 0.0, engine::normalize(engine::Quat{0.95, 0.05, 0.25, -0.1})};
 
   // By hand on one frame: with R_root = C the slot's rotation is the identity, so each end-effector sits

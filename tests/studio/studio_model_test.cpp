@@ -131,7 +131,7 @@ TEST_CASE("a load on a worker thread reports its progress and the newest request
   auto doc = load_source_document(kDog, &progress);
   REQUIRE(doc);
   CHECK(progress.read.load() == 1.0f);  // every row read
-  CHECK(progress.analysing.load());
+  CHECK(progress.analyzing.load());
   CHECK(progress.fraction() == doctest::Approx(0.85f));
 
   Studio s{Settings{}};

@@ -157,8 +157,8 @@ def mesh_fixtures():
     d.channel("bend", 1, "rotation", [0, 1], [quat_z(0), quat_z(90)])
     d.write("mesh.gltf")
     skinned_chain(root_scale=2).write("mesh_scaled.gltf")
-    # Warnings: weights summing to 0.5 (normalised), all zero (bound to the root), eight
-    # influences through JOINTS_1/WEIGHTS_1 (the 4 largest kept and renormalised).
+    # Warnings: weights summing to 0.5 (normalized), all zero (bound to the root), eight
+    # influences through JOINTS_1/WEIGHTS_1 (the 4 largest kept and renormalized).
     skinned_chain(weights=[[0.5, 0, 0, 0], [1, 0, 0, 0], [0.25, 0.25, 0, 0], [0.5, 0.5, 0, 0]]).write("mesh_weights_half.gltf")
     skinned_chain(weights=[[0, 0, 0, 0], [1, 0, 0, 0], [0.5, 0.5, 0, 0], [0.5, 0.5, 0, 0]]).write("mesh_weights_zero.gltf")
     # Six influences through JOINTS_1/WEIGHTS_1 on a six-joint chain (identity bind matrices):
@@ -221,7 +221,7 @@ def main():
               [[9, 9, 9], [0, 0, 0], [1, 4, 0], [2, 0, 0], [1, 0, 0], [7, 7, 7]], interp="CUBICSPLINE")
     d.write("cubic.gltf")
 
-    # Rotation keys as normalised SHORT: 32767 -> 1.0; (0,0,-23170,23170) ~ -90 deg about z (signed).
+    # Rotation keys as normalized SHORT: 32767 -> 1.0; (0,0,-23170,23170) ~ -90 deg about z (signed).
     d = two_joint_chain()
     d.channel("short", 1, "rotation", [0, 1], [[0, 0, 0, 32767], [0, 0, -23170, 23170]], interp="STEP",
               comp=SHORT, normalized=True)

@@ -1,5 +1,5 @@
 // Differentiable forward kinematics on feature tensors [B, (J+1) * 6, T] (docs/method.md §1 and §5):
-// denormalise, 6D -> rotation by Gram-Schmidt, chain the joints, root translation from the velocity slot.
+// denormalize, 6D -> rotation by Gram-Schmidt, chain the joints, root translation from the velocity slot.
 #pragma once
 
 #include <vector>
@@ -28,12 +28,12 @@ struct EndEffectorPositions {
 };
 
 // x * std + mean per channel; mean and std are [C].
-nn::Tensor denormalise(const nn::Tensor& x, const nn::Tensor& mean, const nn::Tensor& std);
+nn::Tensor denormalize(const nn::Tensor& x, const nn::Tensor& mean, const nn::Tensor& std);
 
-// [N, 6] -> [N, 3, 3] with rows b1, b2, b3 (b1 = a1/|a1|, b2 = normalise(a2 - (b1.a2) b1), b3 = b1 x b2).
+// [N, 6] -> [N, 3, 3] with rows b1, b2, b3 (b1 = a1/|a1|, b2 = normalize(a2 - (b1.a2) b1), b3 = b1 x b2).
 nn::Tensor rotation_from_6d(const nn::Tensor& six);
 
-// FK of the listed end-effectors from denormalised features. The root translation at frame t is the
+// FK of the listed end-effectors from denormalized features. The root translation at frame t is the
 // sum of the velocity slot over frames < t (v[t] = p[t+1] - p[t]), so frame 0 sits at offset_0; with a
 // grounded root (up_axis >= 0) the root's up coordinate is the height channel itself, so `global`'s up
 // coordinate is the height above the ground.

@@ -1,6 +1,6 @@
 // Differentiable FK: the chain is one op over all frames (fk_frame.h: only the joints on a path to a
 // listed end-effector are visited); the root translation and the rest are p2m::nn ops.
-#include "retarget/fk_torch.h"
+#include "retarget/fk_tensor.h"
 
 #include "engine/check.h"
 #include <cmath>
@@ -13,9 +13,9 @@
 
 namespace p2m::retarget {
 
-nn::Tensor denormalise(const nn::Tensor& x, const nn::Tensor& mean, const nn::Tensor& std) {
+nn::Tensor denormalize(const nn::Tensor& x, const nn::Tensor& mean, const nn::Tensor& std) {
   const int c = x.dim(1);
-  P2M_CHECK(mean.numel() == c && std.numel() == c, "denormalise: statistics must have one entry per channel");
+  P2M_CHECK(mean.numel() == c && std.numel() == c, "denormalize: statistics must have one entry per channel");
   return nn::add(nn::mul(x, nn::reshape(std, nn::Shape{1, c, 1})), nn::reshape(mean, nn::Shape{1, c, 1}));
 }
 
