@@ -1,6 +1,7 @@
 // BVH reader: a token lexer for the HIERARCHY section (braces may share lines, keywords in any
 // case) and a line-oriented, allocation-free number scanner for the MOTION rows.
 #include "engine/bvh_reader.h"
+#include "engine/check.h"
 
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -8,7 +9,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cassert>
 #include <array>
 #include <cctype>
 #include <cerrno>
@@ -442,7 +442,7 @@ inline Quat times_axis(Quat q, int axis, double angle_deg) {
 // sizing them up front would write every sample twice, and fault every page in before use).
 void BvhParser::decode_row(const double* values, [[maybe_unused]] int frame) {
   const int n = static_cast<int>(sk.names.size());
-  assert(motion.local_translations.size() == static_cast<size_t>(frame) * n && "rows are decoded in order");
+  P2M_CHECK(motion.local_translations.size() == static_cast<size_t>(frame) * n, "rows are decoded in order");
   for (int j = 0; j < n; ++j) {
     Vec3 t = sk.rest_offsets[j];
     Quat q;

@@ -1,7 +1,7 @@
 // CPU linear blend skinning: blend the four joint transforms, then apply the blend once.
 #include "engine/skinning.h"
+#include "engine/check.h"
 
-#include <cassert>
 
 namespace p2m::engine {
 
@@ -19,7 +19,7 @@ Status check_mesh_binding(const SkinnedMesh& mesh, const Skeleton& skeleton, con
 }
 
 std::vector<AffineMap> skin_transforms(const SkinnedMesh& mesh, const WorldPose& pose) {
-  assert(pose.positions.size() == mesh.bind.size() && "pose and mesh differ: check_mesh_binding first");
+  P2M_CHECK(pose.positions.size() == mesh.bind.size(), "pose and mesh differ: check_mesh_binding first");
   std::vector<AffineMap> out(mesh.bind.size());
   for (size_t j = 0; j < out.size(); ++j) out[j] = AffineMap{to_matrix(pose.rotations[j]), pose.positions[j]} * mesh.bind[j];
   return out;
@@ -27,7 +27,8 @@ std::vector<AffineMap> skin_transforms(const SkinnedMesh& mesh, const WorldPose&
 
 void skin_primitive(const MeshPrimitive& p, std::span<const AffineMap> skin, std::span<Vec3> positions, std::span<Vec3> normals) {
   const int n = p.vertex_count();
-  assert(positions.size() == static_cast<size_t>(n) && (normals.empty() || normals.size() == positions.size()));
+  P2M_CHECK(positions.size() == static_cast<size_t>(n) && (normals.empty() || normals.size() == positions.size()),
+            "one position (and normal, if any) per bind vertex");
   for (int v = 0; v < n; ++v) {
     AffineMap blend;
     blend.linear = Mat3{{{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}}};

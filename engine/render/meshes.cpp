@@ -1,7 +1,7 @@
 // Generating the unit meshes; small, so they are rebuilt at renderer creation.
 #include "engine/render/meshes.h"
+#include "engine/check.h"
 
-#include <cassert>
 #include <cmath>
 
 namespace p2m::render {
@@ -15,7 +15,7 @@ void push(MeshData& m, float x, float y, float z, float nx, float ny, float nz) 
 }  // namespace
 
 MeshData unit_sphere(int rings, int segments) {
-  assert(rings >= 2 && segments >= 3 && "unit_sphere needs at least 2 rings and 3 segments");
+  P2M_CHECK(rings >= 2 && segments >= 3, "unit_sphere needs at least 2 rings and 3 segments");
   MeshData m;
   for (int r = 0; r <= rings; ++r) {
     const float polar = 3.14159265359f * static_cast<float>(r) / rings;  // 0 at +Y
@@ -36,7 +36,7 @@ MeshData unit_sphere(int rings, int segments) {
 }
 
 MeshData unit_tube(int segments) {
-  assert(segments >= 3 && "unit_tube needs at least 3 segments");
+  P2M_CHECK(segments >= 3, "unit_tube needs at least 3 segments");
   MeshData m;
   for (int end = 0; end <= 1; ++end)
     for (int s = 0; s <= segments; ++s) {
@@ -52,7 +52,7 @@ MeshData unit_tube(int segments) {
 }
 
 MeshData unit_disc(int segments) {
-  assert(segments >= 3 && "unit_disc needs at least 3 segments");
+  P2M_CHECK(segments >= 3, "unit_disc needs at least 3 segments");
   MeshData m;
   push(m, 0, 0, 0, 0, 1, 0);
   for (int s = 0; s <= segments; ++s) {
