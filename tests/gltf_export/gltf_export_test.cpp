@@ -283,7 +283,11 @@ TEST_CASE("bad requests: another skeleton's asset, a missing asset, an unwritabl
   const Clip clip = swinging_clip(fox->skeleton, "x", 3);
   SaveOptions so;
   so.target_asset = shared_data("gltf/CesiumMan.glb");
-  const std::string out = temp_path("bad.glb");
+  // A folder of its own: ctest runs the other export tests at the same time, and their temporary files
+  // in the shared folder are not this test's to judge.
+  const fs::path own = temp_path("bad_requests");
+  fs::create_directories(own);
+  const std::string out = (own / "bad.glb").string();
   fs::remove(out);
   Status s = save_clip(out, clip, so);
   CHECK(!s);
@@ -303,7 +307,7 @@ TEST_CASE("bad requests: another skeleton's asset, a missing asset, an unwritabl
   CHECK(s.message().find(nowhere) == 0);
   CHECK(s.message().find('\n') == std::string::npos);
 
-  s = save_clip(temp_path("x.fbx"), clip, so);
+  s = save_clip((own / "x.fbx").string(), clip, so);
   CHECK(!s);
   CHECK(s.message().find("unsupported output type") != std::string::npos);
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
