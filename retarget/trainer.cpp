@@ -10,6 +10,7 @@
 #include "engine/analysis.h"
 #include "retarget/dataset.h"
 #include "retarget/metrics.h"
+#include "retarget/mirror.h"
 #include "retarget/model_file.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
@@ -183,6 +184,15 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
   for (const engine::Clip& c : in.source_clips) {
     motions.push_back(reduce_and_resample(m.pairing.source.reduced, m.source_skeleton, c.motion, m.train.fps));
     names.push_back(clip_label(c));
+  }
+  // Every clip also mirrored left/right (mirror.h) when the source's skeleton is symmetric: five
+  // clips that all lead with one fore leg otherwise teach only that lead.
+  if (const std::optional<MirrorMap> mirror = mirror_map(m.pairing.source)) {
+    const size_t clips = motions.size();
+    for (size_t i = 0; i < clips; ++i) {
+      motions.push_back(mirror_motion(m.pairing.source.reduced.skeleton, *mirror, motions[i]));
+      names.push_back(names[i] + " (mirrored)");
+    }
   }
   if (!use_stored_stats) {
     // Each side's ground from its own data: the source's clips, the target's poses.
