@@ -47,7 +47,9 @@ nn::Tensor penetration_loss(const nn::Tensor& target_global, const DomainInfo& t
 // mean over (B, channels, T) of (y - x)^2 in normalized units on the root's orientation (slot 0) and the
 // velocity slot's displacement channels, all but `height_channel` (the grounded root's height; -1: none).
 // The coupled statistics (docs/method.md §1) make equal normalized values mean "the target's root turns
-// and travels as the source's, scaled by h_T / h_S"; this holds G's root residual to that.
+// and travels as the source's, scaled by h_T / h_S"; this holds G's root residual to that. Plus the
+// travel part: per window and displacement channel the squared mean error over the frames, times T, so
+// that a constant speed bias (the whole root path's drift) costs T times what it costs per frame.
 nn::Tensor root_loss(const nn::Tensor& target_normalized, const nn::Tensor& source_normalized, int height_channel);
 
 // Critic objective: scale * (mean D(fake) - mean D(real)).

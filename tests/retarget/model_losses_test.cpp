@@ -135,3 +135,20 @@ TEST_CASE("the gradient penalty's parameter gradient matches central finite diff
     CHECK(total > 1e-3);  // the penalty does reach the critic's parameters
   }
 }
+
+TEST_CASE("the root term: per-frame root and displacement errors, plus the window's mean displacement error times T") {
+  // B = 1, T = 4, two slots (a root slot and the velocity slot), grounded: channel 1 is the height.
+  const int t = 4, c = 12;
+  nn::Tensor x = nn::Tensor::zeros(nn::Shape{1, c, t});
+  nn::Tensor y = nn::Tensor::zeros(nn::Shape{1, c, t});
+  y.data()[0 * t + 2] = 1.0f;                       // root slot channel 0, one frame off by 1
+  for (int f = 0; f < t; ++f) y.data()[6 * t + f] = 0.5f;  // vx: a constant bias of 0.5
+  y.data()[7 * t + 1] = 3.0f;                       // the height channel: not counted
+  y.data()[8 * t + 0] = 2.0f;                       // vz: +2 then -2, zero mean
+  y.data()[8 * t + 3] = -2.0f;
+  // Per frame: (1 + 4 * 0.25 + 4 + 4) / (8 channels * 4 frames) = 10 / 32. Travel: vx's mean error is 0.5,
+  // vz's 0, so (0.25 + 0) * T / (2 channels) = 0.5.
+  CHECK(root_loss(y, x, 1).item() == doctest::Approx(10.0 / 32.0 + 0.5));
+  // The integrated root (no height channel): the up displacement counts as well, 9 channels and 3 in travel.
+  CHECK(root_loss(y, x, -1).item() == doctest::Approx((10.0 + 9.0) / 36.0 + (0.25 + 0.5625) * 4.0 / 3.0));
+}
