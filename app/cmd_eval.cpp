@@ -61,6 +61,8 @@ int run_eval(const Args& args) {
   if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
   RetargetOptions options;
   if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
+  if (!root_from_name(args.get("--root", "source"), &options.root))
+    return report_error("eval: --root: expected source or network, found '" + args.get("--root") + "'");
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   const PoseSet poses = model_pose_set(*model);
@@ -118,7 +120,7 @@ int run_eval(const Args& args) {
 const CommandRegistrar kRegister{Command{
     "eval",
     "metrics of a trained model on source clips (jitter, contacts, foot sliding, precision/recall)",
-    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E] [--cleanup on|off] | "
+    "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E] [--cleanup on|off] [--root source|network] | "
     "p2m eval --model MODEL.p2m --history",
     {
         {"--model", true, false, false, "a model written by p2m train"},
@@ -126,6 +128,7 @@ const CommandRegistrar kRegister{Command{
         {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
         {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.25)"},
         {"--cleanup", true, false, false, "on (default: grounding and foot lock, as retarget writes) or off (the raw network output)"},
+        {"--root", true, false, false, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)"},
         {"--history", false, false, false, "print the model's loss history as JSON (one object per step) instead"},
     },
     run_eval}};

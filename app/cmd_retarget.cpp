@@ -118,6 +118,8 @@ int run_retarget(const Args& args) {
   }
   RetargetOptions options;
   if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
+  if (!root_from_name(args.get("--root", "source"), &options.root))
+    return report_error("retarget: --root: expected source or network, found '" + args.get("--root") + "'");
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   bool wants_gltf = false;
@@ -155,7 +157,7 @@ const CommandRegistrar kRegister{Command{
     "retarget",
     "retarget source clips with a trained model",
     "p2m retarget --model MODEL.p2m --input CLIP --out OUT.bvh|.glb|.gltf\n"
-    "       p2m retarget --model MODEL.p2m --input CLIP... --out-dir DIR [--format bvh|glb|gltf] [--cleanup on|off]",
+    "       p2m retarget --model MODEL.p2m --input CLIP... --out-dir DIR [--format bvh|glb|gltf] [--cleanup on|off] [--root source|network]",
     {
         {"--model", true, false, false, "a model written by p2m train"},
         {"--input", true, true, true, "clips of the model's source skeleton (BVH, glTF/GLB)"},
@@ -166,6 +168,7 @@ const CommandRegistrar kRegister{Command{
         {"--replace-animations", false, false, false, "glTF output: drop the target asset's own animations"},
         {"--root-motion", true, false, false, "keep (default) or in-place: remove the root's travel on the ground"},
         {"--cleanup", true, false, false, "on (default: grounding and foot lock) or off (the raw network output)"},
+        {"--root", true, false, false, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)"},
     },
     run_retarget}};
 

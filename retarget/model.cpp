@@ -152,19 +152,30 @@ ClipFeatures from_network_layout(const nn::Tensor& y, int frames, double fps, co
   return out;
 }
 
-void apply_constraints(const ModelFile& m, const ClipFeatures& raw, ClipFeatures* out) {
+bool root_from_name(const std::string& name, RootFrom* out) {
+  if (name == "source") *out = RootFrom::kSource;
+  else if (name == "network") *out = RootFrom::kNetwork;
+  else return false;
+  return true;
+}
+
+void apply_constraints(const ModelFile& m, const ClipFeatures& raw, ClipFeatures* out, RootFrom root) {
   const int ct = out->channels(), tv = out->velocity_slot(), sv = raw.velocity_slot();
   const double ratio = m.pairing.target_over_source_h();
+  const bool frame_level = m.model.variant == Variant::kFrameLevel;
+  // Frame-level has no root of its own: even a grounded root's height is the source's, scaled like its
+  // velocity. The method keeps its height (its own statistics, §1) and takes the rest as asked.
+  const bool copy_root = frame_level || root == RootFrom::kSource;
+  const int height = frame_level || !m.model.grounded_root ? -1 : engine::up_index(kReducedUp);
   for (int t = 0; t < out->frames; ++t) {
     float* row = out->data.data() + static_cast<size_t>(t) * ct;
     for (size_t k = 0; k < m.target_constant.joints.size(); ++k)
       for (int c = 0; c < kChannelsPerSlot; ++c)
         row[m.target_constant.joints[k] * kChannelsPerSlot + c] = m.target_constant.values[k][c];
-    if (m.model.variant == Variant::kFrameLevel) {
-      // A grounded root's height is copied scaled like its velocity: the source's height in the target's size.
-      for (int c = 0; c < kChannelsPerSlot; ++c) row[c] = raw.at(t, 0, c);
-      for (int c = 0; c < 3; ++c) row[tv * kChannelsPerSlot + c] = static_cast<float>(raw.at(t, sv, c) * ratio);
-    }
+    if (!copy_root) continue;
+    for (int c = 0; c < kChannelsPerSlot; ++c) row[c] = raw.at(t, 0, c);
+    for (int c = 0; c < 3; ++c)
+      if (c != height) row[tv * kChannelsPerSlot + c] = static_cast<float>(raw.at(t, sv, c) * ratio);
   }
 }
 
@@ -228,7 +239,7 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
   const nn::Tensor input = to_network_layout(x, multiple, m.train.window);
   const nn::Tensor y = run_generator(*net_->g, input, threads_);
   ClipFeatures features = from_network_layout(y, x.frames, m.train.fps, m.target_stats);
-  apply_constraints(m, raw, &features);
+  apply_constraints(m, raw, &features, options.root);
   auto motion = target_motion(m, features, out.source_reduced);
   if (!motion) return Status::error(format_error(clip_label(clip), 0, "retarget failed: " + motion.message()));
   out.target_reduced = std::move(*motion);

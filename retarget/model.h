@@ -18,8 +18,19 @@
 namespace p2m::retarget {
 
 // What a retarget does after the network (the network's own output is the rest).
+// Where a retarget's root orientation and horizontal travel come from (docs/method.md §7). The root
+// height is the network's either way (with the grounded root: a height above the target's ground).
+enum class RootFrom {
+  kSource,   // the source's, as frame-level does: turned and travelling as the source, scaled by h_T / h_S
+  kNetwork,  // G's own root (the paper's): on held-out clips it strays (the Fox faced >45 deg off 57 % of D1_ex03)
+};
+
+// "source" / "network"; false (and *out untouched) for anything else.
+bool root_from_name(const std::string& name, RootFrom* out);
+
 struct RetargetOptions {
   bool cleanup = true;  // grounding and the foot lock (off: the raw network output, e.g. to compare)
+  RootFrom root = RootFrom::kSource;
 };
 
 // A retarget with its intermediate motions: the source on its reduced skeleton at the training rate, the
@@ -90,7 +101,8 @@ ClipFeatures from_network_layout(const nn::Tensor& y, int frames, double fps, co
 
 // 3. Constraints: joints that never move in the target's poses take their constant value; the
 // frame-level baseline's root copies the source's rotation and its scaled velocity (docs/method.md §9).
-void apply_constraints(const ModelFile& spec, const ClipFeatures& source_raw, ClipFeatures* out);
+void apply_constraints(const ModelFile& spec, const ClipFeatures& source_raw, ClipFeatures* out,
+                       RootFrom root = RootFrom::kSource);
 
 // 4. Features to motion on the target's reduced skeleton: the horizontal path starts at the source's
 // first root position scaled by h_T / h_S; the height comes from the ground (or, integrated, from the

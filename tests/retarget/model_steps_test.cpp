@@ -84,22 +84,37 @@ TEST_CASE("G runs without a graph and gives the generator's forward") {
   for (int64_t i = 0; i < y.numel(); ++i) CHECK(y.data()[i] == want.data()[i]);
 }
 
-TEST_CASE("constraints: constant joints take their value and frame-level copies the source root, velocity scaled") {
+TEST_CASE("constraints: constant joints take their value; the root is the source's (velocity scaled) unless the network's is asked") {
   ModelFile m = trained().model().spec();
   const int slots = m.pairing.target.reduced.skeleton.joint_count() + 1;
   const int src_slots = m.pairing.source.reduced.skeleton.joint_count() + 1;
   ClipFeatures out = counting(slots, 3), raw = counting(src_slots, 3);
   REQUIRE_FALSE(m.target_constant.joints.empty());
   const int j = m.target_constant.joints.front();
-  apply_constraints(m, raw, &out);
+  for (float& v : out.data) v += 0.5f;  // the network's numbers differ from the source's everywhere
+  const ClipFeatures network = out;
+  apply_constraints(m, raw, &out, RootFrom::kNetwork);
   for (int t = 0; t < 3; ++t)
     for (int c = 0; c < 6; ++c) CHECK(out.at(t, j, c) == m.target_constant.values.front()[c]);
-  CHECK(out.at(1, 0, 2) == 102.0f);  // p2m: the network's own root
-  m.model.variant = Variant::kFrameLevel;
-  apply_constraints(m, raw, &out);
+  CHECK(out.at(1, 0, 2) == network.at(1, 0, 2));  // p2m asked for its own root: the network's
+  CHECK(out.at(2, slots - 1, 0) == network.at(2, slots - 1, 0));
   const double ratio = m.pairing.target_over_source_h();
+  const int up = engine::up_index(kReducedUp);
+  REQUIRE(m.model.grounded_root);
+  // p2m with the root from the source (the default): orientation and travel copied, the height its own.
+  out = network;
+  apply_constraints(m, raw, &out);
   CHECK(out.at(1, 0, 2) == raw.at(1, 0, 2));
   CHECK(out.at(2, slots - 1, 0) == doctest::Approx(raw.at(2, src_slots - 1, 0) * ratio));
+  CHECK(out.at(2, slots - 1, 2) == doctest::Approx(raw.at(2, src_slots - 1, 2) * ratio));
+  CHECK(out.at(2, slots - 1, up) == network.at(2, slots - 1, up));
+  // Frame-level: the source's root whatever is asked, its height scaled too.
+  out = network;
+  m.model.variant = Variant::kFrameLevel;
+  apply_constraints(m, raw, &out, RootFrom::kNetwork);
+  CHECK(out.at(1, 0, 2) == raw.at(1, 0, 2));
+  CHECK(out.at(2, slots - 1, 0) == doctest::Approx(raw.at(2, src_slots - 1, 0) * ratio));
+  CHECK(out.at(2, slots - 1, up) == doctest::Approx(raw.at(2, src_slots - 1, up) * ratio));
 }
 
 TEST_CASE("features to motion: the path starts at the source's scaled start, the height is the ground's plus the channel") {
