@@ -328,6 +328,9 @@ Status write_gltf_on_asset(const std::string& out_path, const std::string& asset
   const std::vector<gltf_build::NodeTrack> tracks = joint_tracks(*model, asset->joint_nodes, clip, model->animations);
   const std::string name = unique_animation_name(*model, options.animation_name.empty() ? clip.name : options.animation_name);
   gltf_build::add_animation(&*model, name, clip.motion.frame_time_s(), clip.motion.frame_count(), tracks);
+  // Ours first: viewers (Blender's importer, three.js, model-viewer) and `p2m render` play animation 0,
+  // and a user who exports a retarget onto the Fox expects to see it, not the Fox's own Survey.
+  std::rotate(model->animations.begin(), model->animations.end() - 1, model->animations.end());
   return gltf_build::write_model(out_path, *model);
 }
 

@@ -145,9 +145,10 @@ void check_round_trip_on_asset(const std::string& asset_name) {
     CHECK((x.count == y.count && x.type == y.type && x.componentType == y.componentType));
     if (x.bufferView >= 0 && x.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) CHECK(floats(a, int(i)) == floats(b, int(i)));
   }
+  // The exported animation first (what viewers play), then the asset's own in their order.
   REQUIRE(b.animations.size() == a.animations.size() + 1);
-  for (size_t i = 0; i < a.animations.size(); ++i) CHECK(b.animations[i].name == a.animations[i].name);
-  CHECK(b.animations.back().name == "p2m swing");
+  CHECK(b.animations.front().name == "p2m swing");
+  for (size_t i = 0; i < a.animations.size(); ++i) CHECK(b.animations[i + 1].name == a.animations[i].name);
 }
 
 }  // namespace

@@ -54,8 +54,8 @@ TEST_CASE("export .glb onto the Fox asset: its animations, the mesh's skeleton, 
   REQUIRE_MESSAGE(back, back.message());
   std::vector<std::string> names;
   for (const auto& c : back->animations) names.push_back(c.name);
-  CHECK(names == std::vector<std::string>{"Survey", "Walk", "Run", s.source->view.clip->name});
-  CHECK(back->animations.back().motion.frame_count() == s.preview->clip->motion.frame_count());
+  CHECK(names == std::vector<std::string>{s.source->view.clip->name, "Survey", "Walk", "Run"});
+  CHECK(back->animations.front().motion.frame_count() == s.preview->clip->motion.frame_count());
   const std::string bvh = temp("fox.bvh");
   CHECK(s.export_retargeted(bvh));
   CHECK(std::filesystem::file_size(bvh) > 100);
