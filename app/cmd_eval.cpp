@@ -2,8 +2,8 @@
 // averaged, as a table or JSON.
 #include <cstdio>
 
+#include "app/cli_json.h"
 #include "app/command.h"
-#include "app/json_out.h"
 #include "engine/clip_io.h"
 #include "retarget/evaluation.h"
 
@@ -12,36 +12,42 @@ namespace {
 
 using namespace p2m::retarget;
 
-void write_metrics(JsonOut& j, const ClipMetrics& m) {
-  j.begin_object();
-  j.field("clip", m.name).field("frames", m.frames);
-  j.field("jitter", m.jitter).field("source_jitter", m.source_jitter);
-  j.field("jitter_root", m.jitter_root).field("jitter_root_relative", m.jitter_root_relative);
-  j.field("contact_consistency", m.contact_consistency).field("foot_slide", m.foot_slide);
-  j.field("source_foot_slide", m.source_foot_slide).field("contact_height", m.contact_height);
-  j.field("penetration", m.penetration).field("source_contact", m.source_contact);
-  j.field("contact_entries", m.contact_entries);
-  j.field("precision", m.precision).field("recall", m.recall);
-  j.key("epsilons").begin_array();
-  for (double e : m.epsilons) j.value(e);
-  j.end_array().key("precision_curve").begin_array();
-  for (double e : m.precision_curve) j.value(e);
-  j.end_array().key("recall_curve").begin_array();
-  for (double e : m.recall_curve) j.value(e);
-  j.end_array().end_object();
+Json metrics_json(const ClipMetrics& m) {
+  Json j;
+  j["clip"] = m.name;
+  j["frames"] = m.frames;
+  j["jitter"] = m.jitter;
+  j["source_jitter"] = m.source_jitter;
+  j["jitter_root"] = m.jitter_root;
+  j["jitter_root_relative"] = m.jitter_root_relative;
+  j["contact_consistency"] = m.contact_consistency;
+  j["foot_slide"] = m.foot_slide;
+  j["source_foot_slide"] = m.source_foot_slide;
+  j["contact_height"] = m.contact_height;
+  j["penetration"] = m.penetration;
+  j["source_contact"] = m.source_contact;
+  j["contact_entries"] = m.contact_entries;
+  j["precision"] = m.precision;
+  j["recall"] = m.recall;
+  j["epsilons"] = m.epsilons;
+  j["precision_curve"] = m.precision_curve;
+  j["recall_curve"] = m.recall_curve;
+  return j;
 }
 
 // The model file's loss history, one object per step (what the studio plots), for reports.
 int print_history(const std::string& model_path, const Model& model) {
-  JsonOut j;
-  j.begin_object().field("model", model_path).field("step", model.spec().step).key("history").begin_array();
+  Json j;
+  j["model"] = model_path;
+  j["step"] = model.spec().step;
+  j["history"] = Json::array();
   for (const LossRecord& r : model.spec().history) {
-    j.begin_object().field("step", r.step);
-    for (const LossTerm& term : kLossTerms) j.field(term.name, double(r.losses.*term.field));
-    j.end_object();
+    Json record;
+    record["step"] = r.step;
+    for (const LossTerm& term : kLossTerms) record[term.name] = double(r.losses.*term.field);
+    j["history"].push_back(std::move(record));
   }
-  j.end_array().end_object();
-  std::printf("%s\n", j.str().c_str());
+  print_json(j);
   return 0;
 }
 
@@ -76,29 +82,25 @@ int run_eval(const Args& args) {
   }
   const ClipMetrics mean = mean_metrics(all);
   if (args.has("--json")) {
-    JsonOut j;
-    j.begin_object().field("model", model_path).field("epsilon", epsilon);
-    j.field("variant", variant_name(model->spec().model.variant));
-    j.field("step", model->spec().step).field("cleanup", options.cleanup);
-    j.field("root_height", model->spec().model.grounded_root ? "grounded" : "integrated");
-    j.key("clips").begin_array();
-    for (const auto& m : all) write_metrics(j, m);
-    j.end_array();
-    j.key("mean");
-    write_metrics(j, mean);
+    Json j;
+    j["model"] = model_path;
+    j["epsilon"] = epsilon;
+    j["variant"] = variant_name(model->spec().model.variant);
+    j["step"] = model->spec().step;
+    j["cleanup"] = options.cleanup;
+    j["root_height"] = model->spec().model.grounded_root ? "grounded" : "integrated";
+    j["clips"] = Json::array();
+    for (const auto& m : all) j["clips"].push_back(metrics_json(m));
+    j["mean"] = metrics_json(mean);
     // The contact metrics again, each clip weighted by its (frame, foot) contact entries.
     const ContactWeighted w = contact_weighted(all);
-    j.key("contact_weighted").begin_object();
-    j.field("contact_consistency", w.contact_consistency).field("foot_slide", w.foot_slide);
-    j.field("source_foot_slide", w.source_foot_slide).field("contact_height", w.contact_height);
-    j.end_object();
+    j["contact_weighted"] = {{"contact_consistency", w.contact_consistency}, {"foot_slide", w.foot_slide},
+                             {"source_foot_slide", w.source_foot_slide}, {"contact_height", w.contact_height}};
     // The averages also at the top level, so scripts read `jitter` etc. directly.
-    j.field("jitter", mean.jitter).field("contact_consistency", mean.contact_consistency);
-    j.field("foot_slide", mean.foot_slide).field("precision", mean.precision).field("recall", mean.recall);
-    j.field("contact_height", mean.contact_height).field("penetration", mean.penetration);
-    j.field("source_contact", mean.source_contact);
-    j.end_object();
-    std::printf("%s\n", j.str().c_str());
+    for (const char* key : {"jitter", "contact_consistency", "foot_slide", "precision", "recall", "contact_height",
+                            "penetration", "source_contact"})
+      j[key] = j["mean"][key];
+    print_json(j);
     return 0;
   }
   std::printf("%-44s %7s %9s %8s %9s %8s %8s %8s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide",

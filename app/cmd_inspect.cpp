@@ -1,8 +1,8 @@
 // `p2m inspect`: what a file holds, as text for people or JSON for programs.
 #include <cstdio>
 
+#include "app/cli_json.h"
 #include "app/command.h"
-#include "app/json_out.h"
 #include "engine/analysis.h"
 #include "engine/clip_io.h"
 #include "engine/kinematics.h"
@@ -43,7 +43,7 @@ void print_tree(const Skeleton& sk, int j, int depth) {
   for (int c : sk.children(j)) print_tree(sk, c, depth + 1);
 }
 
-void write_vec(JsonOut& j, Vec3 v) { j.begin_array().value(v.x).value(v.y).value(v.z).end_array(); }
+Json vec_json(Vec3 v) { return Json::array({v.x, v.y, v.z}); }
 
 int run_inspect(const Args& args) {
   if (args.positional.size() != 1) return report_error("inspect: expected one FILE, found " + std::to_string(args.positional.size()) + " (see `p2m inspect --help`)");
@@ -74,42 +74,41 @@ int run_inspect(const Args& args) {
   for (int j : lists.joints) parents.push_back(sk.parent(j) < 0 ? -1 : lists.listed_index[sk.parent(j)]);
 
   if (args.has("--json")) {
-    JsonOut j;
-    j.begin_object();
-    j.field("file", path).field("clip", clip.name);
-    j.field("joints", lists.joints.size()).field("end_site_count", lists.end_sites.size());
-    j.field("frames", m.frame_count()).field("frame_time", m.frame_time_s()).field("fps", m.fps());
-    j.field("duration_s", m.frame_time_s() * m.frame_count());
-    j.field("root", sk.name(0));
-    j.field_strings("joint_names", names_of(sk, lists.joints)).field_ints("parents", parents);
-    j.key("end_sites").begin_array();
-    for (int e : lists.end_sites) j.begin_object().field("name", sk.name(e)).field("parent", sk.name(sk.parent(e))).end_object();
-    j.end_array();
-    j.field_strings("end_effectors", names_of(sk, a.end_effectors)).field_strings("feet", names_of(sk, a.feet));
-    j.field("height", a.height).field("up_axis", a.up == UpAxis::Y ? "Y" : "Z");
-    j.field("units_guess", a.units_guess).field("metres_per_unit", a.metres_per_unit);
-    j.key("chains").begin_array();
-    for (const auto& c : a.chains) {
-      j.begin_object().field("from", sk.name(c.start)).field_strings("joints", names_of(sk, c.joints));
-      j.field("ends_at_leaf", c.ends_at_leaf).end_object();
-    }
-    j.end_array();
+    Json j;
+    j["file"] = path;
+    j["clip"] = clip.name;
+    j["joints"] = lists.joints.size();
+    j["end_site_count"] = lists.end_sites.size();
+    j["frames"] = m.frame_count();
+    j["frame_time"] = m.frame_time_s();
+    j["fps"] = m.fps();
+    j["duration_s"] = m.frame_time_s() * m.frame_count();
+    j["root"] = sk.name(0);
+    j["joint_names"] = names_of(sk, lists.joints);
+    j["parents"] = parents;
+    j["end_sites"] = Json::array();
+    for (int e : lists.end_sites) j["end_sites"].push_back({{"name", sk.name(e)}, {"parent", sk.name(sk.parent(e))}});
+    j["end_effectors"] = names_of(sk, a.end_effectors);
+    j["feet"] = names_of(sk, a.feet);
+    j["height"] = a.height;
+    j["up_axis"] = a.up == UpAxis::Y ? "Y" : "Z";
+    j["units_guess"] = a.units_guess;
+    j["metres_per_unit"] = a.metres_per_unit;
+    j["chains"] = Json::array();
+    for (const auto& c : a.chains)
+      j["chains"].push_back({{"from", sk.name(c.start)}, {"joints", names_of(sk, c.joints)}, {"ends_at_leaf", c.ends_at_leaf}});
     if (clips.size() > 1 || clip.name != clips.front().name) {
-      j.key("animations").begin_array();
-      for (const Clip& c : clips)
-        j.begin_object().field("name", c.name).field("frames", c.motion.frame_count()).end_object();
-      j.end_array();
+      j["animations"] = Json::array();
+      for (const Clip& c : clips) j["animations"].push_back({{"name", c.name}, {"frames", c.motion.frame_count()}});
     }
     if (pos_frame >= 0) {
       const WorldPose p = world_pose(sk, m, pos_frame);
-      j.key("positions").begin_object().field("frame", pos_frame).key("joints").begin_array();
-      for (int jt : lists.joints) write_vec(j, p.positions[jt]);
-      j.end_array().key("end_sites").begin_array();
-      for (int e : lists.end_sites) write_vec(j, p.positions[e]);
-      j.end_array().end_object();
+      Json joints = Json::array(), end_sites = Json::array();
+      for (int jt : lists.joints) joints.push_back(vec_json(p.positions[jt]));
+      for (int e : lists.end_sites) end_sites.push_back(vec_json(p.positions[e]));
+      j["positions"] = {{"frame", pos_frame}, {"joints", joints}, {"end_sites", end_sites}};
     }
-    j.end_object();
-    std::printf("%s\n", j.str().c_str());
+    print_json(j);
     return 0;
   }
 

@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "app/cli_pairing_options.h"
+#include "app/cli_json.h"
 #include "app/command.h"
-#include "app/json_out.h"
 #include "engine/clip_io.h"
 #include "retarget/pairing.h"
 
@@ -13,22 +13,27 @@ namespace {
 
 using namespace p2m::retarget;
 
-void side_json(JsonOut& j, const SidePairing& s, const std::vector<Role>& foot_roles, const std::vector<int>& slots) {
+Json side_json(const SidePairing& s, const std::vector<Role>& foot_roles, const std::vector<int>& slots) {
   const engine::Skeleton& k = s.reduced.skeleton;
-  j.begin_object().field("file", s.source).field("root", k.name(0));
-  j.field("up_axis", s.up == engine::UpAxis::Y ? "Y" : "Z").field("height", s.height).field("leg_length", s.leg_length);
-  j.field("joints_kept", k.joint_count());
-  j.key("chains").begin_array();
+  Json j;
+  j["file"] = s.source;
+  j["root"] = k.name(0);
+  j["up_axis"] = s.up == engine::UpAxis::Y ? "Y" : "Z";
+  j["height"] = s.height;
+  j["leg_length"] = s.leg_length;
+  j["joints_kept"] = k.joint_count();
+  j["chains"] = Json::array();
   for (const RoleChain& c : s.chains) {
     std::vector<std::string> names;
     for (int r : c.joints) names.push_back(k.name(r));
-    j.begin_object().field("role", role_name(c.role)).field_strings("joints", names).end_object();
+    j["chains"].push_back({{"role", role_name(c.role)}, {"joints", names}});
   }
-  j.end_array();
   std::vector<std::string> feet;
   for (size_t i = 0; i < s.feet.size() && i < foot_roles.size(); ++i) feet.push_back(k.name(s.feet[i]));
-  j.field_strings("feet", feet).field_strings("dropped", s.dropped).field_ints("level_slots", slots);
-  j.end_object();
+  j["feet"] = feet;
+  j["dropped"] = s.dropped;
+  j["level_slots"] = slots;
+  return j;
 }
 
 std::string slot_line(const std::vector<int>& slots) {
@@ -64,25 +69,19 @@ int run_pair(const Args& args) {
   const engine::Skeleton& sk = p->source.reduced.skeleton;
   const engine::Skeleton& tk = p->target.reduced.skeleton;
   if (args.has("--json")) {
-    JsonOut j;
-    j.begin_object();
-    j.key("source");
-    side_json(j, p->source, p->foot_roles, p->source_level_slots);
-    j.key("target");
-    side_json(j, p->target, p->foot_roles, p->target_level_slots);
-    j.key("end_effectors").begin_array();
+    Json j;
+    j["source"] = side_json(p->source, p->foot_roles, p->source_level_slots);
+    j["target"] = side_json(p->target, p->foot_roles, p->target_level_slots);
+    j["end_effectors"] = Json::array();
     for (size_t i = 0; i < p->ee_roles.size(); ++i)
-      j.begin_object()
-          .field("role", role_name(p->ee_roles[i]))
-          .field("source", sk.name(p->source.end_effectors[i]))
-          .field("target", tk.name(p->target.end_effectors[i]))
-          .end_object();
-    j.end_array();
+      j["end_effectors"].push_back({{"role", role_name(p->ee_roles[i])},
+                                    {"source", sk.name(p->source.end_effectors[i])},
+                                    {"target", tk.name(p->target.end_effectors[i])}});
     std::vector<std::string> feet;
     for (Role r : p->foot_roles) feet.emplace_back(role_name(r));
-    j.field_strings("foot_roles", feet).field("final_slots", p->final_slots);
-    j.end_object();
-    std::printf("%s\n", j.str().c_str());
+    j["foot_roles"] = feet;
+    j["final_slots"] = p->final_slots;
+    print_json(j);
     return 0;
   }
   std::printf("%s", p->description.c_str());
