@@ -1,8 +1,12 @@
 // `p2m eval`: the ground-truth-free metrics of docs/method.md §8 for a model on source clips, per clip and
 // averaged, as a table or JSON.
 #include <cstdio>
+#include <memory>
+
+#include <CLI/CLI.hpp>
 
 #include "app/cli_json.h"
+#include "app/cli_values.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
 #include "retarget/evaluation.h"
@@ -51,24 +55,28 @@ int print_history(const std::string& model_path, const Model& model) {
   return 0;
 }
 
-int run_eval(const Args& args) {
-  if (!args.positional.empty())
-    return report_error("eval: unexpected argument '" + args.positional.front() + "' (see `p2m eval --help`)");
-  const std::string model_path = args.get("--model");
-  const std::vector<std::string>& inputs = args.all("--input");
-  if (args.has("--history")) {
+struct EvalArgs {
+  std::string model;
+  std::vector<std::string> inputs;
+  bool json = false, history = false;
+  double epsilon = kDefaultPoseEpsilon;
+  RetargetOptions options;
+  std::string root = "source";
+};
+
+int run_eval(const EvalArgs& args) {
+  const std::string& model_path = args.model;
+  const std::vector<std::string>& inputs = args.inputs;
+  if (args.history) {
     if (model_path.empty()) return report_error("eval: --history needs --model MODEL.p2m");
     auto model = Model::load(model_path);
     if (!model) return report_error(model.message());
     return print_history(model_path, *model);
   }
   if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
-  double epsilon = kDefaultPoseEpsilon;
-  if (auto s = parse_double_option(args, "--epsilon", 1e-6, 10, &epsilon); !s) return report_error(s.message());
-  RetargetOptions options;
-  if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
-  if (!root_from_name(args.get("--root", "source"), &options.root))
-    return report_error("eval: --root: expected source or network, found '" + args.get("--root") + "'");
+  const double epsilon = args.epsilon;
+  RetargetOptions options = args.options;
+  root_from_name(args.root, &options.root);  // one of its names: checked when parsed
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   const PoseSet poses = model_pose_set(*model);
@@ -81,7 +89,7 @@ int run_eval(const Args& args) {
     all.push_back(std::move(*m));
   }
   const ClipMetrics mean = mean_metrics(all);
-  if (args.has("--json")) {
+  if (args.json) {
     Json j;
     j["model"] = model_path;
     j["epsilon"] = epsilon;
@@ -119,21 +127,28 @@ int run_eval(const Args& args) {
   return 0;
 }
 
+CommandRun declare_eval(CLI::App& cli) {
+  auto a = std::make_shared<EvalArgs>();
+  cli.add_option("--model", a->model, "a model written by p2m train")->type_name("MODEL.p2m");
+  cli.add_option("--input", a->inputs, "clips of the model's source skeleton")->type_name("CLIP");
+  cli.add_flag("--json", a->json, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)");
+  cli.add_option("--epsilon", a->epsilon, "precision/recall threshold, mean joint distance / H (default 0.25)")
+      ->type_name("E")->check(number_in(1e-6, 10));
+  cli.add_option("--cleanup", a->options.cleanup,
+                 "on (default: grounding and foot lock, as retarget writes) or off (the raw network output)")
+      ->type_name("on|off")->check(one_of({"on", "off"}));
+  cli.add_option("--root", a->root, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)")
+      ->type_name("FROM")->check(one_of({"source", "network"}));
+  cli.add_flag("--history", a->history, "print the model's loss history as JSON (one object per step) instead");
+  return [a] { return run_eval(*a); };
+}
+
 const CommandRegistrar kRegister{Command{
     "eval",
     "metrics of a trained model on source clips (jitter, contacts, foot sliding, precision/recall)",
     "p2m eval --model MODEL.p2m --input CLIP... [--json] [--epsilon E] [--cleanup on|off] [--root source|network] | "
     "p2m eval --model MODEL.p2m --history",
-    {
-        {"--model", true, false, false, "a model written by p2m train"},
-        {"--input", true, true, true, "clips of the model's source skeleton"},
-        {"--json", false, false, false, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)"},
-        {"--epsilon", true, false, false, "precision/recall threshold, mean joint distance / H (default 0.25)"},
-        {"--cleanup", true, false, false, "on (default: grounding and foot lock, as retarget writes) or off (the raw network output)"},
-        {"--root", true, false, false, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)"},
-        {"--history", false, false, false, "print the model's loss history as JSON (one object per step) instead"},
-    },
-    run_eval}};
+    "", declare_eval}};
 
 }  // namespace
 }  // namespace p2m::app

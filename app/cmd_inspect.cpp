@@ -1,7 +1,12 @@
 // `p2m inspect`: what a file holds, as text for people or JSON for programs.
 #include <cstdio>
+#include <memory>
+#include <optional>
+
+#include <CLI/CLI.hpp>
 
 #include "app/cli_json.h"
+#include "app/cli_values.h"
 #include "app/command.h"
 #include "engine/analysis.h"
 #include "engine/clip_io.h"
@@ -45,12 +50,16 @@ void print_tree(const Skeleton& sk, int j, int depth) {
 
 Json vec_json(Vec3 v) { return Json::array({v.x, v.y, v.z}); }
 
-int run_inspect(const Args& args) {
-  if (args.positional.size() != 1) return report_error("inspect: expected one FILE, found " + std::to_string(args.positional.size()) + " (see `p2m inspect --help`)");
-  const std::string path = args.positional[0];
-  LoadOptions lo;
-  if (auto s = parse_double_option(args, "--fps", 1, 1000, &lo.gltf_sample_fps); !s) return report_error(s.message());
-  lo.gltf_animation = args.get("--animation");
+struct InspectArgs {
+  std::string path;
+  LoadOptions load;
+  bool json = false;
+  std::optional<int> positions;  // a frame
+};
+
+int run_inspect(const InspectArgs& args) {
+  const std::string& path = args.path;
+  const LoadOptions& lo = args.load;
 
   // One read: every clip of the file (all glTF animations plus the rest pose), then the chosen one.
   auto loaded = load_pose_sources(path, lo);
@@ -62,9 +71,8 @@ int run_inspect(const Args& args) {
   const Skeleton& sk = clip.skeleton;
   const Motion& m = clip.motion;
 
-  int pos_frame = -1;
-  if (auto s = parse_int_option(args, "--positions", 0, 1 << 30, &pos_frame); !s) return report_error(s.message());
-  if (args.has("--positions") && pos_frame >= m.frame_count())
+  const int pos_frame = args.positions.value_or(-1);
+  if (pos_frame >= m.frame_count())
     return report_error(format_error(path, 0, "--positions frame out of range",
                                      "a frame in [0, " + std::to_string(m.frame_count() - 1) + "]", std::to_string(pos_frame)));
 
@@ -73,7 +81,7 @@ int run_inspect(const Args& args) {
   std::vector<int> parents;
   for (int j : lists.joints) parents.push_back(sk.parent(j) < 0 ? -1 : lists.listed_index[sk.parent(j)]);
 
-  if (args.has("--json")) {
+  if (args.json) {
     Json j;
     j["file"] = path;
     j["clip"] = clip.name;
@@ -144,14 +152,20 @@ int run_inspect(const Args& args) {
   return 0;
 }
 
+CommandRun declare_inspect(CLI::App& cli) {
+  auto a = std::make_shared<InspectArgs>();
+  cli.add_option("FILE", a->path, "a clip or pose file (.bvh, .gltf, .glb)")->required();
+  cli.add_flag("--json", a->json, "machine-readable output");
+  cli.add_option("--positions", a->positions, "also print the world position of every joint at FRAME")
+      ->type_name("FRAME")->check(integer_in(0, 1 << 30));
+  cli.add_option("--animation", a->load.gltf_animation, "glTF: which animation (default: the first)")->type_name("NAME");
+  cli.add_option("--fps", a->load.gltf_sample_fps, "glTF: resampling rate (default 30)")->type_name("RATE")->check(number_in(1, 1000));
+  return [a] { return run_inspect(*a); };
+}
+
 const CommandRegistrar kRegistrar(Command{
     "inspect", "show joints, hierarchy, frames, units, chains, end-effectors, feet and height of a file",
-    "p2m inspect FILE [--json] [--positions FRAME] [--animation NAME] [--fps RATE]",
-    {{"--json", false, false, false, "machine-readable output"},
-     {"--positions", true, false, false, "also print the world position of every joint at FRAME"},
-     {"--animation", true, false, false, "glTF: which animation (default: the first)"},
-     {"--fps", true, false, false, "glTF: resampling rate (default 30)"}},
-    run_inspect});
+    "p2m inspect FILE [--json] [--positions FRAME] [--animation NAME] [--fps RATE]", "", declare_inspect});
 
 }  // namespace
 }  // namespace p2m::app

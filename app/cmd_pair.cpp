@@ -1,9 +1,12 @@
 // `p2m pair`: the pairing `p2m train` would use (roles, dropped joints, end-effector map, slots at
 // each pooling level), without training, so a user checks it before a long run.
 #include <cstdio>
+#include <memory>
 
-#include "app/cli_pairing_options.h"
+#include <CLI/CLI.hpp>
+
 #include "app/cli_json.h"
+#include "app/cli_pairing_options.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
 #include "retarget/pairing.h"
@@ -42,15 +45,16 @@ std::string slot_line(const std::vector<int>& slots) {
   return s;
 }
 
-int run_pair(const Args& args) {
-  if (!args.positional.empty())
-    return report_error("pair: unexpected argument '" + args.positional.front() + "' (see `p2m pair --help`)");
-  const std::vector<std::string>& sources = args.all("--source");
-  const std::vector<std::string>& targets = args.all("--target");
-  if (sources.empty()) return report_error("pair: --source CLIP... is required");
-  if (targets.empty()) return report_error("pair: --target POSES... is required");
-  PairingOptions options;
-  if (auto s = parse_pairing_options(args, &options); !s) return report_error(s.message());
+struct PairArgs {
+  std::vector<std::string> sources, targets;
+  bool json = false;
+  PairingArgs pairing;
+};
+
+int run_pair(const PairArgs& args) {
+  const std::vector<std::string>& sources = args.sources;
+  const std::vector<std::string>& targets = args.targets;
+  const PairingOptions options = pairing_options(args.pairing);
   // Loaded as `p2m train` loads them: source clips, and every pose source of each target file.
   std::vector<engine::Clip> source_clips, target_poses;
   for (const std::string& p : sources) {
@@ -68,7 +72,7 @@ int run_pair(const Args& args) {
 
   const engine::Skeleton& sk = p->source.reduced.skeleton;
   const engine::Skeleton& tk = p->target.reduced.skeleton;
-  if (args.has("--json")) {
+  if (args.json) {
     Json j;
     j["source"] = side_json(p->source, p->foot_roles, p->source_level_slots);
     j["target"] = side_json(p->target, p->foot_roles, p->target_level_slots);
@@ -96,14 +100,14 @@ int run_pair(const Args& args) {
   return 0;
 }
 
-std::vector<OptionSpec> pair_options() {
-  std::vector<OptionSpec> o = {
-      {"--source", true, true, true, "source clips (BVH, glTF/GLB), all of one skeleton"},
-      {"--target", true, true, true, "target pose files: every BVH frame and glTF keyframe is a pose"},
-      {"--json", false, false, false, "machine-readable output"},
-  };
-  for (OptionSpec& s : pairing_option_specs()) o.push_back(std::move(s));
-  return o;
+CommandRun declare_pair(CLI::App& cli) {
+  auto a = std::make_shared<PairArgs>();
+  cli.add_option("--source", a->sources, "source clips (BVH, glTF/GLB), all of one skeleton")->type_name("CLIP")->required();
+  cli.add_option("--target", a->targets, "target pose files: every BVH frame and glTF keyframe is a pose")
+      ->type_name("POSES")->required();
+  cli.add_flag("--json", a->json, "machine-readable output");
+  declare_pairing_options(cli, &a->pairing);
+  return [a] { return run_pair(*a); };
 }
 
 const CommandRegistrar kRegister{Command{
@@ -111,8 +115,7 @@ const CommandRegistrar kRegister{Command{
     "show how a source and a target pair (roles, dropped joints, end-effectors, slots) without training",
     "p2m pair --source CLIP... --target POSES... [--json] [--source-drop J...] [--target-drop J...] "
     "[--source-ee ROLE=J] [--target-ee ROLE=J]",
-    pair_options(),
-    run_pair}};
+    "", declare_pair}};
 
 }  // namespace
 }  // namespace p2m::app

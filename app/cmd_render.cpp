@@ -12,6 +12,9 @@
 #include <string>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+
+#include "app/cli_values.h"
 #include "app/command.h"
 #include "engine/atomic_file.h"
 #include "engine/clip_io.h"
@@ -24,40 +27,47 @@ namespace {
 
 using render::ClipTrack;
 
+constexpr PixelSize kMinSize{16, 16};
+constexpr int kMaxSize = 8192;
+
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
-Status parse_size(const Args& a, int* w, int* h) {
-  if (!a.has("--size")) return Status::ok();
-  const std::string v = a.get("--size");
+struct RenderArgs {
+  std::string input, target, out, animation, target_animation, mesh, target_mesh;
+  std::string size = "1280x720";
+  std::optional<int> frame;
+  std::string frames;  // A:B
+  std::string show;    // empty: mesh and bones where there is a mesh
+  int ghosts = 0;
+  bool true_scale = false;
+};
+
+// "A:B" with 0 <= A <= B; the clip's length is checked once it is read.
+std::optional<std::pair<int, int>> parse_range(const std::string& v) {
   int x = 0, y = 0;
   char tail = 0;
-  if (std::sscanf(v.c_str(), "%dx%d%c", &x, &y, &tail) != 2 || x < 16 || y < 16 || x > 8192 || y > 8192)
-    return Status::error(format_error("--size", 0, "bad value", "WxH with 16..8192 pixels a side, e.g. 1280x720", "'" + v + "'"));
-  *w = x;
-  *h = y;
-  return Status::ok();
+  if (std::sscanf(v.c_str(), "%d:%d%c", &x, &y, &tail) != 2 || x < 0 || y < x) return std::nullopt;
+  return std::pair{x, y};
 }
 
 // --frame N or --frames A:B (inclusive), checked against the source clip.
-Status parse_frames(const Args& a, int frame_count, int* first, int* last) {
-  if (a.has("--frame") && a.has("--frames"))
-    return Status::error(format_error("render", 0, "--frame and --frames given together", "one of them"));
+Status frames_in_clip(const RenderArgs& a, int frame_count, int* first, int* last) {
   const std::string range = "0.." + std::to_string(frame_count - 1);
-  if (a.has("--frames")) {
-    const std::string v = a.get("--frames");
-    int x = 0, y = 0;
-    char tail = 0;
-    if (std::sscanf(v.c_str(), "%d:%d%c", &x, &y, &tail) != 2 || x < 0 || y < x || y >= frame_count)
-      return Status::error(format_error("--frames", 0, "bad frame range", "A:B with A <= B in " + range, "'" + v + "'"));
-    *first = x;
-    *last = y;
+  if (!a.frames.empty()) {
+    const auto r = parse_range(a.frames);
+    if (!r || r->second >= frame_count)
+      return Status::error(format_error("--frames", 0, "bad frame range", "A:B with A <= B in " + range, "'" + a.frames + "'"));
+    *first = r->first;
+    *last = r->second;
     return Status::ok();
   }
-  int n = 0;
-  if (Status s = parse_int_option(a, "--frame", 0, frame_count - 1, &n); !s) return s;
+  const int n = a.frame.value_or(0);
+  if (n >= frame_count)
+    return Status::error(format_error("--frame", 0, "bad value", "an integer in [0, " + std::to_string(frame_count - 1) + "]",
+                                      "'" + std::to_string(n) + "'"));
   *first = *last = n;
   return Status::ok();
 }
@@ -85,29 +95,30 @@ void print_warnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::fprintf(stderr, "p2m: warning: %s\n", w.c_str());
 }
 
-// --show mesh,bones | mesh | bones
-Status parse_show(const Args& a, bool* mesh, bool* bones) {
-  if (!a.has("--show")) return Status::ok();
-  const std::string v = a.get("--show");
-  *mesh = *bones = false;
+struct Show {
+  bool mesh = true, bones = true;
+};
+// mesh,bones | mesh | bones (in any order)
+std::optional<Show> parse_show(const std::string& v) {
+  Show show{false, false};
   size_t at = 0;
   while (at <= v.size()) {
     const size_t comma = std::min(v.find(',', at), v.size());
     const std::string item = v.substr(at, comma - at);
-    if (item == "mesh") *mesh = true;
-    else if (item == "bones") *bones = true;
-    else return Status::error(format_error("--show", 0, "bad value", "mesh, bones or mesh,bones", "'" + v + "'"));
+    if (item == "mesh") show.mesh = true;
+    else if (item == "bones") show.bones = true;
+    else return std::nullopt;
     at = comma + 1;
   }
-  return Status::ok();
+  return show;
 }
 
 // The mesh for clip `i`: the explicit --mesh/--target-mesh file (its skeleton must be the clip's),
 // else the clip's own glTF file when it has a skinned mesh. Null when there is none.
-Result<std::shared_ptr<const engine::SkinnedMesh>> mesh_for(const Args& a, const std::string& option, const std::string& clip_path) {
-  const bool explicit_mesh = a.has(option);
+Result<std::shared_ptr<const engine::SkinnedMesh>> mesh_for(const std::string& mesh_path, const std::string& clip_path) {
+  const bool explicit_mesh = !mesh_path.empty();
   if (!explicit_mesh && !is_gltf(clip_path)) return std::shared_ptr<const engine::SkinnedMesh>();
-  const std::string path = explicit_mesh ? a.get(option) : clip_path;
+  const std::string path = explicit_mesh ? mesh_path : clip_path;
   auto mesh = engine::read_gltf_mesh(path);
   if (!mesh) {
     if (explicit_mesh) return mesh.status();
@@ -191,41 +202,40 @@ int run_mp4(const Job& job, offscreen::OffscreenRenderer& r, const std::string& 
   return 0;
 }
 
-int run_render(const Args& a) {
-  if (!a.positional.empty())
-    return report_error(format_error("render", 0, "unexpected argument '" + a.positional[0] + "'", "options only (see `p2m render --help`)"));
-  if (!a.has("--input")) return report_error(format_error("render", 0, "missing --input", "--input CLIP"));
-  if (!a.has("--out")) return report_error(format_error("render", 0, "missing --out", "--out FILE.png or FILE.mp4"));
-  const std::string out = a.get("--out");
+int run_render(const RenderArgs& a) {
+  const std::string& out = a.out;
   const std::string ext = lower(std::filesystem::path(out).extension().string());
   if (ext != ".png" && ext != ".mp4")
     return report_error(format_error(out, 0, "unsupported output type", ".png or .mp4", "'" + ext + "'"));
-  int width = 1280, height = 720;
-  if (Status s = parse_size(a, &width, &height); !s) return report_error(s.message());
+  const PixelSize size = *parse_pixel_size(a.size, kMinSize, kMaxSize);  // checked when parsed
   render::SceneOptions options;
-  if (Status s = parse_int_option(a, "--ghosts", 0, 100000, &options.ghost_every); !s) return report_error(s.message());
-  const render::DisplayScale scale = a.has("--true-scale") ? render::DisplayScale::kTrueScale : render::DisplayScale::kCommonHeight;
+  options.ghost_every = a.ghosts;
+  const render::DisplayScale scale = a.true_scale ? render::DisplayScale::kTrueScale : render::DisplayScale::kCommonHeight;
 
   std::vector<engine::Clip> clips;
-  std::vector<std::string> paths = {a.get("--input")};
-  if (a.has("--target")) paths.push_back(a.get("--target"));
+  std::vector<std::string> paths = {a.input};
+  if (!a.target.empty()) paths.push_back(a.target);
   for (size_t i = 0; i < paths.size(); ++i) {
     const std::string& p = paths[i];
     engine::LoadOptions lo;
-    lo.gltf_animation = a.get(i == 0 ? "--animation" : "--target-animation");
+    lo.gltf_animation = i == 0 ? a.animation : a.target_animation;
     auto clip = engine::load_clip(p, lo);
     if (!clip) return report_error(clip.message());
     clips.push_back(std::move(*clip));
   }
-  if (Status s = parse_show(a, &options.mesh, &options.bones); !s) return report_error(s.message());
-  if (a.has("--target-mesh") && !a.has("--target"))
+  if (!a.show.empty()) {
+    const Show show = *parse_show(a.show);  // checked when parsed
+    options.mesh = show.mesh;
+    options.bones = show.bones;
+  }
+  if (!a.target_mesh.empty() && a.target.empty())
     return report_error(format_error("render", 0, "--target-mesh without --target", "--target CLIP --target-mesh MESH.glb"));
   std::vector<ClipTrack> tracks;
   bool any_mesh = false;
   for (size_t i = 0; i < clips.size(); ++i) {
     std::shared_ptr<const engine::SkinnedMesh> mesh;
     if (options.mesh) {
-      auto m = mesh_for(a, i == 0 ? "--mesh" : "--target-mesh", paths[i]);
+      auto m = mesh_for(i == 0 ? a.mesh : a.target_mesh, paths[i]);
       if (!m) return report_error(m.message());
       mesh = *m;
     }
@@ -242,7 +252,7 @@ int run_render(const Args& a) {
     }
     tracks.push_back(std::move(*t));
   }
-  if (a.has("--show") && options.mesh && !any_mesh)
+  if (!a.show.empty() && options.mesh && !any_mesh)
     return report_error(format_error("--show", 0, "no clip has a mesh to show", "a glTF clip with a skinned mesh, or --mesh/--target-mesh", "none"));
   // A diagonal walk is turned to run across the picture (one yaw for all tracks: they stay parallel).
   std::vector<ClipTrack*> to_align;
@@ -251,8 +261,8 @@ int run_render(const Args& a) {
   Job job;
   job.options = options;
   job.fps = tracks[0].fps;
-  if (Status s = parse_frames(a, tracks[0].frame_count, &job.first, &job.last); !s) return report_error(s.message());
-  job.numbered = a.has("--frames");
+  if (Status s = frames_in_clip(a, tracks[0].frame_count, &job.first, &job.last); !s) return report_error(s.message());
+  job.numbered = !a.frames.empty();
   std::vector<render::TrackSpan> spans;
   for (size_t i = 0; i < tracks.size(); ++i) {
     job.tracks.push_back(&tracks[i]);
@@ -269,11 +279,34 @@ int run_render(const Args& a) {
   }
   job.layout = render::layout_side_by_side(spans, options);
   job.options.stage = job.layout.stage;
-  job.camera.frame(job.layout.view, static_cast<float>(width) / static_cast<float>(height));
+  job.camera.frame(job.layout.view, static_cast<float>(size.width) / static_cast<float>(size.height));
 
-  auto r = offscreen::OffscreenRenderer::create(width, height);
+  auto r = offscreen::OffscreenRenderer::create(size.width, size.height);
   if (!r) return report_error(r.message());
   return ext == ".mp4" ? run_mp4(job, *r, out) : run_png(job, *r, out);
+}
+
+CommandRun declare_render(CLI::App& cli) {
+  auto a = std::make_shared<RenderArgs>();
+  cli.add_option("--input", a->input, "source clip (.bvh, .gltf, .glb)")->type_name("CLIP")->required();
+  cli.add_option("--target", a->target, "target clip drawn beside it")->type_name("CLIP");
+  auto* frame = cli.add_option("--frame", a->frame, "source frame to draw (default 0; not with --frames)")->type_name("N")->check(integer_in(0, 1 << 30));
+  cli.add_option("--frames", a->frames, "A:B inclusive range: numbered PNGs or one MP4")
+      ->type_name("A:B")->check(valid_if([](const std::string& v) { return parse_range(v).has_value(); }, "A:B with 0 <= A <= B", "bad frame range"))
+      ->excludes(frame);
+  cli.add_option("--out", a->out, "output .png or .mp4")->type_name("FILE")->required();
+  cli.add_option("--size", a->size, "WxH in pixels (default 1280x720)")->type_name("WxH")->check(pixel_size(kMinSize, kMaxSize));
+  cli.add_option("--ghosts", a->ghosts, "pale poses every N frames within +-1 s (default 0: none)")
+      ->type_name("N")->check(integer_in(0, 100000));
+  cli.add_flag("--true-scale", a->true_scale, "keep real sizes (metres) instead of a common height");
+  cli.add_option("--animation", a->animation, "glTF input: which animation ('rest pose' for the rest; default the first)")
+      ->type_name("NAME");
+  cli.add_option("--target-animation", a->target_animation, "glTF target: which animation")->type_name("NAME");
+  cli.add_option("--show", a->show, "mesh,bones (default), mesh or bones")
+      ->type_name("WHAT")->check(valid_if([](const std::string& v) { return parse_show(v).has_value(); }, "mesh, bones or mesh,bones"));
+  cli.add_option("--mesh", a->mesh, "glTF/GLB whose skinned mesh the input clip moves")->type_name("M.glb");
+  cli.add_option("--target-mesh", a->target_mesh, "glTF/GLB whose skinned mesh the target clip moves")->type_name("M.glb");
+  return [a] { return run_render(*a); };
 }
 
 const CommandRegistrar kRegistrar({
@@ -281,7 +314,7 @@ const CommandRegistrar kRegistrar({
     "render clips offscreen to PNG (one frame or a numbered range) or MP4",
     "p2m render --input CLIP [--target CLIP] [--frame N | --frames A:B] --out FILE.png|FILE.mp4 [--size WxH]\n"
     "           [--ghosts N] [--true-scale] [--show mesh,bones|mesh|bones] [--mesh M.glb] [--target-mesh M.glb]\n"
-    "           [--animation NAME] [--target-animation NAME]\n\n"
+    "           [--animation NAME] [--target-animation NAME]",
     "Draws the source (blue) and the target (orange) side by side on a ground grid, with root\n"
     "trajectories (+-1 s; past dim, future bright) and foot contacts (yellow foot and footprint).\n"
     "The target plays at the source's time, looping. Each skeleton is scaled to a common height\n"
@@ -293,20 +326,7 @@ const CommandRegistrar kRegistrar({
     "BVH written on the Fox's skeleton: joint names and count must match). --show picks what\n"
     "is drawn (default: mesh and bones where there is a mesh).\n"
     "Default: --frame 0, --size 1280x720. On failure no output file is left behind.",
-    {{"--input", true, false, false, "source clip (.bvh, .gltf, .glb)"},
-     {"--target", true, false, false, "target clip drawn beside it"},
-     {"--frame", true, false, false, "source frame to draw (default 0)"},
-     {"--frames", true, false, false, "A:B inclusive range: numbered PNGs or one MP4"},
-     {"--out", true, false, false, "output .png or .mp4"},
-     {"--size", true, false, false, "WxH in pixels (default 1280x720)"},
-     {"--ghosts", true, false, false, "pale poses every N frames within +-1 s (default 0: none)"},
-     {"--true-scale", false, false, false, "keep real sizes (metres) instead of a common height"},
-     {"--animation", true, false, false, "glTF input: which animation ('rest pose' for the rest; default the first)"},
-     {"--target-animation", true, false, false, "glTF target: which animation"},
-     {"--show", true, false, false, "mesh,bones (default), mesh or bones"},
-     {"--mesh", true, false, false, "glTF/GLB whose skinned mesh the input clip moves"},
-     {"--target-mesh", true, false, false, "glTF/GLB whose skinned mesh the target clip moves"}},
-    &run_render,
+    &declare_render,
 });
 
 }  // namespace

@@ -7,11 +7,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <set>
 
+#include <CLI/CLI.hpp>
+
+#include "app/cli_values.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
-#include "app/args.h"
 #include "retarget/model.h"
 
 namespace p2m::app {
@@ -30,9 +33,9 @@ bool is_output_type(const std::string& path) { return lower_extension(path) == "
 
 // The glTF the model's target skeleton came from: --target-asset, else the target file the model
 // stores (as given to `p2m train`, tried from here and from the model's folder). Empty: a BVH target.
-Result<std::string> find_target_asset(const Args& args, const Model& model, const std::string& model_path) {
-  if (args.has("--target-asset")) {
-    const std::string a = args.get("--target-asset");
+Result<std::string> find_target_asset(const std::string& target_asset, const Model& model, const std::string& model_path) {
+  if (!target_asset.empty()) {
+    const std::string& a = target_asset;
     if (!is_gltf(a)) return Status::error(format_error(a, 0, "--target-asset is not a glTF file", "a .glb or .gltf file"));
     if (!fs::is_regular_file(a)) return Status::error(format_error(a, 0, "--target-asset: cannot open file", "an existing file"));
     return a;
@@ -83,24 +86,26 @@ class Progress {
   bool tty_;
 };
 
-int run_retarget(const Args& args) {
-  if (!args.positional.empty())
-    return report_error("retarget: unexpected argument '" + args.positional.front() + "' (see `p2m retarget --help`)");
-  const std::string model_path = args.get("--model"), out = args.get("--out"), out_dir = args.get("--out-dir");
-  const std::vector<std::string>& inputs = args.all("--input");
+struct RetargetArgs {
+  std::string model, out, out_dir, format = "bvh", target_asset;
+  std::vector<std::string> inputs;
+  engine::SaveOptions save;
+  std::string root_motion = "keep";
+  RetargetOptions options;
+  std::string root = "source";
+};
+
+int run_retarget(const RetargetArgs& args) {
+  const std::string &model_path = args.model, &out = args.out, &out_dir = args.out_dir, &format = args.format;
+  const std::vector<std::string>& inputs = args.inputs;
   if (model_path.empty() || inputs.empty() || out.empty() == out_dir.empty())
     return report_error("retarget: --model MODEL.p2m, --input CLIP... and one of --out OUT or --out-dir DIR are required");
   if (!out.empty() && inputs.size() != 1)
     return report_error("retarget: --out takes one --input; found " + std::to_string(inputs.size()) + " (use --out-dir DIR)");
   if (!out.empty() && !is_output_type(out))
     return report_error(format_error(out, 0, "unsupported output format", "a .bvh, .glb or .gltf file", "'" + out + "'"));
-  const std::string format = args.get("--format", "bvh");
-  if (format != "bvh" && format != "glb" && format != "gltf")
-    return report_error("retarget: --format: expected bvh, glb or gltf, found '" + format + "'");
-  engine::SaveOptions save;
-  save.replace_animations = args.has("--replace-animations");
-  if (!engine::root_motion_from_name(args.get("--root-motion", "keep"), &save.root_motion))
-    return report_error("retarget: --root-motion: expected keep or in-place, found '" + args.get("--root-motion") + "'");
+  engine::SaveOptions save = args.save;
+  engine::root_motion_from_name(args.root_motion, &save.root_motion);  // one of its names: checked when parsed
 
   // Every output path is known (and distinct) before any work is done.
   std::vector<std::string> outputs;
@@ -116,16 +121,14 @@ int run_retarget(const Args& args) {
         return report_error(format_error(in, 0, "two inputs would write the same output", "distinct file names", outputs.back()));
     }
   }
-  RetargetOptions options;
-  if (auto s = parse_on_off_option(args, "--cleanup", &options.cleanup); !s) return report_error(s.message());
-  if (!root_from_name(args.get("--root", "source"), &options.root))
-    return report_error("retarget: --root: expected source or network, found '" + args.get("--root") + "'");
+  RetargetOptions options = args.options;
+  root_from_name(args.root, &options.root);  // one of its names: checked when parsed
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   bool wants_gltf = false;
   for (const std::string& o : outputs) wants_gltf = wants_gltf || is_gltf(o);
   if (wants_gltf) {
-    auto asset = find_target_asset(args, *model, model_path);
+    auto asset = find_target_asset(args.target_asset, *model, model_path);
     if (!asset) return report_error(asset.message());
     save.target_asset = *asset;
   }
@@ -153,24 +156,32 @@ int run_retarget(const Args& args) {
   return failed ? 1 : 0;
 }
 
+CommandRun declare_retarget(CLI::App& cli) {
+  auto a = std::make_shared<RetargetArgs>();
+  cli.add_option("--model", a->model, "a model written by p2m train")->type_name("MODEL.p2m");
+  cli.add_option("--input", a->inputs, "clips of the model's source skeleton (BVH, glTF/GLB)")->type_name("CLIP");
+  cli.add_option("--out", a->out, "the retargeted clip on the target's skeleton (BVH, GLB or glTF)")->type_name("OUT");
+  cli.add_option("--out-dir", a->out_dir, "batch: one output per input, named after it")->type_name("DIR");
+  cli.add_option("--format", a->format, "batch output format: bvh (default), glb or gltf")
+      ->type_name("FORMAT")->check(one_of({"bvh", "glb", "gltf"}));
+  cli.add_option("--target-asset", a->target_asset, "glTF output: the target's glTF/GLB (default: the file the model was trained on)")
+      ->type_name("GLB");
+  cli.add_flag("--replace-animations", a->save.replace_animations, "glTF output: drop the target asset's own animations");
+  cli.add_option("--root-motion", a->root_motion, "keep (default) or in-place: remove the root's travel on the ground")
+      ->type_name("MODE")->check(one_of({"keep", "in-place"}));
+  cli.add_option("--cleanup", a->options.cleanup, "on (default: grounding and foot lock) or off (the raw network output)")
+      ->type_name("on|off")->check(one_of({"on", "off"}));
+  cli.add_option("--root", a->root, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)")
+      ->type_name("FROM")->check(one_of({"source", "network"}));
+  return [a] { return run_retarget(*a); };
+}
+
 const CommandRegistrar kRegister{Command{
     "retarget",
     "retarget source clips with a trained model",
     "p2m retarget --model MODEL.p2m --input CLIP --out OUT.bvh|.glb|.gltf\n"
     "       p2m retarget --model MODEL.p2m --input CLIP... --out-dir DIR [--format bvh|glb|gltf] [--cleanup on|off] [--root source|network]",
-    {
-        {"--model", true, false, false, "a model written by p2m train"},
-        {"--input", true, true, true, "clips of the model's source skeleton (BVH, glTF/GLB)"},
-        {"--out", true, false, false, "the retargeted clip on the target's skeleton (BVH, GLB or glTF)"},
-        {"--out-dir", true, false, false, "batch: one output per input, named after it"},
-        {"--format", true, false, false, "batch output format: bvh (default), glb or gltf"},
-        {"--target-asset", true, false, false, "glTF output: the target's glTF/GLB (default: the file the model was trained on)"},
-        {"--replace-animations", false, false, false, "glTF output: drop the target asset's own animations"},
-        {"--root-motion", true, false, false, "keep (default) or in-place: remove the root's travel on the ground"},
-        {"--cleanup", true, false, false, "on (default: grounding and foot lock) or off (the raw network output)"},
-        {"--root", true, false, false, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)"},
-    },
-    run_retarget}};
+    "", declare_retarget}};
 
 }  // namespace
 }  // namespace p2m::app

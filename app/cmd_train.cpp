@@ -5,8 +5,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+
+#include <CLI/CLI.hpp>
 
 #include "app/cli_pairing_options.h"
+#include "app/cli_values.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
 #include "retarget/trainer.h"
@@ -62,53 +66,44 @@ std::string progress_line(const Trainer& t, int total, double steps_per_s) {
   return line + b;
 }
 
-int run_train(const Args& args) {
-  if (!args.positional.empty())
-    return report_error("train: unexpected argument '" + args.positional.front() + "' (see `p2m train --help`)");
-  const std::vector<std::string>& sources = args.all("--source");
-  const std::vector<std::string>& targets = args.all("--target");
-  const std::string out = args.get("--out");
-  if (sources.empty()) return report_error("train: --source CLIP... is required");
-  if (targets.empty()) return report_error("train: --target POSES... is required");
-  if (out.empty()) return report_error("train: --out MODEL.p2m is required");
+struct TrainArgs {
+  std::vector<std::string> sources, targets, ablations;
+  std::string out, preview;
+  std::string variant = variant_name(Variant::kP2m), root_height = "grounded";
+  int steps = kDefaultSteps, seed = 1, threads = 0, checkpoint_every = 0, progress_every = 50;
+  int batch = TrainConfig{}.batch_size, window = TrainConfig{}.window;
+  double fps = TrainConfig{}.fps;
+  bool resume = false;
+  PairingArgs pairing;
+};
+
+int run_train(const TrainArgs& args) {
+  const std::vector<std::string>& sources = args.sources;
+  const std::vector<std::string>& targets = args.targets;
+  const std::string& out = args.out;
 
   TrainerInputs in;
-  const std::string variant = args.get("--variant", variant_name(Variant::kP2m));
   Variant chosen{};
-  if (!variant_from_name(variant, &chosen))
-    return report_error(format_error("--variant", 0, "unknown variant", variant_choices(), "'" + variant + "'"));
+  variant_from_name(args.variant, &chosen);  // one of the names: checked when parsed
   in.model = ModelConfig::for_variant(chosen);
-  const std::string root_height = args.get("--root-height", "grounded");
-  if (root_height == "integrated") in.model.grounded_root = false;
-  else if (root_height != "grounded")
-    return report_error(format_error("--root-height", 0, "unknown root height", "grounded or integrated", "'" + root_height + "'"));
-  int steps = kDefaultSteps, seed = 1, threads = 0, batch = in.train.batch_size, every = 0, progress_every = 50;
-  int window = in.train.window;
-  double fps = in.train.fps;
-  if (auto s = parse_int_option(args, "--steps", 1, 100000000, &steps); !s) return report_error(s.message());
-  if (auto s = parse_int_option(args, "--seed", 0, 2147483647, &seed); !s) return report_error(s.message());
-  if (auto s = parse_int_option(args, "--threads", 0, 64, &threads); !s) return report_error(s.message());
-  if (auto s = parse_int_option(args, "--batch", 1, 4096, &batch); !s) return report_error(s.message());
-  if (auto s = parse_double_option(args, "--fps", 1, 1000, &fps); !s) return report_error(s.message());
-  if (auto s = parse_int_option(args, "--window", 16, 1024, &window); !s) return report_error(s.message());
-  if (auto s = parse_int_option(args, "--checkpoint-every", 0, 100000000, &every); !s) return report_error(s.message());
-  if (auto s = parse_int_option(args, "--progress-every", 1, 100000000, &progress_every); !s) return report_error(s.message());
-  in.train.seed = static_cast<unsigned long long>(seed);
-  in.train.threads = threads;
-  in.train.batch_size = batch;
-  in.train.window = window;
-  in.train.fps = static_cast<float>(fps);
-  if (auto s = parse_pairing_options(args, &in.pairing); !s) return report_error(s.message());
+  in.model.grounded_root = args.root_height == "grounded";
+  in.train.seed = static_cast<unsigned long long>(args.seed);
+  in.train.threads = args.threads;
+  in.train.batch_size = args.batch;
+  in.train.window = args.window;
+  in.train.fps = static_cast<float>(args.fps);
+  in.pairing = pairing_options(args.pairing);
   // Ablations of docs/method.md §9 on the full method: a term's weight set to 0, or G not trained against D_M.
-  for (const std::string& a : args.all("--ablate")) {
+  for (const std::string& a : args.ablations) {
     if (a == "contact") in.train.weights.contact = 0;
     else if (a == "ee") in.train.weights.ee_offset = in.train.weights.ee_velocity = 0;
     else if (a == "dm-to-g") in.train.motion_adversarial_for_g = false;
     else if (a == "root") in.train.weights.root = 0;
-    else return report_error(format_error("--ablate", 0, "unknown ablation", "contact, ee, dm-to-g or root", "'" + a + "'"));
   }
-  if (every == 0) every = std::max(100, steps / 10);
-  const std::string preview = args.get("--preview");
+  const int steps = args.steps;
+  const int every = args.checkpoint_every > 0 ? args.checkpoint_every : std::max(100, steps / 10);
+  const std::string& preview = args.preview;
+  const std::string& variant = args.variant;
 
   for (const std::string& p : sources) {
     auto c = engine::load_clip(p);
@@ -121,7 +116,7 @@ int run_train(const Args& args) {
     for (engine::Clip& clip : *c) in.target_poses.push_back(std::move(clip));
   }
 
-  const bool resume = args.has("--resume");
+  const bool resume = args.resume;
   if (resume && !std::filesystem::exists(out))
     return report_error(format_error(out, 0, "--resume: no model file to continue", "an existing MODEL.p2m", "no file"));
   Result<std::unique_ptr<Trainer>> made = resume ? Trainer::resume(out, std::move(in)) : Trainer::create(std::move(in));
@@ -139,14 +134,14 @@ int run_train(const Args& args) {
   while (t.step_count() < steps) {
     if (auto s = t.step(); !s) {
       if (tty) std::printf("\n");
-      return report_error(s.message() + (saved_once || args.has("--resume") ? "; the last good checkpoint is kept in " + out
+      return report_error(s.message() + (saved_once || resume ? "; the last good checkpoint is kept in " + out
                                                                             : "; no model file was written"));
     }
     const double rate = (t.step_count() - first) / std::max(1e-9, now_s() - t0);
     if (tty) {
       std::printf("\r%s\x1b[K", progress_line(t, steps, rate).c_str());
       std::fflush(stdout);
-    } else if (t.step_count() % progress_every == 0 || t.step_count() == steps) {
+    } else if (t.step_count() % args.progress_every == 0 || t.step_count() == steps) {
       std::printf("%s\n", progress_line(t, steps, rate).c_str());
       std::fflush(stdout);
     }
@@ -167,36 +162,48 @@ int run_train(const Args& args) {
   return 0;
 }
 
-std::vector<OptionSpec> train_options(std::vector<OptionSpec> own) {
-  for (OptionSpec& o : pairing_option_specs()) own.push_back(std::move(o));
-  return own;
+CommandRun declare_train(CLI::App& cli) {
+  auto a = std::make_shared<TrainArgs>();
+  std::vector<std::string> variants;
+  for (const VariantName& v : kVariantNames) variants.push_back(v.name);
+  cli.add_option("--source", a->sources, "source clips (BVH, glTF/GLB)")->type_name("CLIP")->required();
+  cli.add_option("--target", a->targets, "target pose files: every BVH frame and glTF keyframe is a pose")
+      ->type_name("POSES")->required();
+  cli.add_option("--out", a->out, "the model file to write (.p2m)")->type_name("MODEL.p2m")->required();
+  cli.add_option("--steps", a->steps, "total training steps (default " + std::to_string(kDefaultSteps) + ")")
+      ->type_name("N")->check(integer_in(1, 100000000));
+  cli.add_option("--seed", a->seed, "random seed (default 1)")->type_name("S")->check(integer_in(0, 2147483647));
+  cli.add_option("--threads", a->threads, "compute threads (default: all cores)")->type_name("K")->check(integer_in(0, 64));
+  cli.add_option("--variant", a->variant, variant_choices() + " (default " + variant_name(Variant::kP2m) + ")")
+      ->type_name("V")->check(one_of(variants, "unknown variant"));
+  cli.add_option("--root-height", a->root_height,
+                 "grounded (default: the root's height above the ground) or integrated (the original method's "
+                 "integrated vertical velocity)")
+      ->type_name("MODE")->check(one_of({"grounded", "integrated"}, "unknown root height"));
+  cli.add_flag("--resume", a->resume, "continue the run saved in --out");
+  cli.add_option("--ablate", a->ablations,
+                 "contact (no contact loss), ee (no end-effector losses), dm-to-g (G gets no gradient from D_M) or "
+                 "root (no root loss); repeatable")
+      ->type_name("TERM")->allow_extra_args(false)->check(one_of({"contact", "ee", "dm-to-g", "root"}, "unknown ablation"));
+  cli.add_option("--batch", a->batch, "windows per step (default 16)")->type_name("N")->check(integer_in(1, 4096));
+  cli.add_option("--fps", a->fps, "the source is resampled to this rate (default 30)")->type_name("RATE")->check(number_in(1, 1000));
+  cli.add_option("--window", a->window, "frames per training window, a multiple of 4 (default 64)")
+      ->type_name("T")->check(integer_in(16, 1024));
+  cli.add_option("--checkpoint-every", a->checkpoint_every, "steps between checkpoints into --out (default steps/10)")
+      ->type_name("N")->check(integer_in(0, 100000000));
+  cli.add_option("--progress-every", a->progress_every, "steps between progress lines when not on a terminal (default 50)")
+      ->type_name("N")->check(integer_in(1, 100000000));
+  cli.add_option("--preview", a->preview, "also write a retarget of the first source clip to this BVH")->type_name("BVH");
+  declare_pairing_options(cli, &a->pairing);
+  return [a] { return run_train(*a); };
 }
 
 const CommandRegistrar kRegister{Command{
     "train",
     "train a retargeting model from source clips and target poses",
     "p2m train --source CLIP... --target POSES... --out MODEL.p2m [--steps N] [--seed S] [--threads K] "
-    "[--variant " + variant_choices("|", "|") + "] [--ablate contact|ee|dm-to-g] [--resume]",
-    train_options({
-        {"--source", true, true, true, "source clips (BVH, glTF/GLB)"},
-        {"--target", true, true, true, "target pose files: every BVH frame and glTF keyframe is a pose"},
-        {"--out", true, false, false, "the model file to write (.p2m)"},
-        {"--steps", true, false, false, "total training steps (default " + std::to_string(kDefaultSteps) + ")"},
-        {"--seed", true, false, false, "random seed (default 1)"},
-        {"--threads", true, false, false, "compute threads (default: all cores)"},
-        {"--variant", true, false, false, variant_choices() + " (default " + variant_name(Variant::kP2m) + ")"},
-        {"--root-height", true, false, false, "grounded (default: the root's height above the ground) or integrated (the original method's integrated vertical velocity)"},
-        {"--resume", false, false, false, "continue the run saved in --out"},
-        {"--ablate", true, true, false, "contact (no contact loss), ee (no end-effector losses), dm-to-g (G gets no "
-                                         "gradient from D_M) or root (no root loss); repeatable"},
-        {"--batch", true, false, false, "windows per step (default 16)"},
-        {"--fps", true, false, false, "the source is resampled to this rate (default 30)"},
-        {"--window", true, false, false, "frames per training window, a multiple of 4 (default 64)"},
-        {"--checkpoint-every", true, false, false, "steps between checkpoints into --out (default steps/10)"},
-        {"--progress-every", true, false, false, "steps between progress lines when not on a terminal (default 50)"},
-        {"--preview", true, false, false, "also write a retarget of the first source clip to this BVH"},
-    }),
-    run_train}};
+    "[--variant " + variant_choices("|", "|") + "] [--ablate contact|ee|dm-to-g|root]... [--resume]",
+    "", declare_train}};
 
 }  // namespace
 }  // namespace p2m::app

@@ -1,7 +1,10 @@
-// p2m: the command-line face of the studio. Dispatches to the registered commands.
+// p2m: the command-line face of the studio. One CLI11 subcommand per registered command.
 #include <cstdio>
 #include <cstring>
 
+#include <CLI/CLI.hpp>
+
+#include "app/cli_setup.h"
 #include "app/command.h"
 
 #ifndef P2M_VERSION
@@ -24,40 +27,38 @@ int report_error(const std::string& message) {
 
 using namespace p2m::app;
 
-static void print_help() {
-  std::printf("p2m %s: Pose2Motion Studio command line\n\nusage: p2m COMMAND [ARGS...]\n\ncommands:\n", P2M_VERSION);
-  for (const auto& c : command_table()) std::printf("  %-10s %s\n", c.name.c_str(), c.summary.c_str());
-  std::printf("\n  p2m COMMAND --help   the command's arguments and options\n  p2m --version\n");
-}
-
-static void print_command_help(const Command& c) {
-  std::printf("usage: %s\n\n%s\n", c.usage.c_str(), c.summary.c_str());
-  if (!c.options.empty()) std::printf("\noptions:\n");
-  for (const auto& o : c.options)
-    std::printf("  %-22s %s\n", (o.name + (o.takes_value ? " VALUE" : "")).c_str(), o.help.c_str());
-}
-
 int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
-    print_help();
+  CLI::App cli("Pose2Motion Studio command line (p2m " P2M_VERSION ")", "p2m");
+  set_help_layout(cli, "p2m COMMAND [ARGS...]",
+                  "  p2m COMMAND --help   the command's arguments and options\n  p2m --version");
+  cli.set_version_flag("--version", "p2m " P2M_VERSION, "print the version");
+  cli.require_subcommand(0, 1);  // one command; a later word named like a command is a file
+  std::vector<std::pair<CLI::App*, CommandRun>> commands;
+  for (const Command& c : command_table()) {
+    CLI::App* sub = cli.add_subcommand(c.name, c.summary);
+    sub->group("commands");
+    set_help_layout(*sub, c.usage, c.details);
+    commands.emplace_back(sub, c.declare(*sub));
+    refuse_option_words_as_values(*sub);
+  }
+  refuse_option_words_as_values(cli);
+  if (argc < 2 || !std::strcmp(argv[1], "help")) {
+    std::printf("%s", cli.help().c_str());
     return argc < 2 ? 2 : 0;
   }
-  if (!std::strcmp(argv[1], "--version")) {
-    std::printf("p2m %s\n", P2M_VERSION);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::printf("%s", cli.help().c_str());  // the chosen command's help, or the program's
     return 0;
+  } catch (const CLI::CallForVersion& e) {
+    std::printf("%s\n", e.what());
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    return report_error(parse_error_line(cli, e));
   }
-  const std::string name = argv[1];
-  for (const auto& c : command_table()) {
-    if (c.name != name) continue;
-    std::vector<std::string> words(argv + 2, argv + argc);
-    for (const auto& w : words)
-      if (w == "--help" || w == "-h") {
-        print_command_help(c);
-        return 0;
-      }
-    auto args = parse_args(words, c.options, c.name);
-    if (!args) return report_error(args.message() + " (see `p2m " + c.name + " --help`)");
-    return c.run(*args);
-  }
-  return report_error("unknown command '" + name + "'; expected one of the commands in `p2m --help`");
+  for (auto& [sub, run] : commands)
+    if (sub->parsed()) return run();
+  std::printf("%s", cli.help().c_str());  // options but no command (`p2m --`)
+  return 2;
 }

@@ -20,11 +20,12 @@ struct StudioOptions {
   int threads = 0;                 // compute threads for training (0: cores - 1)
   std::string variant;             // empty: the saved setting
   int batch_size = 0, window = 0;  // > 0: override the trainer's batch size / window (quick scripted runs)
-  bool help = false;
+  bool help = false;               // --help: print studio_help() and nothing else
 };
 
-std::string studio_usage();
-// argv without the program name.
+// `p2m-studio --help`: usage, what the modes do, every option.
+std::string studio_help();
+// argv without the program name. A failure is one line naming the option or the misuse.
 Result<StudioOptions> parse_studio_options(const std::vector<std::string>& words);
 
 }  // namespace p2m::studio

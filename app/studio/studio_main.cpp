@@ -12,11 +12,11 @@ using namespace p2m::studio;
 int main(int argc, char** argv) {
   auto options = parse_studio_options(std::vector<std::string>(argv + 1, argv + argc));
   if (!options) {
-    std::fprintf(stderr, "p2m-studio: %s\n\n%s", options.message().c_str(), studio_usage().c_str());
+    std::fprintf(stderr, "p2m-studio: %s\n", options.message().c_str());
     return 2;
   }
   if (options->help) {
-    std::printf("%s", studio_usage().c_str());
+    std::printf("%s", studio_help().c_str());
     return 0;
   }
   const std::string config = options->config.empty() ? default_settings_path() : options->config;

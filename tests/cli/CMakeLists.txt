@@ -9,7 +9,9 @@ add_test(NAME cli:contract_and_bad_input
 add_test(NAME cli:pair_matrix
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_pair.py $<TARGET_FILE:p2m>
                  ${P2M_TEST_DATA_DIR} ${P2M_SHARED_DATA_DIR})
-set_tests_properties(cli:inspect_matches_independent_fk cli:contract_and_bad_input cli:pair_matrix
+add_test(NAME cli:option_rules
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_options.py $<TARGET_FILE:p2m> ${CMAKE_SOURCE_DIR}/samples)
+set_tests_properties(cli:inspect_matches_independent_fk cli:contract_and_bad_input cli:pair_matrix cli:option_rules
                      PROPERTIES LABELS cli TIMEOUT 600)
 if(TARGET p2m_retarget)
   # The fixture (a dog clip turned Z-up, in metres) is generated into the build dir at test time.

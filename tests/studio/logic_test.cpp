@@ -213,3 +213,23 @@ TEST_CASE("studio options: each misuse is an error naming the problem") {
   CHECK(parse_studio_options({"--size", "10x10"}).message().find("--size") != std::string::npos);
   CHECK(parse_studio_options({"--bogus"}).message().find("--bogus") != std::string::npos);
 }
+
+TEST_CASE("studio options: an error is one line naming the option and what it takes") {
+  const auto r = parse_studio_options({"--frames", "zero"});
+  REQUIRE_FALSE(r);
+  CHECK_MESSAGE(r.message() == "--frames: bad value; expected an integer in [1, 100000], found 'zero' (see `p2m-studio --help`)",
+                r.message());
+  CHECK(parse_studio_options({"--train-steps"}).message().find("--train-steps: missing value") != std::string::npos);
+  CHECK(parse_studio_options({"--headless=1"}).message().find("--headless: takes no value") != std::string::npos);
+}
+
+TEST_CASE("studio options: --help is generated from the options") {
+  auto o = parse_studio_options({"a.bvh", "--help", "--frames", "2"});
+  REQUIRE(o);
+  CHECK(o->help);
+  const std::string help = studio_help();
+  CHECK(help.rfind("usage: p2m-studio [FILES...]", 0) == 0);
+  for (const char* option : {"--headless", "--screenshot PNG", "--frames N", "--train-steps N", "--exit-after S", "--config PATH",
+                             "--size WxH", "--threads K", "--variant V", "--batch N", "--window T"})
+    CHECK_MESSAGE(help.find("\n  " + std::string(option)) != std::string::npos, option);
+}
