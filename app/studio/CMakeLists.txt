@@ -15,7 +15,7 @@ add_library(p2m_studio_core STATIC ${P2M_STUDIO_CORE_SOURCES})
 add_dependencies(p2m_studio_core p2m_render)
 target_include_directories(p2m_studio_core PRIVATE ${CMAKE_BINARY_DIR}/engine/render/generated)
 target_link_libraries(p2m_studio_core PUBLIC p2m_retarget p2m_offscreen p2m_render p2m_engine PkgConfig::IMGUI
-                      Threads::Threads PRIVATE p2m_cli p2m_warnings)
+                      Threads::Threads PRIVATE p2m_cli nlohmann_json::nlohmann_json p2m_warnings)
 
 add_executable(p2m-studio studio_main.cpp windowed.cpp platform_glfw.cpp)
 target_link_libraries(p2m-studio PRIVATE p2m_studio_core PkgConfig::GLFW3 p2m_warnings)

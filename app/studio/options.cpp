@@ -36,7 +36,7 @@ void declare(CLI::App& cli, StudioOptions* o, std::string* size) {
   cli.add_option("--train-steps", o->train_steps, "train N steps on the worker while drawing")
       ->type_name("N")->check(app::integer_in(0, 10000000));
   cli.add_option("--exit-after", o->exit_after_s, "quit a windowed run after S seconds")->type_name("S")->check(app::number_in(0, 1e6));
-  cli.add_option("--config", o->config, "the settings file (default $XDG_CONFIG_HOME/p2m-studio/studio.ini)")
+  cli.add_option("--config", o->config, "the settings file (default $XDG_CONFIG_HOME/p2m-studio/studio.json)")
       ->type_name("PATH");
   cli.add_option("--size", *size, "the window's first size, or --headless's framebuffer (default 1280x800)")
       ->type_name("WxH")->check(app::pixel_size(kMinSize, kMaxSize));

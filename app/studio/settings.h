@@ -1,5 +1,5 @@
 // What the studio remembers between runs (open files, recent files, layout, playback, training
-// settings), as a small key=value file under $XDG_CONFIG_HOME/p2m-studio/ or a --config path.
+// settings), as a JSON file under $XDG_CONFIG_HOME/p2m-studio/ or a --config path.
 #pragma once
 
 #include <string>
@@ -36,13 +36,20 @@ struct Settings {
   void add_recent(const std::string& path);
 };
 
-// $XDG_CONFIG_HOME/p2m-studio/studio.ini, else ~/.config/p2m-studio/studio.ini.
+// $XDG_CONFIG_HOME/p2m-studio/studio.json, else ~/.config/p2m-studio/studio.json.
 std::string default_settings_path();
 
-// A missing file gives the defaults (first run); unknown keys are skipped with a warning so an
-// older studio reads a newer file. Bad values fail with the line.
-Result<Settings> load_settings(const std::string& path);
-// Creates the directory, writes a temporary file and renames it into place.
+struct LoadedSettings {
+  Settings settings;
+  std::vector<std::string> warnings;  // at most one line, naming the file and what was skipped
+};
+
+// Settings never stop the studio. A missing file gives the defaults (first run). A file that is
+// not a JSON object gives the defaults; a value of the wrong type or out of range keeps its
+// default; an unknown key is skipped, so an older studio reads a newer file. Each of those is
+// told in the one warning line.
+LoadedSettings load_settings(const std::string& path);
+// Creates the directory and writes the file atomically (engine/atomic_file.h).
 Status save_settings(const std::string& path, const Settings& settings);
 
 }  // namespace p2m::studio

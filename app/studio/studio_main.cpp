@@ -20,16 +20,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::string config = options->config.empty() ? default_settings_path() : options->config;
-  auto settings = load_settings(config);
-  Settings initial;
-  if (settings) {
-    initial = *settings;
-  } else {
-    std::fprintf(stderr, "p2m-studio: %s (using defaults)\n", settings.message().c_str());
-  }
-  Studio studio(initial);
-  for (const std::string& w : settings.warnings) studio.log.warning(w);
-  if (!settings) studio.log.error(settings.message() + " (using defaults)");
+  LoadedSettings loaded = load_settings(config);
+  // A bad settings file is one warning, on stderr and in the log; the studio starts anyway.
+  for (const std::string& w : loaded.warnings) std::fprintf(stderr, "p2m-studio: warning: %s\n", w.c_str());
+  Studio studio(loaded.settings);
+  for (const std::string& w : loaded.warnings) studio.log.warning(w);
   if (options->threads > 0) studio.settings.compute_threads = options->threads;
   if (!options->variant.empty()) studio.settings.variant = options->variant;
   if (options->batch_size > 0) studio.settings.batch_size = options->batch_size;

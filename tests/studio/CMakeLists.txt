@@ -17,24 +17,28 @@ if(TARGET p2m-studio)
   set(P2M_STUDIO_TMP ${CMAKE_BINARY_DIR}/test-artifacts/studio)
   file(MAKE_DIRECTORY ${P2M_STUDIO_TMP})
   add_test(NAME studio:headless_screenshot
-           COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/headless.ini --screenshot ${P2M_STUDIO_TMP}/headless.png
+           COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/headless.json --screenshot ${P2M_STUDIO_TMP}/headless.png
                    --frames 3 ${P2M_STUDIO_SOURCE} ${P2M_STUDIO_TARGET})
   add_test(NAME studio:headless_bad_file
-           COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/bad.ini --screenshot ${P2M_STUDIO_TMP}/bad.png
+           COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/bad.json --screenshot ${P2M_STUDIO_TMP}/bad.png
                    ${P2M_TEST_DATA_DIR}/bvh/bad_truncated.bvh)
   set_tests_properties(studio:headless_bad_file PROPERTIES WILL_FAIL TRUE)
   add_test(NAME studio:bad_option COMMAND p2m-studio --headless --frames nope --screenshot ${P2M_STUDIO_TMP}/x.png)
   set_tests_properties(studio:bad_option PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(studio:headless_screenshot studio:headless_bad_file studio:bad_option PROPERTIES LABELS studio)
+  add_test(NAME studio:headless_bad_settings
+           COMMAND ${CMAKE_COMMAND} -DSTUDIO=$<TARGET_FILE:p2m-studio> -DDIR=${P2M_STUDIO_TMP} -DCLIP=${P2M_STUDIO_SOURCE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_settings.cmake)
+  set_tests_properties(studio:headless_screenshot studio:headless_bad_file studio:bad_option studio:headless_bad_settings
+                       PROPERTIES LABELS studio)
   add_test(NAME studio:headless_training
-           COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/train.ini --screenshot ${P2M_STUDIO_TMP}/train.png
+           COMMAND p2m-studio --headless --config ${P2M_STUDIO_TMP}/train.json --screenshot ${P2M_STUDIO_TMP}/train.png
                    --train-steps 3 --batch 4 --window 32 ${P2M_STUDIO_SOURCE} ${P2M_STUDIO_TARGET})
   set_tests_properties(studio:headless_training PROPERTIES LABELS studio PASS_REGULAR_EXPRESSION "ui_frame_ms mean=[0-9.]+ p95=[0-9.]+")
   # The real window: GLX on Xvfb (Mesa llvmpipe), training a few steps, quitting by itself.
   find_program(P2M_XVFB_RUN xvfb-run)
   if(P2M_XVFB_RUN)
     add_test(NAME studio:xvfb_window
-             COMMAND ${P2M_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:p2m-studio> --config ${P2M_STUDIO_TMP}/xvfb.ini
+             COMMAND ${P2M_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:p2m-studio> --config ${P2M_STUDIO_TMP}/xvfb.json
                      --exit-after 5 ${P2M_STUDIO_SOURCE} ${P2M_STUDIO_TARGET} --train-steps 3 --batch 4 --window 32)
     set_tests_properties(studio:xvfb_window PROPERTIES LABELS studio TIMEOUT 900)
   endif()

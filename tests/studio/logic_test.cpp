@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
+#include <iterator>
 #include <unistd.h>
 
 #include "app/studio/frame_stats.h"
@@ -46,51 +47,107 @@ TEST_CASE("settings round trip through the file keeps every field") {
   s.batch_size = 4;
   s.source_drop = {"Tail"};
   s.target_ee = {"head=Bip01_Neck2", "tail=BN_Tail_02"};
-  const std::string path = temp_path("sub/dir/studio.ini");  // the directory is created
+  const std::string path = temp_path("sub/dir/studio.json");  // the directory is created
   REQUIRE(save_settings(path, s));
-  auto r = load_settings(path);
-  REQUIRE(r);
-  CHECK(r->source_path == "/data/dog.bvh");
-  CHECK(r->target_path == "/data/fox.glb");
-  CHECK(r->recent == std::vector<std::string>{"/b.glb", "/a.bvh"});
-  CHECK(r->left_width == 333);
-  CHECK(r->bottom_height == 222);
-  CHECK(r->loop == false);
-  CHECK(r->speed == doctest::Approx(0.5));
-  CHECK(r->variant == "no-gan");
-  CHECK(r->train_steps == 77);
-  CHECK(r->compute_threads == 3);
-  CHECK(r->batch_size == 4);
-  CHECK(r->source_drop == std::vector<std::string>{"Tail"});
-  CHECK(r->target_drop.empty());
-  CHECK(r->target_ee == std::vector<std::string>{"head=Bip01_Neck2", "tail=BN_Tail_02"});
+  const LoadedSettings r = load_settings(path);
   CHECK(r.warnings.empty());
+  CHECK(r.settings.source_path == "/data/dog.bvh");
+  CHECK(r.settings.target_path == "/data/fox.glb");
+  CHECK(r.settings.recent == std::vector<std::string>{"/b.glb", "/a.bvh"});
+  CHECK(r.settings.left_width == 333);
+  CHECK(r.settings.bottom_height == 222);
+  CHECK(r.settings.loop == false);
+  CHECK(r.settings.speed == doctest::Approx(0.5));
+  CHECK(r.settings.variant == "no-gan");
+  CHECK(r.settings.train_steps == 77);
+  CHECK(r.settings.compute_threads == 3);
+  CHECK(r.settings.batch_size == 4);
+  CHECK(r.settings.source_drop == std::vector<std::string>{"Tail"});
+  CHECK(r.settings.target_drop.empty());
+  CHECK(r.settings.target_ee == std::vector<std::string>{"head=Bip01_Neck2", "tail=BN_Tail_02"});
+  // No temporary file is left beside it (the write is atomic).
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path())) files += e.is_regular_file();
+  CHECK(files == 1);
+}
+
+TEST_CASE("the settings file is a JSON object a person can read and edit") {
+  Settings s;
+  s.speed = 2;
+  s.add_recent("/x.bvh");
+  const std::string path = temp_path("readable.json");
+  REQUIRE(save_settings(path, s));
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // One setting a line (indented), in Settings' order, the lists as arrays.
+  CHECK(text.rfind("{\n  \"source\": \"\",\n  \"target\": \"\",\n  \"recent\": [\n    \"/x.bvh\"\n  ],", 0) == 0);
+  CHECK(text.find("\n  \"speed\": 2.0,\n") != std::string::npos);
+  // A hand edit (a comment, a changed value) is read back.
+  write_text(path, "// mine\n{\"speed\": 1.5, \"loop\": false}\n");
+  const LoadedSettings r = load_settings(path);
+  CHECK(r.warnings.empty());
+  CHECK(r.settings.speed == doctest::Approx(1.5));
+  CHECK_FALSE(r.settings.loop);
+  CHECK(r.settings.window_width == Settings{}.window_width);  // absent keys keep their defaults
 }
 
 TEST_CASE("a missing settings file gives the defaults") {
-  auto r = load_settings(temp_path("never_written.ini"));
-  REQUIRE(r);
-  CHECK(r->source_path.empty());
-  CHECK(r->window_width == Settings{}.window_width);
+  const LoadedSettings r = load_settings(temp_path("never_written.json"));
+  CHECK(r.warnings.empty());
+  CHECK(r.settings.source_path.empty());
+  CHECK(r.settings.window_width == Settings{}.window_width);
 }
 
-TEST_CASE("a bad settings value fails with its line") {
-  const std::string path = temp_path("bad.ini");
-  write_text(path, "# comment\nspeed = 1\nleft_width = wide\n");
-  auto r = load_settings(path);
-  REQUIRE_FALSE(r);
-  CHECK(r.message().find("bad.ini:3:") != std::string::npos);
-  CHECK(r.message().find("left_width") != std::string::npos);
+TEST_CASE("a malformed settings file is one warning with its line, and the defaults") {
+  const std::string path = temp_path("broken.json");
+  write_text(path, "{\n  \"speed\": 2,\n  \"left_width\": wide\n}\n");
+  const LoadedSettings r = load_settings(path);
+  REQUIRE(r.warnings.size() == 1);
+  CHECK_MESSAGE(r.warnings[0].find("broken.json:3: not a settings file; using the defaults") != std::string::npos, r.warnings[0]);
+  CHECK(r.warnings[0].find('\n') == std::string::npos);
+  CHECK(r.settings.speed == doctest::Approx(Settings{}.speed));  // nothing of the file is used
+  CHECK(r.settings.left_width == Settings{}.left_width);
+}
+
+TEST_CASE("settings files that are not an object, empty or absurd are one warning each") {
+  for (const char* text : {"[1, 2]", "", "{\"speed\": 1e999}", "\"just a string\"", "{\"speed\": 2"}) {
+    const std::string path = temp_path("odd.json");
+    write_text(path, text);
+    const LoadedSettings r = load_settings(path);
+    CHECK_MESSAGE(r.warnings.size() == 1, text);
+    CHECK(r.settings.speed == doctest::Approx(Settings{}.speed));
+  }
+}
+
+TEST_CASE("a bad settings value keeps its default, the others are read, and one warning names it") {
+  const std::string path = temp_path("bad_values.json");
+  write_text(path, R"({"speed": 9, "left_width": "wide", "train_steps": 12.5, "variant": "best", "source_ee": ["head"],
+                      "recent": ["/r.bvh", 3], "loop": "yes", "right_width": 400, "target": "/t.glb"})");
+  const LoadedSettings r = load_settings(path);
+  REQUIRE(r.warnings.size() == 1);
+  const std::string& w = r.warnings[0];
+  CHECK(w.find('\n') == std::string::npos);
+  for (const char* key : {"'speed' (expected a number in [0.05, 8], found 9)", "'left_width' (expected an integer in [120, 4000], found \"wide\")",
+                          "'train_steps'", "'variant'", "'source_ee'", "'recent'", "'loop' (expected true or false"})
+    CHECK_MESSAGE(w.find(key) != std::string::npos, key, " not in ", w);
+  CHECK(r.settings.speed == doctest::Approx(Settings{}.speed));
+  CHECK(r.settings.left_width == Settings{}.left_width);
+  CHECK(r.settings.train_steps == Settings{}.train_steps);
+  CHECK(r.settings.variant == Settings{}.variant);
+  CHECK(r.settings.source_ee.empty());
+  CHECK(r.settings.recent.empty());
+  CHECK(r.settings.loop == Settings{}.loop);
+  CHECK(r.settings.right_width == 400);
+  CHECK(r.settings.target_path == "/t.glb");
 }
 
 TEST_CASE("an unknown settings key is a warning, not a failure") {
-  const std::string path = temp_path("newer.ini");
-  write_text(path, "future_thing = 4\r\nspeed = 2\r\n");  // CRLF too
-  auto r = load_settings(path);
-  REQUIRE(r);
-  CHECK(r->speed == doctest::Approx(2.0));
+  const std::string path = temp_path("newer.json");
+  write_text(path, "{\"future_thing\": 4,\r\n\"speed\": 2}\r\n");  // CRLF too
+  const LoadedSettings r = load_settings(path);
+  CHECK(r.settings.speed == doctest::Approx(2.0));
   REQUIRE(r.warnings.size() == 1);
-  CHECK(r.warnings[0].find("future_thing") != std::string::npos);
+  CHECK(r.warnings[0].find("'future_thing' (unknown, skipped)") != std::string::npos);
 }
 
 TEST_CASE("recent files: most recent first, no duplicates, capped") {
@@ -107,7 +164,7 @@ TEST_CASE("the default settings path follows XDG_CONFIG_HOME") {
   const char* old = std::getenv("XDG_CONFIG_HOME");
   const std::string saved = old ? old : "";
   ::setenv("XDG_CONFIG_HOME", "/tmp/xdg_here", 1);
-  CHECK(default_settings_path() == "/tmp/xdg_here/p2m-studio/studio.ini");
+  CHECK(default_settings_path() == "/tmp/xdg_here/p2m-studio/studio.json");
   if (old) ::setenv("XDG_CONFIG_HOME", saved.c_str(), 1);
   else ::unsetenv("XDG_CONFIG_HOME");
 }

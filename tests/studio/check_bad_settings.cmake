@@ -1,0 +1,25 @@
+# A malformed settings file does not stop the studio: one warning line on stderr naming the file,
+# the defaults, the screenshot written, exit 0. Then the file is rewritten as valid settings.
+# usage: cmake -DSTUDIO=p2m-studio -DDIR=scratch -DCLIP=a.bvh -P check_bad_settings.cmake
+set(config ${DIR}/bad_settings.json)
+set(png ${DIR}/bad_settings.png)
+file(WRITE ${config} "{\n  \"speed\": 2,\n  oops\n")
+file(REMOVE ${png})
+execute_process(COMMAND ${STUDIO} --headless --config ${config} --screenshot ${png} --frames 1 ${CLIP}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "p2m-studio exited ${rc} on a malformed settings file; expected 0.\nstderr: ${err}")
+endif()
+string(STRIP "${err}" err)
+string(REGEX MATCHALL "\n" newlines "${err}")
+list(LENGTH newlines extra_lines)
+if(NOT extra_lines EQUAL 0 OR NOT err MATCHES "^p2m-studio: warning: .*bad_settings.json:3: not a settings file; using the defaults")
+  message(FATAL_ERROR "expected one warning line naming bad_settings.json:3; found:\n${err}")
+endif()
+if(NOT EXISTS ${png})
+  message(FATAL_ERROR "no screenshot ${png} after a malformed settings file")
+endif()
+file(READ ${config} rewritten)
+if(NOT rewritten MATCHES "^{\n  \"source\": ")
+  message(FATAL_ERROR "the settings were not rewritten on exit:\n${rewritten}")
+endif()
