@@ -1,41 +1,18 @@
 // Tensors and the tape: values of broadcasting ops, views, no-grad mode, gradient accumulation, and the
 // abort messages of shape mismatches (run in a forked child).
 #include <doctest/doctest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <csignal>
-#include <functional>
 #include <string>
 
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "tests/nn/abort_message.h"
 
 namespace p2m::nn {
 namespace {
 
-// Runs f in a child process; returns what it wrote to stderr if it aborted, "" if it returned.
-std::string abort_message(const std::function<void()>& f) {
-  int fds[2];
-  REQUIRE(pipe(fds) == 0);
-  pid_t pid = fork();
-  if (pid == 0) {
-    std::signal(SIGABRT, SIG_DFL);  // the test framework's crash handler must not run in the child
-    dup2(fds[1], 2);
-    close(fds[0]);
-    f();
-    _exit(0);
-  }
-  close(fds[1]);
-  std::string out;
-  char buf[512];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<size_t>(n));
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFSIGNALED(status) && WTERMSIG(status) == SIGABRT ? out : std::string();
-}
+using test::abort_message;
 
 TEST_CASE("broadcast add of a row and a column") {
   Tensor a = Tensor::from({2, 1}, {10, 20});
