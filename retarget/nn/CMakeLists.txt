@@ -3,6 +3,11 @@ file(GLOB P2M_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(p2m_nn STATIC ${P2M_NN_SOURCES})
 target_link_libraries(p2m_nn PUBLIC Threads::Threads PRIVATE Eigen3::Eigen p2m_warnings)
 
+# Every Layout index (layout.h) checked against its extent, aborting like P2M_NN_CHECK; always on in
+# Debug builds. PUBLIC so that every file including layout.h sees the same Layout.
+option(P2M_NN_CHECK_LAYOUTS "Check the nn kernels' layout indices against their extents" OFF)
+target_compile_definitions(p2m_nn PUBLIC P2M_NN_CHECK_LAYOUTS=$<IF:$<OR:$<BOOL:${P2M_NN_CHECK_LAYOUTS}>,$<CONFIG:Debug>>,1,0>)
+
 # The kernels are the hot path of training; let the compiler use the host's vector units (AVX2/AVX-512).
 # Eigen appears only inside p2m_nn's .cpp files (never in its headers), so other targets are unaffected.
 option(P2M_NN_NATIVE "Compile p2m_nn kernels with -march=native" ON)
