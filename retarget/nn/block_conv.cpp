@@ -8,6 +8,7 @@
 
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/conv_kernels.h"
+#include "retarget/nn/layout.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
 #include "retarget/nn/thread_buffer.h"
@@ -15,12 +16,47 @@
 namespace p2m::nn {
 namespace {
 
+// Floats after a kernel's input buffer that tile kernels may read (into lanes that are dropped); zeroed.
+constexpr int64_t kTailFloats = 8 * kernels::kVL;
+
+// The conv's activations and their gradients: [B, C, T] with each channel a (block, c) pair.
+Layout<4> blocked(const char* name, int batch, int blocks, int c, int t) {
+  return Layout<4>::row_major(name, batch, blocks, c, t);
+}
+
+// An output block's weights, stored [c_out, listed block, c_in, K] (block_conv.h), as the rows of its
+// product: [c_out, fan_in].
+Layout<2> weight_rows(const BlockConvPlan& plan, int o) {
+  return Layout<2>::row_major("block_conv weights of an output block [c_out, fan_in]", plan.spec().c_out, plan.fan_in(o));
+}
+
+// With layout checks on: what a tile kernel reads from `first` on, `reach` floats, lies inside the
+// `capacity` floats of its buffer. For reads through row offsets and past the rows' valid ends, which
+// are no box of a layout (boxes are checked by Layout::block).
+void check_reach(const char* buffer, int64_t first, int64_t reach, int64_t capacity) {
+  if constexpr (kCheckLayouts) (void)Layout<1>::row_major(buffer, capacity).row({first}, reach);
+}
+int64_t max_offset(const std::vector<int64_t>& off) { return kCheckLayouts ? *std::max_element(off.begin(), off.end()) : 0; }
+
 // Strided taps become contiguous once each row is split into its stride phases: element p + s*u of a
 // row goes to phase p, position u. Tap k of output t then reads phase k % s at k / s + t.
 struct Phased {
-  const float* data = nullptr;  // [rows][s][len]
-  int len = 0;                  // positions per phase
+  const float* data = nullptr;
+  int len = 0;           // positions per phase
+  Layout<5> by_block;    // [B, block, c_in, phase, u]
+  Layout<3> by_row;      // the same floats as [B * C_in, phase, u]
+  int64_t capacity = 0;  // floats the kernels may read: the layout's and kTailFloats zeros after it
 };
+
+Phased phased_layout(const char* name, int batch, const BlockConvSpec& sp, int t_in) {
+  Phased ph;
+  const int s = sp.stride;
+  ph.len = (t_in + s - 1) / s;
+  ph.by_block = Layout<5>::row_major(name, batch, sp.n_in_blocks, sp.c_in, s, ph.len);
+  ph.by_row = Layout<3>::row_major(name, int64_t(batch) * sp.n_in_blocks * sp.c_in, s, ph.len);
+  ph.capacity = ph.by_block.size() + kTailFloats;
+  return ph;
+}
 
 // The vector width of the register tiles over time for rows of `tvecs` whole vectors.
 int tile_vectors(int tvecs) { return tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1); }
@@ -28,42 +64,44 @@ int tile_vectors(int tvecs) { return tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1); }
 // How rows of `tvecs` vectors become register tiles of nv vectors x up to max_mr rows. Rows of a single
 // vector (t_out <= kVL: the stride-2 layers at the coarse level) take the tile's vectors from
 // consecutive batch elements instead of consecutive times, so the tile is as wide as elsewhere. A
-// tile then covers `pieces` batch elements of piece_t positions each (otherwise one of tile_t).
+// tile then covers `pieces` batch elements of piece_t positions each (otherwise one of nv * kVL).
 struct TileShape {
-  int nv, max_mr, tile_t;
+  int nv, max_mr;
   int pieces, piece_t;
   int64_t v_stride;  // distance between the tile's vectors in the rows read
+  Layout<3> out;     // the tile's outputs [row, piece, t]: rows nv * kVL floats apart
 };
 TileShape tile_shape(int tvecs, int batch, int64_t batch_stride) {
   const bool across_batch = tvecs == 1 && batch % 2 == 0;
   TileShape ts;
   ts.nv = across_batch ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
   ts.max_mr = ts.nv == 4 ? 4 : kernels::kMaxMR;
-  ts.tile_t = ts.nv * kernels::kVL;
   ts.pieces = across_batch ? ts.nv : 1;
-  ts.piece_t = across_batch ? kernels::kVL : ts.tile_t;
+  ts.piece_t = across_batch ? kernels::kVL : ts.nv * kernels::kVL;
   ts.v_stride = across_batch ? batch_stride : kernels::kVL;
+  ts.out = Layout<3>::row_major("block_conv tile [row, piece, t]", ts.max_mr, ts.pieces, ts.piece_t);
   return ts;
 }
 
-Phased split_phases(const float* x, int64_t rows, int t_in, int s) {
-  Phased ph;
-  ph.len = (t_in + s - 1) / s;
+// The input split into stride phases, in this thread's kPhasedInput buffer.
+Phased split_phases(const float* x, int batch, const BlockConvSpec& sp, int t_in) {
+  Phased ph = phased_layout("block_conv phased input", batch, sp, t_in);
   // Tile kernels read whole vectors past the last valid position, into lanes that are dropped; the
   // tail and the phases' unfilled last places are zeroed so that those reads stay finite. Everything
   // else is overwritten, so the buffer is not cleared as a whole.
-  const size_t total = size_t(rows) * s * ph.len;
-  float* dst = thread_buffer(ThreadBuffer::kPhasedInput, total + 8 * kernels::kVL);
-  std::fill_n(dst + total, 8 * kernels::kVL, 0.0f);
-  int len = ph.len;
+  float* dst = thread_buffer(ThreadBuffer::kPhasedInput, ph.capacity);
+  std::fill(dst + ph.by_block.size(), dst + ph.capacity, 0.0f);
+  const int64_t rows = ph.by_row.extent(0);
+  const auto x_rows = Layout<2>::row_major("block_conv input rows [B * C_in, t]", rows, t_in);
+  const int s = sp.stride, len = ph.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
-      const float* a = x + r * t_in;
-      float* b = dst + r * s * len;
+      const float* a = x + x_rows.row({r, 0}, t_in);
       for (int p = 0; p < s; ++p) {
+        float* b = dst + ph.by_row.row({r, p, 0}, len);
         int u = 0;
-        for (int t = p; t < t_in; ++u, t += s) b[p * len + u] = a[t];
-        for (; u < len; ++u) b[p * len + u] = 0.0f;
+        for (int t = p; t < t_in; ++u, t += s) b[u] = a[t];
+        for (; u < len; ++u) b[u] = 0.0f;
       }
     }
   }, 64);
@@ -86,14 +124,12 @@ std::vector<int64_t> out_block_costs(const BlockConvPlan& plan) {
   return c;
 }
 
-// Per output block, the row offsets of its taps in the phase-split input of one batch element.
+// Per output block, the offsets of its taps in the phase-split input of one batch element.
 std::vector<int64_t> tap_offsets(const BlockConvSpec& sp, const std::vector<int>& blocks, const Phased& ph) {
   std::vector<int64_t> off;
-  int64_t row_len = int64_t(sp.stride) * ph.len;
   for (int blk : blocks)
     for (int ci = 0; ci < sp.c_in; ++ci)
-      for (int k = 0; k < sp.kernel; ++k)
-        off.push_back((int64_t(blk) * sp.c_in + ci) * row_len + (k % sp.stride) * ph.len + k / sp.stride);
+      for (int k = 0; k < sp.kernel; ++k) off.push_back(ph.by_block.at(0, blk, ci, k % sp.stride, k / sp.stride));
   return off;
 }
 
@@ -102,32 +138,37 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   const BlockConvSpec& sp = plan.spec();
   int batch = x.dim(0), t_in = x.dim(2), t_out = plan.out_length(t_in);
   Tensor y = Tensor::empty(Shape{batch, plan.out_channels(), t_out});
+  const auto y_at = blocked("block_conv1d output [B, block, c_out, t]", batch, sp.n_out_blocks, sp.c_out, t_out);
+  const auto bias_at = Layout<2>::row_major("block_conv1d bias [block, c_out]", sp.n_out_blocks, sp.c_out);
   const float* pw = w.data();
   float* py = y.data();
-  Phased ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
-  int64_t in_batch_stride = int64_t(plan.in_channels()) * sp.stride * ph.len;
-  const TileShape ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, in_batch_stride);
-  const int nv = ts.nv, max_mr = ts.max_mr, tile_t = ts.tile_t, pieces = ts.pieces, piece_t = ts.piece_t;
+  const Phased ph = split_phases(x.data(), batch, sp, t_in);
+  const TileShape ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, ph.by_block.stride(0));
+  const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
-    float* tile = thread_buffer(ThreadBuffer::kForwardTile, size_t(max_mr) * tile_t);
+    float* tile = thread_buffer(ThreadBuffer::kForwardTile, ts.out.size());
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
-      int n = plan.fan_in(o);
-      std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
+      const int n = plan.fan_in(o);
+      const std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
+      const int64_t off_max = max_offset(off);
+      const auto w_at = weight_rows(plan, o);
       const float* wo = pw + plan.weight_offset(o);
       for (int b = 0; b < batch; b += pieces) {
-        const float* base = ph.data + b * in_batch_stride;
         for (int co0 = 0; co0 < sp.c_out; co0 += max_mr) {
           int mr = std::min(max_mr, sp.c_out - co0);
           auto fn = kernels::tile_gemm_for(mr, nv);
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            fn(wo + int64_t(co0) * n, n, base + t0, off.data(), n, tile, tile_t, ts.v_stride);
+            const int64_t first = ph.by_block.at(b, 0, 0, 0, t0);
+            check_reach("block_conv phased input", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, ph.capacity);
+            fn(wo + w_at.block({co0, 0}, {mr, n}), w_at.stride(0), ph.data + first, off.data(), n,
+               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
             const int valid = std::min(piece_t, t_out - t0);
             for (int m = 0; m < mr; ++m)
               for (int pc = 0; pc < pieces; ++pc) {
-                float* dst = py + ((int64_t(b + pc) * sp.n_out_blocks + o) * sp.c_out + co0 + m) * t_out + t0;
-                const float* src = tile + m * tile_t + pc * piece_t;
+                float* dst = py + y_at.row({b + pc, o, co0 + m, t0}, valid);
+                const float* src = tile + ts.out.row({m, pc, 0}, valid);
                 if (bias) {
-                  const float bv = bias[o * sp.c_out + co0 + m];
+                  const float bv = bias[bias_at.at(o, co0 + m)];
                   for (int t = 0; t < valid; ++t) dst[t] = src[t] + bv;
                 } else {
                   std::copy_n(src, valid, dst);
@@ -144,25 +185,34 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
 // d_y copied with rows padded to whole vectors (zeros past t_out): tile kernels read whole vectors.
 struct PaddedRows {
   const float* data = nullptr;
-  int len = 0;
+  int len = 0;           // floats per row: t_out rounded up to whole vectors
+  Layout<4> by_block;    // [B, block, c_out, t]
+  int64_t capacity = 0;  // floats the kernels may read: the layout's, and in a copy kTailFloats zeros after it
 };
 
-PaddedRows pad_rows(const float* g, int64_t rows, int t_out) {
+PaddedRows pad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_out) {
   PaddedRows p;
   p.len = (t_out + kernels::kVL - 1) / kernels::kVL * kernels::kVL;
+  p.by_block = blocked("block_conv padded output gradient [B, block, c_out, t]", batch, sp.n_out_blocks, sp.c_out, p.len);
   const int tvecs = p.len / kernels::kVL;
   if (p.len == t_out && tvecs % tile_vectors(tvecs) == 0) {
     p.data = g;  // rows already whole vectors and whole tiles: nothing is read past a row
+    p.capacity = p.by_block.size();
     return p;
   }
-  float* dst = thread_buffer(ThreadBuffer::kPaddedOutputGrad, size_t(rows) * p.len + 8 * kernels::kVL);
-  std::fill_n(dst + size_t(rows) * p.len, 8 * kernels::kVL, 0.0f);
+  p.capacity = p.by_block.size() + kTailFloats;
+  float* dst = thread_buffer(ThreadBuffer::kPaddedOutputGrad, p.capacity);
+  std::fill(dst + p.by_block.size(), dst + p.capacity, 0.0f);
   p.data = dst;
-  int len = p.len;
+  const int64_t rows = int64_t(batch) * sp.n_out_blocks * sp.c_out;
+  const auto g_rows = Layout<2>::row_major("block_conv output gradient rows [B * C_out, t]", rows, t_out);
+  const auto dst_rows = Layout<2>::row_major("block_conv padded output gradient rows [B * C_out, t]", rows, p.len);
+  const int len = p.len;
   parallel_for(rows, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
-      std::copy_n(g + r * t_out, t_out, dst + r * len);
-      std::fill(dst + r * len + t_out, dst + (r + 1) * len, 0.0f);
+      float* d = dst + dst_rows.row({r, 0}, len);
+      std::copy_n(g + g_rows.row({r, 0}, t_out), t_out, d);
+      std::fill(d + t_out, d + len, 0.0f);
     }
   }, 256);
   return p;
@@ -172,59 +222,68 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   const BlockConvSpec& sp = plan.spec();
   int batch = d_y.dim(0), t_out = d_y.dim(2);
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
-  int rows = sp.c_in * sp.kernel;
+  int rows = sp.c_in * sp.kernel;  // of the transposed weights: one per (c_in, k)
   const float* pw = w.data();
   float* pdx = dx.data();
-  int s = sp.stride, len = (t_in + s - 1) / s;
-  int64_t row_len = int64_t(s) * len;
+  const int s = sp.stride;
   // The phase-split d_x; with one phase that layout is d_x itself, accumulated in place.
-  const int64_t rows_all = int64_t(batch) * plan.in_channels();
-  float* acc = s == 1 ? pdx : thread_buffer(ThreadBuffer::kPhasedInputGrad, size_t(rows_all) * row_len);
-  parallel_for(rows_all, [&](int64_t r0, int64_t r1) { std::fill(acc + r0 * row_len, acc + r1 * row_len, 0.0f); }, 64);
-  PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
-  int64_t g_batch = int64_t(plan.out_channels()) * g.len;
-  const TileShape ts = tile_shape(g.len / kernels::kVL, batch, g_batch);
-  const int nv = ts.nv, max_mr = ts.max_mr, tile_t = ts.tile_t, pieces = ts.pieces, piece_t = ts.piece_t;
+  const Phased dx_split = phased_layout("block_conv phased input gradient", batch, sp, t_in);
+  const int len = dx_split.len;
+  const int64_t rows_all = dx_split.by_row.extent(0);
+  float* acc = s == 1 ? pdx : thread_buffer(ThreadBuffer::kPhasedInputGrad, dx_split.by_row.size());
+  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
+    std::fill(acc + dx_split.by_row.at(r0, 0, 0), acc + dx_split.by_row.at(r1 - 1, s - 1, len - 1) + 1, 0.0f);
+  }, 64);
+  const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
+  const TileShape ts = tile_shape(g.len / kernels::kVL, batch, g.by_block.stride(0));
+  const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
   parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
-    float* tile = thread_buffer(ThreadBuffer::kInputGradTile, size_t(max_mr) * tile_t);
+    float* tile = thread_buffer(ThreadBuffer::kInputGradTile, ts.out.size());
     for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
       const auto& rd = plan.readers(i);
       if (rd.empty()) continue;
-      int inner = static_cast<int>(rd.size()) * sp.c_out;
       // wt[(ci, k), (r, co)] = W_{o_r}[co, (l_r * c_in + ci) * K + k]: the transposed, stacked weight slices;
       // off[(r, co)] = the d_y row of (o_r, co) within a batch element.
-      float* wt = thread_buffer(ThreadBuffer::kInputGradWeights, size_t(rows) * inner);
+      const auto column_at = Layout<2>::row_major("block_conv reader columns [reader, c_out]", rd.size(), sp.c_out);
+      const int inner = static_cast<int>(column_at.size());
+      const auto wt_at = Layout<2>::row_major("block_conv transposed weights [(c_in, k), (reader, c_out)]", rows, inner);
+      float* wt = thread_buffer(ThreadBuffer::kInputGradWeights, wt_at.size());
       std::vector<int64_t> off(inner);
       std::vector<const float*> column(inner);  // where column (r, co) of wt starts in the stored weights
       for (size_t r = 0; r < rd.size(); ++r) {
         auto [o, l] = rd[r];
+        const auto w_at = Layout<3>::row_major("block_conv weights of an output block [c_out, listed block, (c_in, k)]",
+                                               sp.c_out, sp.reads[o].size(), rows);
         for (int co = 0; co < sp.c_out; ++co) {
-          off[r * sp.c_out + co] = (int64_t(o) * sp.c_out + co) * g.len;
-          column[r * sp.c_out + co] = pw + plan.weight_offset(o) + int64_t(co) * plan.fan_in(o) + int64_t(l) * rows;
+          off[column_at.at(r, co)] = g.by_block.at(0, o, co, 0);
+          column[column_at.at(r, co)] = pw + plan.weight_offset(o) + w_at.row({co, l, 0}, rows);
         }
       }
       // Row by row of wt: its writes are sequential, and the reads (one float from each of `inner` weight
       // rows) walk those rows in step, so they stay in L1 (column by column, the writes were strided).
       for (int q = 0; q < rows; ++q) {
-        float* dst = wt + int64_t(q) * inner;
+        float* dst = wt + wt_at.row({q, 0}, inner);
         for (int e = 0; e < inner; ++e) dst[e] = column[e][q];
       }
+      const int64_t off_max = max_offset(off);
       for (int b = 0; b < batch; b += pieces) {
-        const float* base = g.data + b * g_batch;
         for (int q0 = 0; q0 < rows; q0 += max_mr) {
           int mr = std::min(max_mr, rows - q0);
           auto fn = kernels::tile_gemm_for(mr, nv);
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            fn(wt + int64_t(q0) * inner, inner, base + t0, off.data(), inner, tile, tile_t, ts.v_stride);
+            const int64_t first = g.by_block.at(b, 0, 0, t0);
+            check_reach("block_conv padded output gradient", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, g.capacity);
+            fn(wt + wt_at.block({q0, 0}, {mr, inner}), wt_at.stride(0), g.data + first, off.data(), inner,
+               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
             const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {
               int q = q0 + m, ci = q / sp.kernel, k = q % sp.kernel;
               for (int pc = 0; pc < pieces; ++pc) {
-                float* d = acc + ((int64_t(b + pc) * sp.n_in_blocks + i) * sp.c_in + ci) * row_len + (k % s) * len + k / s + t0;
-                const float* src = tile + m * tile_t + pc * piece_t;
+                float* d = acc + dx_split.by_block.row({b + pc, i, ci, k % s, k / s + t0}, valid);
+                const float* src = tile + ts.out.row({m, pc, 0}, valid);
                 for (int t = 0; t < valid; ++t) d[t] += src[t];
               }
             }
@@ -234,12 +293,14 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
     }
   });
   if (s == 1) return dx;
+  const auto dx_rows = Layout<2>::row_major("block_conv1d_input_grad rows [B * C_in, t]", rows_all, t_in);
   parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
-      const float* a = acc + r * row_len;
-      float* b = pdx + r * t_in;
-      for (int p = 0; p < s; ++p)
-        for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[p * len + u];
+      float* b = pdx + dx_rows.row({r, 0}, t_in);
+      for (int p = 0; p < s; ++p) {
+        const float* a = acc + dx_split.by_row.row({r, p, 0}, len);
+        for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[u];
+      }
     }
   }, 64);
   return dx;
@@ -250,62 +311,79 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   int batch = x.dim(0), t_in = x.dim(2), t_out = d_y.dim(2);
   Tensor dw = Tensor::empty(Shape{static_cast<int>(plan.weight_count())});
   float* pdw = dw.data();
-  PaddedRows g = pad_rows(d_y.data(), int64_t(batch) * plan.out_channels(), t_out);
-  int64_t g_batch = int64_t(plan.out_channels()) * g.len;
+  const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
   int tvecs = g.len / kernels::kVL;
   // K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column. Stride 1 reads the
   // (padded copy of the) input rows, stride 2 its two phases in the two halves of the lanes (when each
   // phase's taps fit a half); other strides read an im2col copy with one tap vector per output position.
   const bool taps_in_lanes = sp.kernel <= kernels::kVL;
   const bool halves = taps_in_lanes && sp.stride == 2 && (sp.kernel + 1) / 2 <= kernels::kVL / 2;
+  // Where the kernels read each (block, c_in) row's taps: the phase-split input, or the im2col copy.
+  // tap_step is the kernels' x_tstride (conv_kernels.h): the distance from a position to the next in
+  // the input itself (stride 1), from phase 0 to phase 1 (halves), or from one tap vector to the next.
   Phased ph;
-  if (!taps_in_lanes || sp.stride == 1 || halves)
-    ph = split_phases(x.data(), int64_t(batch) * plan.in_channels(), t_in, sp.stride);
-  int64_t x_batch = int64_t(plan.in_channels()) * sp.stride * ph.len;
-  const float* tap_rows = ph.data;
-  int64_t tap_batch = x_batch, tap_row_len = int64_t(sp.stride) * ph.len, tap_step = halves ? ph.len : 1;
-  if (taps_in_lanes && sp.stride > 1 && !halves) {
+  Layout<5> tap_at;
+  const float* tap_rows = nullptr;
+  int64_t tap_step = 1, tap_capacity = 0;
+  if (!taps_in_lanes || sp.stride == 1 || halves) {
+    ph = split_phases(x.data(), batch, sp, t_in);
+    tap_at = ph.by_block;
+    tap_rows = ph.data;
+    tap_step = halves ? ph.by_block.stride(3) : ph.by_block.stride(4);
+    tap_capacity = ph.capacity;
+  } else {
     const int64_t rows_all = int64_t(batch) * plan.in_channels();
-    tap_row_len = int64_t(t_out) * kernels::kVL;
-    tap_batch = int64_t(plan.in_channels()) * tap_row_len;
-    tap_step = kernels::kVL;
-    float* col = thread_buffer(ThreadBuffer::kIm2col, size_t(rows_all) * tap_row_len);
+    tap_at = Layout<5>::row_major("block_conv im2col [B, block, c_in, t, lane]", batch, sp.n_in_blocks, sp.c_in, t_out,
+                                  kernels::kVL);
+    const auto col_rows = Layout<3>::row_major("block_conv im2col rows [B * C_in, t, lane]", rows_all, t_out, kernels::kVL);
+    const auto x_rows = Layout<2>::row_major("block_conv input rows [B * C_in, t]", rows_all, t_in);
+    tap_step = tap_at.stride(3);
+    tap_capacity = tap_at.size();
+    float* col = thread_buffer(ThreadBuffer::kIm2col, col_rows.size());
     const float* px = x.data();
     const int k_taps = sp.kernel, s = sp.stride;
     parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
-      for (int64_t r = r0; r < r1; ++r) {
-        const float* a = px + r * t_in;
-        float* c = col + r * tap_row_len;
-        for (int t = 0; t < t_out; ++t, c += kernels::kVL) {
-          std::copy_n(a + int64_t(t) * s, k_taps, c);
+      for (int64_t r = r0; r < r1; ++r)
+        for (int t = 0; t < t_out; ++t) {
+          float* c = col + col_rows.row({r, t, 0}, kernels::kVL);
+          std::copy_n(px + x_rows.row({r, int64_t(t) * s}, k_taps), k_taps, c);
           std::fill(c + k_taps, c + kernels::kVL, 0.0f);
         }
-      }
     }, 16);
     tap_rows = col;
   }
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
-      int n = plan.fan_in(o);
+      float* dwo = pdw + plan.weight_offset(o);
       if (taps_in_lanes) {
         const int rows = static_cast<int>(sp.reads[o].size()) * sp.c_in;
+        // This block's weight gradient as [c_out, (listed block, c_in), k]: one accumulator column per row.
+        const auto dw_at = Layout<3>::row_major("block_conv weight gradient of an output block [c_out, (listed block, c_in), k]",
+                                                sp.c_out, rows, sp.kernel);
         std::vector<int64_t> row_off(rows);
         for (int l = 0, q = 0; l < static_cast<int>(sp.reads[o].size()); ++l)
-          for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = (int64_t(sp.reads[o][l]) * sp.c_in + ci) * tap_row_len;
-        float* dwo = pdw + plan.weight_offset(o);
+          for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = tap_at.at(0, sp.reads[o][l], ci, 0, 0);
+        const int64_t off_max = max_offset(row_off);
+        // How far past a row's first float the kernels read: a tap vector (two halves) at each of t_out positions.
+        const int64_t tap_reach = halves ? tap_step + (t_out - 1) + kernels::kVL / 2 : (t_out - 1) * tap_step + kernels::kVL;
+        check_reach("block_conv tap rows", tap_at.at(batch - 1, 0, 0, 0, 0), off_max + tap_reach, tap_capacity);
         for (int c0 = 0; c0 < rows; c0 += kernels::kTapNC) {
           int nc = std::min(kernels::kTapNC, rows - c0);
           for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kTapMR) {
             int mr = std::min(kernels::kTapMR, sp.c_out - co0);
-            const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
-            kernels::tile_tap_dot_for(mr, nc, halves)(gb, g.len, g_batch, tap_rows, row_off.data() + c0, tap_batch, tap_step, batch,
-                                              t_out, sp.kernel, dwo + int64_t(co0) * n + int64_t(c0) * sp.kernel, n);
+            const float* gb = g.data + g.by_block.block({0, o, co0, 0}, {batch, 1, mr, t_out});
+            kernels::tile_tap_dot_for(mr, nc, halves)(gb, g.by_block.stride(2), g.by_block.stride(0), tap_rows,
+                                                      row_off.data() + c0, tap_at.stride(0), tap_step, batch, t_out, sp.kernel,
+                                                      dwo + dw_at.block({co0, c0, 0}, {mr, nc, sp.kernel}), dw_at.stride(0));
           }
         }
         continue;
       }
-      std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
-      float* dwo = pdw + plan.weight_offset(o);
+      const int n = plan.fan_in(o);
+      const std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
+      const int64_t off_max = max_offset(off);
+      check_reach("block_conv phased input", ph.by_block.at(batch - 1, 0, 0, 0, 0), off_max + tvecs * kernels::kVL, ph.capacity);
+      const auto dw_at = weight_rows(plan, o);
       // Input rows outside, output channels inside: one tile's input rows (NR x batch x len) stay in L1
       // while every output channel of the block reads them, instead of streaming the block's whole input
       // once per channel tile. Each element still sums over (b, t) in the same order.
@@ -313,9 +391,10 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
         int nr = std::min(kernels::kDotNR, n - r0);
         for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kDotMR) {
           int mr = std::min(kernels::kDotMR, sp.c_out - co0);
-          const float* gb = g.data + (int64_t(o) * sp.c_out + co0) * g.len;
-          kernels::tile_dot_for(mr, nr)(gb, g.len, g_batch, ph.data, off.data() + r0, x_batch, batch, tvecs,
-                                        dwo + int64_t(co0) * n + r0, n);
+          const float* gb = g.data + g.by_block.block({0, o, co0, 0}, {batch, 1, mr, g.len});
+          kernels::tile_dot_for(mr, nr)(gb, g.by_block.stride(2), g.by_block.stride(0), ph.data, off.data() + r0,
+                                        ph.by_block.stride(0), batch, tvecs, dwo + dw_at.block({co0, r0}, {mr, nr}),
+                                        dw_at.stride(0));
         }
       }
     }
