@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "retarget/nn/conv_kernels.h"
+#include "retarget/nn/layout.h"
 #include "retarget/nn/parallel.h"
 
 namespace p2m::nn::detail {
@@ -25,8 +26,12 @@ void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m,
   const int mr = nv == 4 ? 4 : kernels::kMaxMR;
   const int64_t tile = int64_t(nv) * kernels::kVL;
   const int64_t depth = std::min(k, kMaxDepth);
+  const auto a_at = Layout<2>::row_major("small_gemm a [n, k]", n, k);
+  const auto b_at = Layout<2>::row_major("small_gemm b [k, m]", k, m);
+  const auto y_at = Layout<2>::row_major("small_gemm y [n, m]", n, m);
+  // The kernel's input rows: the rows of b in one depth panel, from the panel's first.
   std::vector<int64_t> off(depth);
-  for (int64_t r = 0; r < depth; ++r) off[r] = r * m;
+  for (int64_t r = 0; r < depth; ++r) off[r] = b_at.at(r, 0);
   const int64_t blocks = (n + mr - 1) / mr;
   parallel_for(blocks, [&](int64_t s, int64_t e) {
     // Panels outside: each (depth x tile) panel of b is read from cache by every row block. A deep k is
@@ -37,8 +42,9 @@ void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m,
         for (int64_t blk = s; blk < e; ++blk) {
           const int64_t r0 = blk * mr;
           const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
-          kernels::tile_gemm_for(rows, nv, k0 > 0)(a + r0 * k + k0, k, b + k0 * m + c0, off.data(), kc, y + r0 * m + c0, m,
-                                                  kernels::kVL);
+          kernels::tile_gemm_for(rows, nv, k0 > 0)(a + a_at.block({r0, k0}, {rows, kc}), a_at.stride(0),
+                                                  b + b_at.block({k0, c0}, {kc, tile}), off.data(), kc,
+                                                  y + y_at.block({r0, c0}, {rows, tile}), y_at.stride(0), kernels::kVL);
         }
       }
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));
@@ -69,12 +75,22 @@ void tall_tile(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t
     for (int v = 0; v < NV; ++v) kernels::storeu(out + i * ldo + v * kernels::kVL, acc[i][v]);
 }
 
-// One column panel (NV vectors wide, starting at column c0) of one chunk's a^T b, into out (ldo = m).
+// One column panel (NV vectors wide) of one chunk's a^T b: a is the chunk [rows, n], b and out start at
+// the panel's first column of rows m floats long.
 template <int NV>
 void tall_panel(const float* a, int64_t n, const float* b, int64_t m, int64_t rows, float* out) {
+  constexpr int64_t width = NV * kernels::kVL;
+  const auto a_at = Layout<2>::row_major("tall_gemm_tn chunk of a [row, i]", rows, n);
+  const auto b_at = Layout<2>::strided("tall_gemm_tn panel of b [row, j]", {rows, width}, {m, 1});
+  const auto out_at = Layout<2>::strided("tall_gemm_tn panel of the result [i, j]", {n, width}, {m, 1});
+  const float* panel = b + b_at.block({0, 0}, {rows, width});
   int64_t i = 0;
-  for (; i + kTallMR <= n; i += kTallMR) tall_tile<kTallMR, NV>(a + i, n, b, m, rows, out + i * m, m);
-  for (; i < n; ++i) tall_tile<1, NV>(a + i, n, b, m, rows, out + i * m, m);
+  for (; i + kTallMR <= n; i += kTallMR)
+    tall_tile<kTallMR, NV>(a + a_at.block({0, i}, {rows, kTallMR}), a_at.stride(0), panel, b_at.stride(0), rows,
+                           out + out_at.block({i, 0}, {kTallMR, width}), out_at.stride(0));
+  for (; i < n; ++i)
+    tall_tile<1, NV>(a + a_at.block({0, i}, {rows, 1}), a_at.stride(0), panel, b_at.stride(0), rows,
+                     out + out_at.block({i, 0}, {1, width}), out_at.stride(0));
 }
 
 }  // namespace
@@ -86,18 +102,24 @@ bool tall_gemm_tn_fits(int64_t rows, int64_t n, int64_t m) {
 void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64_t m, float* y) {
   constexpr int64_t panel = 4 * kernels::kVL;
   const int64_t chunks = (rows + kTallChunk - 1) / kTallChunk, panels = (m + panel - 1) / panel;
-  // One chunk writes the result directly; several write partial products, added below.
-  std::vector<float> partial(chunks > 1 ? size_t(chunks) * n * m : 0);
+  const auto a_at = Layout<2>::row_major("tall_gemm_tn a [row, i]", rows, n);
+  const auto b_at = Layout<2>::row_major("tall_gemm_tn b [row, j]", rows, m);
+  // Per chunk its product [i, j]. One chunk writes the result directly; several write partial products,
+  // added below.
+  const auto sums_at = Layout<3>::row_major("tall_gemm_tn partial products [chunk, i, j]", chunks, n, m);
+  std::vector<float> partial(chunks > 1 ? size_t(sums_at.size()) : 0);
   float* const sums = chunks > 1 ? partial.data() : y;
   // Work items are (chunk, column panel) pairs: enough of them for every thread even with one chunk.
   parallel_for(chunks * panels, [&](int64_t s, int64_t e) {
     for (int64_t item = s; item < e; ++item) {
       const int64_t c = item / panels, c0 = (item % panels) * panel;
       const int64_t r0 = c * kTallChunk, len = std::min(kTallChunk, rows - r0);
-      float* out = sums + size_t(c) * n * m + c0;
-      const float* ac = a + r0 * n;
-      const float* bc = b + r0 * m + c0;
-      switch (std::min<int64_t>(4, (m - c0) / kernels::kVL)) {
+      const int nv = static_cast<int>(std::min<int64_t>(4, (m - c0) / kernels::kVL));
+      const int64_t width = nv * kernels::kVL;
+      float* out = sums + sums_at.block({c, 0, c0}, {1, n, width});
+      const float* ac = a + a_at.block({r0, 0}, {len, n});
+      const float* bc = b + b_at.block({r0, c0}, {len, width});
+      switch (nv) {
         case 1: tall_panel<1>(ac, n, bc, m, len, out); break;
         case 2: tall_panel<2>(ac, n, bc, m, len, out); break;
         case 3: tall_panel<3>(ac, n, bc, m, len, out); break;
@@ -107,10 +129,11 @@ void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64
   });
   if (chunks == 1) return;
   // Chunks added in order: element k's sum is the same whichever thread computed which chunk.
+  const auto flat_at = Layout<2>::row_major("tall_gemm_tn partial products [chunk, (i, j)]", chunks, n * m);
   parallel_for(n * m, [&](int64_t s, int64_t e) {
     for (int64_t k = s; k < e; ++k) {
-      float v = partial[k];
-      for (int64_t c = 1; c < chunks; ++c) v += partial[size_t(c) * n * m + k];
+      float v = partial[flat_at.at(0, k)];
+      for (int64_t c = 1; c < chunks; ++c) v += partial[flat_at.at(c, k)];
       y[k] = v;
     }
   }, 256);

@@ -6,12 +6,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "retarget/nn/layout.h"
+
 namespace p2m::nn::detail {
 
 // src [rows, cols] row-major written transposed into dst [cols, rows].
 inline void transpose_into(const float* src, int64_t rows, int64_t cols, float* dst) {
+  const auto src_at = Layout<2>::row_major("transpose_into source [rows, cols]", rows, cols);
+  const auto dst_at = Layout<2>::row_major("transpose_into destination [cols, rows]", cols, rows);
   for (int64_t r = 0; r < rows; ++r)
-    for (int64_t c = 0; c < cols; ++c) dst[c * rows + r] = src[r * cols + c];
+    for (int64_t c = 0; c < cols; ++c) dst[dst_at.at(c, r)] = src[src_at.at(r, c)];
 }
 inline std::vector<float> transposed(const float* src, int64_t rows, int64_t cols) {
   std::vector<float> t(static_cast<std::size_t>(rows * cols));
