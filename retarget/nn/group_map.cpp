@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "retarget/nn/layout.h"
 #include "retarget/nn/linear_map.h"
 #include "retarget/nn/parallel.h"
 
@@ -26,14 +27,16 @@ class GroupLinearMap final : public LinearMap {
  private:
   void run(const float* a, float* b, const std::vector<std::vector<std::pair<int, float>>>& src, int ga, int gb) const {
     int batch = in_shape[0], t = in_shape[2], c = plan_->spec().channels;
-    int64_t row = int64_t(c) * t;  // one group of one batch element, contiguous
+    const int64_t row = int64_t(c) * t;  // one group of one batch element, contiguous
+    const auto a_at = Layout<3>::row_major("group_map source [B, group, (c, t)]", batch, ga, row);
+    const auto b_at = Layout<3>::row_major("group_map destination [B, group, (c, t)]", batch, gb, row);
     parallel_for(int64_t(batch) * gb, [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
         int64_t bi = r / gb, g = r % gb;
-        float* dst = b + (bi * gb + g) * row;
+        float* dst = b + b_at.row({bi, g, 0}, row);
         std::fill_n(dst, row, 0.0f);
         for (auto [m, wgt] : src[g]) {
-          const float* p = a + (bi * ga + m) * row;
+          const float* p = a + a_at.row({bi, m, 0}, row);
           for (int64_t i = 0; i < row; ++i) dst[i] += wgt * p[i];
         }
       }

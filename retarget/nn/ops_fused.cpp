@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "retarget/nn/autograd.h"
+#include "retarget/nn/layout.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
 #include "retarget/nn/small_gemm.h"
@@ -30,41 +31,56 @@ void check_rows(const char* op, const Tensor& x, const Tensor& w, const Tensor& 
   P2M_NN_CHECK(b.rank() == 1 && b.dim(0) == w.dim(0), op, "bias " + b.shape().str() + " for weight " + w.shape().str());
 }
 
+// The three tensors of the group ops: rows [N, group, f] (one feature row per group), per-group values
+// [N, group], weights [group, f].
+struct GroupLayouts {
+  Layout<3> rows;
+  Layout<2> per_group, weights;
+};
+GroupLayouts group_layouts(int64_t n, int groups, int f) {
+  return {Layout<3>::row_major("group rows [N, group, f]", n, groups, f),
+          Layout<2>::row_major("group values [N, group]", n, groups),
+          Layout<2>::row_major("group weights [group, f]", groups, f)};
+}
+
 // Raw kernels: out [N, G] = sum_f x[n, g, f] w[g, f]; out [N, G, F] = s[n, g] w[g, f];
 // out [G, F] = sum_n s[n, g] x[n, g, f] (n ascending).
 void group_dot_values(const float* x, const float* w, float* out, int64_t n, int groups, int f) {
+  const GroupLayouts at = group_layouts(n, groups, f);
   parallel_for(n, [&](int64_t s, int64_t e) {
     for (int64_t r = s; r < e; ++r)
       for (int g = 0; g < groups; ++g) {
-        const float* xr = x + (r * groups + g) * f;
-        const float* wr = w + int64_t(g) * f;
+        const float* xr = x + at.rows.row({r, g, 0}, f);
+        const float* wr = w + at.weights.row({g, 0}, f);
         float acc = 0.0f;
         for (int k = 0; k < f; ++k) acc += xr[k] * wr[k];
-        out[r * groups + g] = acc;
+        out[at.per_group.at(r, g)] = acc;
       }
   }, std::max<int64_t>(1, kGrain / (int64_t(groups) * f)));
 }
 
 void group_scale_values(const float* s, const float* w, float* out, int64_t n, int groups, int f) {
+  const GroupLayouts at = group_layouts(n, groups, f);
   parallel_for(n, [&](int64_t b, int64_t e) {
     for (int64_t r = b; r < e; ++r)
       for (int g = 0; g < groups; ++g) {
-        const float v = s[r * groups + g];
-        const float* wr = w + int64_t(g) * f;
-        float* o = out + (r * groups + g) * f;
+        const float v = s[at.per_group.at(r, g)];
+        const float* wr = w + at.weights.row({g, 0}, f);
+        float* o = out + at.rows.row({r, g, 0}, f);
         for (int k = 0; k < f; ++k) o[k] = v * wr[k];
       }
   }, std::max<int64_t>(1, kGrain / (int64_t(groups) * f)));
 }
 
 void group_weight_grad_values(const float* s, const float* x, float* out, int64_t n, int groups, int f) {
+  const GroupLayouts at = group_layouts(n, groups, f);
   parallel_for(groups, [&](int64_t g0, int64_t g1) {
     for (int64_t g = g0; g < g1; ++g) {
-      float* o = out + g * f;
+      float* o = out + at.weights.row({g, 0}, f);
       std::fill_n(o, f, 0.0f);
       for (int64_t r = 0; r < n; ++r) {
-        const float v = s[r * groups + g];
-        const float* xr = x + (r * groups + g) * f;
+        const float v = s[at.per_group.at(r, g)];
+        const float* xr = x + at.rows.row({r, g, 0}, f);
         for (int k = 0; k < f; ++k) o[k] += v * xr[k];
       }
     }
@@ -79,25 +95,32 @@ Tensor masked_grad_and_column_sums(const Tensor& g, const Tensor& y, float k, Te
   constexpr int64_t kBlockRows = 256;
   const int64_t blocks = (n + kBlockRows - 1) / kBlockRows;
   Tensor out = Tensor::empty(g.shape());
-  std::vector<double> partial(size_t(blocks * m), 0.0);
+  const auto rows_at = Layout<2>::row_major("masked_grad_and_column_sums rows [n, m]", n, m);
+  const auto partial_at = Layout<2>::row_major("masked_grad_and_column_sums block sums [block, m]", blocks, m);
+  std::vector<double> partial(size_t(partial_at.size()), 0.0);
   const float* pg = g.data();
   const float* py = y.data();
   float* po = out.data();
   parallel_for(blocks, [&](int64_t b0, int64_t b1) {
     for (int64_t b = b0; b < b1; ++b) {
-      double* acc = partial.data() + b * m;
-      for (int64_t r = b * kBlockRows; r < std::min(n, (b + 1) * kBlockRows); ++r)
+      double* acc = partial.data() + partial_at.row({b, 0}, m);
+      for (int64_t r = b * kBlockRows; r < std::min(n, (b + 1) * kBlockRows); ++r) {
+        const int64_t row = rows_at.row({r, 0}, m);
+        const float* gr = pg + row;
+        const float* yr = py + row;
+        float* orow = po + row;
         for (int64_t j = 0; j < m; ++j) {
-          const float v = pg[r * m + j] * slope_of(py[r * m + j], k);
-          po[r * m + j] = v;
+          const float v = gr[j] * slope_of(yr[j], k);
+          orow[j] = v;
           acc[j] += v;
         }
+      }
     }
   }, std::max<int64_t>(1, kGrain / (kBlockRows * m)));
   *column_sums = Tensor::empty(Shape{static_cast<int>(m)});
   for (int64_t j = 0; j < m; ++j) {
     double s = 0;
-    for (int64_t b = 0; b < blocks; ++b) s += partial[b * m + j];
+    for (int64_t b = 0; b < blocks; ++b) s += partial[partial_at.at(b, j)];
     column_sums->data()[j] = static_cast<float>(s);
   }
   return out;
@@ -129,13 +152,14 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
   const int64_t n = x.dim(0), k = x.dim(1), m = weight.dim(0);
   const float slope = negative_slope;
   Tensor y = Tensor::empty(Shape{static_cast<int>(n), static_cast<int>(m)});
+  const auto y_at = Layout<2>::row_major("linear_leaky_relu output [n, m]", n, m);
   MapC mx(x.data(), n, k), mw(weight.data(), m, k);
   const float* pb = bias.data();
   float* py = y.data();
   // Bias and activation on rows [s, e) of the product.
   auto activate = [&](int64_t s, int64_t e) {
     for (int64_t r = s; r < e; ++r) {
-      float* yr = py + r * m;
+      float* yr = py + y_at.row({r, 0}, m);
       for (int64_t j = 0; j < m; ++j) {
         const float v = yr[j] + pb[j];
         yr[j] = std::max(v, 0.0f) + slope * std::min(v, 0.0f);
@@ -144,7 +168,7 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
   };
   // Per block of rows: the product, then bias and activation while the block is still in cache.
   auto rows = [&](int64_t s, int64_t e) {
-    MapM out(py + s * m, e - s, m);
+    MapM out(py + y_at.block({s, 0}, {e - s, m}), e - s, m);
     out.noalias() = mx.middleRows(s, e - s) * mw.transpose();
     activate(s, e);
   };
