@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 
 #include "retarget/nn/autograd.h"
+#include "retarget/nn/layout.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
 #include "retarget/nn/small_gemm.h"
@@ -13,15 +14,25 @@ using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMa
 using MapC = Eigen::Map<const RowMat>;
 using MapM = Eigen::Map<RowMat>;
 
-// c[n, m] = a[n, k] b[k, m], row-major, c overwritten.
-void gemm(const float* a, const float* b, float* c, int64_t n, int64_t k, int64_t m) {
+// One matrix of a batched product: a [n, k], b [k, m], c [n, m], row-major (made once per batch).
+struct MatrixLayouts {
+  Layout<2> a, b, c;
+};
+MatrixLayouts matrix_layouts(int64_t n, int64_t k, int64_t m) {
+  return {Layout<2>::row_major("matmul a [n, k]", n, k), Layout<2>::row_major("matmul b [k, m]", k, m),
+          Layout<2>::row_major("matmul c [n, m]", n, m)};
+}
+
+// c = a b, c overwritten.
+void gemm(const float* a, const float* b, float* c, const MatrixLayouts& at) {
+  const int64_t n = at.a.extent(0), k = at.a.extent(1), m = at.b.extent(1);
   if (n * k * m <= 4096) {
     for (int64_t i = 0; i < n; ++i) {
-      float* ci = c + i * m;
+      float* ci = c + at.c.row({i, 0}, m);
       for (int64_t j = 0; j < m; ++j) ci[j] = 0.0f;
       for (int64_t p = 0; p < k; ++p) {
-        float av = a[i * k + p];
-        const float* bp = b + p * m;
+        float av = a[at.a.at(i, p)];
+        const float* bp = b + at.b.row({p, 0}, m);
         for (int64_t j = 0; j < m; ++j) ci[j] += av * bp[j];
       }
     }
@@ -41,6 +52,7 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
   int64_t kb = trans_b ? b.dim(1) : b.dim(0), m = trans_b ? b.dim(0) : b.dim(1);
   P2M_NN_CHECK(k == kb, "matmul_2d", mismatch("inner dimensions differ"));
   Tensor y = Tensor::empty(Shape{static_cast<int>(n), static_cast<int>(m)});
+  const auto y_at = Layout<2>::row_major("matmul_2d output [n, m]", n, m);
   MapC ma(a.data(), a.dim(0), a.dim(1)), mb(b.data(), b.dim(0), b.dim(1));
   float* py = y.data();
   if (!trans_a && detail::small_gemm_fits(k, m)) {
@@ -60,7 +72,7 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
   } else {
     // Rows of the result are split across threads; Eigen reads the transposes in place (no copies).
     auto rows = [&](int64_t s, int64_t e) {
-      MapM out(py + s * m, e - s, m);
+      MapM out(py + y_at.block({s, 0}, {e - s, m}), e - s, m);
       if (!trans_a && !trans_b)
         out.noalias() = ma.middleRows(s, e - s) * mb;
       else if (!trans_a)
@@ -107,14 +119,18 @@ Tensor matmul(const Tensor& a, const Tensor& b) {
   Shape out = sa;
   out[out.rank - 1] = static_cast<int>(m);
   Tensor y = Tensor::empty(out);
+  const auto a_at = Layout<3>::row_major("matmul a [batch, n, k]", batch, n, k);
+  const auto b_at = Layout<3>::row_major("matmul b [batch, k, m]", batch, k, m);
+  const auto y_at = Layout<3>::row_major("matmul output [batch, n, m]", batch, n, m);
+  const MatrixLayouts one = matrix_layouts(n, k, m);
   const float* pa = a.data();
   const float* pb = b.data();
   float* py = y.data();
-  {
-    parallel_for(batch, [&](int64_t s, int64_t e) {
-      for (int64_t i = s; i < e; ++i) gemm(pa + i * n * k, pb + i * k * m, py + i * n * m, n, k, m);
-    }, std::max<int64_t>(1, 32768 / std::max<int64_t>(1, n * k * m)));
-  }
+  parallel_for(batch, [&](int64_t s, int64_t e) {
+    for (int64_t i = s; i < e; ++i)
+      gemm(pa + a_at.block({i, 0, 0}, {1, n, k}), pb + b_at.block({i, 0, 0}, {1, k, m}), py + y_at.block({i, 0, 0}, {1, n, m}),
+           one);
+  }, std::max<int64_t>(1, 32768 / std::max<int64_t>(1, n * k * m)));
   return record(y, "matmul", {a, b}, [a, b](const Tensor& g, const std::vector<bool>& needs) {
     Tensor da, db;
     if (needs[0]) da = matmul(g, transpose(b, -1, -2));
