@@ -21,11 +21,6 @@ class LinearMap {
 // y = A x (or A^T x with adjoint), recorded on the tape.
 Tensor apply_map(const std::shared_ptr<const LinearMap>& map, const Tensor& x, bool adjoint = false);
 
-// Collapses `shape` around `axis` into outer x n x inner (row-major); the usual view for axis ops.
-struct AxisView {
-  int64_t outer = 1, n = 1, inner = 1;
-};
-AxisView axis_view(const Shape& shape, int axis);
 int normalize_axis(int axis, int rank, const char* op);
 
 }  // namespace p2m::nn

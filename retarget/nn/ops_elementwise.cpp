@@ -5,17 +5,12 @@
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/shape_layouts.h"
 
 namespace p2m::nn {
 namespace {
 
 constexpr int64_t kGrain = 1 << 15;
-
-std::array<int, 4> pad4(const Shape& s) {
-  std::array<int, 4> d{1, 1, 1, 1};
-  for (int i = 0; i < s.rank; ++i) d[4 - s.rank + i] = s[i];
-  return d;
-}
 
 Shape broadcast_shape(const Shape& a, const Shape& b, const char* op) {
   Shape out;
@@ -28,18 +23,6 @@ Shape broadcast_shape(const Shape& a, const Shape& b, const char* op) {
     out[i] = da == 1 ? db : da;
   }
   return out;
-}
-
-// Strides of `s` inside a broadcast of rank 4 (0 where s is stretched).
-std::array<int64_t, 4> bstrides(const Shape& s) {
-  auto d = pad4(s);
-  std::array<int64_t, 4> st{};
-  int64_t acc = 1;
-  for (int i = 3; i >= 0; --i) {
-    st[i] = d[i] == 1 ? 0 : acc;
-    acc *= d[i];
-  }
-  return st;
 }
 
 template <class F>
@@ -65,18 +48,19 @@ Tensor binary_values(const Tensor& a, const Tensor& b, const char* op, F f) {
       for (int64_t i = s; i < e; ++i) y[i] = f(va, pb[i]);
     }, kGrain);
   } else {
-    auto d = pad4(shape);
-    auto sa = bstrides(a.shape()), sb = bstrides(b.shape());
-    int64_t rows = int64_t(d[0]) * d[1] * d[2];
-    parallel_for(rows, [&](int64_t s, int64_t e) {
+    // a and b seen over the result's four axes (stride 0 where one is stretched).
+    const Layout<4> y_at = padded4(op, shape), a_at = broadcast4(op, a.shape(), shape), b_at = broadcast4(op, b.shape(), shape);
+    const int64_t d1 = y_at.extent(1), d2 = y_at.extent(2), d3 = y_at.extent(3);
+    const int64_t sa3 = a_at.stride(3), sb3 = b_at.stride(3);
+    parallel_for(y_at.extent(0) * d1 * d2, [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
-        int64_t i2 = r % d[2], i1 = (r / d[2]) % d[1], i0 = r / (int64_t(d[2]) * d[1]);
-        const float* ra = pa + i0 * sa[0] + i1 * sa[1] + i2 * sa[2];
-        const float* rb = pb + i0 * sb[0] + i1 * sb[1] + i2 * sb[2];
-        float* ry = y + r * d[3];
-        for (int i3 = 0; i3 < d[3]; ++i3) ry[i3] = f(ra[i3 * sa[3]], rb[i3 * sb[3]]);
+        int64_t i2 = r % d2, i1 = (r / d2) % d1, i0 = r / (d2 * d1);
+        const float* ra = pa + a_at.row({i0, i1, i2, 0}, d3);
+        const float* rb = pb + b_at.row({i0, i1, i2, 0}, d3);
+        float* ry = y + y_at.row({i0, i1, i2, 0}, d3);
+        for (int64_t i3 = 0; i3 < d3; ++i3) ry[i3] = f(ra[i3 * sa3], rb[i3 * sb3]);
       }
-    }, std::max<int64_t>(1, kGrain / std::max(1, d[3])));
+    }, std::max<int64_t>(1, kGrain / std::max<int64_t>(1, d3)));
   }
   return out;
 }

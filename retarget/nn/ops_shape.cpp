@@ -7,6 +7,7 @@
 #include "retarget/nn/linear_map.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/shape_layouts.h"
 
 namespace p2m::nn {
 
@@ -14,14 +15,6 @@ int normalize_axis(int axis, int rank, const char* op) {
   int a = axis < 0 ? axis + rank : axis;
   P2M_NN_CHECK(a >= 0 && a < rank, op, "axis " + std::to_string(axis) + " out of range for rank " + std::to_string(rank));
   return a;
-}
-
-AxisView axis_view(const Shape& shape, int axis) {
-  AxisView v;
-  for (int i = 0; i < axis; ++i) v.outer *= shape[i];
-  v.n = shape[axis];
-  for (int i = axis + 1; i < shape.rank; ++i) v.inner *= shape[i];
-  return v;
 }
 
 Tensor apply_map(const std::shared_ptr<const LinearMap>& map, const Tensor& x, bool adjoint) {
@@ -41,28 +34,19 @@ namespace {
 
 constexpr int64_t kGrain = 1 << 14;
 
-std::array<int, 4> pad4(const Shape& s) {
-  std::array<int, 4> d{1, 1, 1, 1};
-  for (int i = 0; i < s.rank; ++i) d[4 - s.rank + i] = s[i];
-  return d;
-}
-
 // in = the big shape, out = the reduced shape (same rank after left padding, 1 where summed).
 class SumToMap final : public LinearMap {
  public:
   SumToMap(Shape in, Shape out) : LinearMap(in, out) {
-    xd_ = pad4(in);
-    auto od = pad4(out);
     P2M_NN_CHECK(out.rank <= in.rank, "sum_to", "cannot reduce " + in.str() + " to larger rank " + out.str());
-    int64_t acc = 1;
-    for (int i = 3; i >= 0; --i) {
-      P2M_NN_CHECK(od[i] == xd_[i] || od[i] == 1, "sum_to", "cannot reduce " + in.str() + " to " + out.str());
-      ost_[i] = od[i] == 1 ? 0 : acc;
-      acc *= od[i];
-    }
+    x_ = padded4("sum_to input", in);
+    const Layout<4> o = padded4("sum_to output", out);
+    for (int i = 0; i < 4; ++i)
+      P2M_NN_CHECK(o.extent(i) == x_.extent(i) || o.extent(i) == 1, "sum_to", "cannot reduce " + in.str() + " to " + out.str());
+    sums_ = broadcast4("sum_to output over the input's axes", out, in);
     split_ = -1;
     for (int i = 0; i < 4; ++i)
-      if (ost_[i] != 0 && xd_[i] > 1) {
+      if (sums_.stride(i) != 0 && x_.extent(i) > 1) {
         split_ = i;
         break;
       }
@@ -75,16 +59,15 @@ class SumToMap final : public LinearMap {
     // Walk x in memory order; split over the first kept axis so outputs are disjoint per thread
     // and each output sums its terms in the same order whatever the thread count.
     auto body = [&](int64_t s, int64_t e) {
-      std::array<int64_t, 4> lo{0, 0, 0, 0}, hi{xd_[0], xd_[1], xd_[2], xd_[3]};
+      std::array<int64_t, 4> lo{0, 0, 0, 0}, hi{x_.extent(0), x_.extent(1), x_.extent(2), x_.extent(3)};
       if (split_ >= 0) lo[split_] = s, hi[split_] = e;
-      int64_t xs2 = xd_[3], xs1 = xs2 * xd_[2], xs0 = xs1 * xd_[1];
       for (int64_t i0 = lo[0]; i0 < hi[0]; ++i0)
         for (int64_t i1 = lo[1]; i1 < hi[1]; ++i1)
           for (int64_t i2 = lo[2]; i2 < hi[2]; ++i2) {
-            const float* row = x + i0 * xs0 + i1 * xs1 + i2 * xs2;
-            double* out = acc.data() + i0 * ost_[0] + i1 * ost_[1] + i2 * ost_[2];
+            const float* row = x + x_.row({i0, i1, i2, 0}, hi[3]);
+            double* out = acc.data() + sums_.row({i0, i1, i2, 0}, hi[3]);
             // The last axis may be the split one (x [N, C] summed to [C]): honour its range.
-            if (ost_[3] == 0) {
+            if (sums_.stride(3) == 0) {
               double s3 = 0;
               for (int64_t i3 = lo[3]; i3 < hi[3]; ++i3) s3 += row[i3];
               out[0] += s3;
@@ -94,39 +77,39 @@ class SumToMap final : public LinearMap {
           }
     };
     if (split_ >= 0)
-      parallel_for(xd_[split_], body, std::max<int64_t>(1, kGrain * xd_[split_] / std::max<int64_t>(1, in_shape.numel())));
+      parallel_for(x_.extent(split_), body, std::max<int64_t>(1, kGrain * x_.extent(split_) / std::max<int64_t>(1, in_shape.numel())));
     else
       body(0, 1);
     for (int64_t i = 0; i < n_out; ++i) y[i] = static_cast<float>(acc[i]);
   }
 
   void adjoint(const float* y, float* x) const override {
-    int64_t xs2 = xd_[3], xs1 = xs2 * xd_[2], xs0 = xs1 * xd_[1];
-    parallel_for(int64_t(xd_[0]) * xd_[1] * xd_[2], [&](int64_t s, int64_t e) {
+    const int64_t d1 = x_.extent(1), d2 = x_.extent(2), d3 = x_.extent(3);
+    const int64_t s3 = sums_.stride(3);
+    parallel_for(x_.extent(0) * d1 * d2, [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
-        int64_t i2 = r % xd_[2], i1 = (r / xd_[2]) % xd_[1], i0 = r / (int64_t(xd_[2]) * xd_[1]);
-        const float* src = y + i0 * ost_[0] + i1 * ost_[1] + i2 * ost_[2];
-        float* dst = x + i0 * xs0 + i1 * xs1 + i2 * xs2;
-        for (int64_t i3 = 0; i3 < xd_[3]; ++i3) dst[i3] = src[i3 * ost_[3]];
+        int64_t i2 = r % d2, i1 = (r / d2) % d1, i0 = r / (d2 * d1);
+        const float* src = y + sums_.row({i0, i1, i2, 0}, d3);
+        float* dst = x + x_.row({i0, i1, i2, 0}, d3);
+        for (int64_t i3 = 0; i3 < d3; ++i3) dst[i3] = src[i3 * s3];
       }
-    }, std::max<int64_t>(1, kGrain / std::max(1, xd_[3])));
+    }, std::max<int64_t>(1, kGrain / std::max<int64_t>(1, d3)));
   }
 
  private:
-  std::array<int, 4> xd_;
-  std::array<int64_t, 4> ost_{};
+  Layout<4> x_;     // the input, padded to four axes
+  Layout<4> sums_;  // the output over the input's axes: stride 0 along the summed ones
   int split_;
 };
 
 class PermuteMap final : public LinearMap {
  public:
   PermuteMap(Shape in, Shape out, std::array<int, 4> order4) : LinearMap(in, out) {
-    auto xd = pad4(in);
-    std::array<int64_t, 4> xst{};
-    int64_t acc = 1;
-    for (int i = 3; i >= 0; --i) xst[i] = acc, acc *= xd[i];
-    for (int i = 0; i < 4; ++i) src_stride_[i] = xst[order4[i]];
-    yd_ = pad4(out);
+    const Layout<4> x = padded4("permute input", in);
+    y_ = padded4("permute output", out);
+    std::array<int64_t, 4> extents{}, strides{};
+    for (int i = 0; i < 4; ++i) extents[i] = y_.extent(i), strides[i] = x.stride(order4[i]);
+    x_in_y_ = Layout<4>::strided("permute input over the output's axes", extents, strides);
   }
   const char* name() const override { return "permute"; }
   void forward(const float* x, float* y) const override { run(x, y, false); }
@@ -134,89 +117,100 @@ class PermuteMap final : public LinearMap {
 
  private:
   void run(const float* a, float* b, bool back) const {
-    parallel_for(int64_t(yd_[0]) * yd_[1] * yd_[2], [&](int64_t s, int64_t e) {
+    const int64_t d1 = y_.extent(1), d2 = y_.extent(2), d3 = y_.extent(3);
+    const int64_t s3 = x_in_y_.stride(3);
+    parallel_for(y_.extent(0) * d1 * d2, [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
-        int64_t i2 = r % yd_[2], i1 = (r / yd_[2]) % yd_[1], i0 = r / (int64_t(yd_[2]) * yd_[1]);
-        int64_t base = i0 * src_stride_[0] + i1 * src_stride_[1] + i2 * src_stride_[2];
-        int64_t yo = r * yd_[3];
+        int64_t i2 = r % d2, i1 = (r / d2) % d1, i0 = r / (d2 * d1);
+        int64_t base = x_in_y_.row({i0, i1, i2, 0}, d3);
+        int64_t yo = y_.row({i0, i1, i2, 0}, d3);
         if (!back)
-          for (int64_t i3 = 0; i3 < yd_[3]; ++i3) b[yo + i3] = a[base + i3 * src_stride_[3]];
+          for (int64_t i3 = 0; i3 < d3; ++i3) b[yo + i3] = a[base + i3 * s3];
         else
-          for (int64_t i3 = 0; i3 < yd_[3]; ++i3) b[base + i3 * src_stride_[3]] = a[yo + i3];
+          for (int64_t i3 = 0; i3 < d3; ++i3) b[base + i3 * s3] = a[yo + i3];
       }
-    }, std::max<int64_t>(1, kGrain / std::max(1, yd_[3])));
+    }, std::max<int64_t>(1, kGrain / std::max<int64_t>(1, d3)));
   }
-  std::array<int64_t, 4> src_stride_{};
-  std::array<int, 4> yd_;
+  Layout<4> y_;       // the output, padded to four axes
+  Layout<4> x_in_y_;  // the input indexed by the output's axes (its strides permuted)
 };
 
 class SliceMap final : public LinearMap {
  public:
-  SliceMap(Shape in, Shape out, AxisView v, int begin, int len) : LinearMap(in, out), v_(v), begin_(begin), len_(len) {}
+  SliceMap(Shape in, Shape out, int axis, int begin)
+      : LinearMap(in, out),
+        x_(around_axis("slice input [outer, n, inner]", in, axis)),
+        y_(around_axis("slice output [outer, n, inner]", out, axis)),
+        begin_(begin) {}
   const char* name() const override { return "slice"; }
   void forward(const float* x, float* y) const override {
-    for (int64_t o = 0; o < v_.outer; ++o)
-      std::memcpy(y + o * len_ * v_.inner, x + (o * v_.n + begin_) * v_.inner, sizeof(float) * len_ * v_.inner);
+    const int64_t len = y_.extent(1), inner = y_.extent(2);
+    for (int64_t o = 0; o < y_.extent(0); ++o)
+      std::memcpy(y + y_.block({o, 0, 0}, {1, len, inner}), x + x_.block({o, begin_, 0}, {1, len, inner}), sizeof(float) * len * inner);
   }
   void adjoint(const float* y, float* x) const override {
+    const int64_t len = y_.extent(1), inner = y_.extent(2);
     std::fill_n(x, in_shape.numel(), 0.0f);
-    for (int64_t o = 0; o < v_.outer; ++o)
-      std::memcpy(x + (o * v_.n + begin_) * v_.inner, y + o * len_ * v_.inner, sizeof(float) * len_ * v_.inner);
+    for (int64_t o = 0; o < y_.extent(0); ++o)
+      std::memcpy(x + x_.block({o, begin_, 0}, {1, len, inner}), y + y_.block({o, 0, 0}, {1, len, inner}), sizeof(float) * len * inner);
   }
 
  private:
-  AxisView v_;
-  int64_t begin_, len_;
+  Layout<3> x_, y_;
+  int64_t begin_;
 };
 
 class IndexSelectMap final : public LinearMap {
  public:
-  IndexSelectMap(Shape in, Shape out, AxisView v, std::vector<int> index)
-      : LinearMap(in, out), v_(v), index_(std::move(index)) {}
+  IndexSelectMap(Shape in, Shape out, int axis, std::vector<int> index)
+      : LinearMap(in, out),
+        x_(around_axis("index_select input [outer, n, inner]", in, axis)),
+        y_(around_axis("index_select output [outer, index, inner]", out, axis)),
+        index_(std::move(index)) {}
   const char* name() const override { return "index_select"; }
   void forward(const float* x, float* y) const override {
-    int64_t m = static_cast<int64_t>(index_.size());
-    for (int64_t o = 0; o < v_.outer; ++o)
+    const int64_t m = static_cast<int64_t>(index_.size()), inner = y_.extent(2);
+    for (int64_t o = 0; o < y_.extent(0); ++o)
       for (int64_t j = 0; j < m; ++j)
-        std::memcpy(y + (o * m + j) * v_.inner, x + (o * v_.n + index_[j]) * v_.inner, sizeof(float) * v_.inner);
+        std::memcpy(y + y_.row({o, j, 0}, inner), x + x_.row({o, index_[j], 0}, inner), sizeof(float) * inner);
   }
   void adjoint(const float* y, float* x) const override {  // index_add, in index order
     std::fill_n(x, in_shape.numel(), 0.0f);
-    int64_t m = static_cast<int64_t>(index_.size());
-    for (int64_t o = 0; o < v_.outer; ++o)
+    const int64_t m = static_cast<int64_t>(index_.size()), inner = y_.extent(2);
+    for (int64_t o = 0; o < y_.extent(0); ++o)
       for (int64_t j = 0; j < m; ++j) {
-        float* dst = x + (o * v_.n + index_[j]) * v_.inner;
-        const float* src = y + (o * m + j) * v_.inner;
-        for (int64_t i = 0; i < v_.inner; ++i) dst[i] += src[i];
+        float* dst = x + x_.row({o, index_[j], 0}, inner);
+        const float* src = y + y_.row({o, j, 0}, inner);
+        for (int64_t i = 0; i < inner; ++i) dst[i] += src[i];
       }
   }
 
  private:
-  AxisView v_;
+  Layout<3> x_, y_;
   std::vector<int> index_;
 };
 
 class CumsumMap final : public LinearMap {
  public:
-  CumsumMap(Shape s, AxisView v) : LinearMap(s, s), v_(v) {}
+  CumsumMap(Shape s, int axis) : LinearMap(s, s), v_(around_axis("cumsum [outer, n, inner]", s, axis)) {}
   const char* name() const override { return "cumsum"; }
   void forward(const float* x, float* y) const override {
-    for (int64_t o = 0; o < v_.outer; ++o)
-      for (int64_t i = 0; i < v_.inner; ++i) {
+    for (int64_t o = 0; o < v_.extent(0); ++o)
+      for (int64_t i = 0; i < v_.extent(2); ++i) {
         double acc = 0;
-        for (int64_t j = 0; j < v_.n; ++j) {
-          int64_t k = (o * v_.n + j) * v_.inner + i;
+        for (int64_t j = 0; j < v_.extent(1); ++j) {
+          const int64_t k = v_.at(o, j, i);
           acc += x[k];
           y[k] = static_cast<float>(acc);
         }
       }
   }
   void adjoint(const float* y, float* x) const override {  // reverse cumulative sum
-    for (int64_t o = 0; o < v_.outer; ++o)
-      for (int64_t i = 0; i < v_.inner; ++i) {
+    for (int64_t o = 0; o < v_.extent(0); ++o)
+      for (int64_t i = 0; i < v_.extent(2); ++i) {
         double acc = 0;
-        for (int64_t j = v_.n - 1; j >= 0; --j) {
-          int64_t k = (o * v_.n + j) * v_.inner + i;
+        for (int64_t j = v_.extent(1) - 1; j >= 0; --j) {
+          const int64_t k = v_.at(o, j, i);
           acc += y[k];
           x[k] = static_cast<float>(acc);
         }
@@ -224,12 +218,17 @@ class CumsumMap final : public LinearMap {
   }
 
  private:
-  AxisView v_;
+  Layout<3> v_;
 };
 
 class PadReflectMap final : public LinearMap {
  public:
-  PadReflectMap(Shape in, Shape out, int64_t rows, int t, int pad) : LinearMap(in, out), rows_(rows), t_(t), pad_(pad) {}
+  PadReflectMap(Shape in, Shape out, int64_t rows, int t, int pad)
+      : LinearMap(in, out),
+        x_(Layout<2>::row_major("pad_reflect input [row, t]", rows, t)),
+        y_(Layout<2>::row_major("pad_reflect output [row, t]", rows, t + 2 * pad)),
+        t_(t),
+        pad_(pad) {}
   const char* name() const override { return "pad_reflect"; }
   int src(int u) const {
     int i = u - pad_;
@@ -237,10 +236,10 @@ class PadReflectMap final : public LinearMap {
   }
   void forward(const float* x, float* y) const override {
     int tp = t_ + 2 * pad_;
-    parallel_for(rows_, [&](int64_t s, int64_t e) {
+    parallel_for(x_.extent(0), [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
-        const float* a = x + r * t_;
-        float* b = y + r * tp;
+        const float* a = x + x_.row({r, 0}, t_);
+        float* b = y + y_.row({r, 0}, tp);
         for (int u = 0; u < pad_; ++u) b[u] = a[src(u)];
         std::memcpy(b + pad_, a, sizeof(float) * t_);
         for (int u = pad_ + t_; u < tp; ++u) b[u] = a[src(u)];
@@ -249,10 +248,10 @@ class PadReflectMap final : public LinearMap {
   }
   void adjoint(const float* y, float* x) const override {
     int tp = t_ + 2 * pad_;
-    parallel_for(rows_, [&](int64_t s, int64_t e) {
+    parallel_for(x_.extent(0), [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
-        const float* b = y + r * tp;
-        float* a = x + r * t_;
+        const float* b = y + y_.row({r, 0}, tp);
+        float* a = x + x_.row({r, 0}, t_);
         std::memcpy(a, b + pad_, sizeof(float) * t_);
         for (int u = 0; u < pad_; ++u) a[src(u)] += b[u];
         for (int u = pad_ + t_; u < tp; ++u) a[src(u)] += b[u];
@@ -261,7 +260,7 @@ class PadReflectMap final : public LinearMap {
   }
 
  private:
-  int64_t rows_;
+  Layout<2> x_, y_;
   int t_, pad_;
 };
 
@@ -269,13 +268,17 @@ class PadReflectMap final : public LinearMap {
 // clamped at the ends.
 class Upsample2Map final : public LinearMap {
  public:
-  Upsample2Map(Shape in, Shape out, int64_t rows, int t) : LinearMap(in, out), rows_(rows), t_(t) {}
+  Upsample2Map(Shape in, Shape out, int64_t rows, int t)
+      : LinearMap(in, out),
+        x_(Layout<2>::row_major("upsample2_linear input [row, t]", rows, t)),
+        y_(Layout<2>::row_major("upsample2_linear output [row, t]", rows, 2 * t)),
+        t_(t) {}
   const char* name() const override { return "upsample2_linear"; }
   void forward(const float* x, float* y) const override {
-    parallel_for(rows_, [&](int64_t s, int64_t e) {
+    parallel_for(x_.extent(0), [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
-        const float* a = x + r * t_;
-        float* b = y + r * 2 * t_;
+        const float* a = x + x_.row({r, 0}, t_);
+        float* b = y + y_.row({r, 0}, 2 * t_);
         for (int j = 0; j < t_; ++j) {
           float prev = a[j > 0 ? j - 1 : 0], next = a[j + 1 < t_ ? j + 1 : t_ - 1];
           b[2 * j] = 0.25f * prev + 0.75f * a[j];
@@ -285,10 +288,10 @@ class Upsample2Map final : public LinearMap {
     }, 256);
   }
   void adjoint(const float* y, float* x) const override {
-    parallel_for(rows_, [&](int64_t s, int64_t e) {
+    parallel_for(x_.extent(0), [&](int64_t s, int64_t e) {
       for (int64_t r = s; r < e; ++r) {
-        const float* b = y + r * 2 * t_;
-        float* a = x + r * t_;
+        const float* b = y + y_.row({r, 0}, 2 * t_);
+        float* a = x + x_.row({r, 0}, t_);
         std::fill_n(a, t_, 0.0f);
         for (int j = 0; j < t_; ++j) {
           a[j > 0 ? j - 1 : 0] += 0.25f * b[2 * j];
@@ -300,7 +303,7 @@ class Upsample2Map final : public LinearMap {
   }
 
  private:
-  int64_t rows_;
+  Layout<2> x_, y_;
   int t_;
 };
 
@@ -405,7 +408,7 @@ Tensor slice(const Tensor& x, int axis, int begin, int end) {
   Shape out = x.shape();
   out[a] = end - begin;
   if (out == x.shape()) return x;
-  return apply_map(std::make_shared<SliceMap>(x.shape(), out, axis_view(x.shape(), a), begin, end - begin), x);
+  return apply_map(std::make_shared<SliceMap>(x.shape(), out, a, begin), x);
 }
 
 Tensor concat(const std::vector<Tensor>& xs, int axis) {
@@ -421,14 +424,17 @@ Tensor concat(const std::vector<Tensor>& xs, int axis) {
     out[a] += s[a];
   }
   Tensor y = Tensor::empty(out);
-  AxisView v = axis_view(out, a);
+  const Layout<3> y_at = around_axis("concat output [outer, n, inner]", out, a);
+  const int64_t inner = y_at.extent(2);
   int64_t offset = 0;
   std::vector<int> begins;
   for (const Tensor& t : xs) {
-    int64_t len = t.shape()[a];
+    const Layout<3> t_at = around_axis("concat input [outer, n, inner]", t.shape(), a);
+    const int64_t len = t_at.extent(1);
     begins.push_back(static_cast<int>(offset));
-    for (int64_t o = 0; o < v.outer; ++o)
-      std::memcpy(y.data() + (o * v.n + offset) * v.inner, t.data() + o * len * v.inner, sizeof(float) * len * v.inner);
+    for (int64_t o = 0; o < y_at.extent(0); ++o)
+      std::memcpy(y.data() + y_at.block({o, offset, 0}, {1, len, inner}), t.data() + t_at.block({o, 0, 0}, {1, len, inner}),
+                  sizeof(float) * len * inner);
     offset += len;
   }
   std::vector<int> lens;
@@ -468,12 +474,12 @@ Tensor index_select(const Tensor& x, int axis, const std::vector<int>& index) {
                  "index " + std::to_string(i) + " outside axis " + std::to_string(a) + " of " + x.shape().str());
   Shape out = x.shape();
   out[a] = static_cast<int>(index.size());
-  return apply_map(std::make_shared<IndexSelectMap>(x.shape(), out, axis_view(x.shape(), a), index), x);
+  return apply_map(std::make_shared<IndexSelectMap>(x.shape(), out, a, index), x);
 }
 
 Tensor cumsum(const Tensor& x, int axis) {
   int a = normalize_axis(axis, x.rank(), "cumsum");
-  return apply_map(std::make_shared<CumsumMap>(x.shape(), axis_view(x.shape(), a)), x);
+  return apply_map(std::make_shared<CumsumMap>(x.shape(), a), x);
 }
 
 Tensor pad_reflect(const Tensor& x, int pad) {
