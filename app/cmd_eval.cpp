@@ -138,7 +138,7 @@ CommandRun declare_eval(CLI::App& cli) {
                  "on (default: grounding and foot lock, as retarget writes) or off (the raw network output)")
       ->type_name("on|off")->check(one_of({"on", "off"}));
   cli.add_option("--root", a->root, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)")
-      ->type_name("FROM")->check(one_of({"source", "network"}));
+      ->type_name("FROM")->check(one_of(root_from_names()));
   cli.add_flag("--history", a->history, "print the model's loss history as JSON (one object per step) instead");
   return [a] { return run_eval(*a); };
 }

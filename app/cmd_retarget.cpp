@@ -172,7 +172,7 @@ CommandRun declare_retarget(CLI::App& cli) {
   cli.add_option("--cleanup", a->options.cleanup, "on (default: grounding and foot lock) or off (the raw network output)")
       ->type_name("on|off")->check(one_of({"on", "off"}));
   cli.add_option("--root", a->root, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)")
-      ->type_name("FROM")->check(one_of({"source", "network"}));
+      ->type_name("FROM")->check(one_of(root_from_names()));
   return [a] { return run_retarget(*a); };
 }
 

@@ -153,10 +153,15 @@ ClipFeatures from_network_layout(const nn::Tensor& y, int frames, double fps, co
 }
 
 bool root_from_name(const std::string& name, RootFrom* out) {
-  if (name == "source") *out = RootFrom::kSource;
-  else if (name == "network") *out = RootFrom::kNetwork;
-  else return false;
-  return true;
+  for (const RootFromName& r : kRootFromNames)
+    if (name == r.name) return *out = r.root, true;
+  return false;
+}
+
+std::vector<std::string> root_from_names() {
+  std::vector<std::string> names;
+  for (const RootFromName& r : kRootFromNames) names.emplace_back(r.name);
+  return names;
 }
 
 void apply_constraints(const ModelFile& m, const ClipFeatures& raw, ClipFeatures* out, RootFrom root) {

@@ -25,8 +25,16 @@ enum class RootFrom {
   kNetwork,  // G's own root (the paper's): on held-out clips it strays (the Fox faced >45 deg off 57 % of D1_ex03)
 };
 
-// "source" / "network"; false (and *out untouched) for anything else.
+// RootFrom's names, as `--root` spells them: the one list the parser and the command lines read.
+struct RootFromName {
+  RootFrom root;
+  const char* name;
+};
+inline constexpr RootFromName kRootFromNames[] = {{RootFrom::kSource, "source"}, {RootFrom::kNetwork, "network"}};
+
+// One of kRootFromNames; false (and *out untouched) for anything else.
 bool root_from_name(const std::string& name, RootFrom* out);
+std::vector<std::string> root_from_names();
 
 struct RetargetOptions {
   bool cleanup = true;  // grounding and the foot lock (off: the raw network output, e.g. to compare)
