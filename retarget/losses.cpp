@@ -97,18 +97,18 @@ nn::Tensor root_loss(const nn::Tensor& y, const nn::Tensor& x, int height_channe
   P2M_CHECK(y.rank() == 3 && x.rank() == 3 && y.dim(0) == x.dim(0) && y.dim(2) == x.dim(2) && cy >= 12 && cx >= 12,
             "root_loss: [B, C, T] features of both sides, each with a root and a velocity slot");
   const int batch = y.dim(0), frames = y.dim(2);
-  nn::Tensor per_frame = nn::sum(nn::square(nn::sub(nn::slice(y, 1, 0, 6), nn::slice(x, 1, 0, 6))));
+  nn::Tensor per_frame = nn::sum(nn::square(nn::sub(nn::slice(y, 1, 0, kChannelsPerSlot), nn::slice(x, 1, 0, kChannelsPerSlot))));
   nn::Tensor travel = nn::Tensor::scalar(0.0f);
-  int channels = 6, displacements = 0;
+  int displacements = 0;
   for (int c = 0; c < 3; ++c) {
     if (c == height_channel) continue;
     const int ty = cy - kChannelsPerSlot + c, tx = cx - kChannelsPerSlot + c;
     const nn::Tensor error = nn::sub(nn::slice(y, 1, ty, ty + 1), nn::slice(x, 1, tx, tx + 1));  // [B, 1, T]
     per_frame = nn::add(per_frame, nn::sum(nn::square(error)));
     travel = nn::add(travel, nn::sum(nn::square(nn::mean(error, 2))));
-    ++channels;
     ++displacements;
   }
+  const int channels = kChannelsPerSlot + displacements;  // the root slot and the displacements
   per_frame = nn::mul_scalar(per_frame, 1.0f / static_cast<float>(static_cast<int64_t>(channels) * batch * frames));
   // The window's mean displacement error, times T: frame noise of variance s^2 costs s^2 here as in
   // the per-frame part, but a bias b costs T b^2, and a bias is what makes a root path drift.
