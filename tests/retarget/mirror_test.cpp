@@ -31,14 +31,32 @@ DogSide dog_and_fox(const std::string& clip) {
   return d;
 }
 
+// A dog clip on its reduced skeleton, the side's mirror map and the clip's mirror image.
+struct MirroredClip {
+  DogSide dog;
+  MirrorMap map;
+  engine::Motion motion, mirrored;
+  const SidePairing& side() const { return dog.pairing.source; }
+  const engine::Skeleton& skeleton() const { return side().reduced.skeleton; }
+};
+
+MirroredClip mirrored_clip(const std::string& clip) {
+  MirroredClip c{dog_and_fox(clip), {}, {}, {}};
+  const auto map = mirror_map(c.side());
+  REQUIRE(map);
+  c.map = *map;
+  c.motion = reduce_and_resample(c.side().reduced, c.dog.dog.skeleton, c.dog.dog.motion, 0);
+  c.mirrored = mirror_motion(c.skeleton(), c.map, c.motion);
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("a mirrored dog clip is the clip reflected across X = 0 with left and right limbs swapped") {
-  const DogSide d = dog_and_fox("dog/D1_053_KAN01_002.bvh");
-  const SidePairing& side = d.pairing.source;
-  const engine::Skeleton& sk = side.reduced.skeleton;
-  const auto map = mirror_map(side);
-  REQUIRE(map);
+  const MirroredClip c = mirrored_clip("dog/D1_053_KAN01_002.bvh");
+  const SidePairing& side = c.side();
+  const engine::Skeleton& sk = c.skeleton();
+  const MirrorMap* map = &c.map;
   int swapped = 0;
   for (int j = 0; j < sk.joint_count(); ++j) {
     CHECK(map->partner[map->partner[j]] == j);
@@ -46,8 +64,8 @@ TEST_CASE("a mirrored dog clip is the clip reflected across X = 0 with left and 
   }
   CHECK(swapped >= 8);  // four legs of at least two joints each
 
-  const engine::Motion m = reduce_and_resample(side.reduced, d.dog.skeleton, d.dog.motion, 0);
-  const engine::Motion mirrored = mirror_motion(sk, *map, m);
+  const engine::Motion& m = c.motion;
+  const engine::Motion& mirrored = c.mirrored;
   REQUIRE(mirrored.frame_count() == m.frame_count());
   double worst = 0;
   for (int f = 0; f < m.frame_count(); f += 7) {
@@ -71,17 +89,12 @@ TEST_CASE("a mirrored dog clip is the clip reflected across X = 0 with left and 
 }
 
 TEST_CASE("the mirrored clip's feet touch the ground when the partner feet of the original do") {
-  const DogSide d = dog_and_fox("dog/D1_ex03_KAN02_012.bvh");
-  const SidePairing& side = d.pairing.source;
-  const engine::Skeleton& sk = side.reduced.skeleton;
-  const auto map = mirror_map(side);
-  REQUIRE(map);
-  const engine::Motion m = reduce_and_resample(side.reduced, d.dog.skeleton, d.dog.motion, 0);
-  const engine::Motion mirrored = mirror_motion(sk, *map, m);
+  const MirroredClip c = mirrored_clip("dog/D1_ex03_KAN02_012.bvh");
+  const SidePairing& side = c.side();
   std::vector<int> partner_feet;
-  for (int foot : side.feet) partner_feet.push_back(map->partner[foot]);
-  const std::vector<unsigned char> original = engine::foot_contacts(sk, m, side.feet, side.height);
-  const std::vector<unsigned char> swapped = engine::foot_contacts(sk, mirrored, partner_feet, side.height);
+  for (int foot : side.feet) partner_feet.push_back(c.map.partner[foot]);
+  const std::vector<unsigned char> original = engine::foot_contacts(c.skeleton(), c.motion, side.feet, side.height);
+  const std::vector<unsigned char> swapped = engine::foot_contacts(c.skeleton(), c.mirrored, partner_feet, side.height);
   REQUIRE(original.size() == swapped.size());
   int same = 0, contacts = 0;
   for (size_t i = 0; i < original.size(); ++i) {
