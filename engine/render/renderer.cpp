@@ -5,6 +5,8 @@
 
 #include <glad/gl.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <cstddef>
 
@@ -74,6 +76,41 @@ void draw_instances(const MeshGl& g, const std::vector<T>& items) {
   glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(items.size()));
 }
 
+double cpu_ms(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// RendererOptions::time_passes: glFinish at the end of each pass, so the rasterizer threads'
+// work lands in the pass that queued it.
+class PassTimer {
+ public:
+  void start(bool on, std::vector<PassTime>& out) {
+    out_ = on ? &out : nullptr;
+    if (!out_) return;
+    out_->clear();
+    glFinish();
+    mark();
+  }
+  void end(const char* name) {
+    if (!out_) return;
+    const double caller = cpu_ms(CLOCK_THREAD_CPUTIME_ID);  // before glFinish, which only waits
+    glFinish();
+    const double all = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
+    out_->push_back({name, all - all_, caller - caller_});
+    mark();
+  }
+
+ private:
+  void mark() {
+    caller_ = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
+    all_ = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
+  }
+  std::vector<PassTime>* out_ = nullptr;
+  double caller_ = 0, all_ = 0;
+};
+
 }  // namespace
 
 // Bones hidden by a mesh are drawn again over it at this opacity, so the skeleton reads through.
@@ -87,6 +124,9 @@ struct Renderer::Impl {
   MeshGl tube, sphere, disc;
   GLuint flat_vao = 0, flat_vbo = 0;
   int samples = 0;
+  bool time_passes = false;
+  std::vector<PassTime> pass_times;
+  PassTimer timer;
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   int msaa_width = 0, msaa_height = 0;
 
@@ -172,6 +212,7 @@ Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 Renderer::~Renderer() = default;
 
 int Renderer::msaa_samples() const { return impl_->samples; }
+const std::vector<PassTime>& Renderer::pass_times() const { return impl_->pass_times; }
 
 Result<Renderer> Renderer::create(const RendererOptions& options) {
   if (!glCreateShader)
@@ -223,6 +264,7 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   m.samples = options.msaa_samples > 1 ? std::min(options.msaa_samples, static_cast<int>(max_samples)) : 0;
   if (m.samples < 2) m.samples = 0;
+  m.time_passes = options.time_passes;
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     return Status::error(format_error("renderer", 0, "OpenGL error while creating the renderer", "GL_NO_ERROR", "0x" + std::to_string(e)));
   return r;
@@ -232,6 +274,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   if (width < 1 || height < 1)
     return Status::error(format_error("renderer", 0, "bad viewport", "a positive size", std::to_string(width) + "x" + std::to_string(height)));
   Impl& m = *impl_;
+  m.timer.start(m.time_passes, m.pass_times);
   GLint target_fbo = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target_fbo);
   if (m.samples > 0) {
@@ -242,6 +285,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   glClearColor(scene.background.r, scene.background.g, scene.background.b, scene.background.a);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  m.timer.end("clear");
 
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
   const glm::mat4 view_proj = camera.projection(aspect) * camera.view();
@@ -277,10 +321,12 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   draw_flat(scene.path_triangles, GL_TRIANGLES);
   glUseProgram(m.disc_program);
   draw_instances(m.disc, scene.footprints);
+  m.timer.end("ground");
 
   glDepthMask(GL_TRUE);
   glCullFace(GL_BACK);
   m.draw_meshes(scene.meshes);
+  m.timer.end("meshes");
   glEnable(GL_CULL_FACE);
   const auto draw_skeletons = [&] {
     glUseProgram(m.bone_program);
@@ -289,6 +335,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
     draw_instances(m.sphere, scene.joints);
   };
   draw_skeletons();
+  m.timer.end("skeletons");
   if (!scene.meshes.empty() && (!scene.bones.empty() || !scene.joints.empty())) {
     // Where a mesh (or another bone) is in front, a faint copy: the skeleton inside shows.
     glDepthFunc(GL_GREATER);
@@ -300,6 +347,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LEQUAL);
+    m.timer.end("hidden_skeletons");
   }
   glBindVertexArray(0);
   glDisable(GL_CULL_FACE);
@@ -309,6 +357,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
+    m.timer.end("resolve");
   }
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     return Status::error(format_error("renderer", 0, "OpenGL error while drawing", "GL_NO_ERROR", "0x" + std::to_string(e)));

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "engine/render/camera.h"
 #include "engine/render/scene.h"
@@ -13,6 +15,17 @@ namespace p2m::render {
 
 struct RendererOptions {
   int msaa_samples = 4;  // 0 or 1: no multisampling
+  // Measurement only: finish the GL work after each pass of a draw and record its CPU time
+  // (pass_times). Serialises the driver, so a frame gets slower.
+  bool time_passes = false;
+};
+
+// One pass of the last draw, with RendererOptions::time_passes. On llvmpipe the calling thread
+// shades vertices and bins triangles; its rasterizer threads do the rest, counted in cpu_ms.
+struct PassTime {
+  std::string name;       // clear, ground, meshes, skeletons, hidden_skeletons, resolve
+  double cpu_ms = 0;      // process CPU time, all threads
+  double caller_ms = 0;   // the calling thread's part of it
 };
 
 class Renderer {
@@ -25,6 +38,8 @@ class Renderer {
   // Draws into the viewport (0, 0, width, height) of the currently bound draw framebuffer.
   Status draw(const Scene& scene, const Camera& camera, int width, int height);
   int msaa_samples() const;
+  // The passes of the last draw (empty unless RendererOptions::time_passes).
+  const std::vector<PassTime>& pass_times() const;
 
  private:
   Renderer();

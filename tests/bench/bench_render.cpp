@@ -1,8 +1,12 @@
 // p2m-bench render: one 1280x720 offscreen frame of two skeletons (MANN dog, Truebones
 // chicken) with trajectories and contacts on llvmpipe; prints ms_per_frame (scene build +
-// draw + read back) as one JSON line. --mesh FILE.glb puts that glTF's first animation, drawn
-// as its skinned mesh with the bones showing through, in the source's place.
+// draw + read back) as one JSON line, with the time of each of those steps and the CPU time.
+// --mesh FILE.glb puts that glTF's first animation, drawn as its skinned mesh with the bones
+// showing through, in the source's place.
 #if P2M_RENDER_AVAILABLE && P2M_OFFSCREEN_AVAILABLE
+
+#include <glad/gl.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -20,6 +24,14 @@ namespace {
 
 using namespace p2m;
 
+// CPU time of the calling thread, seconds: the draw calls' own work (llvmpipe runs vertex
+// shading and binning there; its rasterizer threads do the rest).
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 // The shared data beside the checkout (../shared/data), found from this file's own path.
 std::string shared_data_dir() {
   std::string here = __FILE__;
@@ -33,8 +45,13 @@ P2M_BENCH_HELP("render",
                "Measures offscreen rendering on llvmpipe (OSMesa): one 1280x720 frame of two skeletons (the\n"
                "MANN dog D1_010_KAN01_002 and the Truebones chicken, or --source/--target CLIP) side by side\n"
                "with trajectories and contacts: scene build + draw + read back, --frames 30 frames after one\n"
-               "warm-up, --msaa S samples (default: the renderer's).\n"
-               "Prints ms_per_frame (mean wall), ms_best and the GL renderer string.");
+               "warm-up, --msaa S samples (default: the renderer's). --passes 1 times each pass of the renderer\n"
+               "instead (glFinish after each, so frames get slower) and prints their mean CPU ms as \"passes\".\n"
+               "Prints ms_per_frame (mean wall), ms_median, ms_best, the mean wall time of each step\n"
+               "(build_ms: the Scene on the CPU; draw_ms: the GL calls, where llvmpipe shades vertices and\n"
+               "bins triangles; finish_ms: glFinish, its rasterizer threads; read_ms: the copy out),\n"
+               "cpu_ms_per_frame (process CPU, all threads: on a shared machine it tells load from work),\n"
+               "main_cpu_ms (the calling thread's part of it) and the GL renderer string.");
 
 int bench_render(const std::vector<std::string>& args) {
   std::string source = shared_data_dir() + "/dog/D1_010_KAN01_002.bvh";
@@ -48,6 +65,7 @@ int bench_render(const std::vector<std::string>& args) {
     if (args[i] == "--source") source = args[i + 1];
     if (args[i] == "--target") target = args[i + 1];
     if (args[i] == "--mesh") mesh_path = args[i + 1];
+    if (args[i] == "--passes") ropt.time_passes = std::atoi(args[i + 1].c_str()) != 0;
   }
   if (!mesh_path.empty()) source = mesh_path;
   std::shared_ptr<const engine::SkinnedMesh> mesh;
@@ -76,32 +94,73 @@ int bench_render(const std::vector<std::string>& args) {
   options.stage = layout.stage;
   render::Camera camera;
   camera.frame(layout.view, static_cast<float>(width) / height);
-  const auto frame = [&](int i) {
+  struct Times {
+    double build = 0, draw = 0, finish = 0, read = 0;
+    std::vector<render::PassTime> passes;  // summed over frames, in the renderer's order
+  };
+  // OffscreenRenderer::render's steps one by one, so each can be timed.
+  const auto frame = [&](int i, Times& t) -> Status {
+    const double t0 = bench::now_s();
     const int f = i % tracks[0].frame_count;
     const render::Scene s = render::build_scene(
         {{&tracks[0], f, layout.offsets[0], render::track_colour(0)},
          {&tracks[1], render::frame_at_time(tracks[1], f / tracks[0].fps), layout.offsets[1], render::track_colour(1)}},
         options);
-    return r->render(s, camera);
+    const double t1 = bench::now_s();
+    if (Status st = r->context().make_current(); !st) return st;
+    if (Status st = r->renderer().draw(s, camera, width, height); !st) return st;
+    const double t2 = bench::now_s();
+    glFinish();
+    const double t3 = bench::now_s();
+    const std::vector<std::uint8_t> rgba = r->context().read_rgba();
+    const double t4 = bench::now_s();
+    if (rgba.size() != static_cast<size_t>(width) * height * 4) return Status::error("p2m-bench: short read back");
+    t.build += t1 - t0;
+    t.draw += t2 - t1;
+    t.finish += t3 - t2;
+    t.read += t4 - t3;
+    for (const render::PassTime& p : r->renderer().pass_times()) {
+      auto it = std::find_if(t.passes.begin(), t.passes.end(), [&](const render::PassTime& q) { return q.name == p.name; });
+      if (it == t.passes.end()) t.passes.push_back(p);
+      else it->cpu_ms += p.cpu_ms, it->caller_ms += p.caller_ms;
+    }
+    return Status::ok();
   };
-  if (auto warm = frame(0); !warm) return std::fprintf(stderr, "p2m-bench: %s\n", warm.message().c_str()), 1;
-  double best = 1e30, total = 0;
+  Times times;
+  if (Status warm = frame(0, times); !warm) return std::fprintf(stderr, "p2m-bench: %s\n", warm.message().c_str()), 1;
+  times = {};
+  std::vector<double> walls;
+  const double cpu0 = bench::cpu_s(), main_cpu0 = thread_cpu_s();
   for (int i = 0; i < frames; ++i) {
     const double t0 = bench::now_s();
-    auto image = frame(i + 1);
-    const double dt = bench::now_s() - t0;
-    if (!image) return std::fprintf(stderr, "p2m-bench: %s\n", image.message().c_str()), 1;
-    best = std::min(best, dt);
-    total += dt;
+    const Status st = frame(i + 1, times);
+    walls.push_back(bench::now_s() - t0);
+    if (!st) return std::fprintf(stderr, "p2m-bench: %s\n", st.message().c_str()), 1;
+  }
+  const double cpu = bench::cpu_s() - cpu0, main_cpu = thread_cpu_s() - main_cpu0;
+  double total = 0;
+  for (double w : walls) total += w;
+  std::sort(walls.begin(), walls.end());
+  const double ms = 1e3 / frames;
+  std::string passes;
+  for (const render::PassTime& p : times.passes) {
+    char item[160];
+    std::snprintf(item, sizeof item, "%s\"%s\":{\"cpu_ms\":%.3f,\"caller_ms\":%.3f}", passes.empty() ? "" : ",", p.name.c_str(),
+                  p.cpu_ms / frames, p.caller_ms / frames);
+    passes += item;
   }
   std::printf("{\"bench\":\"render\",\"width\":%d,\"height\":%d,\"skeletons\":2,\"mesh\":\"%s\",\"mesh_vertices\":%d,"
-              "\"mesh_primitives\":%d,\"msaa\":%d,\"frames\":%d,\"ms_per_frame\":%.3f,\"ms_best\":%.3f,\"gl\":\"%s\"}\n",
+              "\"mesh_primitives\":%d,\"msaa\":%d,\"frames\":%d,\"ms_per_frame\":%.3f,\"ms_median\":%.3f,\"ms_best\":%.3f,"
+              "\"build_ms\":%.3f,\"draw_ms\":%.3f,\"finish_ms\":%.3f,\"read_ms\":%.3f,\"cpu_ms_per_frame\":%.3f,"
+              "\"main_cpu_ms\":%.3f,%s%s%s\"gl\":\"%s\"}\n",
               width, height, mesh_path.c_str(), mesh ? mesh->vertex_count() : 0, mesh ? int(mesh->primitives.size()) : 0,
-              r->renderer().msaa_samples(), frames, 1e3 * total / frames, 1e3 * best, render::gl_description().c_str());
+              r->renderer().msaa_samples(), frames, total * ms, 1e3 * walls[walls.size() / 2], 1e3 * walls.front(),
+              times.build * ms, times.draw * ms, times.finish * ms, times.read * ms, cpu * ms, main_cpu * ms,
+              passes.empty() ? "" : "\"passes\":{", passes.c_str(), passes.empty() ? "" : "},", render::gl_description().c_str());
   return 0;
 }
 
-P2M_BENCH("render", "[--frames N] [--msaa S] [--source CLIP] [--target CLIP] [--mesh GLB]: ms per 1280x720 offscreen frame, 2 skeletons (one as its skinned mesh with --mesh)", bench_render);
+P2M_BENCH("render", "[--frames N] [--msaa S] [--passes 0|1] [--source CLIP] [--target CLIP] [--mesh GLB]: ms per 1280x720 offscreen frame, 2 skeletons (one as its skinned mesh with --mesh)", bench_render);
 
 }  // namespace
 

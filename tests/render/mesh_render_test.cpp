@@ -5,6 +5,8 @@
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "engine/clip_io.h"
 #include "engine/gltf_mesh.h"
@@ -64,7 +66,7 @@ struct Shot {
 };
 
 // The layout and camera are always the mesh's, so shots of one frame differ only in content.
-Shot render_fox(int frame, bool mesh, bool bones) {
+Shot render_fox(int frame, bool mesh, bool bones, offscreen::OffscreenRenderer& r = renderer()) {
   const Fox& f = fox();
   SceneOptions o;
   o.trajectories = false;
@@ -77,7 +79,7 @@ Shot render_fox(int frame, bool mesh, bool bones) {
   s.offset = layout.offsets[0];
   const Scene scene = build_scene({{&f.track, frame, s.offset, track_colour(0)}}, o);
   s.camera.frame(layout.view, static_cast<float>(kWidth) / kHeight);
-  auto image = renderer().render(scene, s.camera);
+  auto image = r.render(scene, s.camera);
   REQUIRE_MESSAGE(image, image.message());
   s.image = std::move(*image);
   return s;
@@ -128,4 +130,21 @@ TEST_CASE("the fur shows the base colour texture's orange") {
     }
   if (orange < 500) MESSAGE("kept: " << test::keep_artifact(s.image, "fox_fur"));
   CHECK(orange >= 500);
+}
+
+TEST_CASE("timing the passes names each pass of a mesh scene and leaves the picture as it is") {
+  render::RendererOptions timed;
+  timed.time_passes = true;
+  auto made = offscreen::OffscreenRenderer::create(kWidth, kHeight, timed);
+  REQUIRE_MESSAGE(made, made.message());
+  const Shot s = render_fox(9, true, true, *made);
+  std::vector<std::string> names;
+  for (const PassTime& p : made->renderer().pass_times()) {
+    names.push_back(p.name);
+    CHECK(p.cpu_ms >= 0);
+    CHECK(p.caller_ms >= 0);
+  }
+  CHECK(names == std::vector<std::string>{"clear", "ground", "meshes", "skeletons", "hidden_skeletons", "resolve"});
+  CHECK(renderer().renderer().pass_times().empty());
+  CHECK(s.image.rgba == render_fox(9, true, true).image.rgba);
 }
