@@ -28,9 +28,11 @@ MeshData unit_sphere(int rings, int segments) {
   const auto idx = [&](int r, int s) { return static_cast<std::uint32_t>(r * (segments + 1) + s); };
   for (int r = 0; r < rings; ++r)
     for (int s = 0; s < segments; ++s) {
-      // Seen from outside, going down a ring (r+1) and along s (increasing angle) is CCW.
-      m.indices.insert(m.indices.end(), {idx(r, s), idx(r + 1, s), idx(r + 1, s + 1)});
-      m.indices.insert(m.indices.end(), {idx(r, s), idx(r + 1, s + 1), idx(r, s + 1)});
+      // Seen from outside, going down a ring (r+1) and along s (increasing angle) is CCW. At the
+      // poles one of the two has two corners on the pole: it covers nothing, and llvmpipe would
+      // still set it up (a tenth of the sphere's triangles at 10 rings).
+      if (r != rings - 1) m.indices.insert(m.indices.end(), {idx(r, s), idx(r + 1, s), idx(r + 1, s + 1)});
+      if (r != 0) m.indices.insert(m.indices.end(), {idx(r, s), idx(r + 1, s + 1), idx(r, s + 1)});
     }
   return m;
 }

@@ -35,6 +35,15 @@ TEST_CASE("the unit sphere has unit outward normals and outward-facing triangles
   CHECK(outward_fraction(s) == 1.0);
 }
 
+TEST_CASE("the unit sphere has no degenerate triangles: two per quad, one per pole quad") {
+  const MeshData s = unit_sphere(8, 12);
+  CHECK(s.indices.size() == static_cast<size_t>(3 * (2 * 8 * 12 - 2 * 12)));
+  for (size_t t = 0; t + 2 < s.indices.size(); t += 3) {
+    const glm::vec3 a = pos(s, s.indices[t]), b = pos(s, s.indices[t + 1]), c = pos(s, s.indices[t + 2]);
+    CHECK(glm::length(glm::cross(b - a, c - a)) > 1e-3f);
+  }
+}
+
 TEST_CASE("the tube spans y in [0, 1] with radial normals and outward triangles; the disc faces up") {
   const MeshData t = unit_tube(10);
   for (int i = 0; i < t.vertex_count(); ++i) {
