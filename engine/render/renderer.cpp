@@ -303,7 +303,9 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   }
 
   // The ground layers paint in order without writing depth; everything on them stays visible.
-  glEnable(GL_DEPTH_TEST);
+  // They come first, onto a depth buffer cleared to the far plane that every unclipped
+  // fragment passes, so testing depth would only cost llvmpipe a read per sample.
+  glDisable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_FALSE);
   glDisable(GL_CULL_FACE);
@@ -323,6 +325,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   draw_instances(m.disc, scene.footprints);
   m.timer.end("ground");
 
+  glEnable(GL_DEPTH_TEST);
   glDepthMask(GL_TRUE);
   glCullFace(GL_BACK);
   m.draw_meshes(scene.meshes);
