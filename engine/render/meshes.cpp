@@ -3,6 +3,7 @@
 #include "engine/check.h"
 
 #include <cmath>
+#include <iterator>
 
 namespace p2m::render {
 
@@ -35,6 +36,14 @@ MeshData unit_sphere(int rings, int segments) {
       if (r != 0) m.indices.insert(m.indices.end(), {idx(r, s), idx(r + 1, s + 1), idx(r, s + 1)});
     }
   return m;
+}
+
+int sphere_level(float radius_px) {
+  static_assert(std::size(kSphereLevels) == kSphereLevelCount);
+  for (int level = 0; level + 1 < kSphereLevelCount; ++level)
+    if (radius_px * (1.0f - std::cos(3.14159265359f / static_cast<float>(kSphereLevels[level].segments))) <= kSphereTolerancePx)
+      return level;
+  return kSphereLevelCount - 1;
 }
 
 MeshData unit_tube(int segments) {

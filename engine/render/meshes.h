@@ -14,6 +14,19 @@ struct MeshData {
 };
 
 MeshData unit_sphere(int rings, int segments);
+
+// Joint spheres are tessellated by their size on screen. A polygon of S segments inscribed in a
+// circle of r pixels strays from it by at most r (1 - cos(pi / S)); each level serves the radii
+// for which that stays under kSphereTolerancePx, the last (10 x 16, what every sphere had
+// before) all larger ones.
+struct SphereLevel {
+  int rings, segments;
+};
+inline constexpr SphereLevel kSphereLevels[] = {{5, 8}, {8, 12}, {10, 16}};
+inline constexpr int kSphereLevelCount = 3;
+inline constexpr float kSphereTolerancePx = 1.0f / 3.0f;
+// Index into kSphereLevels for a sphere `radius_px` pixels across (infinite: the finest).
+int sphere_level(float radius_px);
 MeshData unit_tube(int segments);
 MeshData unit_disc(int segments);
 

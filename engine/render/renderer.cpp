@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -29,6 +30,7 @@ namespace {
 struct MeshGl {
   GLuint vao = 0, vertices = 0, indices = 0, instances = 0;
   GLsizei index_count = 0;
+  GLsizei instance_count = 0;  // uploaded for this frame
 };
 
 // A unit mesh at locations 0 (position) and 1 (normal), plus per-instance vec4s from 2 on.
@@ -67,13 +69,20 @@ void destroy(MeshGl& g) {
   g = {};
 }
 
+// The instances of one frame go up once (the hidden-bone pass draws the same ones again).
 template <class T>
-void draw_instances(const MeshGl& g, const std::vector<T>& items) {
-  if (items.empty()) return;
-  glBindBuffer(GL_ARRAY_BUFFER, g.instances);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(items.size() * sizeof(T)), items.data(), GL_STREAM_DRAW);
+GLsizei upload_instances(MeshGl& g, const std::vector<T>& items) {
+  if (!items.empty()) {
+    glBindBuffer(GL_ARRAY_BUFFER, g.instances);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(items.size() * sizeof(T)), items.data(), GL_STREAM_DRAW);
+  }
+  return g.instance_count = static_cast<GLsizei>(items.size());
+}
+
+void draw_instances(const MeshGl& g) {
+  if (g.instance_count == 0) return;
   glBindVertexArray(g.vao);
-  glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(items.size()));
+  glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, g.instance_count);
 }
 
 double cpu_ms(clockid_t clock) {
@@ -121,7 +130,9 @@ struct Renderer::Impl {
   MeshCache meshes;
   GLuint joint_buffer = 0, joint_texture = 0;  // the buffer texture of joint rows
   std::vector<glm::vec4> joint_rows;
-  MeshGl tube, sphere, disc;
+  MeshGl tube, disc;
+  MeshGl spheres[kSphereLevelCount];  // by kSphereLevels
+  std::vector<SphereInstance> sphere_lists[kSphereLevelCount];
   GLuint flat_vao = 0, flat_vbo = 0;
   int samples = 0;
   bool time_passes = false;
@@ -136,7 +147,8 @@ struct Renderer::Impl {
     if (joint_texture) glDeleteTextures(1, &joint_texture);
     if (joint_buffer) glDeleteBuffers(1, &joint_buffer);
     if (tube.vao) destroy(tube);
-    if (sphere.vao) destroy(sphere);
+    for (MeshGl& sphere : spheres)
+      if (sphere.vao) destroy(sphere);
     if (disc.vao) destroy(disc);
     if (flat_vbo) glDeleteBuffers(1, &flat_vbo);
     if (flat_vao) glDeleteVertexArrays(1, &flat_vao);
@@ -235,7 +247,8 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
     *p.out = *linked;
   }
   m.tube = make_instanced_mesh(unit_tube(14), 3);
-  m.sphere = make_instanced_mesh(unit_sphere(10, 16), 2);
+  for (int l = 0; l < kSphereLevelCount; ++l)
+    m.spheres[l] = make_instanced_mesh(unit_sphere(kSphereLevels[l].rings, kSphereLevels[l].segments), 2);
   m.disc = make_instanced_mesh(unit_disc(24), 2);
 
   glGenBuffers(1, &m.joint_buffer);
@@ -322,7 +335,8 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   draw_flat(scene.ground_lines, GL_LINES);
   draw_flat(scene.path_triangles, GL_TRIANGLES);
   glUseProgram(m.disc_program);
-  draw_instances(m.disc, scene.footprints);
+  upload_instances(m.disc, scene.footprints);
+  draw_instances(m.disc);
   m.timer.end("ground");
 
   glEnable(GL_DEPTH_TEST);
@@ -331,11 +345,24 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   m.draw_meshes(scene.meshes);
   m.timer.end("meshes");
   glEnable(GL_CULL_FACE);
+  // Each joint sphere to its tessellation level (meshes.h) by its radius in pixels: r * cot(fov / 2)
+  // * (height / 2) at its distance in front of the eye. llvmpipe's time in the skeleton passes
+  // goes by triangles, and most spheres are a few pixels across.
+  const glm::mat4 view = camera.view();
+  const float px_per_unit_at_1 = 0.5f * static_cast<float>(height) / std::tan(0.5f * camera.fov_y_rad);
+  for (auto& list : m.sphere_lists) list.clear();
+  for (const SphereInstance& j : scene.joints) {
+    const float depth = -(view * glm::vec4(j.centre, 1.0f)).z;
+    const float radius_px = depth > camera.near_plane ? j.radius * px_per_unit_at_1 / depth : 1e30f;
+    m.sphere_lists[sphere_level(radius_px)].push_back(j);
+  }
+  upload_instances(m.tube, scene.bones);
+  for (int l = 0; l < kSphereLevelCount; ++l) upload_instances(m.spheres[l], m.sphere_lists[l]);
   const auto draw_skeletons = [&] {
     glUseProgram(m.bone_program);
-    draw_instances(m.tube, scene.bones);
+    draw_instances(m.tube);
     glUseProgram(m.sphere_program);
-    draw_instances(m.sphere, scene.joints);
+    for (const MeshGl& sphere : m.spheres) draw_instances(sphere);
   };
   draw_skeletons();
   m.timer.end("skeletons");

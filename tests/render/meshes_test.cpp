@@ -2,6 +2,8 @@
 // seen from outside (the renderer culls back faces).
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include <glm/glm.hpp>
 
 #include "engine/render/meshes.h"
@@ -42,6 +44,24 @@ TEST_CASE("the unit sphere has no degenerate triangles: two per quad, one per po
     const glm::vec3 a = pos(s, s.indices[t]), b = pos(s, s.indices[t + 1]), c = pos(s, s.indices[t + 2]);
     CHECK(glm::length(glm::cross(b - a, c - a)) > 1e-3f);
   }
+}
+
+TEST_CASE("a joint sphere's level keeps its silhouette within a third of a pixel; big spheres get the finest") {
+  int previous = 0;
+  for (float r = 0.25f; r < 400.0f; r *= 1.1f) {
+    CAPTURE(r);
+    const int level = sphere_level(r);
+    REQUIRE(level >= 0);
+    REQUIRE(level < kSphereLevelCount);
+    CHECK(level >= previous);  // finer as spheres grow
+    previous = level;
+    if (level + 1 < kSphereLevelCount)
+      CHECK(r * (1.0f - std::cos(3.14159265f / static_cast<float>(kSphereLevels[level].segments))) <= kSphereTolerancePx + 1e-6f);
+  }
+  CHECK(sphere_level(1.0f) == 0);
+  CHECK(sphere_level(1e30f) == kSphereLevelCount - 1);
+  CHECK(kSphereLevels[kSphereLevelCount - 1].rings == 10);
+  CHECK(kSphereLevels[kSphereLevelCount - 1].segments == 16);
 }
 
 TEST_CASE("the tube spans y in [0, 1] with radial normals and outward triangles; the disc faces up") {
