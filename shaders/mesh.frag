@@ -4,14 +4,15 @@
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
+flat in vec4 v_base_colour;
 uniform vec3 u_light_dir;  // unit, towards the light
 uniform vec3 u_eye;
-uniform vec4 u_base_colour;
+uniform vec3 u_tint;  // the instance's, times the material's base colour
 uniform bool u_textured;
 uniform sampler2D u_texture;
 out vec4 o_colour;
 void main() {
-  vec4 base = u_base_colour;
+  vec4 base = vec4(v_base_colour.rgb * u_tint, 1.0);
   if (u_textured) base *= texture(u_texture, v_uv);
   vec3 n = normalize(v_normal);
   vec3 v = normalize(u_eye - v_world);

@@ -7,11 +7,13 @@ layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
 layout(location = 3) in uvec4 a_joints;
 layout(location = 4) in vec4 a_weights;
+layout(location = 5) in vec4 a_base_colour;  // the primitive's material factor (display values)
 uniform mat4 u_view_proj;
 uniform samplerBuffer u_joint_rows;
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
+flat out vec4 v_base_colour;
 mat4 joint_matrix(uint j) {
   int row = int(j) * 3;
   return transpose(mat4(texelFetch(u_joint_rows, row), texelFetch(u_joint_rows, row + 1), texelFetch(u_joint_rows, row + 2),
@@ -25,5 +27,6 @@ void main() {
   // The blended linear part; exact for the rotations and uniform scales of skeletons.
   v_normal = mat3(m) * a_normal;
   v_uv = a_uv;
+  v_base_colour = a_base_colour;
   gl_Position = u_view_proj * world;
 }

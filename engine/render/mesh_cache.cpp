@@ -1,23 +1,25 @@
-// Uploading a SkinnedMesh: one VAO per primitive with separate attribute buffers (locations 0-4
-// of shaders/skinned.vert), one mipmapped texture per decoded image.
+// Uploading a SkinnedMesh: every primitive's vertices and indices appended into one set of
+// attribute buffers (locations 0-5 of shaders/skinned.vert) under one VAO, draw batches over
+// runs of primitives, one mipmapped texture per decoded image.
 #include "engine/render/mesh_cache.h"
 
 #include <glad/gl.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace p2m::render {
 
 namespace {
 
 void destroy(SkinnedMeshGl& m) {
-  for (SkinnedPrimitiveGl& p : m.primitives) {
-    glDeleteBuffers(6, p.buffers);
-    glDeleteVertexArrays(1, &p.vao);
-  }
+  glDeleteBuffers(7, m.buffers);
+  glDeleteVertexArrays(1, &m.vao);
   if (!m.textures.empty()) glDeleteTextures(static_cast<GLsizei>(m.textures.size()), m.textures.data());
-  m.primitives.clear();
+  m.vao = 0;
+  m.batches.clear();
   m.textures.clear();
 }
 
@@ -25,6 +27,11 @@ template <class T>
 void upload(GLenum target, unsigned buffer, const std::vector<T>& data) {
   glBindBuffer(target, buffer);
   glBufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(), GL_STATIC_DRAW);
+}
+
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
 }
 
 SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh) {
@@ -45,38 +52,57 @@ SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh) {
     g.textures.push_back(tex);
   }
   glBindTexture(GL_TEXTURE_2D, 0);
+
+  std::vector<float> positions, normals, uvs, weights, colours;
+  std::vector<std::uint16_t> joints;
+  std::vector<std::uint32_t> indices;
   for (const engine::MeshPrimitive& p : mesh->primitives) {
-    SkinnedPrimitiveGl pg;
-    glGenVertexArrays(1, &pg.vao);
-    glBindVertexArray(pg.vao);
-    glGenBuffers(6, pg.buffers);
-    upload(GL_ARRAY_BUFFER, pg.buffers[0], p.positions);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    upload(GL_ARRAY_BUFFER, pg.buffers[1], p.normals);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    if (!p.uvs.empty()) {
-      upload(GL_ARRAY_BUFFER, pg.buffers[2], p.uvs);
-      glEnableVertexAttribArray(2);
-      glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-    }
-    upload(GL_ARRAY_BUFFER, pg.buffers[3], p.joints);
-    glEnableVertexAttribArray(3);
-    glVertexAttribIPointer(3, 4, GL_UNSIGNED_SHORT, 0, nullptr);
-    upload(GL_ARRAY_BUFFER, pg.buffers[4], p.weights);
-    glEnableVertexAttribArray(4);
-    glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
-    upload(GL_ELEMENT_ARRAY_BUFFER, pg.buffers[5], p.indices);
-    glBindVertexArray(0);
-    pg.index_count = static_cast<int>(p.indices.size());
-    pg.texture = p.uvs.empty() ? -1 : p.texture;
-    pg.double_sided = p.double_sided;
+    const auto base = static_cast<std::uint32_t>(positions.size() / 3);
+    const size_t n = static_cast<size_t>(p.vertex_count());
+    append(positions, p.positions);
+    append(normals, p.normals);
+    if (p.uvs.empty()) uvs.resize(uvs.size() + 2 * n, 0.0f);  // never sampled: such a batch is untextured
+    else append(uvs, p.uvs);
+    append(joints, p.joints);
+    append(weights, p.weights);
     // The factor is linear; the texture and everything else here are display values.
-    for (int c = 0; c < 3; ++c) pg.base_colour[c] = std::pow(p.base_colour[static_cast<size_t>(c)], 1.0f / 2.2f);
-    pg.base_colour[3] = p.base_colour[3];
-    g.primitives.push_back(pg);
+    std::array<float, 4> colour{};
+    for (int c = 0; c < 3; ++c) colour[static_cast<size_t>(c)] = std::pow(p.base_colour[static_cast<size_t>(c)], 1.0f / 2.2f);
+    colour[3] = p.base_colour[3];
+    for (size_t v = 0; v < n; ++v) colours.insert(colours.end(), colour.begin(), colour.end());
+    const int texture = p.uvs.empty() ? -1 : p.texture;
+    const int first = static_cast<int>(indices.size());
+    for (std::uint32_t i : p.indices) indices.push_back(base + i);
+    const int count = static_cast<int>(p.indices.size());
+    if (!g.batches.empty() && g.batches.back().texture == texture && g.batches.back().double_sided == p.double_sided)
+      g.batches.back().index_count += count;
+    else
+      g.batches.push_back({first, count, texture, p.double_sided});
   }
+
+  glGenVertexArrays(1, &g.vao);
+  glBindVertexArray(g.vao);
+  glGenBuffers(7, g.buffers);
+  upload(GL_ARRAY_BUFFER, g.buffers[0], positions);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(GL_ARRAY_BUFFER, g.buffers[1], normals);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(GL_ARRAY_BUFFER, g.buffers[2], uvs);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(GL_ARRAY_BUFFER, g.buffers[3], joints);
+  glEnableVertexAttribArray(3);
+  glVertexAttribIPointer(3, 4, GL_UNSIGNED_SHORT, 0, nullptr);
+  upload(GL_ARRAY_BUFFER, g.buffers[4], weights);
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(GL_ARRAY_BUFFER, g.buffers[5], colours);
+  glEnableVertexAttribArray(5);
+  glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(GL_ELEMENT_ARRAY_BUFFER, g.buffers[6], indices);
+  glBindVertexArray(0);
   return g;
 }
 

@@ -10,18 +10,21 @@
 
 namespace p2m::render {
 
-struct SkinnedPrimitiveGl {
-  unsigned vao = 0;
-  unsigned buffers[6] = {0, 0, 0, 0, 0, 0};  // positions, normals, uvs, joints, weights, indices
+// Consecutive primitives that share a texture and sidedness: one draw call. Their base colours
+// travel per vertex, so a mesh of many plain materials (BrainStem: 59) is one draw.
+struct MeshBatchGl {
+  int first_index = 0;  // into the mesh's index buffer
   int index_count = 0;
-  int texture = -1;  // into SkinnedMeshGl::textures
+  int texture = -1;     // into SkinnedMeshGl::textures
   bool double_sided = false;
-  float base_colour[4] = {1, 1, 1, 1};  // the factor in display (sRGB-like) values
 };
 
 struct SkinnedMeshGl {
   std::weak_ptr<const engine::SkinnedMesh> mesh;
-  std::vector<SkinnedPrimitiveGl> primitives;
+  unsigned vao = 0;
+  // positions, normals, uvs, joints, weights, base colours, indices: every primitive's, in order
+  unsigned buffers[7] = {0, 0, 0, 0, 0, 0, 0};
+  std::vector<MeshBatchGl> batches;  // in primitive order
   std::vector<unsigned> textures;
 };
 

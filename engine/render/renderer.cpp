@@ -157,7 +157,7 @@ struct Renderer::Impl {
   void draw_meshes(const std::vector<MeshInstance>& items) {
     if (items.empty()) return;
     glUseProgram(skinned_program);
-    const GLint colour = glGetUniformLocation(skinned_program, "u_base_colour");
+    const GLint tint = glGetUniformLocation(skinned_program, "u_tint");
     const GLint textured = glGetUniformLocation(skinned_program, "u_textured");
     for (const MeshInstance& mi : items) {
       if (!mi.mesh || mi.joints.size() != mi.mesh->bind.size()) continue;  // a mismatch is the builder's bug
@@ -169,18 +169,19 @@ struct Renderer::Impl {
       glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(joint_rows.size() * sizeof(glm::vec4)), joint_rows.data(), GL_STREAM_DRAW);
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_BUFFER, joint_texture);
-      for (const SkinnedPrimitiveGl& p : g.primitives) {
-        glUniform4f(colour, p.base_colour[0] * mi.tint.r, p.base_colour[1] * mi.tint.g, p.base_colour[2] * mi.tint.b, 1);
-        glUniform1i(textured, p.texture >= 0 ? 1 : 0);
-        if (p.texture >= 0) {
+      glUniform3f(tint, mi.tint.r, mi.tint.g, mi.tint.b);
+      glBindVertexArray(g.vao);
+      for (const MeshBatchGl& b : g.batches) {
+        glUniform1i(textured, b.texture >= 0 ? 1 : 0);
+        if (b.texture >= 0) {
           glActiveTexture(GL_TEXTURE1);
-          glBindTexture(GL_TEXTURE_2D, g.textures[static_cast<size_t>(p.texture)]);
+          glBindTexture(GL_TEXTURE_2D, g.textures[static_cast<size_t>(b.texture)]);
           glActiveTexture(GL_TEXTURE0);
         }
-        if (p.double_sided) glDisable(GL_CULL_FACE);
+        if (b.double_sided) glDisable(GL_CULL_FACE);
         else glEnable(GL_CULL_FACE);
-        glBindVertexArray(p.vao);
-        glDrawElements(GL_TRIANGLES, p.index_count, GL_UNSIGNED_INT, nullptr);
+        glDrawElements(GL_TRIANGLES, b.index_count, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(static_cast<size_t>(b.first_index) * sizeof(std::uint32_t)));
       }
     }
     glBindVertexArray(0);
