@@ -85,6 +85,66 @@ void draw_instances(const MeshGl& g) {
   glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, g.instance_count);
 }
 
+// The pixels a scene can touch, as a rectangle in GL window coordinates (x, y from the bottom
+// left, exclusive ends): every flat vertex, every instance's box and every mesh's bounds
+// projected, plus two pixels for lines and multisample footprints. Outside it the multisampled
+// buffer holds only the clear colour, so only this much needs resolving. The whole viewport
+// when something reaches behind the near plane or a mesh has no bounds.
+struct PixelRect {
+  int x0, y0, x1, y1;
+};
+
+class ContentRect {
+ public:
+  ContentRect(const glm::mat4& view_proj, int width, int height) : view_proj_(view_proj), width_(width), height_(height) {}
+  void add(glm::vec3 p) {
+    const glm::vec4 c = view_proj_ * glm::vec4(p, 1.0f);
+    if (!(c.w > 1e-6f) || c.z < -c.w) {  // behind the eye or the near plane: give up on bounding
+      whole_ = true;
+      return;
+    }
+    const glm::vec2 ndc = glm::vec2(c) / c.w;
+    lo_ = glm::min(lo_, ndc);
+    hi_ = glm::max(hi_, ndc);
+  }
+  void add_box(glm::vec3 lo, glm::vec3 hi) {
+    for (int i = 0; i < 8; ++i) add({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
+  }
+  void add_ball(glm::vec3 centre, float radius) { add_box(centre - glm::vec3(radius), centre + glm::vec3(radius)); }
+  void mark_whole() { whole_ = true; }
+  PixelRect rect() const {
+    if (whole_) return {0, 0, width_, height_};
+    if (lo_.x > hi_.x) return {0, 0, 0, 0};
+    const auto px = [](float ndc, int size) { return (ndc * 0.5f + 0.5f) * static_cast<float>(size); };
+    const auto clamp = [](float v, int size) { return static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(size))); };
+    return {clamp(std::floor(px(lo_.x, width_)) - 2, width_), clamp(std::floor(px(lo_.y, height_)) - 2, height_),
+            clamp(std::ceil(px(hi_.x, width_)) + 2, width_), clamp(std::ceil(px(hi_.y, height_)) + 2, height_)};
+  }
+
+ private:
+  glm::mat4 view_proj_;
+  int width_, height_;
+  glm::vec2 lo_{1e30f}, hi_{-1e30f};
+  bool whole_ = false;
+};
+
+PixelRect content_rect(const Scene& scene, const glm::mat4& view_proj, int width, int height) {
+  ContentRect r(view_proj, width, height);
+  for (const auto* flat : {&scene.ground_triangles, &scene.ground_lines, &scene.path_triangles})
+    for (const FlatVertex& v : *flat) r.add(v.position);
+  for (const DiscInstance& d : scene.footprints) r.add_ball(d.centre, d.radius);
+  for (const BoneInstance& b : scene.bones) {
+    r.add_ball(b.from, b.radius_from);
+    r.add_ball(b.to, b.radius_to);
+  }
+  for (const SphereInstance& j : scene.joints) r.add_ball(j.centre, j.radius);
+  for (const MeshInstance& mi : scene.meshes) {
+    if (mi.bounds.empty()) r.mark_whole();
+    else r.add_box(mi.bounds.lo, mi.bounds.hi);
+  }
+  return r.rect();
+}
+
 double cpu_ms(clockid_t clock) {
   timespec t{};
   clock_gettime(clock, &t);
@@ -384,9 +444,20 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   glDisable(GL_CULL_FACE);
 
   if (m.samples > 0) {
+    // llvmpipe resolves by shading every pixel with four sample fetches, the costliest pass of
+    // a frame of bones: resolve only where the scene drew, and clear the rest of the target to
+    // the background, which is what resolving it would give.
+    const PixelRect r = content_rect(scene, view_proj, width, height);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    if (r.x0 > 0 || r.y0 > 0 || r.x1 < width || r.y1 < height) {
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(0, 0, width, height);
+      glClear(GL_COLOR_BUFFER_BIT);
+      glDisable(GL_SCISSOR_TEST);
+    }
+    if (r.x1 > r.x0 && r.y1 > r.y0)
+      glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
     m.timer.end("resolve");
   }

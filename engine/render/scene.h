@@ -45,6 +45,7 @@ struct MeshInstance {
   std::shared_ptr<const engine::SkinnedMesh> mesh;
   std::vector<glm::mat4> joints;  // per skeleton joint: bind space -> display space
   glm::vec4 tint{1};              // multiplies the material's colour
+  Bounds bounds;                  // holds every skinned vertex (mesh_bounds); empty: unknown
 };
 
 // What was drawn for one clip, kept for tests and the GUI (where joints and feet landed).

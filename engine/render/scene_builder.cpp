@@ -359,9 +359,11 @@ Scene build_scene(const std::vector<TrackView>& views, const SceneOptions& o) {
       const glm::mat4* m = t.skin_at(f);
       mi.joints.reserve(static_cast<size_t>(t.joint_count));
       for (int j = 0; j < t.joint_count; ++j) mi.joints.push_back(shift * m[j]);
+      const Bounds box = mesh_bounds(t, f);
+      mi.bounds.add(box.lo + v.offset);
+      mi.bounds.add(box.hi + v.offset);
+      content.add(mi.bounds);
       s.meshes.push_back(std::move(mi));
-      content.add(mesh_bounds(t, f).lo + v.offset);
-      content.add(mesh_bounds(t, f).hi + v.offset);
     }
     if (o.bones || !mesh) {  // a track without a mesh always shows its skeleton
       if (o.ghost_every > 0) {

@@ -172,3 +172,18 @@ TEST_CASE("the PNG written from an offscreen render has the requested size in it
   CHECK(be32(16) == kWidth);   // IHDR width
   CHECK(be32(20) == kHeight);  // IHDR height
 }
+
+TEST_CASE("resolving only where the scene drew gives the picture a whole-frame resolve gives") {
+  const Shot s = render_pair(77);
+  // A triangle behind the eye draws nothing but cannot be bounded on screen: the renderer then
+  // resolves the whole frame.
+  Scene whole = s.scene;
+  const glm::vec3 behind = s.camera.eye() + (s.camera.eye() - s.camera.target);
+  for (int k = 0; k < 3; ++k) whole.ground_triangles.push_back({behind, glm::vec4(1, 0, 1, 1)});
+  auto image = renderer().render(whole, s.camera);
+  REQUIRE_MESSAGE(image, image.message());
+  int differing = 0;
+  for (size_t i = 0; i < image->rgba.size(); ++i) differing += image->rgba[i] != s.image.rgba[i];
+  CHECK_MESSAGE(differing == 0, differing << " bytes differ; renders kept at " << test::keep_artifact(s.image, "resolve_rect")
+                                          << " and " << test::keep_artifact(*image, "resolve_whole"));
+}
