@@ -22,10 +22,10 @@ MeshData unit_sphere(int rings, int segments);
 struct SphereLevel {
   int rings, segments;
 };
-inline constexpr SphereLevel kSphereLevels[] = {{5, 8}, {8, 12}, {10, 16}};
-inline constexpr int kSphereLevelCount = 3;
+inline constexpr SphereLevel kSphereLevels[] = {{5, 8}, {6, 10}, {8, 12}, {10, 16}};
+inline constexpr int kSphereLevelCount = 4;
 inline constexpr float kSphereTolerancePx = 1.0f / 3.0f;
-// Index into kSphereLevels for a sphere `radius_px` pixels across (infinite: the finest).
+// Index into kSphereLevels for a sphere of `radius_px` pixels on screen (huge: the finest).
 int sphere_level(float radius_px);
 MeshData unit_tube(int segments);
 MeshData unit_disc(int segments);
