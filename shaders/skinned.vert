@@ -1,6 +1,7 @@
 // Skinned meshes: four joint influences per vertex, blended on the GPU. Joint transforms (bind
 // space -> display space) come as three rows of a 3x4 affine from a buffer texture, so any
-// joint count fits (a uniform block holds only 16 KB in GL 3.3).
+// joint count fits (a uniform block holds only 16 KB in GL 3.3). Compiled twice: with
+// P2M_TEXTURED defined for textured materials, without (no uv to interpolate) for plain ones.
 #version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -12,7 +13,9 @@ uniform mat4 u_view_proj;
 uniform samplerBuffer u_joint_rows;
 out vec3 v_world;
 out vec3 v_normal;
+#ifdef P2M_TEXTURED
 out vec2 v_uv;
+#endif
 flat out vec4 v_base_colour;
 mat4 joint_matrix(uint j) {
   int row = int(j) * 3;
@@ -26,7 +29,9 @@ void main() {
   v_world = world.xyz;
   // The blended linear part; exact for the rotations and uniform scales of skeletons.
   v_normal = mat3(m) * a_normal;
+#ifdef P2M_TEXTURED
   v_uv = a_uv;
+#endif
   v_base_colour = a_base_colour;
   gl_Position = u_view_proj * world;
 }

@@ -10,9 +10,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <string>
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "engine/check.h"
 #include "engine/render/mesh_cache.h"
 #include "engine/render/meshes.h"
 #include "engine/render/p2m_shaders.h"
@@ -145,6 +147,15 @@ PixelRect content_rect(const Scene& scene, const glm::mat4& view_proj, int width
   return r.rect();
 }
 
+// `source` with `#define name` after its #version line (which must stay the first directive).
+std::string with_define(const char* source, const char* name) {
+  std::string s = source;
+  const size_t version = s.find("#version");
+  const size_t line_end = version == std::string::npos ? std::string::npos : s.find('\n', version);
+  P2M_CHECK(line_end != std::string::npos, "a shader source has a #version line to put the define after");
+  return s.insert(line_end + 1, std::string("#define ") + name + "\n");
+}
+
 double cpu_ms(clockid_t clock) {
   timespec t{};
   clock_gettime(clock, &t);
@@ -186,7 +197,8 @@ class PassTimer {
 constexpr float kHiddenBoneAlpha = 0.35f;
 
 struct Renderer::Impl {
-  GLuint bone_program = 0, sphere_program = 0, disc_program = 0, flat_program = 0, skinned_program = 0;
+  GLuint bone_program = 0, sphere_program = 0, disc_program = 0, flat_program = 0;
+  GLuint skinned_program = 0, skinned_textured_program = 0;  // plain and textured materials
   MeshCache meshes;
   GLuint joint_buffer = 0, joint_texture = 0;  // the buffer texture of joint rows
   std::vector<glm::vec4> joint_rows;
@@ -202,7 +214,7 @@ struct Renderer::Impl {
   int msaa_width = 0, msaa_height = 0;
 
   ~Impl() {
-    for (GLuint p : {bone_program, sphere_program, disc_program, flat_program, skinned_program})
+    for (GLuint p : {bone_program, sphere_program, disc_program, flat_program, skinned_program, skinned_textured_program})
       if (p) glDeleteProgram(p);
     if (joint_texture) glDeleteTextures(1, &joint_texture);
     if (joint_buffer) glDeleteBuffers(1, &joint_buffer);
@@ -216,9 +228,6 @@ struct Renderer::Impl {
   }
   void draw_meshes(const std::vector<MeshInstance>& items) {
     if (items.empty()) return;
-    glUseProgram(skinned_program);
-    const GLint tint = glGetUniformLocation(skinned_program, "u_tint");
-    const GLint textured = glGetUniformLocation(skinned_program, "u_textured");
     for (const MeshInstance& mi : items) {
       if (!mi.mesh || mi.joints.size() != mi.mesh->bind.size()) continue;  // a mismatch is the builder's bug
       const SkinnedMeshGl& g = meshes.get(mi.mesh);
@@ -229,10 +238,15 @@ struct Renderer::Impl {
       glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(joint_rows.size() * sizeof(glm::vec4)), joint_rows.data(), GL_STREAM_DRAW);
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_BUFFER, joint_texture);
-      glUniform3f(tint, mi.tint.r, mi.tint.g, mi.tint.b);
       glBindVertexArray(g.vao);
+      GLuint program = 0;
       for (const MeshBatchGl& b : g.batches) {
-        glUniform1i(textured, b.texture >= 0 ? 1 : 0);
+        // Plain materials get the program without uvs: llvmpipe sets up every varying per triangle.
+        if (const GLuint p = b.texture >= 0 ? skinned_textured_program : skinned_program; p != program) {
+          program = p;
+          glUseProgram(program);
+          glUniform3f(glGetUniformLocation(program, "u_tint"), mi.tint.r, mi.tint.g, mi.tint.b);
+        }
         if (b.texture >= 0) {
           glActiveTexture(GL_TEXTURE1);
           glBindTexture(GL_TEXTURE_2D, g.textures[static_cast<size_t>(b.texture)]);
@@ -292,6 +306,8 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
     return Status::error(format_error("renderer", 0, "OpenGL is not loaded", "render::load_gl before Renderer::create", "no entry points"));
   Renderer r;
   Impl& m = *r.impl_;
+  const std::string textured_vs = with_define(shaders::kSkinnedVert, "P2M_TEXTURED");
+  const std::string textured_fs = with_define(shaders::kMeshFrag, "P2M_TEXTURED");
   struct {
     const char* name;
     const char* vs;
@@ -301,7 +317,8 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
                   {"sphere", shaders::kSphereVert, shaders::kLitFrag, &m.sphere_program},
                   {"disc", shaders::kDiscVert, shaders::kFlatFrag, &m.disc_program},
                   {"flat", shaders::kFlatVert, shaders::kFlatFrag, &m.flat_program},
-                  {"skinned", shaders::kSkinnedVert, shaders::kMeshFrag, &m.skinned_program}};
+                  {"skinned", shaders::kSkinnedVert, shaders::kMeshFrag, &m.skinned_program},
+                  {"skinned_textured", textured_vs.c_str(), textured_fs.c_str(), &m.skinned_textured_program}};
   for (auto& p : programs) {
     auto linked = link_program(p.name, p.vs, p.fs);
     if (!linked) return linked.status();
@@ -319,9 +336,11 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, m.joint_buffer);
   glBindTexture(GL_TEXTURE_BUFFER, 0);
   glBindBuffer(GL_TEXTURE_BUFFER, 0);
-  glUseProgram(m.skinned_program);
-  glUniform1i(glGetUniformLocation(m.skinned_program, "u_joint_rows"), 0);
-  glUniform1i(glGetUniformLocation(m.skinned_program, "u_texture"), 1);
+  for (GLuint p : {m.skinned_program, m.skinned_textured_program}) {
+    glUseProgram(p);
+    glUniform1i(glGetUniformLocation(p, "u_joint_rows"), 0);
+    if (const GLint l = glGetUniformLocation(p, "u_texture"); l >= 0) glUniform1i(l, 1);
+  }
   glUseProgram(0);
 
   glGenVertexArrays(1, &m.flat_vao);
@@ -369,7 +388,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   const glm::vec3 back = glm::normalize(eye - camera.target);
   const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), back));
   const glm::vec3 light = glm::normalize(back * 0.55f + glm::vec3(0, 1, 0) * 0.8f - right * 0.35f);
-  for (GLuint p : {m.bone_program, m.sphere_program, m.disc_program, m.flat_program, m.skinned_program}) {
+  for (GLuint p : {m.bone_program, m.sphere_program, m.disc_program, m.flat_program, m.skinned_program, m.skinned_textured_program}) {
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
     if (const GLint l = glGetUniformLocation(p, "u_light_dir"); l >= 0) glUniform3fv(l, 1, glm::value_ptr(light));
