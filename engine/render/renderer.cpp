@@ -147,6 +147,16 @@ PixelRect content_rect(const Scene& scene, const glm::mat4& view_proj, int width
   return r.rect();
 }
 
+// Where the meshes can cover pixels: the only place a bone can hide behind one.
+PixelRect mesh_rect(const Scene& scene, const glm::mat4& view_proj, int width, int height) {
+  ContentRect r(view_proj, width, height);
+  for (const MeshInstance& mi : scene.meshes) {
+    if (mi.bounds.empty()) r.mark_whole();
+    else r.add_box(mi.bounds.lo, mi.bounds.hi);
+  }
+  return r.rect();
+}
+
 // `source` with `#define name` after its #version line (which must stay the first directive).
 std::string with_define(const char* source, const char* name) {
   std::string s = source;
@@ -374,14 +384,15 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
     if (Status s = m.ensure_msaa(width, height); !s) return s;
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
   }
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  const glm::mat4 view_proj = camera.projection(aspect) * camera.view();
   glViewport(0, 0, width, height);
   glClearColor(scene.background.r, scene.background.g, scene.background.b, scene.background.a);
   glClearDepth(1.0);
+  // The whole buffer: llvmpipe clears whole tiles without shading, a scissored clear costs more.
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   m.timer.end("clear");
 
-  const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  const glm::mat4 view_proj = camera.projection(aspect) * camera.view();
   // The key light follows the camera: above it and a little to its left, so the visible side
   // of every bone is lit whatever the orbit.
   const glm::vec3 eye = camera.eye();
@@ -446,8 +457,13 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   };
   draw_skeletons();
   m.timer.end("skeletons");
-  if (!scene.meshes.empty() && (!scene.bones.empty() || !scene.joints.empty())) {
-    // Where a mesh (or another bone) is in front, a faint copy: the skeleton inside shows.
+  const PixelRect hide = mesh_rect(scene, view_proj, width, height);
+  if (hide.x1 > hide.x0 && hide.y1 > hide.y0 && (!scene.bones.empty() || !scene.joints.empty())) {
+    // Where a mesh is in front, a faint copy: the skeleton inside shows. Only inside the meshes'
+    // rectangle, so llvmpipe drops every other bone at set-up (a skeleton without a mesh beside
+    // it looks as in a scene without meshes) and the pass costs what the meshed bones cost.
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(hide.x0, hide.y0, hide.x1 - hide.x0, hide.y1 - hide.y0);
     glDepthFunc(GL_GREATER);
     glDepthMask(GL_FALSE);
     glEnable(GL_BLEND);
@@ -455,6 +471,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
     glBlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
     draw_skeletons();
     glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LEQUAL);
     m.timer.end("hidden_skeletons");
