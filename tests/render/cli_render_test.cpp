@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "tests/test_paths.h"
 
 namespace fs = std::filesystem;
@@ -17,8 +19,10 @@ using p2m::test::shared_data;
 
 namespace {
 
+// One folder per process: ctest runs each test case as its own process, in parallel, and they
+// would otherwise read each other's stderr.txt and temporary files.
 std::string scratch(const std::string& name) {
-  const fs::path dir = fs::path(P2M_BINARY_DIR) / "render-cli-test";
+  const fs::path dir = fs::path(P2M_BINARY_DIR) / "render-cli-test" / std::to_string(::getpid());
   fs::create_directories(dir);
   return (dir / name).string();
 }
