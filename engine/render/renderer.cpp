@@ -18,6 +18,7 @@
 #include "engine/render/mesh_cache.h"
 #include "engine/render/meshes.h"
 #include "engine/render/p2m_shaders.h"
+#include "engine/render/screen_cover.h"
 #include "engine/render/shader_program.h"
 
 namespace p2m::render {
@@ -85,76 +86,6 @@ void draw_instances(const MeshGl& g) {
   if (g.instance_count == 0) return;
   glBindVertexArray(g.vao);
   glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, g.instance_count);
-}
-
-// The pixels a scene can touch, as a rectangle in GL window coordinates (x, y from the bottom
-// left, exclusive ends): every flat vertex, every instance's box and every mesh's bounds
-// projected, plus two pixels for lines and multisample footprints. Outside it the multisampled
-// buffer holds only the clear colour, so only this much needs resolving. The whole viewport
-// when something reaches behind the near plane or a mesh has no bounds.
-struct PixelRect {
-  int x0, y0, x1, y1;
-};
-
-class ContentRect {
- public:
-  ContentRect(const glm::mat4& view_proj, int width, int height) : view_proj_(view_proj), width_(width), height_(height) {}
-  void add(glm::vec3 p) {
-    const glm::vec4 c = view_proj_ * glm::vec4(p, 1.0f);
-    if (!(c.w > 1e-6f) || c.z < -c.w) {  // behind the eye or the near plane: give up on bounding
-      whole_ = true;
-      return;
-    }
-    const glm::vec2 ndc = glm::vec2(c) / c.w;
-    lo_ = glm::min(lo_, ndc);
-    hi_ = glm::max(hi_, ndc);
-  }
-  void add_box(glm::vec3 lo, glm::vec3 hi) {
-    for (int i = 0; i < 8; ++i) add({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
-  }
-  void add_ball(glm::vec3 centre, float radius) { add_box(centre - glm::vec3(radius), centre + glm::vec3(radius)); }
-  void mark_whole() { whole_ = true; }
-  PixelRect rect() const {
-    if (whole_) return {0, 0, width_, height_};
-    if (lo_.x > hi_.x) return {0, 0, 0, 0};
-    const auto px = [](float ndc, int size) { return (ndc * 0.5f + 0.5f) * static_cast<float>(size); };
-    const auto clamp = [](float v, int size) { return static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(size))); };
-    return {clamp(std::floor(px(lo_.x, width_)) - 2, width_), clamp(std::floor(px(lo_.y, height_)) - 2, height_),
-            clamp(std::ceil(px(hi_.x, width_)) + 2, width_), clamp(std::ceil(px(hi_.y, height_)) + 2, height_)};
-  }
-
- private:
-  glm::mat4 view_proj_;
-  int width_, height_;
-  glm::vec2 lo_{1e30f}, hi_{-1e30f};
-  bool whole_ = false;
-};
-
-PixelRect content_rect(const Scene& scene, const glm::mat4& view_proj, int width, int height) {
-  ContentRect r(view_proj, width, height);
-  for (const auto* flat : {&scene.ground_triangles, &scene.ground_lines, &scene.path_triangles})
-    for (const FlatVertex& v : *flat) r.add(v.position);
-  for (const DiscInstance& d : scene.footprints) r.add_ball(d.centre, d.radius);
-  for (const BoneInstance& b : scene.bones) {
-    r.add_ball(b.from, b.radius_from);
-    r.add_ball(b.to, b.radius_to);
-  }
-  for (const SphereInstance& j : scene.joints) r.add_ball(j.centre, j.radius);
-  for (const MeshInstance& mi : scene.meshes) {
-    if (mi.bounds.empty()) r.mark_whole();
-    else r.add_box(mi.bounds.lo, mi.bounds.hi);
-  }
-  return r.rect();
-}
-
-// Where the meshes can cover pixels: the only place a bone can hide behind one.
-PixelRect mesh_rect(const Scene& scene, const glm::mat4& view_proj, int width, int height) {
-  ContentRect r(view_proj, width, height);
-  for (const MeshInstance& mi : scene.meshes) {
-    if (mi.bounds.empty()) r.mark_whole();
-    else r.add_box(mi.bounds.lo, mi.bounds.hi);
-  }
-  return r.rect();
 }
 
 // `source` with `#define name` after its #version line (which must stay the first directive).
@@ -458,7 +389,7 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   draw_skeletons();
   m.timer.end("skeletons");
   const PixelRect hide = mesh_rect(scene, view_proj, width, height);
-  if (hide.x1 > hide.x0 && hide.y1 > hide.y0 && (!scene.bones.empty() || !scene.joints.empty())) {
+  if (!hide.empty() && (!scene.bones.empty() || !scene.joints.empty())) {
     // Where a mesh is in front, a faint copy: the skeleton inside shows. Only inside the meshes'
     // rectangle, so llvmpipe drops every other bone at set-up (a skeleton without a mesh beside
     // it looks as in a scene without meshes) and the pass costs what the meshed bones cost.
@@ -481,18 +412,18 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
 
   if (m.samples > 0) {
     // llvmpipe resolves by shading every pixel with four sample fetches, the costliest pass of
-    // a frame of bones: resolve only where the scene drew, and clear the rest of the target to
-    // the background, which is what resolving it would give.
-    const PixelRect r = content_rect(scene, view_proj, width, height);
+    // a frame of bones: resolve only the bands of rows the scene drew in (screen_cover.h), and
+    // clear the rest of the target to the background, which is what resolving it would give.
+    const std::vector<PixelRect> bands = content_bands(scene, view_proj, width, height);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
-    if (r.x0 > 0 || r.y0 > 0 || r.x1 < width || r.y1 < height) {
+    if (bands.size() != 1 || !(bands[0] == PixelRect{0, 0, width, height})) {
       glEnable(GL_SCISSOR_TEST);
       glScissor(0, 0, width, height);
       glClear(GL_COLOR_BUFFER_BIT);
       glDisable(GL_SCISSOR_TEST);
     }
-    if (r.x1 > r.x0 && r.y1 > r.y0)
+    for (const PixelRect& r : bands)
       glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
     m.timer.end("resolve");

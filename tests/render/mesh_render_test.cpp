@@ -66,7 +66,7 @@ struct Shot {
 };
 
 // The layout and camera are always the mesh's, so shots of one frame differ only in content.
-Shot render_fox(int frame, bool mesh, bool bones, offscreen::OffscreenRenderer& r = renderer()) {
+Shot render_fox(int frame, bool mesh, bool bones, offscreen::OffscreenRenderer& r = renderer(), bool resolve_whole = false) {
   const Fox& f = fox();
   SceneOptions o;
   o.trajectories = false;
@@ -77,8 +77,14 @@ Shot render_fox(int frame, bool mesh, bool bones, offscreen::OffscreenRenderer& 
   o.bones = bones;
   Shot s;
   s.offset = layout.offsets[0];
-  const Scene scene = build_scene({{&f.track, frame, s.offset, track_colour(0)}}, o);
+  Scene scene = build_scene({{&f.track, frame, s.offset, track_colour(0)}}, o);
   s.camera.frame(layout.view, static_cast<float>(kWidth) / kHeight);
+  if (resolve_whole) {
+    // A triangle behind the eye draws nothing but cannot be bounded on screen (screen_cover.h):
+    // the renderer then resolves the whole frame.
+    const glm::vec3 behind = s.camera.eye() + (s.camera.eye() - s.camera.target);
+    for (int k = 0; k < 3; ++k) scene.ground_triangles.push_back({behind, glm::vec4(1, 0, 1, 1)});
+  }
   auto image = r.render(scene, s.camera);
   REQUIRE_MESSAGE(image, image.message());
   s.image = std::move(*image);
@@ -147,4 +153,13 @@ TEST_CASE("timing the passes names each pass of a mesh scene and leaves the pict
   CHECK(names == std::vector<std::string>{"clear", "ground", "meshes", "skeletons", "hidden_skeletons", "resolve"});
   CHECK(renderer().renderer().pass_times().empty());
   CHECK(s.image.rgba == render_fox(9, true, true).image.rgba);
+}
+
+TEST_CASE("resolving the bands the mesh scene drew in gives the picture a whole-frame resolve gives") {
+  const Shot banded = render_fox(9, true, true);
+  const Shot whole = render_fox(9, true, true, renderer(), true);
+  int differing = 0;
+  for (size_t i = 0; i < whole.image.rgba.size(); ++i) differing += whole.image.rgba[i] != banded.image.rgba[i];
+  CHECK_MESSAGE(differing == 0, differing << " bytes differ; renders kept at " << test::keep_artifact(banded.image, "fox_bands")
+                                          << " and " << test::keep_artifact(whole.image, "fox_whole"));
 }
