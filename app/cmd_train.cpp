@@ -2,10 +2,15 @@
 // with a live progress line on a terminal and plain periodic lines when piped.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
@@ -66,8 +71,28 @@ std::string progress_line(const Trainer& t, int total, double steps_per_s) {
   return line + b;
 }
 
+// NAME=VALUE with NAME a row of kLossWeightNames and VALUE a finite number >= 0.
+std::optional<std::pair<float LossWeights::*, float>> parse_loss_weight(const std::string& v) {
+  const size_t eq = v.find('=');
+  if (eq == std::string::npos) return std::nullopt;
+  const std::string name = v.substr(0, eq), value = v.substr(eq + 1);
+  const auto row = std::find_if(std::begin(kLossWeightNames), std::end(kLossWeightNames),
+                                [&](const LossWeightName& n) { return name == n.name; });
+  char* end = nullptr;
+  const float w = value.empty() ? -1.0f : std::strtof(value.c_str(), &end);
+  if (row == std::end(kLossWeightNames) || end != value.c_str() + value.size() || !std::isfinite(w) || w < 0)
+    return std::nullopt;
+  return std::pair{row->field, w};
+}
+
+std::string loss_weight_names() {
+  std::vector<std::string> names;
+  for (const LossWeightName& n : kLossWeightNames) names.push_back(n.name);
+  return list_choices(names);
+}
+
 struct TrainArgs {
-  std::vector<std::string> sources, targets, ablations;
+  std::vector<std::string> sources, targets, ablations, loss_weights;
   std::string out, preview;
   std::string variant = variant_name(Variant::kP2m), root_height = "grounded";
   int steps = kDefaultSteps, seed = 1, threads = 0, checkpoint_every = 0, progress_every = 50;
@@ -99,6 +124,10 @@ int run_train(const TrainArgs& args) {
     else if (a == "ee") in.train.weights.ee_offset = in.train.weights.ee_velocity = 0;
     else if (a == "dm-to-g") in.train.motion_adversarial_for_g = false;
     else if (a == "root") in.train.weights.root = 0;
+  }
+  for (const std::string& w : args.loss_weights) {
+    const auto [field, value] = *parse_loss_weight(w);  // validated when parsed
+    in.train.weights.*field = value;
   }
   const int steps = args.steps;
   const int every = args.checkpoint_every > 0 ? args.checkpoint_every : std::max(100, steps / 10);
@@ -185,6 +214,12 @@ CommandRun declare_train(CLI::App& cli) {
                  "contact (no contact loss), ee (no end-effector losses), dm-to-g (G gets no gradient from D_M) or "
                  "root (no root loss); repeatable")
       ->type_name("TERM")->allow_extra_args(false)->check(one_of({"contact", "ee", "dm-to-g", "root"}, "unknown ablation"));
+  cli.add_option("--loss-weight", a->loss_weights,
+                 "a loss term's weight instead of its default (docs/method.md section 5), after any --ablate (--resume keeps the file's); NAME is " +
+                     loss_weight_names() + "; repeatable")
+      ->type_name("NAME=W")->allow_extra_args(false)
+      ->check(valid_if([](const std::string& v) { return parse_loss_weight(v).has_value(); },
+                       "NAME=W with NAME one of " + loss_weight_names() + " and W a number >= 0"));
   cli.add_option("--batch", a->batch, "windows per step (default 16)")->type_name("N")->check(integer_in(1, 4096));
   cli.add_option("--fps", a->fps, "the source is resampled to this rate (default 30)")->type_name("RATE")->check(number_in(1, 1000));
   cli.add_option("--window", a->window, "frames per training window, a multiple of 4 (default 64)")
@@ -202,7 +237,7 @@ const CommandRegistrar kRegister{Command{
     "train",
     "train a retargeting model from source clips and target poses",
     "p2m train --source CLIP... --target POSES... --out MODEL.p2m [--steps N] [--seed S] [--threads K] "
-    "[--variant " + variant_choices("|", "|") + "] [--ablate contact|ee|dm-to-g|root]... [--resume]",
+    "[--variant " + variant_choices("|", "|") + "] [--ablate contact|ee|dm-to-g|root]... [--loss-weight NAME=W]... [--resume]",
     "", declare_train}};
 
 }  // namespace

@@ -104,6 +104,29 @@ struct LossWeights {
   float critic_scale = 0.5f;  // D loss = 0.5 * (mean D(fake) - mean D(real)) + GP
 };
 
+// Every weight of LossWeights by the name `p2m train --loss-weight NAME=VALUE` takes (the loss
+// terms' names of kLossTerms, iteration.h, where a term has one); a static_assert keeps it whole.
+struct LossWeightName {
+  const char* name;
+  float LossWeights::*field;
+};
+inline constexpr LossWeightName kLossWeightNames[] = {
+    {"adversarial_pose", &LossWeights::adversarial_pose},
+    {"adversarial_motion", &LossWeights::adversarial_motion},
+    {"cycle", &LossWeights::cycle},
+    {"auto_encoding", &LossWeights::auto_encoding},
+    {"ee_offset", &LossWeights::ee_offset},
+    {"ee_velocity", &LossWeights::ee_velocity},
+    {"contact", &LossWeights::contact},
+    {"ground_contact", &LossWeights::ground_contact},
+    {"penetration", &LossWeights::penetration},
+    {"root", &LossWeights::root},
+    {"gradient_penalty", &LossWeights::gradient_penalty},
+    {"critic_scale", &LossWeights::critic_scale},
+};
+static_assert(sizeof(LossWeights) == sizeof(float) * std::size(kLossWeightNames),
+              "every weight of LossWeights has its name in kLossWeightNames");
+
 struct TrainConfig {
   LossWeights weights;
   // The paper's equation trains G against D_M; the released code gives G no gradient from D_M (§9).

@@ -44,6 +44,17 @@ check('resume exits 0', r.returncode == 0, r.stderr)
 check('resume reports where it continues', 'from step 2' in r.stdout, r.stdout)
 check('resumed model is byte-identical to the straight run', half.read_bytes() == model.read_bytes())
 
+# --loss-weight sets one weight: contact=0 is --ablate contact byte for byte, the default value is no
+# option at all, and another value trains a different model.
+def trained(name, *extra):
+    path = tmp / name
+    r = run('train', '--source', source, '--target', target, '--out', path, '--steps', 4, *TINY, *extra)
+    check(f'train {name} exits 0', r.returncode == 0, r.stderr)
+    return path.read_bytes() if path.exists() else b''
+check('--loss-weight contact=0 is --ablate contact', trained('w0.p2m', '--loss-weight', 'contact=0') == trained('a.p2m', '--ablate', 'contact'))
+check('--loss-weight at the default value changes nothing', trained('w5.p2m', '--loss-weight', 'contact=5') == model.read_bytes())
+check('--loss-weight another value trains another model', trained('w50.p2m', '--loss-weight', 'contact=50') != model.read_bytes())
+
 # Retarget: any clip of the source skeleton, written on the target's skeleton.
 out = tmp / 'out.bvh'
 r = run('retarget', '--model', model, '--input', samples / 'dog_gaits.bvh', '--out', out)
