@@ -7,7 +7,7 @@ add_library(p2m_cli STATIC cli_setup.cpp cli_values.cpp)
 target_link_libraries(p2m_cli PUBLIC CLI11::CLI11 p2m_engine PRIVATE p2m_warnings)
 
 file(GLOB P2M_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(p2m p2m_main.cpp cli_pairing_options.cpp ${P2M_COMMAND_SOURCES})
+add_executable(p2m p2m_main.cpp cli_pairing_options.cpp cli_retarget_options.cpp ${P2M_COMMAND_SOURCES})
 target_compile_definitions(p2m PRIVATE P2M_VERSION="${PROJECT_VERSION}")
 target_link_libraries(p2m PRIVATE p2m_cli p2m_retarget p2m_engine nlohmann_json::nlohmann_json p2m_warnings Threads::Threads)
 if(TARGET p2m_render AND TARGET p2m_offscreen)

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli_json.h"
+#include "app/cli_retarget_options.h"
 #include "app/cli_values.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
@@ -60,8 +61,7 @@ struct EvalArgs {
   std::vector<std::string> inputs;
   bool json = false, history = false;
   double epsilon = kDefaultPoseEpsilon;
-  RetargetOptions options;
-  std::string root = "source";
+  RetargetChoices retargeting;
 };
 
 int run_eval(const EvalArgs& args) {
@@ -75,8 +75,7 @@ int run_eval(const EvalArgs& args) {
   }
   if (model_path.empty() || inputs.empty()) return report_error("eval: --model MODEL.p2m and --input CLIP... are required");
   const double epsilon = args.epsilon;
-  RetargetOptions options = args.options;
-  root_from_name(args.root, &options.root);  // one of its names: checked when parsed
+  const RetargetOptions options = retarget_options(args.retargeting);
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   const PoseSet poses = model_pose_set(*model);
@@ -96,6 +95,7 @@ int run_eval(const EvalArgs& args) {
     j["variant"] = variant_name(model->spec().model.variant);
     j["step"] = model->spec().step;
     j["cleanup"] = options.cleanup;
+    j["root"] = args.retargeting.root;
     j["root_height"] = model->spec().model.grounded_root ? "grounded" : "integrated";
     j["clips"] = Json::array();
     for (const auto& m : all) j["clips"].push_back(metrics_json(m));
@@ -134,11 +134,7 @@ CommandRun declare_eval(CLI::App& cli) {
   cli.add_flag("--json", a->json, "print JSON (keys jitter, contact_consistency, foot_slide, precision, recall)");
   cli.add_option("--epsilon", a->epsilon, "precision/recall threshold, mean joint distance / H (default 0.25)")
       ->type_name("E")->check(number_in(1e-6, 10));
-  cli.add_option("--cleanup", a->options.cleanup,
-                 "on (default: grounding and foot lock, as retarget writes) or off (the raw network output)")
-      ->type_name("on|off")->check(one_of({"on", "off"}));
-  cli.add_option("--root", a->root, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)")
-      ->type_name("FROM")->check(one_of(root_from_names()));
+  declare_retarget_options(cli, &a->retargeting, "grounding and foot lock, as retarget writes");
   cli.add_flag("--history", a->history, "print the model's loss history as JSON (one object per step) instead");
   return [a] { return run_eval(*a); };
 }

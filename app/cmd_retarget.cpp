@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli_retarget_options.h"
 #include "app/cli_values.h"
 #include "app/command.h"
 #include "engine/clip_io.h"
@@ -91,8 +92,7 @@ struct RetargetArgs {
   std::vector<std::string> inputs;
   engine::SaveOptions save;
   std::string root_motion = "keep";
-  RetargetOptions options;
-  std::string root = "source";
+  RetargetChoices retargeting;
 };
 
 int run_retarget(const RetargetArgs& args) {
@@ -121,8 +121,7 @@ int run_retarget(const RetargetArgs& args) {
         return report_error(format_error(in, 0, "two inputs would write the same output", "distinct file names", outputs.back()));
     }
   }
-  RetargetOptions options = args.options;
-  root_from_name(args.root, &options.root);  // one of its names: checked when parsed
+  const RetargetOptions options = retarget_options(args.retargeting);
   auto model = Model::load(model_path);
   if (!model) return report_error(model.message());
   bool wants_gltf = false;
@@ -169,10 +168,7 @@ CommandRun declare_retarget(CLI::App& cli) {
   cli.add_flag("--replace-animations", a->save.replace_animations, "glTF output: drop the target asset's own animations");
   cli.add_option("--root-motion", a->root_motion, "keep (default) or in-place: remove the root's travel on the ground")
       ->type_name("MODE")->check(one_of({"keep", "in-place"}));
-  cli.add_option("--cleanup", a->options.cleanup, "on (default: grounding and foot lock) or off (the raw network output)")
-      ->type_name("on|off")->check(one_of({"on", "off"}));
-  cli.add_option("--root", a->root, "source (default: the root turns and travels as the source's, scaled) or network (G's own root)")
-      ->type_name("FROM")->check(one_of(root_from_names()));
+  declare_retarget_options(cli, &a->retargeting, "grounding and foot lock");
   return [a] { return run_retarget(*a); };
 }
 

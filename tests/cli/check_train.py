@@ -78,6 +78,10 @@ except ValueError:
 keys = ('jitter', 'contact_consistency', 'foot_slide', 'precision', 'recall')
 check('eval JSON has the metric keys', all(k in j for k in keys) and len(j.get('clips', [])) == 2, r.stdout[:300])
 check('eval shares are in [0, 1]', all(0 <= j.get(k, -1) <= 1 for k in ('contact_consistency', 'precision', 'recall')))
+check('eval JSON says how it retargeted', j.get('cleanup') is True and j.get('root') == 'source', r.stdout[:300])
+r = run('eval', '--model', model, '--input', source, '--json', '--cleanup', 'off', '--root', 'network')
+check('eval JSON records --cleanup off --root network', r.returncode == 0 and json.loads(r.stdout or '{}').get('root') == 'network'
+      and json.loads(r.stdout or '{}').get('cleanup') is False, r.stdout[:300] + r.stderr)
 check('eval mean is the clips average',
       abs(j.get('jitter', 0) - sum(c['jitter'] for c in j.get('clips', [])) / max(1, len(j.get('clips', [])))) < 1e-9)
 
