@@ -38,12 +38,28 @@ MeshData unit_sphere(int rings, int segments) {
   return m;
 }
 
+namespace {
+
+// Whether a polygon of `segments` inscribed in a circle of `radius_px` strays from it by at most
+// kSphereTolerancePx.
+bool close_enough(float radius_px, int segments) {
+  return radius_px * (1.0f - std::cos(3.14159265359f / static_cast<float>(segments))) <= kSphereTolerancePx;
+}
+
+}  // namespace
+
 int sphere_level(float radius_px) {
   static_assert(std::size(kSphereLevels) == kSphereLevelCount);
   for (int level = 0; level + 1 < kSphereLevelCount; ++level)
-    if (radius_px * (1.0f - std::cos(3.14159265359f / static_cast<float>(kSphereLevels[level].segments))) <= kSphereTolerancePx)
-      return level;
+    if (close_enough(radius_px, kSphereLevels[level].segments)) return level;
   return kSphereLevelCount - 1;
+}
+
+int tube_level(float radius_px) {
+  static_assert(std::size(kTubeLevels) == kTubeLevelCount);
+  for (int level = 0; level + 1 < kTubeLevelCount; ++level)
+    if (close_enough(radius_px, kTubeLevels[level])) return level;
+  return kTubeLevelCount - 1;
 }
 
 MeshData unit_tube(int segments) {

@@ -27,6 +27,14 @@ inline constexpr int kSphereLevelCount = 4;
 inline constexpr float kSphereTolerancePx = 1.0f / 3.0f;
 // Index into kSphereLevels for a sphere of `radius_px` pixels on screen (huge: the finest).
 int sphere_level(float radius_px);
+// Bones likewise: a tube's silhouette is its two outer edges, within kSphereTolerancePx of the
+// round tube's at `segments` around for radii up to where the next level takes over; the last
+// level (14, what every tube had before) serves all larger ones. A thin tube's long slivers are
+// what llvmpipe pays for in the skeleton passes.
+inline constexpr int kTubeLevels[] = {8, 10, 14};
+inline constexpr int kTubeLevelCount = 3;
+// Index into kTubeLevels for a tube of `radius_px` pixels on screen (huge: the finest).
+int tube_level(float radius_px);
 MeshData unit_tube(int segments);
 MeshData unit_disc(int segments);
 

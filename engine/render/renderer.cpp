@@ -143,8 +143,10 @@ struct Renderer::Impl {
   MeshCache meshes;
   GLuint joint_buffer = 0, joint_texture = 0;  // the buffer texture of joint rows
   std::vector<glm::vec4> joint_rows;
-  MeshGl tube, disc;
+  MeshGl disc;
+  MeshGl tubes[kTubeLevelCount];      // by kTubeLevels
   MeshGl spheres[kSphereLevelCount];  // by kSphereLevels
+  std::vector<BoneInstance> tube_lists[kTubeLevelCount];
   std::vector<SphereInstance> sphere_lists[kSphereLevelCount];
   GLuint flat_vao = 0, flat_vbo = 0;
   int samples = 0;
@@ -159,7 +161,8 @@ struct Renderer::Impl {
       if (p) glDeleteProgram(p);
     if (joint_texture) glDeleteTextures(1, &joint_texture);
     if (joint_buffer) glDeleteBuffers(1, &joint_buffer);
-    if (tube.vao) destroy(tube);
+    for (MeshGl& tube : tubes)
+      if (tube.vao) destroy(tube);
     for (MeshGl& sphere : spheres)
       if (sphere.vao) destroy(sphere);
     if (disc.vao) destroy(disc);
@@ -265,7 +268,7 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
     if (!linked) return linked.status();
     *p.out = *linked;
   }
-  m.tube = make_instanced_mesh(unit_tube(14), 3);
+  for (int l = 0; l < kTubeLevelCount; ++l) m.tubes[l] = make_instanced_mesh(unit_tube(kTubeLevels[l]), 3);
   for (int l = 0; l < kSphereLevelCount; ++l)
     m.spheres[l] = make_instanced_mesh(unit_sphere(kSphereLevels[l].rings, kSphereLevels[l].segments), 2);
   m.disc = make_instanced_mesh(unit_disc(24), 2);
@@ -367,22 +370,28 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   m.draw_meshes(scene.meshes);
   m.timer.end("meshes");
   glEnable(GL_CULL_FACE);
-  // Each joint sphere to its tessellation level (meshes.h) by its radius in pixels: r * cot(fov / 2)
-  // * (height / 2) at its distance in front of the eye. llvmpipe's time in the skeleton passes
-  // goes by triangles, and most spheres are a few pixels across.
+  // Each joint sphere and bone to its tessellation level (meshes.h) by its radius in pixels:
+  // r * cot(fov / 2) * (height / 2) at its distance in front of the eye (a bone: its wider end,
+  // at the nearer one). llvmpipe's time in the skeleton passes goes by triangles, and most
+  // spheres and bones are a few pixels across.
   const glm::mat4 view = camera.view();
   const float px_per_unit_at_1 = 0.5f * static_cast<float>(height) / std::tan(0.5f * camera.fov_y_rad);
+  const auto radius_px = [&](glm::vec3 centre, float radius) {
+    const float depth = -(view * glm::vec4(centre, 1.0f)).z;
+    return depth > camera.near_plane ? radius * px_per_unit_at_1 / depth : 1e30f;
+  };
   for (auto& list : m.sphere_lists) list.clear();
-  for (const SphereInstance& j : scene.joints) {
-    const float depth = -(view * glm::vec4(j.centre, 1.0f)).z;
-    const float radius_px = depth > camera.near_plane ? j.radius * px_per_unit_at_1 / depth : 1e30f;
-    m.sphere_lists[sphere_level(radius_px)].push_back(j);
+  for (const SphereInstance& j : scene.joints) m.sphere_lists[sphere_level(radius_px(j.centre, j.radius))].push_back(j);
+  for (auto& list : m.tube_lists) list.clear();
+  for (const BoneInstance& b : scene.bones) {
+    const float r = std::max(radius_px(b.from, std::max(b.radius_from, b.radius_to)), radius_px(b.to, std::max(b.radius_from, b.radius_to)));
+    m.tube_lists[tube_level(r)].push_back(b);
   }
-  upload_instances(m.tube, scene.bones);
+  for (int l = 0; l < kTubeLevelCount; ++l) upload_instances(m.tubes[l], m.tube_lists[l]);
   for (int l = 0; l < kSphereLevelCount; ++l) upload_instances(m.spheres[l], m.sphere_lists[l]);
   const auto draw_skeletons = [&] {
     glUseProgram(m.bone_program);
-    draw_instances(m.tube);
+    for (const MeshGl& tube : m.tubes) draw_instances(tube);
     glUseProgram(m.sphere_program);
     for (const MeshGl& sphere : m.spheres) draw_instances(sphere);
   };

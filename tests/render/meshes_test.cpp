@@ -64,6 +64,23 @@ TEST_CASE("a joint sphere's level keeps its silhouette within a third of a pixel
   CHECK(kSphereLevels[kSphereLevelCount - 1].segments == 16);
 }
 
+TEST_CASE("a bone's tube level keeps its silhouette within a third of a pixel; big tubes get the old 14 segments") {
+  int previous = 0;
+  for (float r = 0.25f; r < 400.0f; r *= 1.1f) {
+    CAPTURE(r);
+    const int level = tube_level(r);
+    REQUIRE(level >= 0);
+    REQUIRE(level < kTubeLevelCount);
+    CHECK(level >= previous);
+    previous = level;
+    if (level + 1 < kTubeLevelCount)
+      CHECK(r * (1.0f - std::cos(3.14159265f / static_cast<float>(kTubeLevels[level]))) <= kSphereTolerancePx + 1e-6f);
+  }
+  CHECK(tube_level(1.0f) == 0);
+  CHECK(tube_level(1e30f) == kTubeLevelCount - 1);
+  CHECK(kTubeLevels[kTubeLevelCount - 1] == 14);
+}
+
 TEST_CASE("the tube spans y in [0, 1] with radial normals and outward triangles; the disc faces up") {
   const MeshData t = unit_tube(10);
   for (int i = 0; i < t.vertex_count(); ++i) {
