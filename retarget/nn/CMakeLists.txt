@@ -24,3 +24,7 @@ endif()
 target_compile_options(p2m_nn PRIVATE -fno-math-errno)
 # Eigen stays single-threaded: p2m_nn partitions work itself, deterministically.
 target_compile_definitions(p2m_nn PRIVATE EIGEN_DONT_PARALLELIZE)
+# The bfloat16 kernels (vdpbf16ps) alone are compiled for AVX-512 BF16, whatever P2M_NN_NATIVE says; they
+# run only where the CPU reports it at run time (precision.h), so the library still runs elsewhere.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bf16_kernels.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512bf16")

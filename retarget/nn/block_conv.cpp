@@ -7,10 +7,12 @@
 #include <algorithm>
 
 #include "retarget/nn/autograd.h"
+#include "retarget/nn/bf16_kernels.h"
 #include "retarget/nn/conv_kernels.h"
 #include "retarget/nn/layout.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/precision.h"
 #include "retarget/nn/thread_buffer.h"
 
 namespace p2m::nn {
@@ -18,6 +20,9 @@ namespace {
 
 // Floats after a kernel's input buffer that tile kernels may read (into lanes that are dropped); zeroed.
 constexpr int64_t kTailFloats = 8 * kernels::kVL;
+// The same for the bf16 buffers, in bf16 elements (a bf16 vector reads 32 of them).
+constexpr int64_t kTailBf16 = 10 * bf16::kVecElems;
+using bf16::Bf16;
 
 // The conv's activations and their gradients: [B, C, T] with each channel a (block, c) pair.
 Layout<4> blocked(const char* name, int batch, int blocks, int c, int t) {
@@ -71,14 +76,15 @@ struct TileShape {
   int64_t v_stride;  // distance between the tile's vectors in the rows read
   Layout<3> out;     // the tile's outputs [row, piece, t]: rows nv * kVL floats apart
 };
-TileShape tile_shape(int tvecs, int batch, int64_t batch_stride) {
+// lanes: outputs per vector; vector_elems: elements a vector reads (twice the lanes for bf16 pairs).
+TileShape tile_shape(int tvecs, int batch, int64_t batch_stride, int lanes = kernels::kVL, int64_t vector_elems = kernels::kVL) {
   const bool across_batch = tvecs == 1 && batch % 2 == 0;
   TileShape ts;
   ts.nv = across_batch ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
   ts.max_mr = ts.nv == 4 ? 4 : kernels::kMaxMR;
   ts.pieces = across_batch ? ts.nv : 1;
-  ts.piece_t = across_batch ? kernels::kVL : ts.nv * kernels::kVL;
-  ts.v_stride = across_batch ? batch_stride : kernels::kVL;
+  ts.piece_t = across_batch ? lanes : ts.nv * lanes;
+  ts.v_stride = across_batch ? batch_stride : vector_elems;
   ts.out = Layout<3>::row_major("block_conv tile [row, piece, t]", ts.max_mr, ts.pieces, ts.piece_t);
   return ts;
 }
@@ -133,6 +139,68 @@ std::vector<int64_t> tap_offsets(const BlockConvSpec& sp, const std::vector<int>
   return off;
 }
 
+// The bf16 forward pairs taps (k, k + 1) of a (block, c_in) row, so a weight pair is two neighbouring
+// stored weights (an odd K gets a zero weight). Tap pair j at output t then reads x[s t + 2 j] and the
+// next: for stride 1 the rows are stored as the pair stream (x[i], x[i + 1]) at element 2 i, for stride 2
+// as the bf16 row itself (x[2 u], x[2 u + 1] are neighbours); either way output t + 1 reads two elements
+// further on. Other strides (not used by the networks) stay fp32.
+bool bf16_forward(const BlockConvSpec& sp) { return bf16_products() && (sp.stride == 1 || sp.stride == 2); }
+
+struct Bf16Input {
+  const Bf16* data = nullptr;
+  Layout<4> at;          // [B, block, c_in, element]
+  int64_t capacity = 0;  // elements the kernels may read: the layout's and kTailBf16 zeros after it
+};
+
+Bf16Input bf16_input(const float* x, int batch, const BlockConvSpec& sp, int t_in) {
+  Bf16Input in;
+  const int64_t row_len = sp.stride == 1 ? 2 * int64_t(t_in) : (t_in + 1) / 2 * 2;
+  in.at = Layout<4>::row_major("block_conv bf16 input [B, block, c_in, element]", batch, sp.n_in_blocks, sp.c_in, row_len);
+  in.capacity = in.at.size() + kTailBf16;
+  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (in.capacity + 1) / 2));
+  std::fill(dst + in.at.size(), dst + in.capacity, Bf16{0});
+  const int64_t rows = int64_t(batch) * sp.n_in_blocks * sp.c_in;
+  const auto x_rows = Layout<2>::row_major("block_conv input rows [B * C_in, t]", rows, t_in);
+  const auto d_rows = Layout<2>::row_major("block_conv bf16 input rows [B * C_in, element]", rows, row_len);
+  const bool pairs = sp.stride == 1;
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      const float* a = x + x_rows.row({r, 0}, t_in);
+      Bf16* d = dst + d_rows.row({r, 0}, row_len);
+      if (pairs) {
+        bf16::interleave(a, a + 1, t_in, t_in - 1, d);
+      } else {
+        bf16::convert(a, t_in, d);
+        if (t_in % 2) d[t_in] = 0;
+      }
+    }
+  }, 64);
+  in.data = dst;
+  return in;
+}
+
+// All weights as [c_out, listed block, c_in, tap pair] pairs (the stored order, K rounded up to even).
+const uint32_t* bf16_weights(const Tensor& w, const BlockConvPlan& plan) {
+  const int k = plan.spec().kernel, kp = (k + 1) / 2;
+  const int64_t groups = plan.weight_count() / k;
+  uint32_t* dst = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16Weights, groups * kp));
+  const float* src = w.data();
+  parallel_for(groups, [&](int64_t g0, int64_t g1) {
+    bf16::convert_groups(src + g0 * k, g1 - g0, k, k, reinterpret_cast<Bf16*>(dst + g0 * kp), 2 * kp);
+  }, 256);
+  return dst;
+}
+
+// Per output block, the element offsets of its tap pairs in one batch element of the bf16 input.
+std::vector<int64_t> bf16_tap_offsets(const BlockConvSpec& sp, const std::vector<int>& blocks, const Bf16Input& in) {
+  std::vector<int64_t> off;
+  const int kp = (sp.kernel + 1) / 2, step = sp.stride == 1 ? 4 : 2;
+  for (int blk : blocks)
+    for (int ci = 0; ci < sp.c_in; ++ci)
+      for (int j = 0; j < kp; ++j) off.push_back(in.at.at(0, blk, ci, 0) + int64_t(step) * j);
+  return off;
+}
+
 // bias (one per output channel) is added as tiles are written out; null for none.
 Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& plan, const float* bias = nullptr) {
   const BlockConvSpec& sp = plan.spec();
@@ -142,26 +210,50 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   const auto bias_at = Layout<2>::row_major("block_conv1d bias [block, c_out]", sp.n_out_blocks, sp.c_out);
   const float* pw = w.data();
   float* py = y.data();
-  const Phased ph = split_phases(x.data(), batch, sp, t_in);
-  const TileShape ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, ph.by_block.stride(0));
+  const bool bf = bf16_forward(sp);
+  Phased ph;
+  Bf16Input in;
+  const uint32_t* w2 = nullptr;
+  TileShape ts;
+  if (bf) {
+    in = bf16_input(x.data(), batch, sp, t_in);
+    w2 = bf16_weights(w, plan);
+    ts = tile_shape((t_out + bf16::kLanes - 1) / bf16::kLanes, batch, in.at.stride(0), bf16::kLanes, bf16::kVecElems);
+  } else {
+    ph = split_phases(x.data(), batch, sp, t_in);
+    ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, ph.by_block.stride(0));
+  }
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
+  const int kp = (sp.kernel + 1) / 2;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     float* tile = thread_buffer(ThreadBuffer::kForwardTile, ts.out.size());
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
-      const int n = plan.fan_in(o);
-      const std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
+      // fp32: n taps per row of weights; bf16: n tap pairs.
+      const int n = bf ? static_cast<int>(sp.reads[o].size()) * sp.c_in * kp : plan.fan_in(o);
+      const std::vector<int64_t> off = bf ? bf16_tap_offsets(sp, sp.reads[o], in) : tap_offsets(sp, sp.reads[o], ph);
       const int64_t off_max = max_offset(off);
       const auto w_at = weight_rows(plan, o);
+      const auto w2_at = Layout<2>::row_major("block_conv bf16 weight pairs of an output block [c_out, pair]", sp.c_out, n);
       const float* wo = pw + plan.weight_offset(o);
+      const uint32_t* w2o = bf ? w2 + plan.weight_offset(o) / sp.kernel * kp : nullptr;
       for (int b = 0; b < batch; b += pieces) {
         for (int co0 = 0; co0 < sp.c_out; co0 += max_mr) {
           int mr = std::min(max_mr, sp.c_out - co0);
-          auto fn = kernels::tile_gemm_for(mr, nv);
+          auto fn = bf ? nullptr : kernels::tile_gemm_for(mr, nv);
+          auto fn16 = bf ? bf16::tile_gemm_for(mr, nv) : nullptr;
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            const int64_t first = ph.by_block.at(b, 0, 0, 0, t0);
-            check_reach("block_conv phased input", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, ph.capacity);
-            fn(wo + w_at.block({co0, 0}, {mr, n}), w_at.stride(0), ph.data + first, off.data(), n,
-               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+            float* out = tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t});
+            if (bf) {
+              const int64_t first = in.at.at(b, 0, 0, 0) + 2 * int64_t(t0);
+              check_reach("block_conv bf16 input", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, in.capacity);
+              fn16(w2o + w2_at.block({co0, 0}, {mr, n}), w2_at.stride(0), in.data + first, off.data(), n, out, ts.out.stride(0),
+                   ts.v_stride);
+            } else {
+              const int64_t first = ph.by_block.at(b, 0, 0, 0, t0);
+              check_reach("block_conv phased input", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, ph.capacity);
+              fn(wo + w_at.block({co0, 0}, {mr, n}), w_at.stride(0), ph.data + first, off.data(), n, out, ts.out.stride(0),
+                 ts.v_stride);
+            }
             const int valid = std::min(piece_t, t_out - t0);
             for (int m = 0; m < mr; ++m)
               for (int pc = 0; pc < pieces; ++pc) {
@@ -218,6 +310,38 @@ PaddedRows pad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_ou
   return p;
 }
 
+// The bf16 input gradient pairs the output channels (2 cp, 2 cp + 1) of a block: d_y as [B, block, channel
+// pair, t, 2] with rows padded to whole vectors (zeros), and each transposed weight row's neighbouring
+// columns (same reader, channels 2 cp and 2 cp + 1) as one pair. Needs an even c_out.
+struct Bf16OutputGrad {
+  const Bf16* data = nullptr;
+  Layout<4> at;          // [B, block, channel pair, element]: element 2 t + e is channel 2 cp + e at t
+  int64_t capacity = 0;  // elements the kernels may read: the layout's and kTailBf16 zeros after it
+};
+
+Bf16OutputGrad bf16_output_grad(const float* g, int batch, const BlockConvSpec& sp, int t_out) {
+  Bf16OutputGrad p;
+  const int64_t len = (t_out + bf16::kLanes - 1) / bf16::kLanes * bf16::kLanes;
+  const int pairs = sp.c_out / 2;
+  p.at = Layout<4>::row_major("block_conv bf16 output gradient [B, block, channel pair, element]", batch, sp.n_out_blocks, pairs,
+                              2 * len);
+  p.capacity = p.at.size() + kTailBf16;
+  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (p.capacity + 1) / 2));
+  std::fill(dst + p.at.size(), dst + p.capacity, Bf16{0});
+  const int64_t rows = int64_t(batch) * sp.n_out_blocks * pairs;
+  const auto g_rows = Layout<3>::row_major("block_conv output gradient [B * block * channel pair, 2, t]", rows, 2, t_out);
+  const auto d_rows = Layout<2>::row_major("block_conv bf16 output gradient rows [B * block * channel pair, element]", rows, 2 * len);
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      Bf16* d = dst + d_rows.row({r, 0}, 2 * len);
+      bf16::interleave(g + g_rows.row({r, 0, 0}, t_out), g + g_rows.row({r, 1, 0}, t_out), t_out, t_out, d);
+      std::fill(d + 2 * t_out, d + 2 * len, Bf16{0});
+    }
+  }, 64);
+  p.data = dst;
+  return p;
+}
+
 Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
   int batch = d_y.dim(0), t_out = d_y.dim(2);
@@ -234,8 +358,17 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
     std::fill(acc + dx_split.by_row.at(r0, 0, 0), acc + dx_split.by_row.at(r1 - 1, s - 1, len - 1) + 1, 0.0f);
   }, 64);
-  const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
-  const TileShape ts = tile_shape(g.len / kernels::kVL, batch, g.by_block.stride(0));
+  const bool bf = bf16_products() && sp.c_out % 2 == 0;
+  PaddedRows g;
+  Bf16OutputGrad g2;
+  TileShape ts;
+  if (bf) {
+    g2 = bf16_output_grad(d_y.data(), batch, sp, t_out);
+    ts = tile_shape((t_out + bf16::kLanes - 1) / bf16::kLanes, batch, g2.at.stride(0), bf16::kLanes, bf16::kVecElems);
+  } else {
+    g = pad_rows(d_y.data(), batch, sp, t_out);
+    ts = tile_shape(g.len / kernels::kVL, batch, g.by_block.stride(0));
+  }
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
@@ -257,7 +390,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
         const auto w_at = Layout<3>::row_major("block_conv weights of an output block [c_out, listed block, (c_in, k)]",
                                                sp.c_out, sp.reads[o].size(), rows);
         for (int co = 0; co < sp.c_out; ++co) {
-          off[column_at.at(r, co)] = g.by_block.at(0, o, co, 0);
+          off[column_at.at(r, co)] = bf ? g2.at.at(0, o, co / 2, 0) : g.by_block.at(0, o, co, 0);
           column[column_at.at(r, co)] = pw + plan.weight_offset(o) + w_at.row({co, l, 0}, rows);
         }
       }
@@ -267,16 +400,37 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
         float* dst = wt + wt_at.row({q, 0}, inner);
         for (int e = 0; e < inner; ++e) dst[e] = column[e][q];
       }
+      // bf16: columns (r, 2 cp) and (r, 2 cp + 1) are neighbours, so each converted row is its pairs; the
+      // pairs read the d_y rows of every other column.
+      const int n2 = inner / 2;
+      const uint32_t* wt2 = nullptr;
+      if (bf) {
+        uint32_t* conv = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wt_at.size() / 2));
+        bf16::convert(wt, wt_at.size(), reinterpret_cast<Bf16*>(conv));
+        for (int e = 0; e < n2; ++e) off[e] = off[2 * e];
+        off.resize(n2);
+        wt2 = conv;
+      }
+      const auto wt2_at = Layout<2>::row_major("block_conv bf16 transposed weight pairs [(c_in, k), (reader, channel pair)]", rows, n2);
       const int64_t off_max = max_offset(off);
       for (int b = 0; b < batch; b += pieces) {
         for (int q0 = 0; q0 < rows; q0 += max_mr) {
           int mr = std::min(max_mr, rows - q0);
-          auto fn = kernels::tile_gemm_for(mr, nv);
+          auto fn = bf ? nullptr : kernels::tile_gemm_for(mr, nv);
+          auto fn16 = bf ? bf16::tile_gemm_for(mr, nv) : nullptr;
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            const int64_t first = g.by_block.at(b, 0, 0, t0);
-            check_reach("block_conv padded output gradient", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, g.capacity);
-            fn(wt + wt_at.block({q0, 0}, {mr, inner}), wt_at.stride(0), g.data + first, off.data(), inner,
-               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+            float* out = tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t});
+            if (bf) {
+              const int64_t first = g2.at.at(b, 0, 0, 0) + 2 * int64_t(t0);
+              check_reach("block_conv bf16 output gradient", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, g2.capacity);
+              fn16(wt2 + wt2_at.block({q0, 0}, {mr, n2}), wt2_at.stride(0), g2.data + first, off.data(), n2, out, ts.out.stride(0),
+                   ts.v_stride);
+            } else {
+              const int64_t first = g.by_block.at(b, 0, 0, t0);
+              check_reach("block_conv padded output gradient", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, g.capacity);
+              fn(wt + wt_at.block({q0, 0}, {mr, inner}), wt_at.stride(0), g.data + first, off.data(), inner, out, ts.out.stride(0),
+                 ts.v_stride);
+            }
             const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {

@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <vector>
 
+#include "retarget/nn/bf16_kernels.h"
 #include "retarget/nn/conv_kernels.h"
 #include "retarget/nn/layout.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/precision.h"
+#include "retarget/nn/thread_buffer.h"
 
 namespace p2m::nn::detail {
 namespace {
@@ -17,11 +20,51 @@ constexpr int64_t kMaxDepth = 256;
 
 int vectors_for(int64_t m) { return m % (4 * kernels::kVL) == 0 ? 4 : 2; }
 
+// The bf16 product: a's rows rounded to bf16 (k padded to even: its pairs are neighbours), b's rows
+// 2 p and 2 p + 1 interleaved into pair row p, and the same panels and tiles as the fp32 product.
+void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
+  using bf16::Bf16;
+  const int64_t lanes = bf16::kLanes;
+  const int nv = m % (4 * lanes) == 0 ? 4 : 2;
+  const int mr = nv == 4 ? 4 : bf16::kMaxMR;
+  const int64_t tile = nv * lanes;
+  const int64_t k2 = (k + 1) / 2;            // pairs
+  const int64_t max_pairs = kMaxDepth / 2;  // per depth panel
+  const auto a_at = Layout<2>::row_major("small_gemm bf16 a [n, pair]", n, k2);
+  const auto b_at = Layout<2>::row_major("small_gemm bf16 b [pair, (j, 2)]", k2, 2 * m);
+  const auto y_at = Layout<2>::row_major("small_gemm y [n, m]", n, m);
+  uint32_t* a2 = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16Weights, a_at.size()));
+  Bf16* b2 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, b_at.size()));
+  parallel_for(n, [&](int64_t r0, int64_t r1) {
+    bf16::convert_groups(a + r0 * k, r1 - r0, static_cast<int>(k), k, reinterpret_cast<Bf16*>(a2 + a_at.at(r0, 0)), 2 * k2);
+  }, std::max<int64_t>(1, 8192 / k));
+  for (int64_t p = 0; p < k2; ++p)
+    bf16::interleave(b + 2 * p * m, 2 * p + 1 < k ? b + (2 * p + 1) * m : nullptr, m, 2 * p + 1 < k ? m : 0, b2 + b_at.row({p, 0}, 2 * m));
+  const int64_t depth = std::min(k2, max_pairs);
+  std::vector<int64_t> off(depth);
+  for (int64_t r = 0; r < depth; ++r) off[r] = b_at.at(r, 0);
+  const int64_t blocks = (n + mr - 1) / mr;
+  parallel_for(blocks, [&](int64_t s, int64_t e) {
+    for (int64_t c0 = 0; c0 < m; c0 += tile)
+      for (int64_t p0 = 0; p0 < k2; p0 += max_pairs) {
+        const int kc = static_cast<int>(std::min(max_pairs, k2 - p0));
+        for (int64_t blk = s; blk < e; ++blk) {
+          const int64_t r0 = blk * mr;
+          const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
+          bf16::tile_gemm_for(rows, nv, p0 > 0)(a2 + a_at.block({r0, p0}, {rows, kc}), a_at.stride(0),
+                                               b2 + b_at.block({p0, 2 * c0}, {kc, 2 * tile}), off.data(), kc,
+                                               y + y_at.block({r0, c0}, {rows, tile}), y_at.stride(0), 2 * lanes);
+        }
+      }
+  }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));
+}
+
 }  // namespace
 
 bool small_gemm_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * kernels::kVL) == 0; }
 
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
+  if (bf16_products() && m % (2 * bf16::kLanes) == 0) return small_gemm_bf16(a, n, k, b, m, y);
   const int nv = vectors_for(m);
   const int mr = nv == 4 ? 4 : kernels::kMaxMR;
   const int64_t tile = int64_t(nv) * kernels::kVL;

@@ -16,6 +16,9 @@ enum class ThreadBuffer {
   kForwardTile,       // block conv forward: one register tile's outputs
   kInputGradTile,     // block conv input gradient: one register tile's outputs
   kInputGradWeights,  // block conv input gradient: the transposed weights of one block
+  kBf16Input,         // bf16 products: the conv's input (or a product's right side) rounded to bf16
+  kBf16Weights,       // bf16 products: the weights (or a product's left side) rounded to bf16
+  kBf16InputGradWeights,  // bf16 block conv input gradient: one block's transposed weights in bf16
   kCount
 };
 

@@ -1,0 +1,36 @@
+// bfloat16 products on AVX-512 BF16 (internal to p2m_nn): fp32 inputs rounded to bf16 (nearest even)
+// once per product, multiplied in pairs and accumulated in fp32 by vdpbf16ps. Call only where
+// cpu_has_bf16() (precision.h): bf16_kernels.cpp alone is compiled for that instruction set, so the
+// library still runs on CPUs without it.
+#pragma once
+
+#include <cstdint>
+
+namespace p2m::nn::bf16 {
+
+constexpr int kLanes = 16;          // fp32 outputs per vector
+constexpr int kVecElems = 32;       // bf16 elements a vector reads: 16 pairs
+using Bf16 = uint16_t;
+
+// The bf16 of f, rounded to nearest even; subnormals become zeros of the same sign, as the vector
+// conversion does.
+Bf16 to_bf16(float f);
+
+// dst[i] = to_bf16(src[i]) for i < n.
+void convert(const float* src, int64_t n, Bf16* dst);
+// Each of `groups` runs of k floats (src + g * src_stride) to ceil(k / 2) pairs: dst[g * dst_stride + i] =
+// to_bf16(src[g * src_stride + i]) for i < k, a zero after an odd k.
+void convert_groups(const float* src, int64_t groups, int k, int64_t src_stride, Bf16* dst, int64_t dst_stride);
+// Pairs from two rows: dst[2 i] = to_bf16(a[i]), dst[2 i + 1] = to_bf16(b[i]) for i < n, where b holds nb
+// (<= n) floats and is zero after them (b may be null: nb 0).
+void interleave(const float* a, const float* b, int64_t n, int64_t nb, Bf16* dst);
+
+// out[m * out_stride + v * kLanes + l] (+)= sum_p sum_e w[m * w_stride + p][e] * x[off[p] + v * v_stride + 2 l + e]
+// for m < MR, v < NV, l < kLanes, p < n, e < 2, with w's pairs as one uint32 each (low half first) and x
+// = base: the fp32 tile_gemm (conv_kernels.h) with the reduction taken two at a time.
+using TileFn = void (*)(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out,
+                        int64_t out_stride, int64_t v_stride);
+constexpr int kMaxMR = 8;
+TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);  // mr 1..kMaxMR, nv 1, 2 or 4
+
+}  // namespace p2m::nn::bf16
