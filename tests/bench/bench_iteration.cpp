@@ -9,6 +9,7 @@
 #include "retarget/iteration.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/precision.h"
 #include "tests/bench/bench.h"
 #include "tests/reference_skeletons.h"
 
@@ -48,6 +49,8 @@ P2M_BENCH_HELP("iteration",
                "threads; --iters 10 timed iterations after one warm-up.\n"
                "--config default: our training default (D_M also trains G); reference: the released code's\n"
                "choices, the same work as the PyTorch reference. --profile 1 adds a per-op table (stderr).\n"
+               "--precision auto|fp32|bf16: the convolutions' and critics' products (auto: bf16 where the CPU\n"
+               "has AVX-512 BF16; the default is fp32, the configuration measured before issue 15).\n"
                "Prints ms_per_iter (wall), cpu_ms_per_iter (process CPU, all threads) and parameter counts.\n"
                "Peer: tests/bench/compare_iteration.sh runs the PyTorch reference and this alternately and\n"
                "prints the ratios.");
@@ -55,6 +58,7 @@ P2M_BENCH_HELP("iteration",
 int run(const std::vector<std::string>& args) {
   int threads = 2, batch = 16, iters = 10, window = 64;
   bool profile = false;
+  nn::MatmulPrecision precision = nn::MatmulPrecision::kFp32;
   TrainConfig train;
   for (size_t i = 0; i + 1 < args.size(); i += 2) {
     const int v = std::atoi(args[i + 1].c_str());
@@ -68,6 +72,11 @@ int run(const std::vector<std::string>& args) {
         train.gradient_penalty_form = GradientPenaltyForm::kReleased;
       } else if (args[i + 1] != "default") {
         std::fprintf(stderr, "p2m-bench iteration: --config expects reference or default, got '%s'\n", args[i + 1].c_str());
+        return 2;
+      }
+    } else if (args[i] == "--precision") {
+      if (!nn::parse_precision(args[i + 1], &precision)) {
+        std::fprintf(stderr, "p2m-bench iteration: --precision expects auto, fp32 or bf16, got '%s'\n", args[i + 1].c_str());
         return 2;
       }
     } else if (args[i] == "--threads") threads = v;
@@ -84,6 +93,12 @@ int run(const std::vector<std::string>& args) {
     return 2;
   }
   nn::set_num_threads(threads);
+  std::string error;
+  if (!nn::resolve_precision(precision, &precision, &error)) {
+    std::fprintf(stderr, "p2m-bench iteration: %s\n", error.c_str());
+    return 2;
+  }
+  const nn::PrecisionGuard products(precision);
   nn::Rng rng(24);
   auto built = Networks::build(kDogParents, kTrexParents, ModelConfig{}, train, rng);
   if (!built) {
@@ -108,10 +123,10 @@ int run(const std::vector<std::string>& args) {
   const double ms = (bench::now_s() - t0) * 1000.0 / iters;
   const double cpu_ms = (bench::cpu_s() - c0) * 1000.0 / iters;
   std::printf("{\"ms_per_iter\": %.2f, \"cpu_ms_per_iter\": %.2f, \"batch\": %d, \"window\": %d, \"threads\": %d, \"params_g\": %lld, "
-              "\"params_dpose\": %lld, \"params_dmotion\": %lld, \"finite\": %s}\n",
+              "\"params_dpose\": %lld, \"params_dmotion\": %lld, \"precision\": \"%s\", \"finite\": %s}\n",
               ms, cpu_ms, batch, window, threads, static_cast<long long>(net.generator_params.size()),
               static_cast<long long>(net.pose_params.size()), static_cast<long long>(net.motion_params.size()),
-              sink == sink ? "true" : "false");
+              nn::precision_name(precision), sink == sink ? "true" : "false");
   if (profile) {
     nn::set_op_profiling(false);
     std::fprintf(stderr, "%-28s %8s %10s %8s %10s   (ms per iteration)\n", "op", "fwd n", "fwd ms", "bwd n", "bwd ms");
@@ -122,7 +137,7 @@ int run(const std::vector<std::string>& args) {
   return 0;
 }
 
-P2M_BENCH("iteration", "[--threads 2] [--batch 16] [--iters 10] [--window 64] [--config default|reference] [--profile 1]  one training iteration, dog -> T.rex", run);
+P2M_BENCH("iteration", "[--threads 2] [--batch 16] [--iters 10] [--window 64] [--config default|reference] [--precision fp32|bf16|auto] [--profile 1]  one training iteration, dog -> T.rex", run);
 
 }  // namespace
 #endif

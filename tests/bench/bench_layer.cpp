@@ -14,6 +14,7 @@
 #include "retarget/nn/init.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/precision.h"
 #include "tests/reference_skeletons.h"
 
 namespace p2m::bench {
@@ -61,6 +62,7 @@ P2M_BENCH_HELP("layer",
                "bias and input, --iters 50 times after one warm-up, --batch 16, --window 64, --threads 2.\n"
                "Prints layer_ms (wall per forward+backward), gflops_useful (multiply-adds of the sparse\n"
                "neighbourhoods only), density (used weights / a dense layer's) and cpu_ms.\n"
+               "--precision auto|fp32|bf16: the products' precision (default fp32).\n"
                "Peer: `/usr/bin/python3 ../shared/bench/p2m_reference.py --layer --iters 50`, the same layer.");
 
 int bench_layer(const std::vector<std::string>& args) {
@@ -72,6 +74,18 @@ int bench_layer(const std::vector<std::string>& args) {
     return 2;
   }
   set_num_threads(threads);
+  MatmulPrecision precision = MatmulPrecision::kFp32;
+  std::string error;
+  for (size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--precision" && !parse_precision(args[i + 1], &precision)) {
+      std::fprintf(stderr, "p2m-bench layer: --precision expects auto, fp32 or bf16, got '%s'\n", args[i + 1].c_str());
+      return 2;
+    }
+  if (!resolve_precision(precision, &precision, &error)) {
+    std::fprintf(stderr, "p2m-bench layer: %s\n", error.c_str());
+    return 2;
+  }
+  const PrecisionGuard products(precision);
   auto nb = dog_neighbourhoods();
   int slots = static_cast<int>(nb.size());
   auto plan = BlockConvPlan::make(BlockConvSpec{slots, 6, slots, 12, 15, 2, nb});
@@ -107,13 +121,13 @@ int bench_layer(const std::vector<std::string>& args) {
   double useful_flops = 3.0 * 2.0 * double(plan->forward_macs(batch, t_out));  // forward, input grad, weight grad
   double dense_weights = double(plan->in_channels()) * plan->out_channels() * 15;
   std::printf("{\"layer_ms\": %.3f, \"gflops_useful\": %.2f, \"threads\": %d, \"batch\": %d, \"window\": %d, \"slots\": %d, "
-              "\"density\": %.3f, \"iters\": %d, \"cpu_ms\": %.3f}\n",
+              "\"density\": %.3f, \"iters\": %d, \"cpu_ms\": %.3f, \"precision\": \"%s\"}\n",
               ms, useful_flops / (ms * 1e6), threads, batch, window, slots, double(plan->weight_count()) / dense_weights, iters,
-              cpu_ms);
+              cpu_ms, precision_name(precision));
   return 0;
 }
 
-P2M_BENCH("layer", "[--threads N] [--iters N] [--batch B] [--window T]  skeleton conv forward+backward (dog, 6->12, K15, s2)",
+P2M_BENCH("layer", "[--threads N] [--iters N] [--batch B] [--window T] [--precision fp32|bf16|auto]  skeleton conv forward+backward (dog, 6->12, K15, s2)",
           bench_layer);
 
 }  // namespace

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Issue 4's speed acceptance: one training iteration of ours (p2m-bench iteration) against the PyTorch
-# reference (shared/bench/p2m_reference.py), same configuration, run alternately in one invocation.
-# Prints every JSON line, each round's ratios, and the median ratios of wall and process CPU time.
+# Issues 4 and 15's speed acceptance: one training iteration of ours (p2m-bench iteration) against the
+# PyTorch reference (shared/bench/p2m_reference.py) in fp32 and with --bf16 (autocast to bfloat16), same
+# configuration, run alternately in one invocation: each round runs the reference fp32, the reference
+# bf16 and ours. Prints every JSON line, each round's ratios, and the median ratios of wall and process
+# CPU time against each reference.
 #
 #   tests/bench/compare_iteration.sh [BUILD_DIR] [--threads N] [--rounds N] [--iters N] [--batch B] [--window T]
-#                                    [--config reference|default]
+#                                    [--config reference|default] [--precision auto|fp32|bf16]
 #
+# --precision is ours (p2m-bench iteration --precision; default auto: bf16 products where the CPU has
+# AVX-512 BF16, as `p2m train` does).
 # --config reference (the default here) runs our iteration with the choices the reference script makes
 # (the released code's: no D_M term in the G step, one alpha per batch in the penalty): the same work.
 # --config default runs our training default, which also back-propagates D_M into G (more work).
@@ -19,7 +23,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="$root/build"
 if [[ $# -gt 0 && "$1" != --* ]]; then build="$1"; shift; fi
-threads=2 rounds=3 iters=10 batch=16 window=64 config=reference
+threads=2 rounds=3 iters=10 batch=16 window=64 config=reference precision=auto
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --threads) threads="$2" ;;
@@ -28,6 +32,7 @@ while [[ $# -gt 0 ]]; do
     --batch) batch="$2" ;;
     --window) window="$2" ;;
     --config) config="$2" ;;
+    --precision) precision="$2" ;;
     *) echo "compare_iteration.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift 2
@@ -39,8 +44,9 @@ python="${P2M_PYTHON:-/usr/bin/python3}"
 [[ -f "$reference" ]] || { echo "compare_iteration.sh: no reference at $reference" >&2; exit 2; }
 
 # Runs the reference with time.perf_counter wrapped: the last two calls bracket its timed loop.
+# Extra arguments (--bf16) go to the reference.
 run_reference() {
-  "$python" - "$reference" --threads "$threads" --iters "$iters" --batch "$batch" --window "$window" <<'EOF'
+  "$python" - "$reference" --threads "$threads" --iters "$iters" --batch "$batch" --window "$window" "$@" <<'EOF'
 import io, json, contextlib, resource, runpy, sys, time
 marks = []
 real = time.perf_counter
@@ -64,30 +70,41 @@ print(json.dumps(line))
 EOF
 }
 
-ours_lines=() ref_lines=()
+ours_lines=() ref_lines=() ref_bf16_lines=()
 # Both programs share the machine with whatever else runs: the load average says how busy it was.
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for ((r = 1; r <= rounds; ++r)); do
   ref="$(run_reference)"
-  ours="$("$bench" iteration --threads "$threads" --iters "$iters" --batch "$batch" --window "$window" --config "$config")"
-  echo "reference: $ref"
-  echo "ours:      $ours"
-  ref_lines+=("$ref") ours_lines+=("$ours")
+  ref_bf16="$(run_reference --bf16)"
+  ours="$("$bench" iteration --threads "$threads" --iters "$iters" --batch "$batch" --window "$window" --config "$config" \
+          --precision "$precision")"
+  echo "reference fp32: $ref"
+  echo "reference bf16: $ref_bf16"
+  echo "ours:           $ours"
+  ref_lines+=("$ref") ref_bf16_lines+=("$ref_bf16") ours_lines+=("$ours")
 done
 
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
-"$python" - "${#ref_lines[@]}" "${ref_lines[@]}" "${ours_lines[@]}" "$config" <<'EOF'
+"$python" - "${#ref_lines[@]}" "${ref_lines[@]}" "${ref_bf16_lines[@]}" "${ours_lines[@]}" "$config" <<'EOF'
 import json, statistics, sys
 n = int(sys.argv[1])
 refs = [json.loads(s) for s in sys.argv[2:2 + n]]
-ours = [json.loads(s) for s in sys.argv[2 + n:2 + 2 * n]]
-wall = [r["ms_per_iter"] / o["ms_per_iter"] for r, o in zip(refs, ours)]
-cpu = [r["cpu_ms_per_iter"] / o["cpu_ms_per_iter"] for r, o in zip(refs, ours)]
-for i, (w, c) in enumerate(zip(wall, cpu), 1):
-    print(f"round {i}: wall ratio {w:.2f}x, cpu ratio {c:.2f}x")
+refs_bf16 = [json.loads(s) for s in sys.argv[2 + n:2 + 2 * n]]
+ours = [json.loads(s) for s in sys.argv[2 + 2 * n:2 + 3 * n]]
+def ratios(key, against):
+    return [r[key] / o[key] for r, o in zip(against, ours)]
+wall, cpu = ratios("ms_per_iter", refs), ratios("cpu_ms_per_iter", refs)
+wall_bf16, cpu_bf16 = ratios("ms_per_iter", refs_bf16), ratios("cpu_ms_per_iter", refs_bf16)
+for i in range(n):
+    print(f"round {i + 1}: against fp32 wall {wall[i]:.2f}x cpu {cpu[i]:.2f}x; against bf16 wall {wall_bf16[i]:.2f}x "
+          f"cpu {cpu_bf16[i]:.2f}x (ours / reference: {1 / wall[i]:.3f} and {1 / wall_bf16[i]:.3f})")
 print(json.dumps({"config": sys.argv[-1], "threads": ours[0]["threads"], "batch": ours[0]["batch"], "window": ours[0]["window"],
+                  "precision": ours[0].get("precision", "fp32"),
                   "median_wall_ratio": round(statistics.median(wall), 2),
                   "median_cpu_ratio": round(statistics.median(cpu), 2),
+                  "median_wall_ratio_bf16": round(statistics.median(wall_bf16), 2),
+                  "median_cpu_ratio_bf16": round(statistics.median(cpu_bf16), 2),
                   "ours_ms_median": statistics.median(o["ms_per_iter"] for o in ours),
-                  "reference_ms_median": statistics.median(r["ms_per_iter"] for r in refs)}))
+                  "reference_ms_median": statistics.median(r["ms_per_iter"] for r in refs),
+                  "reference_bf16_ms_median": statistics.median(r["ms_per_iter"] for r in refs_bf16)}))
 EOF
