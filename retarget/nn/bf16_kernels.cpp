@@ -61,7 +61,101 @@ TileFn pick_gemm(int mr, int nv) {
   }
 }
 
+template <int MR, int NC, bool Halves>
+void tile_tap_dot(const Bf16* g, int64_t g_row, int64_t g_batch, const Bf16* x, const int64_t* off, int64_t x_batch,
+                  int64_t x_half, int batch, int t_pairs, int k_taps, float* out, int64_t out_stride) {
+  __m512 acc[MR][NC];
+#pragma GCC unroll 4
+  for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 8
+    for (int c = 0; c < NC; ++c) acc[m][c] = _mm512_setzero_ps();
+  for (int b = 0; b < batch; ++b) {
+    const Bf16* gb = g + b * g_batch;
+    const Bf16* xr[NC];
+#pragma GCC unroll 8
+    for (int c = 0; c < NC; ++c) xr[c] = x + b * x_batch + off[c];
+    for (int tp = 0; tp < t_pairs; ++tp) {
+      const int t = 2 * tp;
+      __m512bh xv[NC];
+#pragma GCC unroll 8
+      for (int c = 0; c < NC; ++c) {
+        if constexpr (Halves) {
+          xv[c] = (__m512bh)_mm512_inserti64x4(_mm512_castsi256_si512(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(xr[c] + 2 * t))),
+                                               _mm256_loadu_si256(reinterpret_cast<const __m256i*>(xr[c] + x_half + 2 * t)), 1);
+        } else {
+          xv[c] = (__m512bh)_mm512_loadu_si512(xr[c] + 2 * t);
+        }
+      }
+#pragma GCC unroll 4
+      for (int m = 0; m < MR; ++m) {
+        uint32_t pair;
+        std::memcpy(&pair, gb + m * g_row + t, sizeof pair);
+        const __m512bh gv = (__m512bh)_mm512_set1_epi32(static_cast<int>(pair));
+#pragma GCC unroll 8
+        for (int c = 0; c < NC; ++c) acc[m][c] = _mm512_dpbf16_ps(acc[m][c], gv, xv[c]);
+      }
+    }
+  }
+  for (int m = 0; m < MR; ++m)
+    for (int c = 0; c < NC; ++c) {
+      alignas(64) float lanes[kLanes];
+      _mm512_store_ps(lanes, acc[m][c]);
+      float* o = out + m * out_stride + c * k_taps;
+      for (int l = 0; l < kLanes; ++l) {
+        const int k = Halves ? (l < kLanes / 2 ? 2 * l : 2 * (l - kLanes / 2) + 1) : l;
+        if (k < k_taps) o[k] = lanes[l];
+      }
+    }
+}
+
+template <int MR, bool Halves, int... NC>
+TapDotFn pick_tap(int nc, std::integer_sequence<int, NC...>) {
+  TapDotFn fns[] = {&tile_tap_dot<MR, NC + 1, Halves>...};
+  return fns[nc - 1];
+}
+template <bool Halves>
+TapDotFn pick_tap_rows(int mr, int nc) {
+  auto seq = std::make_integer_sequence<int, kTapNC>{};
+  switch (mr) {
+    case 1: return pick_tap<1, Halves>(nc, seq);
+    case 2: return pick_tap<2, Halves>(nc, seq);
+    case 3: return pick_tap<3, Halves>(nc, seq);
+    default: return pick_tap<4, Halves>(nc, seq);
+  }
+}
+
+template <int MR, int NV>
+void tall_tile(const uint32_t* a, int64_t lda, const Bf16* b, int64_t ldb, int64_t pairs, float* out, int64_t ldo) {
+  __m512 acc[MR][NV];
+  for (int i = 0; i < MR; ++i)
+    for (int v = 0; v < NV; ++v) acc[i][v] = _mm512_setzero_ps();
+  for (int64_t p = 0; p < pairs; ++p) {
+    __m512bh bv[NV];
+    for (int v = 0; v < NV; ++v) bv[v] = (__m512bh)_mm512_loadu_si512(b + p * ldb + v * kVecElems);
+    for (int i = 0; i < MR; ++i) {
+      const __m512bh ab = (__m512bh)_mm512_set1_epi32(static_cast<int>(a[p * lda + i]));
+      for (int v = 0; v < NV; ++v) acc[i][v] = _mm512_dpbf16_ps(acc[i][v], ab, bv[v]);
+    }
+  }
+  for (int i = 0; i < MR; ++i)
+    for (int v = 0; v < NV; ++v) _mm512_storeu_ps(out + i * ldo + v * kLanes, acc[i][v]);
+}
+
+template <int MR>
+TallFn pick_tall(int nv) {
+  switch (nv) {
+    case 1: return &tall_tile<MR, 1>;
+    case 2: return &tall_tile<MR, 2>;
+    case 3: return &tall_tile<MR, 3>;
+    default: return &tall_tile<MR, 4>;
+  }
+}
+
 }  // namespace
+
+TallFn tall_tile_for(int mr, int nv) { return mr == 1 ? pick_tall<1>(nv) : pick_tall<kTallMR>(nv); }
+
+TapDotFn tile_tap_dot_for(int mr, int nc, bool halves) { return halves ? pick_tap_rows<true>(mr, nc) : pick_tap_rows<false>(mr, nc); }
 
 Bf16 to_bf16(float f) {
   uint32_t u;

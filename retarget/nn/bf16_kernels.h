@@ -33,4 +33,23 @@ using TileFn = void (*)(const uint32_t* w, int64_t w_stride, const Bf16* base, c
 constexpr int kMaxMR = 8;
 TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);  // mr 1..kMaxMR, nv 1, 2 or 4
 
+// The conv weight gradient with the taps in the lanes (conv_kernels.h tile_tap_dot) and output times
+// taken two at a time: out[m * out_stride + c * k_taps + k] = sum_b sum_t g[b][m][t] * x_c[b](tap k at t)
+// for m < MR, c < NC. g rows (bf16, zero after the last time, an even count) at g + b * g_batch + m * g_row,
+// read as pairs (t, t + 1) for even t < 2 t_pairs. x rows at x + b * x_batch + off[c] are pair streams:
+// element 2 i holds (position i, position i + 1). Not Halves: lane k reads the stream at 2 (t + k) (stride
+// 1). Halves (stride 2): lanes 0..7 read the even phase's stream at 2 (t + j) (tap 2 j), lanes 8..15 the odd
+// phase's, x_half elements further on (tap 2 j + 1).
+using TapDotFn = void (*)(const Bf16* g, int64_t g_row, int64_t g_batch, const Bf16* x, const int64_t* off, int64_t x_batch,
+                          int64_t x_half, int batch, int t_pairs, int k_taps, float* out, int64_t out_stride);
+constexpr int kTapMR = 4, kTapNC = 6;
+TapDotFn tile_tap_dot_for(int mr, int nc, bool halves);  // mr 1..kTapMR, nc 1..kTapNC
+
+// out[i * ldo + v * kLanes + l] = sum_p sum_e a[p * lda + i][e] * b[p * ldb + v * kVecElems + 2 l + e] for i < MR,
+// v < NV, p < pairs: small_gemm's tall_tile (a^T b over many rows) with the rows taken two at a time; a's
+// pairs as one uint32 each, b's rows p as interleaved pairs of two rows.
+using TallFn = void (*)(const uint32_t* a, int64_t lda, const Bf16* b, int64_t ldb, int64_t pairs, float* out, int64_t ldo);
+constexpr int kTallMR = 6;
+TallFn tall_tile_for(int mr, int nv);  // mr 1 or kTallMR, nv 1..4
+
 }  // namespace p2m::nn::bf16

@@ -460,11 +460,111 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   return dx;
 }
 
+// The bf16 weight gradient pairs output times (t, t + 1): d_y rows in bf16 with an even length (a zero
+// after an odd t_out), and each input row as a pair stream (element 2 i holds positions i and i + 1), so a
+// vector read at 2 t gives every tap's pair. Stride 1 streams the row itself (the forward's layout);
+// stride 2 streams each stride phase, phase 1's stream `half` elements after phase 0's (the halves form).
+struct Bf16Taps {
+  const Bf16* data = nullptr;
+  Layout<4> at;          // [B, block, c_in, element]
+  int64_t half = 0;      // stride 2: from phase 0's stream to phase 1's
+  int64_t capacity = 0;  // elements the kernels may read: the layout's and kTailBf16 zeros after it
+};
+
+Bf16Taps bf16_phase_streams(const float* x, int batch, const BlockConvSpec& sp, int t_in) {
+  const Phased ph = split_phases(x, batch, sp, t_in);  // two phases: sp.stride == 2
+  Bf16Taps tp;
+  const int len = ph.len;
+  tp.half = 2 * int64_t(len);
+  tp.at = Layout<4>::row_major("block_conv bf16 phase streams [B, block, c_in, element]", batch, sp.n_in_blocks, sp.c_in, 2 * tp.half);
+  tp.capacity = tp.at.size() + kTailBf16;
+  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (tp.capacity + 1) / 2));
+  std::fill(dst + tp.at.size(), dst + tp.capacity, Bf16{0});
+  const int64_t rows = ph.by_row.extent(0);
+  const auto d_rows = Layout<3>::row_major("block_conv bf16 phase stream rows [B * C_in, phase, element]", rows, 2, tp.half);
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r)
+      for (int p = 0; p < 2; ++p) {
+        const float* a = ph.data + ph.by_row.row({r, p, 0}, len);
+        bf16::interleave(a, a + 1, len, len - 1, dst + d_rows.row({r, p, 0}, tp.half));
+      }
+  }, 64);
+  tp.data = dst;
+  return tp;
+}
+
+struct Bf16GradRows {
+  const Bf16* data = nullptr;
+  Layout<4> at;  // [B, block, c_out, t] with t_out rounded up to even
+};
+
+Bf16GradRows bf16_grad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_out) {
+  Bf16GradRows p;
+  const int len = (t_out + 1) / 2 * 2;
+  p.at = blocked("block_conv bf16 output gradient rows [B, block, c_out, t]", batch, sp.n_out_blocks, sp.c_out, len);
+  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16OutputGrad, (p.at.size() + 1) / 2));
+  const int64_t rows = int64_t(batch) * sp.n_out_blocks * sp.c_out;
+  const auto g_rows = Layout<2>::row_major("block_conv output gradient rows [B * C_out, t]", rows, t_out);
+  const auto d_rows = Layout<2>::row_major("block_conv bf16 output gradient rows [B * C_out, t]", rows, len);
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      Bf16* d = dst + d_rows.row({r, 0}, len);
+      bf16::convert(g + g_rows.row({r, 0}, t_out), t_out, d);
+      if (len > t_out) d[t_out] = 0;
+    }
+  }, 256);
+  p.data = dst;
+  return p;
+}
+
+// The bf16 weight gradient of output block o (taps in the lanes: K <= 16).
+void bf16_block_weight_grad(const BlockConvSpec& sp, int o, const Bf16GradRows& g, const Bf16Taps& taps, bool halves, int batch,
+                            int t_out, float* dwo) {
+  const int rows = static_cast<int>(sp.reads[o].size()) * sp.c_in;
+  const auto dw_at = Layout<3>::row_major("block_conv weight gradient of an output block [c_out, (listed block, c_in), k]", sp.c_out,
+                                          rows, sp.kernel);
+  std::vector<int64_t> row_off(rows);
+  for (int l = 0, q = 0; l < static_cast<int>(sp.reads[o].size()); ++l)
+    for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = taps.at.at(0, sp.reads[o][l], ci, 0);
+  const int t_pairs = (t_out + 1) / 2;
+  // How far past a row's first element the kernel reads: a vector (two half vectors) at the last pair.
+  const int64_t reach = halves ? taps.half + 4 * int64_t(t_pairs - 1) + bf16::kVecElems / 2 : 4 * int64_t(t_pairs - 1) + bf16::kVecElems;
+  check_reach("block_conv bf16 tap streams", taps.at.at(batch - 1, 0, 0, 0), max_offset(row_off) + reach, taps.capacity);
+  for (int c0 = 0; c0 < rows; c0 += bf16::kTapNC) {
+    const int nc = std::min(bf16::kTapNC, rows - c0);
+    for (int co0 = 0; co0 < sp.c_out; co0 += bf16::kTapMR) {
+      const int mr = std::min(bf16::kTapMR, sp.c_out - co0);
+      const Bf16* gb = g.data + g.at.block({0, o, co0, 0}, {batch, 1, mr, g.at.extent(3)});
+      bf16::tile_tap_dot_for(mr, nc, halves)(gb, g.at.stride(2), g.at.stride(0), taps.data, row_off.data() + c0, taps.at.stride(0),
+                                            taps.half, batch, t_pairs, sp.kernel, dwo + dw_at.block({co0, c0, 0}, {mr, nc, sp.kernel}),
+                                            dw_at.stride(0));
+    }
+  }
+}
+
 Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPlan& plan) {
   const BlockConvSpec& sp = plan.spec();
   int batch = x.dim(0), t_in = x.dim(2), t_out = d_y.dim(2);
   Tensor dw = Tensor::empty(Shape{static_cast<int>(plan.weight_count())});
   float* pdw = dw.data();
+  if (bf16_products() && sp.kernel <= bf16::kLanes && (sp.stride == 1 || (sp.stride == 2 && (sp.kernel + 1) / 2 <= bf16::kLanes / 2))) {
+    const bool halves = sp.stride == 2;
+    const Bf16GradRows g2 = bf16_grad_rows(d_y.data(), batch, sp, t_out);
+    Bf16Taps taps;
+    if (halves) {
+      taps = bf16_phase_streams(x.data(), batch, sp, t_in);
+    } else {
+      const Bf16Input in = bf16_input(x.data(), batch, sp, t_in);
+      taps.data = in.data;
+      taps.at = in.at;
+      taps.capacity = in.capacity;
+    }
+    parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
+      for (int o = static_cast<int>(o_begin); o < o_end; ++o)
+        bf16_block_weight_grad(sp, o, g2, taps, halves, batch, t_out, pdw + plan.weight_offset(o));
+    });
+    return dw;
+  }
   const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
   int tvecs = g.len / kernels::kVL;
   // K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column. Stride 1 reads the

@@ -142,7 +142,61 @@ bool tall_gemm_tn_fits(int64_t rows, int64_t n, int64_t m) {
   return rows >= 1024 && n >= 1 && n <= 256 && m % kernels::kVL == 0 && m >= kernels::kVL;
 }
 
+// The bf16 a^T b: rows 2 p and 2 p + 1 of a and of b interleaved into pair row p once (a zero row after an
+// odd count), then the same chunks, panels and order of partial sums as the fp32 product.
+static void tall_gemm_tn_bf16(const float* a, int64_t rows, int64_t n, const float* b, int64_t m, float* y) {
+  using bf16::Bf16;
+  constexpr int64_t lanes = bf16::kLanes, panel = 4 * lanes, chunk_pairs = kTallChunk / 2;
+  const int64_t pairs = (rows + 1) / 2;
+  const int64_t chunks = (pairs + chunk_pairs - 1) / chunk_pairs, panels = (m + panel - 1) / panel;
+  const auto a_at = Layout<2>::row_major("tall_gemm_tn a [row, i]", rows, n);
+  const auto b_at = Layout<2>::row_major("tall_gemm_tn b [row, j]", rows, m);
+  const auto a2_at = Layout<2>::row_major("tall_gemm_tn bf16 a [pair, i]", pairs, n);
+  const auto b2_at = Layout<2>::row_major("tall_gemm_tn bf16 b [pair, (j, 2)]", pairs, 2 * m);
+  uint32_t* a2 = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16Weights, a2_at.size()));
+  Bf16* b2 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, b2_at.size()));
+  parallel_for(pairs, [&](int64_t p0, int64_t p1) {
+    for (int64_t p = p0; p < p1; ++p) {
+      const bool second = 2 * p + 1 < rows;
+      bf16::interleave(a + a_at.row({2 * p, 0}, n), second ? a + a_at.row({2 * p + 1, 0}, n) : nullptr, n, second ? n : 0,
+                       reinterpret_cast<Bf16*>(a2 + a2_at.row({p, 0}, n)));
+      bf16::interleave(b + b_at.row({2 * p, 0}, m), second ? b + b_at.row({2 * p + 1, 0}, m) : nullptr, m, second ? m : 0,
+                       b2 + b2_at.row({p, 0}, 2 * m));
+    }
+  }, 64);
+  const auto sums_at = Layout<3>::row_major("tall_gemm_tn partial products [chunk, i, j]", chunks, n, m);
+  std::vector<float> partial(chunks > 1 ? size_t(sums_at.size()) : 0);
+  float* const sums = chunks > 1 ? partial.data() : y;
+  parallel_for(chunks * panels, [&](int64_t s, int64_t e) {
+    for (int64_t item = s; item < e; ++item) {
+      const int64_t c = item / panels, c0 = (item % panels) * panel;
+      const int64_t p0 = c * chunk_pairs, len = std::min(chunk_pairs, pairs - p0);
+      const int nv = static_cast<int>(std::min<int64_t>(4, (m - c0) / lanes));
+      const int64_t width = nv * lanes;
+      const auto out_at = Layout<2>::strided("tall_gemm_tn panel of the result [i, j]", {n, width}, {m, 1});
+      float* out = sums + sums_at.block({c, 0, c0}, {1, n, width});
+      const Bf16* bc = b2 + b2_at.block({p0, 2 * c0}, {len, 2 * width});
+      int64_t i = 0;
+      for (; i + bf16::kTallMR <= n; i += bf16::kTallMR)
+        bf16::tall_tile_for(bf16::kTallMR, nv)(a2 + a2_at.block({p0, i}, {len, bf16::kTallMR}), n, bc, 2 * m, len,
+                                               out + out_at.block({i, 0}, {bf16::kTallMR, width}), m);
+      for (; i < n; ++i)
+        bf16::tall_tile_for(1, nv)(a2 + a2_at.block({p0, i}, {len, 1}), n, bc, 2 * m, len, out + out_at.block({i, 0}, {1, width}), m);
+    }
+  });
+  if (chunks == 1) return;
+  const auto flat_at = Layout<2>::row_major("tall_gemm_tn partial products [chunk, (i, j)]", chunks, n * m);
+  parallel_for(n * m, [&](int64_t s, int64_t e) {
+    for (int64_t k = s; k < e; ++k) {
+      float v = partial[flat_at.at(0, k)];
+      for (int64_t c = 1; c < chunks; ++c) v += partial[flat_at.at(c, k)];
+      y[k] = v;
+    }
+  }, 256);
+}
+
 void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64_t m, float* y) {
+  if (bf16_products() && m % bf16::kLanes == 0) return tall_gemm_tn_bf16(a, rows, n, b, m, y);
   constexpr int64_t panel = 4 * kernels::kVL;
   const int64_t chunks = (rows + kTallChunk - 1) / kTallChunk, panels = (m + panel - 1) / panel;
   const auto a_at = Layout<2>::row_major("tall_gemm_tn a [row, i]", rows, n);

@@ -198,6 +198,38 @@ TEST_CASE("bf16 block conv input gradient matches the double reference on odd sh
   }
 }
 
+TEST_CASE("bf16 block conv weight gradient matches the double reference on odd shapes") {
+  if (skip_without_bf16()) return;
+  for (const ConvCase& cc : conv_cases()) {
+    auto plan = BlockConvPlan::make(cc.spec);
+    const BlockConvSpec& sp = plan->spec();
+    const int t_out = plan->out_length(cc.t_in), co_all = plan->out_channels(), ci_all = plan->in_channels();
+    Rng r(15);
+    Tensor g = random_tensor({cc.batch, co_all, t_out}, r);
+    Tensor x = random_tensor({cc.batch, ci_all, cc.t_in}, r);
+    Tensor dw;
+    {
+      const PrecisionGuard bf(MatmulPrecision::kBf16);
+      dw = block_conv1d_weight_grad(g, x, plan);
+    }
+    REQUIRE(dw.numel() == plan->weight_count());
+    std::vector<Ref> refs(dw.numel());
+    for (int o = 0; o < sp.n_out_blocks; ++o)
+      for (int co = 0; co < sp.c_out; ++co)
+        for (size_t l = 0; l < sp.reads[o].size(); ++l)
+          for (int ci = 0; ci < sp.c_in; ++ci)
+            for (int k = 0; k < sp.kernel; ++k) {
+              Ref& ref = refs[plan->weight_offset(o) + ((int64_t(co) * sp.reads[o].size() + l) * sp.c_in + ci) * sp.kernel + k];
+              const int out_c = o * sp.c_out + co, in_c = sp.reads[o][l] * sp.c_in + ci;
+              for (int b = 0; b < cc.batch; ++b)
+                for (int t = 0; t < t_out; ++t)
+                  ref.add(g.data()[(size_t(b) * co_all + out_c) * t_out + t], x.data()[(size_t(b) * ci_all + in_c) * cc.t_in + t * sp.stride + k]);
+            }
+    check_products(("block_conv1d_weight_grad K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)).c_str(),
+                   dw.data(), refs);
+  }
+}
+
 TEST_CASE("bf16 small products (the critics' layers) match the double reference") {
   if (skip_without_bf16()) return;
   // n with a row remainder, k odd (a zero pair) and deeper than one 256-deep panel, m of 2 and 4 vectors.
@@ -218,6 +250,30 @@ TEST_CASE("bf16 small products (the critics' layers) match the double reference"
         for (int p = 0; p < d.k; ++p) refs[size_t(i) * d.m + j].add(a.data()[size_t(i) * d.k + p], b.data()[size_t(p) * d.m + j]);
     check_products(("matmul_2d " + std::to_string(d.n) + "x" + std::to_string(d.k) + "x" + std::to_string(d.m)).c_str(), y.data(),
                    refs);
+  }
+}
+
+TEST_CASE("bf16 tall products (the critics' weight gradients, a^T b over many rows) match the double reference") {
+  if (skip_without_bf16()) return;
+  // An odd row count over two row chunks, n with a remainder of the 6-row tile, m of 3 and 4 vectors.
+  struct Dims {
+    int rows, n, m;
+  };
+  for (Dims d : {Dims{4101, 13, 48}, Dims{1500, 6, 64}, Dims{1025, 128, 80}}) {
+    Rng r(16);
+    Tensor a = random_tensor({d.rows, d.n}, r), b = random_tensor({d.rows, d.m}, r);
+    Tensor y;
+    {
+      const PrecisionGuard bf(MatmulPrecision::kBf16);
+      y = matmul_2d(a, b, true, false);
+    }
+    REQUIRE(y.shape() == Shape{d.n, d.m});
+    std::vector<Ref> refs(size_t(d.n) * d.m);
+    for (int p = 0; p < d.rows; ++p)
+      for (int i = 0; i < d.n; ++i)
+        for (int j = 0; j < d.m; ++j) refs[size_t(i) * d.m + j].add(a.data()[size_t(p) * d.n + i], b.data()[size_t(p) * d.m + j]);
+    check_products(("matmul_2d transposed " + std::to_string(d.rows) + "x" + std::to_string(d.n) + "x" + std::to_string(d.m)).c_str(),
+                   y.data(), refs);
   }
 }
 
