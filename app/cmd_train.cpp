@@ -69,7 +69,7 @@ std::string progress_line(const Trainer& t, int total, double steps_per_s) {
 struct TrainArgs {
   std::vector<std::string> sources, targets, ablations;
   std::string out, preview;
-  std::string variant = variant_name(Variant::kP2m), root_height = "grounded";
+  std::string variant = variant_name(Variant::kP2m), root_height = "grounded", precision = "auto";
   int steps = kDefaultSteps, seed = 1, threads = 0, checkpoint_every = 0, progress_every = 50;
   int batch = TrainConfig{}.batch_size, window = TrainConfig{}.window;
   double fps = TrainConfig{}.fps;
@@ -93,6 +93,7 @@ int run_train(const TrainArgs& args) {
   in.train.window = args.window;
   in.train.fps = static_cast<float>(args.fps);
   in.pairing = pairing_options(args.pairing);
+  nn::parse_precision(args.precision, &in.precision);  // one of the names: checked when parsed
   // Ablations of docs/method.md §9 on the full method: a term's weight set to 0, or G not trained against D_M.
   for (const std::string& a : args.ablations) {
     if (a == "contact") in.train.weights.contact = 0;
@@ -124,8 +125,9 @@ int run_train(const TrainArgs& args) {
   Trainer& t = **made;
   const bool tty = isatty(fileno(stdout)) != 0;
   std::printf("%s", t.pairing().description.c_str());
-  std::printf("training %s for %d steps (from step %d), batch %d, %d fps\n", variant.c_str(), steps, t.step_count(),
-              t.train_config().batch_size, static_cast<int>(t.train_config().fps));
+  std::printf("training %s for %d steps (from step %d), batch %d, %d fps, %s products\n", variant.c_str(), steps,
+              t.step_count(), t.train_config().batch_size, static_cast<int>(t.train_config().fps),
+              nn::precision_name(t.precision()));
   std::fflush(stdout);
 
   const double t0 = now_s();
@@ -180,6 +182,10 @@ CommandRun declare_train(CLI::App& cli) {
                  "grounded (default: the root's height above the ground) or integrated (the original method's "
                  "integrated vertical velocity)")
       ->type_name("MODE")->check(one_of({"grounded", "integrated"}, "unknown root height"));
+  cli.add_option("--precision", a->precision,
+                 "the convolutions' and critics' products: auto (default: bf16 where the CPU has avx512_bf16, else "
+                 "fp32), fp32 or bf16 (fp32 accumulation and fp32 weights either way)")
+      ->type_name("P")->check(one_of({"auto", "fp32", "bf16"}, "unknown precision"));
   cli.add_flag("--resume", a->resume, "continue the run saved in --out");
   cli.add_option("--ablate", a->ablations,
                  "contact (no contact loss), ee (no end-effector losses), dm-to-g (G gets no gradient from D_M) or "
@@ -202,7 +208,7 @@ const CommandRegistrar kRegister{Command{
     "train",
     "train a retargeting model from source clips and target poses",
     "p2m train --source CLIP... --target POSES... --out MODEL.p2m [--steps N] [--seed S] [--threads K] "
-    "[--variant " + variant_choices("|", "|") + "] [--ablate contact|ee|dm-to-g|root]... [--resume]",
+    "[--variant " + variant_choices("|", "|") + "] [--precision auto|fp32|bf16] [--ablate contact|ee|dm-to-g|root]... [--resume]",
     "", declare_train}};
 
 }  // namespace

@@ -81,6 +81,7 @@ struct Trainer::Impl {
   std::vector<LossRecord> history;
   int step = 0;
   double divergence_limit = 1e6;
+  nn::MatmulPrecision precision = nn::MatmulPrecision::kFp32;  // resolved
 
   ModelFile& spec() { return model->spec(); }
   const ModelFile& spec() const { return model->spec(); }
@@ -169,6 +170,9 @@ Trainer::~Trainer() = default;
 // Shared by create and resume: checks the inputs against `skeletons` (the first clips, or the model's),
 // builds features, statistics and the dataset. With `stored`, the run's own statistics are reused.
 static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool use_stored_stats) {
+  if (std::string why; !nn::resolve_precision(in.precision, &impl.precision, &why))
+    return Status::error(format_error("train", 0, "precision bf16 unavailable", "a CPU with avx512_bf16, or precision auto or fp32",
+                                      "no AVX-512 BF16 on this CPU"));
   ModelFile& spec = impl.spec();
   const ModelFile& m = spec;
   for (const engine::Clip& c : in.source_clips) {
@@ -320,6 +324,7 @@ Status Trainer::step() {
 
   nn::Rng rng = step_rng(s.spec().train.seed, s.step);
   const Batch batch = s.data->sample(s.spec().train.batch_size, rng);
+  const nn::PrecisionGuard products(s.precision);
   const IterationLosses l = train_iteration(n, batch, *s.pool, rng);
 
   std::string problem;
@@ -356,6 +361,7 @@ const std::vector<LossRecord>& Trainer::history() const { return impl_->history;
 const Pairing& Trainer::pairing() const { return impl_->spec().pairing; }
 const ModelConfig& Trainer::model_config() const { return impl_->spec().model; }
 const TrainConfig& Trainer::train_config() const { return impl_->spec().train; }
+nn::MatmulPrecision Trainer::precision() const { return impl_->precision; }
 bool Trainer::can_train() const { return impl_->data.has_value(); }
 const engine::Skeleton& Trainer::source_skeleton() const { return impl_->spec().source_skeleton; }
 const engine::Skeleton& Trainer::target_skeleton() const { return impl_->spec().target_skeleton; }

@@ -16,6 +16,7 @@
 #include "retarget/config.h"
 #include "retarget/iteration.h"
 #include "retarget/model.h"
+#include "retarget/nn/precision.h"
 #include "retarget/pairing.h"
 
 namespace p2m::retarget {
@@ -28,6 +29,10 @@ struct TrainerInputs {
   TrainConfig train;
   // A step whose generator or critic loss exceeds this in magnitude counts as divergence.
   double divergence_limit = 1e6;
+  // The products of the convolutions and critics in training steps (nn/precision.h): auto is bf16
+  // where the CPU has AVX-512 BF16. Not part of the model file (weights stay fp32 either way); bf16 on
+  // a CPU without it fails create() and resume().
+  nn::MatmulPrecision precision = nn::MatmulPrecision::kAuto;
 };
 
 enum class TrainingState { kIdle, kRunning, kPaused, kStopped, kFinished, kFailed };
@@ -68,6 +73,7 @@ class Trainer {
   const Pairing& pairing() const;
   const ModelConfig& model_config() const;
   const TrainConfig& train_config() const;
+  nn::MatmulPrecision precision() const;  // resolved: kFp32 or kBf16
   bool can_train() const;  // false for a model loaded without its dataset
 
   // The inference half: what retarget and eval use (Model::retarget). The two below forward to it.

@@ -8,6 +8,7 @@
 #   STEPS=400 tests/eval/run_acceptance.sh BUILD_DIR OUT_DIR        # a smaller budget (say so when reporting)
 #   TARGETS="fox" VARIANTS="p2m frame-level" ...                    # a subset
 #   ROOT_HEIGHT=integrated ...                                      # METHOD's integrated root (the "before")
+#   PRECISION=fp32 SEED=2 ...                                       # p2m train --precision / --seed (default auto, 1)
 #
 # Held out (never trained on): D1_010_KAN01_004 (a run: the dog's feet are rarely planted) and the two
 # contact-rich walks D1_053_KAN01_002 and D1_ex03_KAN02_012 (the dog in contact half the time or more).
@@ -33,6 +34,7 @@ declare -A POSES=(
 STEP_ARGS=()
 if [[ -n "${STEPS:-}" ]]; then STEP_ARGS=(--steps "$STEPS"); fi
 ROOT_ARGS=(--root-height "${ROOT_HEIGHT:-grounded}")
+RUN_ARGS=(--precision "${PRECISION:-auto}" --seed "${SEED:-1}")
 
 for target in ${TARGETS:-fox elephant chicken}; do
   for variant in ${VARIANTS:-p2m frame-level no-gan}; do
@@ -41,7 +43,7 @@ for target in ${TARGETS:-fox elephant chicken}; do
       start=$(date +%s)
       # shellcheck disable=SC2086
       "$P2M" train --source "${SRC[@]}" --target ${POSES[$target]} --out "$OUT/$name.p2m" \
-        --variant "$variant" --threads "$THREADS" "${STEP_ARGS[@]}" "${ROOT_ARGS[@]}" --progress-every 100 \
+        --variant "$variant" --threads "$THREADS" "${STEP_ARGS[@]}" "${ROOT_ARGS[@]}" "${RUN_ARGS[@]}" --progress-every 100 \
         > "$OUT/$name.train.log"
       end=$(date +%s)
       echo "$((end - start))" > "$OUT/$name.seconds"
