@@ -10,6 +10,7 @@
 #include "retarget/nn/layout.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/precision.h"
 #include "retarget/nn/small_gemm.h"
 
 namespace p2m::nn {
@@ -172,7 +173,12 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
     out.noalias() = mx.middleRows(s, e - s) * mw.transpose();
     activate(s, e);
   };
-  if (detail::small_gemm_fits(k, m)) {
+  if (bf16_products() && detail::small_gemm_bf16_fits(k, m)) {
+    // bf16 products: bias and activation on each tile as it is finished (no second pass over y).
+    const std::vector<float> wt = detail::transposed(weight.data(), m, k);
+    const detail::BiasLeakyRelu epilogue{pb, slope};
+    detail::small_gemm_bf16(x.data(), n, k, wt.data(), m, py, &epilogue);
+  } else if (detail::small_gemm_fits(k, m)) {
     // Many rows times a small weight: tile kernels on the transposed weight, then bias and activation.
     const std::vector<float> wt = detail::transposed(weight.data(), m, k);
     detail::small_gemm(x.data(), n, k, wt.data(), m, py);

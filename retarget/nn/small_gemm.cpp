@@ -20,9 +20,14 @@ constexpr int64_t kMaxDepth = 256;
 
 int vectors_for(int64_t m) { return m % (4 * kernels::kVL) == 0 ? 4 : 2; }
 
+}  // namespace
+
+bool small_gemm_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * kernels::kVL) == 0; }
+bool small_gemm_bf16_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * bf16::kLanes) == 0; }
+
 // The bf16 product: a's rows rounded to bf16 (k padded to even: its pairs are neighbours), b's rows
 // 2 p and 2 p + 1 interleaved into pair row p, and the same panels and tiles as the fp32 product.
-void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
+void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y, const BiasLeakyRelu* epilogue) {
   using bf16::Bf16;
   const int64_t lanes = bf16::kLanes;
   const int nv = m % (4 * lanes) == 0 ? 4 : 2;
@@ -51,20 +56,29 @@ void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64
         for (int64_t blk = s; blk < e; ++blk) {
           const int64_t r0 = blk * mr;
           const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
+          float* yt = y + y_at.block({r0, c0}, {rows, tile});
           bf16::tile_gemm_for(rows, nv, p0 > 0)(a2 + a_at.block({r0, p0}, {rows, kc}), a_at.stride(0),
-                                               b2 + b_at.block({p0, 2 * c0}, {kc, 2 * tile}), off.data(), kc,
-                                               y + y_at.block({r0, c0}, {rows, tile}), y_at.stride(0), 2 * lanes);
+                                               b2 + b_at.block({p0, 2 * c0}, {kc, 2 * tile}), off.data(), kc, yt, y_at.stride(0),
+                                               2 * lanes);
+          if (epilogue && p0 + kc == k2) {
+            const float* bias = epilogue->bias + c0;
+            const float slope = epilogue->slope;
+            for (int r = 0; r < rows; ++r) {
+              float* yr = yt + r * y_at.stride(0);
+              for (int64_t j = 0; j < tile; ++j) {
+                const float v = yr[j] + bias[j];
+                yr[j] = std::max(v, 0.0f) + slope * std::min(v, 0.0f);
+              }
+            }
+          }
         }
       }
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));
 }
 
-}  // namespace
-
-bool small_gemm_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * kernels::kVL) == 0; }
 
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
-  if (bf16_products() && m % (2 * bf16::kLanes) == 0) return small_gemm_bf16(a, n, k, b, m, y);
+  if (bf16_products() && small_gemm_bf16_fits(k, m)) return small_gemm_bf16(a, n, k, b, m, y);
   const int nv = vectors_for(m);
   const int mr = nv == 4 ? 4 : kernels::kMaxMR;
   const int64_t tile = int64_t(nv) * kernels::kVL;

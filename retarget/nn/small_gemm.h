@@ -28,7 +28,19 @@ inline std::vector<float> transposed(const float* src, int64_t rows, int64_t col
 bool small_gemm_fits(int64_t k, int64_t m);
 // y = a b, all row-major; rows are split across the pool. Each element sums over k in order, whatever
 // the thread count. Needs small_gemm_fits(k, m).
+// With bf16 products on (precision.h) the product runs in bf16 (needs m a whole number of 32-float tiles).
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y);
+
+// Bias and LeakyReLU applied to each finished tile while it is in cache: y = act(a b + bias).
+struct BiasLeakyRelu {
+  const float* bias;  // [m]
+  float slope;
+};
+// Whether small_gemm_bf16 serves these sizes.
+bool small_gemm_bf16_fits(int64_t k, int64_t m);
+// small_gemm in bf16 (only where cpu_has_bf16()), with an optional bias + activation epilogue: the same
+// values as the product followed by a separate pass, without a second pass over y.
+void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y, const BiasLeakyRelu* epilogue = nullptr);
 
 // Whether tall_gemm_tn serves a^T b for a [rows, n] and b [rows, m]: many rows reduced into a result
 // with few rows (n <= 256) and a width m of whole vectors.

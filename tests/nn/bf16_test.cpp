@@ -253,6 +253,25 @@ TEST_CASE("bf16 small products (the critics' layers) match the double reference"
   }
 }
 
+TEST_CASE("bf16 linear_leaky_relu: bias and activation on the tiles equal a separate pass over the bf16 product") {
+  if (skip_without_bf16()) return;
+  Rng r(17);
+  Tensor x = random_tensor({45, 70}, r), w = random_tensor({64, 70}, r), b = random_tensor({64}, r);
+  Tensor fused, product;
+  {
+    const PrecisionGuard bf(MatmulPrecision::kBf16);
+    fused = linear_leaky_relu(x, w, b, 0.2f);
+    product = matmul_2d(x, w, false, true);  // the same bf16 product, without the epilogue
+  }
+  for (int i = 0; i < 45; ++i)
+    for (int j = 0; j < 64; ++j) {
+      const float v = product.data()[i * 64 + j] + b.data()[j];
+      const float want = v > 0 ? v : 0.2f * v;
+      INFO("row " << i << " column " << j);
+      REQUIRE(fused.data()[i * 64 + j] == doctest::Approx(want).epsilon(1e-6).scale(1e-6));
+    }
+}
+
 TEST_CASE("bf16 tall products (the critics' weight gradients, a^T b over many rows) match the double reference") {
   if (skip_without_bf16()) return;
   // An odd row count over two row chunks, n with a remainder of the 6-row tile, m of 3 and 4 vectors.
