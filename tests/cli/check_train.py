@@ -119,6 +119,13 @@ expect_error('source clip of the target skeleton',
              "not the model's source skeleton", tmp / 'w.p2m')
 expect_error('unknown variant', ['train', '--source', source, '--target', target, '--out', tmp / 'v.p2m', '--variant', 'x'],
              'unknown variant', tmp / 'v.p2m')
+
+expect_error('unknown precision', ['train', '--source', source, '--target', target, '--out', tmp / 'q.p2m', '--precision', 'fp16'],
+             '--precision', out=tmp / 'q.p2m')
+
+# --precision: the start line says which products ran; fp32 is there on every CPU.
+r = run('train', '--source', source, '--target', target, '--out', tmp / 'f.p2m', '--steps', 1, '--precision', 'fp32', *TINY)
+check('train --precision fp32 exits 0 and says so', r.returncode == 0 and 'fp32 products' in r.stdout, r.stdout + r.stderr)
 expect_error('resume without a model', ['train', '--source', source, '--target', target, '--out', tmp / 'r.p2m', '--resume'],
              'no model file to continue', tmp / 'r.p2m')
 expect_error('window longer than the clips',
