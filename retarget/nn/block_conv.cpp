@@ -342,8 +342,98 @@ Bf16OutputGrad bf16_output_grad(const float* g, int batch, const BlockConvSpec& 
   return p;
 }
 
+// The bf16 input gradient of a stride-1 conv is itself a forward conv: d_x[u] = sum over the readers' (c_out,
+// k) of W[K - 1 - k'] d_y[u + k' - (K - 1)], a correlation of d_y zero-padded by K - 1 each side with the
+// flipped taps. So it runs like the forward (taps paired, d_y as a pair stream), each output element
+// written once: no col2im, and every product row sums over c_out * K * readers instead of c_out * readers.
+Tensor input_grad_values_bf16_stride1(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
+  const BlockConvSpec& sp = plan.spec();
+  const int batch = d_y.dim(0), t_out = d_y.dim(2), k_taps = sp.kernel, kp = (k_taps + 1) / 2;
+  Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
+  const auto dx_at = blocked("block_conv1d_input_grad [B, block, c_in, t]", batch, sp.n_in_blocks, sp.c_in, t_in);
+  // d_y padded by K - 1 zeros each side, as pair streams: element 2 j holds padded positions j and j + 1.
+  const int64_t padded = t_out + 2 * int64_t(k_taps - 1);
+  const auto g_at = Layout<4>::row_major("block_conv bf16 padded output gradient [B, block, c_out, element]", batch, sp.n_out_blocks,
+                                         sp.c_out, 2 * padded);
+  const int64_t capacity = g_at.size() + kTailBf16;
+  Bf16* g2 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (capacity + 1) / 2));
+  std::fill(g2 + g_at.size(), g2 + capacity, Bf16{0});
+  const int64_t g_rows = int64_t(batch) * sp.n_out_blocks * sp.c_out;
+  const auto gy_rows = Layout<2>::row_major("block_conv output gradient rows [B * C_out, t]", g_rows, t_out);
+  const auto g2_rows = Layout<2>::row_major("block_conv bf16 padded output gradient rows [B * C_out, element]", g_rows, 2 * padded);
+  const float* pg = d_y.data();
+  parallel_for(g_rows, [&](int64_t r0, int64_t r1) {
+    float* row = thread_buffer(ThreadBuffer::kPaddedOutputGrad, padded);
+    std::fill(row, row + (k_taps - 1), 0.0f);
+    std::fill(row + (k_taps - 1) + t_out, row + padded, 0.0f);
+    for (int64_t r = r0; r < r1; ++r) {
+      std::copy_n(pg + gy_rows.row({r, 0}, t_out), t_out, row + (k_taps - 1));
+      bf16::interleave(row, row + 1, padded, padded - 1, g2 + g2_rows.row({r, 0}, 2 * padded));
+    }
+  }, 64);
+  const TileShape ts = tile_shape((t_in + bf16::kLanes - 1) / bf16::kLanes, batch, g_at.stride(0), bf16::kLanes, bf16::kVecElems);
+  const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
+  const float* pw = w.data();
+  float* pdx = dx.data();
+  std::vector<int64_t> cost(sp.n_in_blocks);
+  for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
+  parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
+    float* tile = thread_buffer(ThreadBuffer::kInputGradTile, ts.out.size());
+    for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
+      const auto& rd = plan.readers(i);
+      if (rd.empty()) {
+        for (int b = 0; b < batch; ++b)
+          std::fill_n(pdx + dx_at.block({b, i, 0, 0}, {1, 1, sp.c_in, t_in}), int64_t(sp.c_in) * t_in, 0.0f);
+        continue;
+      }
+      // Flipped weight rows [c_in, (reader, c_out, tap k' padded to even)]: k' = K - 1 - k, a zero after an odd K.
+      const auto wf_at = Layout<4>::row_major("block_conv flipped weights [c_in, reader, c_out, k']", sp.c_in, rd.size(), sp.c_out, 2 * kp);
+      const int n = static_cast<int>(rd.size()) * sp.c_out * kp;  // pairs per row
+      float* wf = thread_buffer(ThreadBuffer::kInputGradWeights, wf_at.size());
+      std::vector<int64_t> off(n);
+      for (size_t r = 0; r < rd.size(); ++r) {
+        auto [o, l] = rd[r];
+        const auto w_at = Layout<4>::row_major("block_conv weights of an output block [c_out, listed block, c_in, k]", sp.c_out,
+                                               sp.reads[o].size(), sp.c_in, k_taps);
+        const float* wo = pw + plan.weight_offset(o);
+        for (int co = 0; co < sp.c_out; ++co) {
+          for (int ci = 0; ci < sp.c_in; ++ci) {
+            const float* src = wo + w_at.row({co, l, ci, 0}, k_taps);
+            float* dst = wf + wf_at.row({ci, int64_t(r), co, 0}, 2 * kp);
+            for (int k = 0; k < k_taps; ++k) dst[k] = src[k_taps - 1 - k];
+            if (k_taps % 2) dst[k_taps] = 0.0f;
+          }
+          for (int j = 0; j < kp; ++j) off[(r * sp.c_out + co) * kp + j] = g_at.at(0, o, co, 0) + 4 * int64_t(j);
+        }
+      }
+      uint32_t* w2 = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wf_at.size() / 2));
+      bf16::convert(wf, wf_at.size(), reinterpret_cast<Bf16*>(w2));
+      const auto w2_at = Layout<2>::row_major("block_conv bf16 flipped weight pairs [c_in, pair]", sp.c_in, n);
+      const int64_t off_max = max_offset(off);
+      for (int b = 0; b < batch; b += pieces) {
+        for (int ci0 = 0; ci0 < sp.c_in; ci0 += max_mr) {
+          const int mr = std::min(max_mr, sp.c_in - ci0);
+          auto fn16 = bf16::tile_gemm_for(mr, nv);
+          for (int t0 = 0; t0 < t_in; t0 += piece_t) {
+            const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
+            check_reach("block_conv bf16 padded output gradient", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, capacity);
+            fn16(w2 + w2_at.block({ci0, 0}, {mr, n}), w2_at.stride(0), g2 + first, off.data(), n,
+                 tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+            const int valid = std::min(piece_t, t_in - t0);
+            for (int m = 0; m < mr; ++m)
+              for (int pc = 0; pc < pieces; ++pc)
+                std::copy_n(tile + ts.out.row({m, pc, 0}, valid), valid, pdx + dx_at.row({b + pc, i, ci0 + m, t0}, valid));
+          }
+        }
+      }
+    }
+  });
+  return dx;
+}
+
 Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
+  if (bf16_products() && sp.stride == 1) return input_grad_values_bf16_stride1(d_y, w, plan, t_in);
   int batch = d_y.dim(0), t_out = d_y.dim(2);
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
   int rows = sp.c_in * sp.kernel;  // of the transposed weights: one per (c_in, k)
