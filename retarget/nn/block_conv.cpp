@@ -310,49 +310,21 @@ PaddedRows pad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_ou
   return p;
 }
 
-// The bf16 input gradient pairs the output channels (2 cp, 2 cp + 1) of a block: d_y as [B, block, channel
-// pair, t, 2] with rows padded to whole vectors (zeros), and each transposed weight row's neighbouring
-// columns (same reader, channels 2 cp and 2 cp + 1) as one pair. Needs an even c_out.
-struct Bf16OutputGrad {
-  const Bf16* data = nullptr;
-  Layout<4> at;          // [B, block, channel pair, element]: element 2 t + e is channel 2 cp + e at t
-  int64_t capacity = 0;  // elements the kernels may read: the layout's and kTailBf16 zeros after it
-};
-
-Bf16OutputGrad bf16_output_grad(const float* g, int batch, const BlockConvSpec& sp, int t_out) {
-  Bf16OutputGrad p;
-  const int64_t len = (t_out + bf16::kLanes - 1) / bf16::kLanes * bf16::kLanes;
-  const int pairs = sp.c_out / 2;
-  p.at = Layout<4>::row_major("block_conv bf16 output gradient [B, block, channel pair, element]", batch, sp.n_out_blocks, pairs,
-                              2 * len);
-  p.capacity = p.at.size() + kTailBf16;
-  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (p.capacity + 1) / 2));
-  std::fill(dst + p.at.size(), dst + p.capacity, Bf16{0});
-  const int64_t rows = int64_t(batch) * sp.n_out_blocks * pairs;
-  const auto g_rows = Layout<3>::row_major("block_conv output gradient [B * block * channel pair, 2, t]", rows, 2, t_out);
-  const auto d_rows = Layout<2>::row_major("block_conv bf16 output gradient rows [B * block * channel pair, element]", rows, 2 * len);
-  parallel_for(rows, [&](int64_t r0, int64_t r1) {
-    for (int64_t r = r0; r < r1; ++r) {
-      Bf16* d = dst + d_rows.row({r, 0}, 2 * len);
-      bf16::interleave(g + g_rows.row({r, 0, 0}, t_out), g + g_rows.row({r, 1, 0}, t_out), t_out, t_out, d);
-      std::fill(d + 2 * t_out, d + 2 * len, Bf16{0});
-    }
-  }, 64);
-  p.data = dst;
-  return p;
-}
-
-// The bf16 input gradient of a stride-1 conv is itself a forward conv: d_x[u] = sum over the readers' (c_out,
-// k) of W[K - 1 - k'] d_y[u + k' - (K - 1)], a correlation of d_y zero-padded by K - 1 each side with the
-// flipped taps. So it runs like the forward (taps paired, d_y as a pair stream), each output element
-// written once: no col2im, and every product row sums over c_out * K * readers instead of c_out * readers.
-Tensor input_grad_values_bf16_stride1(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
+// The bf16 input gradient as forward convs: with stride s, input position s v + p (phase p) gets
+// sum over the readers' c_out and j of W[p + s j] d_y[v - j]. With d_y padded in front by J - 1 zeros
+// (J = ceil(K / s) taps in the longest phase) that is a correlation of the padded d_y with each phase's
+// flipped taps W[p + s (J - 1 - j')] (zero past K): the forward's kernel with taps paired and d_y as a
+// pair stream. Each d_x element is written once (no col2im accumulation over K rows), each product
+// row sums over readers * c_out * J instead of readers * c_out, and the weights are rearranged in runs
+// of taps instead of one float at a time.
+Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
-  const int batch = d_y.dim(0), t_out = d_y.dim(2), k_taps = sp.kernel, kp = (k_taps + 1) / 2;
+  const int batch = d_y.dim(0), t_out = d_y.dim(2), k_taps = sp.kernel, s = sp.stride;
+  const int taps = (k_taps + s - 1) / s, kp = (taps + 1) / 2;  // per phase: taps, tap pairs
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
   const auto dx_at = blocked("block_conv1d_input_grad [B, block, c_in, t]", batch, sp.n_in_blocks, sp.c_in, t_in);
-  // d_y padded by K - 1 zeros each side, as pair streams: element 2 j holds padded positions j and j + 1.
-  const int64_t padded = t_out + 2 * int64_t(k_taps - 1);
+  // d_y with taps - 1 zeros in front and enough after, as pair streams: element 2 q holds padded q, q + 1.
+  const int64_t front = taps - 1, padded = t_out + 2 * int64_t(taps);
   const auto g_at = Layout<4>::row_major("block_conv bf16 padded output gradient [B, block, c_out, element]", batch, sp.n_out_blocks,
                                          sp.c_out, 2 * padded);
   const int64_t capacity = g_at.size() + kTailBf16;
@@ -364,14 +336,15 @@ Tensor input_grad_values_bf16_stride1(const Tensor& d_y, const Tensor& w, const 
   const float* pg = d_y.data();
   parallel_for(g_rows, [&](int64_t r0, int64_t r1) {
     float* row = thread_buffer(ThreadBuffer::kPaddedOutputGrad, padded);
-    std::fill(row, row + (k_taps - 1), 0.0f);
-    std::fill(row + (k_taps - 1) + t_out, row + padded, 0.0f);
+    std::fill(row, row + front, 0.0f);
+    std::fill(row + front + t_out, row + padded, 0.0f);
     for (int64_t r = r0; r < r1; ++r) {
-      std::copy_n(pg + gy_rows.row({r, 0}, t_out), t_out, row + (k_taps - 1));
+      std::copy_n(pg + gy_rows.row({r, 0}, t_out), t_out, row + front);
       bf16::interleave(row, row + 1, padded, padded - 1, g2 + g2_rows.row({r, 0}, 2 * padded));
     }
   }, 64);
-  const TileShape ts = tile_shape((t_in + bf16::kLanes - 1) / bf16::kLanes, batch, g_at.stride(0), bf16::kLanes, bf16::kVecElems);
+  const int len0 = (t_in + s - 1) / s;  // positions of phase 0, the longest
+  const TileShape ts = tile_shape((len0 + bf16::kLanes - 1) / bf16::kLanes, batch, g_at.stride(0), bf16::kLanes, bf16::kVecElems);
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
   const float* pw = w.data();
   float* pdx = dx.data();
@@ -386,8 +359,9 @@ Tensor input_grad_values_bf16_stride1(const Tensor& d_y, const Tensor& w, const 
           std::fill_n(pdx + dx_at.block({b, i, 0, 0}, {1, 1, sp.c_in, t_in}), int64_t(sp.c_in) * t_in, 0.0f);
         continue;
       }
-      // Flipped weight rows [c_in, (reader, c_out, tap k' padded to even)]: k' = K - 1 - k, a zero after an odd K.
-      const auto wf_at = Layout<4>::row_major("block_conv flipped weights [c_in, reader, c_out, k']", sp.c_in, rd.size(), sp.c_out, 2 * kp);
+      // Per phase, flipped weight rows [phase, c_in, (reader, c_out, tap j' padded to even)].
+      const auto wf_at = Layout<5>::row_major("block_conv flipped weights [phase, c_in, reader, c_out, j']", s, sp.c_in, rd.size(),
+                                              sp.c_out, 2 * kp);
       const int n = static_cast<int>(rd.size()) * sp.c_out * kp;  // pairs per row
       float* wf = thread_buffer(ThreadBuffer::kInputGradWeights, wf_at.size());
       std::vector<int64_t> off(n);
@@ -399,30 +373,44 @@ Tensor input_grad_values_bf16_stride1(const Tensor& d_y, const Tensor& w, const 
         for (int co = 0; co < sp.c_out; ++co) {
           for (int ci = 0; ci < sp.c_in; ++ci) {
             const float* src = wo + w_at.row({co, l, ci, 0}, k_taps);
-            float* dst = wf + wf_at.row({ci, int64_t(r), co, 0}, 2 * kp);
-            for (int k = 0; k < k_taps; ++k) dst[k] = src[k_taps - 1 - k];
-            if (k_taps % 2) dst[k_taps] = 0.0f;
+            for (int p = 0; p < s; ++p) {
+              float* dst = wf + wf_at.row({p, ci, int64_t(r), co, 0}, 2 * kp);
+              for (int j = 0; j < 2 * kp; ++j) {
+                const int k = p + s * (taps - 1 - j);
+                dst[j] = j < taps && k < k_taps ? src[k] : 0.0f;
+              }
+            }
           }
           for (int j = 0; j < kp; ++j) off[(r * sp.c_out + co) * kp + j] = g_at.at(0, o, co, 0) + 4 * int64_t(j);
         }
       }
       uint32_t* w2 = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wf_at.size() / 2));
       bf16::convert(wf, wf_at.size(), reinterpret_cast<Bf16*>(w2));
-      const auto w2_at = Layout<2>::row_major("block_conv bf16 flipped weight pairs [c_in, pair]", sp.c_in, n);
+      const auto w2_at = Layout<3>::row_major("block_conv bf16 flipped weight pairs [phase, c_in, pair]", s, sp.c_in, n);
       const int64_t off_max = max_offset(off);
-      for (int b = 0; b < batch; b += pieces) {
-        for (int ci0 = 0; ci0 < sp.c_in; ci0 += max_mr) {
-          const int mr = std::min(max_mr, sp.c_in - ci0);
-          auto fn16 = bf16::tile_gemm_for(mr, nv);
-          for (int t0 = 0; t0 < t_in; t0 += piece_t) {
-            const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
-            check_reach("block_conv bf16 padded output gradient", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, capacity);
-            fn16(w2 + w2_at.block({ci0, 0}, {mr, n}), w2_at.stride(0), g2 + first, off.data(), n,
-                 tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
-            const int valid = std::min(piece_t, t_in - t0);
-            for (int m = 0; m < mr; ++m)
-              for (int pc = 0; pc < pieces; ++pc)
-                std::copy_n(tile + ts.out.row({m, pc, 0}, valid), valid, pdx + dx_at.row({b + pc, i, ci0 + m, t0}, valid));
+      for (int p = 0; p < s; ++p) {
+        const int len = (t_in - p + s - 1) / s;  // positions s v + p < t_in
+        for (int b = 0; b < batch; b += pieces) {
+          for (int ci0 = 0; ci0 < sp.c_in; ci0 += max_mr) {
+            const int mr = std::min(max_mr, sp.c_in - ci0);
+            auto fn16 = bf16::tile_gemm_for(mr, nv);
+            for (int t0 = 0; t0 < len; t0 += piece_t) {
+              const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
+              check_reach("block_conv bf16 padded output gradient", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, capacity);
+              fn16(w2 + w2_at.block({p, ci0, 0}, {1, mr, n}), w2_at.stride(1), g2 + first, off.data(), n,
+                   tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+              const int valid = std::min(piece_t, len - t0);
+              for (int m = 0; m < mr; ++m)
+                for (int pc = 0; pc < pieces; ++pc) {
+                  const float* src = tile + ts.out.row({m, pc, 0}, valid);
+                  if (s == 1) {
+                    std::copy_n(src, valid, pdx + dx_at.row({b + pc, i, ci0 + m, t0}, valid));
+                  } else {
+                    float* dst = pdx + dx_at.row({b + pc, i, ci0 + m, 0}, t_in);
+                    for (int t = 0; t < valid; ++t) dst[s * (t0 + t) + p] = src[t];
+                  }
+                }
+            }
           }
         }
       }
@@ -433,7 +421,7 @@ Tensor input_grad_values_bf16_stride1(const Tensor& d_y, const Tensor& w, const 
 
 Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
-  if (bf16_products() && sp.stride == 1) return input_grad_values_bf16_stride1(d_y, w, plan, t_in);
+  if (bf16_products() && (sp.stride == 1 || sp.stride == 2)) return input_grad_values_bf16(d_y, w, plan, t_in);
   int batch = d_y.dim(0), t_out = d_y.dim(2);
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
   int rows = sp.c_in * sp.kernel;  // of the transposed weights: one per (c_in, k)
@@ -448,17 +436,8 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
     std::fill(acc + dx_split.by_row.at(r0, 0, 0), acc + dx_split.by_row.at(r1 - 1, s - 1, len - 1) + 1, 0.0f);
   }, 64);
-  const bool bf = bf16_products() && sp.c_out % 2 == 0;
-  PaddedRows g;
-  Bf16OutputGrad g2;
-  TileShape ts;
-  if (bf) {
-    g2 = bf16_output_grad(d_y.data(), batch, sp, t_out);
-    ts = tile_shape((t_out + bf16::kLanes - 1) / bf16::kLanes, batch, g2.at.stride(0), bf16::kLanes, bf16::kVecElems);
-  } else {
-    g = pad_rows(d_y.data(), batch, sp, t_out);
-    ts = tile_shape(g.len / kernels::kVL, batch, g.by_block.stride(0));
-  }
+  const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
+  const TileShape ts = tile_shape(g.len / kernels::kVL, batch, g.by_block.stride(0));
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
   std::vector<int64_t> cost(sp.n_in_blocks);
   for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
@@ -480,7 +459,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
         const auto w_at = Layout<3>::row_major("block_conv weights of an output block [c_out, listed block, (c_in, k)]",
                                                sp.c_out, sp.reads[o].size(), rows);
         for (int co = 0; co < sp.c_out; ++co) {
-          off[column_at.at(r, co)] = bf ? g2.at.at(0, o, co / 2, 0) : g.by_block.at(0, o, co, 0);
+          off[column_at.at(r, co)] = g.by_block.at(0, o, co, 0);
           column[column_at.at(r, co)] = pw + plan.weight_offset(o) + w_at.row({co, l, 0}, rows);
         }
       }
@@ -490,37 +469,16 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
         float* dst = wt + wt_at.row({q, 0}, inner);
         for (int e = 0; e < inner; ++e) dst[e] = column[e][q];
       }
-      // bf16: columns (r, 2 cp) and (r, 2 cp + 1) are neighbours, so each converted row is its pairs; the
-      // pairs read the d_y rows of every other column.
-      const int n2 = inner / 2;
-      const uint32_t* wt2 = nullptr;
-      if (bf) {
-        uint32_t* conv = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wt_at.size() / 2));
-        bf16::convert(wt, wt_at.size(), reinterpret_cast<Bf16*>(conv));
-        for (int e = 0; e < n2; ++e) off[e] = off[2 * e];
-        off.resize(n2);
-        wt2 = conv;
-      }
-      const auto wt2_at = Layout<2>::row_major("block_conv bf16 transposed weight pairs [(c_in, k), (reader, channel pair)]", rows, n2);
       const int64_t off_max = max_offset(off);
       for (int b = 0; b < batch; b += pieces) {
         for (int q0 = 0; q0 < rows; q0 += max_mr) {
           int mr = std::min(max_mr, rows - q0);
-          auto fn = bf ? nullptr : kernels::tile_gemm_for(mr, nv);
-          auto fn16 = bf ? bf16::tile_gemm_for(mr, nv) : nullptr;
+          auto fn = kernels::tile_gemm_for(mr, nv);
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            float* out = tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t});
-            if (bf) {
-              const int64_t first = g2.at.at(b, 0, 0, 0) + 2 * int64_t(t0);
-              check_reach("block_conv bf16 output gradient", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, g2.capacity);
-              fn16(wt2 + wt2_at.block({q0, 0}, {mr, n2}), wt2_at.stride(0), g2.data + first, off.data(), n2, out, ts.out.stride(0),
-                   ts.v_stride);
-            } else {
-              const int64_t first = g.by_block.at(b, 0, 0, t0);
-              check_reach("block_conv padded output gradient", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, g.capacity);
-              fn(wt + wt_at.block({q0, 0}, {mr, inner}), wt_at.stride(0), g.data + first, off.data(), inner, out, ts.out.stride(0),
-                 ts.v_stride);
-            }
+            const int64_t first = g.by_block.at(b, 0, 0, t0);
+            check_reach("block_conv padded output gradient", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, g.capacity);
+            fn(wt + wt_at.block({q0, 0}, {mr, inner}), wt_at.stride(0), g.data + first, off.data(), inner,
+               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
             const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {

@@ -87,6 +87,7 @@ std::vector<ConvCase> conv_cases() {
   c.push_back({BlockConvSpec{1, 6, 1, 14, 5, 2, {{0}}}, 5, 41});
   c.push_back({BlockConvSpec{4, 6, 3, 4, 15, 1, {{0, 1}, {1, 2}, {0, 2}}}, 2, 93});  // input block 3 read by none
   c.push_back({BlockConvSpec{2, 10, 2, 3, 4, 1, {{0, 1}, {1}}}, 4, 19});             // t_out 16: tiles across the batch
+  c.push_back({BlockConvSpec{3, 4, 2, 5, 6, 2, {{0, 1}, {1, 2}}}, 3, 37});           // stride 2, K even, t_in odd
   return c;
 }
 
@@ -172,7 +173,6 @@ TEST_CASE("bf16 block conv forward matches the double reference on odd shapes") 
 TEST_CASE("bf16 block conv input gradient matches the double reference on odd shapes") {
   if (skip_without_bf16()) return;
   for (const ConvCase& cc : conv_cases()) {
-    if (cc.spec.c_out % 2 && cc.spec.stride != 1) continue;  // stride 2 pairs output channels: odd c_out stays fp32
     auto plan = BlockConvPlan::make(cc.spec);
     const BlockConvSpec& sp = plan->spec();
     const int t_out = plan->out_length(cc.t_in), co_all = plan->out_channels(), ci_all = plan->in_channels();
