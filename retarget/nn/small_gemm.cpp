@@ -76,7 +76,6 @@ void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));
 }
 
-
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
   if (bf16_products() && small_gemm_bf16_fits(k, m)) return small_gemm_bf16(a, n, k, b, m, y);
   const int nv = vectors_for(m);
