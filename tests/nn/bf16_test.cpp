@@ -56,7 +56,7 @@ struct Ref {
 // Checks got against refs: within 6 standard deviations of the bf16 rounding error of the exact sum,
 // within the fp32 summation bound of the rounded operands' sum, and (over all elements) visibly not
 // fp32, so a silent fall-back to fp32 fails.
-void check_products(const char* what, const float* got, const std::vector<Ref>& refs) {
+void check_products(const std::string& what, const float* got, const std::vector<Ref>& refs) {
   double worst_ratio = 0;
   for (size_t i = 0; i < refs.size(); ++i) {
     const Ref& r = refs[i];
@@ -163,7 +163,7 @@ TEST_CASE("bf16 block conv forward matches the double reference on odd shapes") 
                 if (wv != 0.0f) ref.add(wv, x.data()[(size_t(b) * ci_all + i) * cc.t_in + t * sp.stride + k]);
               }
           }
-      check_products(("block_conv1d K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)).c_str(), y.data(),
+      check_products(("block_conv1d K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)), y.data(),
                      refs);
     }
   }
@@ -195,7 +195,7 @@ TEST_CASE("bf16 block conv input gradient matches the double reference on odd sh
               if (wv != 0.0f)
                 refs[(size_t(b) * ci_all + i) * cc.t_in + t * sp.stride + k].add(wv, g.data()[(size_t(b) * co_all + o) * t_out + t]);
             }
-    check_products(("block_conv1d_input_grad K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)).c_str(),
+    check_products(("block_conv1d_input_grad K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)),
                    dx.data(), refs);
   }
 }
@@ -227,7 +227,7 @@ TEST_CASE("bf16 block conv weight gradient matches the double reference on odd s
                 for (int t = 0; t < t_out; ++t)
                   ref.add(g.data()[(size_t(b) * co_all + out_c) * t_out + t], x.data()[(size_t(b) * ci_all + in_c) * cc.t_in + t * sp.stride + k]);
             }
-    check_products(("block_conv1d_weight_grad K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)).c_str(),
+    check_products(("block_conv1d_weight_grad K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)),
                    dw.data(), refs);
   }
 }
@@ -250,7 +250,7 @@ TEST_CASE("bf16 small products (the critics' layers) match the double reference"
     for (int i = 0; i < d.n; ++i)
       for (int j = 0; j < d.m; ++j)
         for (int p = 0; p < d.k; ++p) refs[size_t(i) * d.m + j].add(a.data()[size_t(i) * d.k + p], b.data()[size_t(p) * d.m + j]);
-    check_products(("matmul_2d " + std::to_string(d.n) + "x" + std::to_string(d.k) + "x" + std::to_string(d.m)).c_str(), y.data(),
+    check_products(("matmul_2d " + std::to_string(d.n) + "x" + std::to_string(d.k) + "x" + std::to_string(d.m)), y.data(),
                    refs);
   }
 }
@@ -293,7 +293,7 @@ TEST_CASE("bf16 tall products (the critics' weight gradients, a^T b over many ro
     for (int p = 0; p < d.rows; ++p)
       for (int i = 0; i < d.n; ++i)
         for (int j = 0; j < d.m; ++j) refs[size_t(i) * d.m + j].add(a.data()[size_t(p) * d.n + i], b.data()[size_t(p) * d.m + j]);
-    check_products(("matmul_2d transposed " + std::to_string(d.rows) + "x" + std::to_string(d.n) + "x" + std::to_string(d.m)).c_str(),
+    check_products(("matmul_2d transposed " + std::to_string(d.rows) + "x" + std::to_string(d.n) + "x" + std::to_string(d.m)),
                    y.data(), refs);
   }
 }
