@@ -7,10 +7,12 @@
 #include <algorithm>
 
 #include "retarget/nn/autograd.h"
+#include "retarget/nn/bf16_kernels.h"
 #include "retarget/nn/conv_kernels.h"
 #include "retarget/nn/layout.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/precision.h"
 #include "retarget/nn/thread_buffer.h"
 
 namespace p2m::nn {
@@ -18,6 +20,9 @@ namespace {
 
 // Floats after a kernel's input buffer that tile kernels may read (into lanes that are dropped); zeroed.
 constexpr int64_t kTailFloats = 8 * kernels::kVL;
+// The same for the bf16 buffers, in bf16 elements (a bf16 vector reads 32 of them).
+constexpr int64_t kTailBf16 = 10 * bf16::kVecElems;
+using bf16::Bf16;
 
 // The conv's activations and their gradients: [B, C, T] with each channel a (block, c) pair.
 Layout<4> blocked(const char* name, int batch, int blocks, int c, int t) {
@@ -71,14 +76,15 @@ struct TileShape {
   int64_t v_stride;  // distance between the tile's vectors in the rows read
   Layout<3> out;     // the tile's outputs [row, piece, t]: rows nv * kVL floats apart
 };
-TileShape tile_shape(int tvecs, int batch, int64_t batch_stride) {
+// lanes: outputs per vector; vector_elems: elements a vector reads (twice the lanes for bf16 pairs).
+TileShape tile_shape(int tvecs, int batch, int64_t batch_stride, int lanes = kernels::kVL, int64_t vector_elems = kernels::kVL) {
   const bool across_batch = tvecs == 1 && batch % 2 == 0;
   TileShape ts;
   ts.nv = across_batch ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
   ts.max_mr = ts.nv == 4 ? 4 : kernels::kMaxMR;
   ts.pieces = across_batch ? ts.nv : 1;
-  ts.piece_t = across_batch ? kernels::kVL : ts.nv * kernels::kVL;
-  ts.v_stride = across_batch ? batch_stride : kernels::kVL;
+  ts.piece_t = across_batch ? lanes : ts.nv * lanes;
+  ts.v_stride = across_batch ? batch_stride : vector_elems;
   ts.out = Layout<3>::row_major("block_conv tile [row, piece, t]", ts.max_mr, ts.pieces, ts.piece_t);
   return ts;
 }
@@ -133,6 +139,68 @@ std::vector<int64_t> tap_offsets(const BlockConvSpec& sp, const std::vector<int>
   return off;
 }
 
+// The bf16 forward pairs taps (k, k + 1) of a (block, c_in) row, so a weight pair is two neighbouring
+// stored weights (an odd K gets a zero weight). Tap pair j at output t then reads x[s t + 2 j] and the
+// next: for stride 1 the rows are stored as the pair stream (x[i], x[i + 1]) at element 2 i, for stride 2
+// as the bf16 row itself (x[2 u], x[2 u + 1] are neighbours); either way output t + 1 reads two elements
+// further on. Other strides (not used by the networks) stay fp32.
+bool bf16_forward(const BlockConvSpec& sp) { return bf16_products() && (sp.stride == 1 || sp.stride == 2); }
+
+struct Bf16Input {
+  const Bf16* data = nullptr;
+  Layout<4> at;          // [B, block, c_in, element]
+  int64_t capacity = 0;  // elements the kernels may read: the layout's and kTailBf16 zeros after it
+};
+
+Bf16Input bf16_input(const float* x, int batch, const BlockConvSpec& sp, int t_in) {
+  Bf16Input in;
+  const int64_t row_len = sp.stride == 1 ? 2 * int64_t(t_in) : (t_in + 1) / 2 * 2;
+  in.at = Layout<4>::row_major("block_conv bf16 input [B, block, c_in, element]", batch, sp.n_in_blocks, sp.c_in, row_len);
+  in.capacity = in.at.size() + kTailBf16;
+  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (in.capacity + 1) / 2));
+  std::fill(dst + in.at.size(), dst + in.capacity, Bf16{0});
+  const int64_t rows = int64_t(batch) * sp.n_in_blocks * sp.c_in;
+  const auto x_rows = Layout<2>::row_major("block_conv input rows [B * C_in, t]", rows, t_in);
+  const auto d_rows = Layout<2>::row_major("block_conv bf16 input rows [B * C_in, element]", rows, row_len);
+  const bool pairs = sp.stride == 1;
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      const float* a = x + x_rows.row({r, 0}, t_in);
+      Bf16* d = dst + d_rows.row({r, 0}, row_len);
+      if (pairs) {
+        bf16::interleave(a, a + 1, t_in, t_in - 1, d);
+      } else {
+        bf16::convert(a, t_in, d);
+        if (t_in % 2) d[t_in] = 0;
+      }
+    }
+  }, 64);
+  in.data = dst;
+  return in;
+}
+
+// All weights as [c_out, listed block, c_in, tap pair] pairs (the stored order, K rounded up to even).
+const uint32_t* bf16_weights(const Tensor& w, const BlockConvPlan& plan) {
+  const int k = plan.spec().kernel, kp = (k + 1) / 2;
+  const int64_t groups = plan.weight_count() / k;
+  uint32_t* dst = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16Weights, groups * kp));
+  const float* src = w.data();
+  parallel_for(groups, [&](int64_t g0, int64_t g1) {
+    bf16::convert_groups(src + g0 * k, g1 - g0, k, k, reinterpret_cast<Bf16*>(dst + g0 * kp), 2 * kp);
+  }, 256);
+  return dst;
+}
+
+// Per output block, the element offsets of its tap pairs in one batch element of the bf16 input.
+std::vector<int64_t> bf16_tap_offsets(const BlockConvSpec& sp, const std::vector<int>& blocks, const Bf16Input& in) {
+  std::vector<int64_t> off;
+  const int kp = (sp.kernel + 1) / 2, step = sp.stride == 1 ? 4 : 2;
+  for (int blk : blocks)
+    for (int ci = 0; ci < sp.c_in; ++ci)
+      for (int j = 0; j < kp; ++j) off.push_back(in.at.at(0, blk, ci, 0) + int64_t(step) * j);
+  return off;
+}
+
 // bias (one per output channel) is added as tiles are written out; null for none.
 Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& plan, const float* bias = nullptr) {
   const BlockConvSpec& sp = plan.spec();
@@ -142,26 +210,50 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
   const auto bias_at = Layout<2>::row_major("block_conv1d bias [block, c_out]", sp.n_out_blocks, sp.c_out);
   const float* pw = w.data();
   float* py = y.data();
-  const Phased ph = split_phases(x.data(), batch, sp, t_in);
-  const TileShape ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, ph.by_block.stride(0));
+  const bool bf = bf16_forward(sp);
+  Phased ph;
+  Bf16Input in;
+  const uint32_t* w2 = nullptr;
+  TileShape ts;
+  if (bf) {
+    in = bf16_input(x.data(), batch, sp, t_in);
+    w2 = bf16_weights(w, plan);
+    ts = tile_shape((t_out + bf16::kLanes - 1) / bf16::kLanes, batch, in.at.stride(0), bf16::kLanes, bf16::kVecElems);
+  } else {
+    ph = split_phases(x.data(), batch, sp, t_in);
+    ts = tile_shape((t_out + kernels::kVL - 1) / kernels::kVL, batch, ph.by_block.stride(0));
+  }
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
+  const int kp = (sp.kernel + 1) / 2;
   parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
     float* tile = thread_buffer(ThreadBuffer::kForwardTile, ts.out.size());
     for (int o = static_cast<int>(o_begin); o < o_end; ++o) {
-      const int n = plan.fan_in(o);
-      const std::vector<int64_t> off = tap_offsets(sp, sp.reads[o], ph);
+      // fp32: n taps per row of weights; bf16: n tap pairs.
+      const int n = bf ? static_cast<int>(sp.reads[o].size()) * sp.c_in * kp : plan.fan_in(o);
+      const std::vector<int64_t> off = bf ? bf16_tap_offsets(sp, sp.reads[o], in) : tap_offsets(sp, sp.reads[o], ph);
       const int64_t off_max = max_offset(off);
       const auto w_at = weight_rows(plan, o);
+      const auto w2_at = Layout<2>::row_major("block_conv bf16 weight pairs of an output block [c_out, pair]", sp.c_out, n);
       const float* wo = pw + plan.weight_offset(o);
+      const uint32_t* w2o = bf ? w2 + plan.weight_offset(o) / sp.kernel * kp : nullptr;
       for (int b = 0; b < batch; b += pieces) {
         for (int co0 = 0; co0 < sp.c_out; co0 += max_mr) {
           int mr = std::min(max_mr, sp.c_out - co0);
-          auto fn = kernels::tile_gemm_for(mr, nv);
+          auto fn = bf ? nullptr : kernels::tile_gemm_for(mr, nv);
+          auto fn16 = bf ? bf16::tile_gemm_for(mr, nv) : nullptr;
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
-            const int64_t first = ph.by_block.at(b, 0, 0, 0, t0);
-            check_reach("block_conv phased input", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, ph.capacity);
-            fn(wo + w_at.block({co0, 0}, {mr, n}), w_at.stride(0), ph.data + first, off.data(), n,
-               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+            float* out = tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t});
+            if (bf) {
+              const int64_t first = in.at.at(b, 0, 0, 0) + 2 * int64_t(t0);
+              check_reach("block_conv bf16 input", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, in.capacity);
+              fn16(w2o + w2_at.block({co0, 0}, {mr, n}), w2_at.stride(0), in.data + first, off.data(), n, out, ts.out.stride(0),
+                   ts.v_stride);
+            } else {
+              const int64_t first = ph.by_block.at(b, 0, 0, 0, t0);
+              check_reach("block_conv phased input", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, ph.capacity);
+              fn(wo + w_at.block({co0, 0}, {mr, n}), w_at.stride(0), ph.data + first, off.data(), n, out, ts.out.stride(0),
+                 ts.v_stride);
+            }
             const int valid = std::min(piece_t, t_out - t0);
             for (int m = 0; m < mr; ++m)
               for (int pc = 0; pc < pieces; ++pc) {
@@ -218,8 +310,118 @@ PaddedRows pad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_ou
   return p;
 }
 
+// The bf16 input gradient as forward convs: with stride s, input position s v + p (phase p) gets
+// sum over the readers' c_out and j of W[p + s j] d_y[v - j]. With d_y padded in front by J - 1 zeros
+// (J = ceil(K / s) taps in the longest phase) that is a correlation of the padded d_y with each phase's
+// flipped taps W[p + s (J - 1 - j')] (zero past K): the forward's kernel with taps paired and d_y as a
+// pair stream. Each d_x element is written once (no col2im accumulation over K rows), each product
+// row sums over readers * c_out * J instead of readers * c_out, and the weights are rearranged in runs
+// of taps instead of one float at a time.
+Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
+  const BlockConvSpec& sp = plan.spec();
+  const int batch = d_y.dim(0), t_out = d_y.dim(2), k_taps = sp.kernel, s = sp.stride;
+  const int taps = (k_taps + s - 1) / s, kp = (taps + 1) / 2;  // per phase: taps, tap pairs
+  Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
+  const auto dx_at = blocked("block_conv1d_input_grad [B, block, c_in, t]", batch, sp.n_in_blocks, sp.c_in, t_in);
+  // d_y with taps - 1 zeros in front and enough after, as pair streams: element 2 q holds padded q, q + 1.
+  const int64_t front = taps - 1, padded = t_out + 2 * int64_t(taps);
+  const auto g_at = Layout<4>::row_major("block_conv bf16 padded output gradient [B, block, c_out, element]", batch, sp.n_out_blocks,
+                                         sp.c_out, 2 * padded);
+  const int64_t capacity = g_at.size() + kTailBf16;
+  Bf16* g2 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (capacity + 1) / 2));
+  std::fill(g2 + g_at.size(), g2 + capacity, Bf16{0});
+  const int64_t g_rows = int64_t(batch) * sp.n_out_blocks * sp.c_out;
+  const auto gy_rows = Layout<2>::row_major("block_conv output gradient rows [B * C_out, t]", g_rows, t_out);
+  const auto g2_rows = Layout<2>::row_major("block_conv bf16 padded output gradient rows [B * C_out, element]", g_rows, 2 * padded);
+  const float* pg = d_y.data();
+  parallel_for(g_rows, [&](int64_t r0, int64_t r1) {
+    float* row = thread_buffer(ThreadBuffer::kPaddedOutputGrad, padded);
+    std::fill(row, row + front, 0.0f);
+    std::fill(row + front + t_out, row + padded, 0.0f);
+    for (int64_t r = r0; r < r1; ++r) {
+      std::copy_n(pg + gy_rows.row({r, 0}, t_out), t_out, row + front);
+      bf16::interleave(row, row + 1, padded, padded - 1, g2 + g2_rows.row({r, 0}, 2 * padded));
+    }
+  }, 64);
+  const int len0 = (t_in + s - 1) / s;  // positions of phase 0, the longest
+  const TileShape ts = tile_shape((len0 + bf16::kLanes - 1) / bf16::kLanes, batch, g_at.stride(0), bf16::kLanes, bf16::kVecElems);
+  const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
+  const float* pw = w.data();
+  float* pdx = dx.data();
+  std::vector<int64_t> cost(sp.n_in_blocks);
+  for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
+  parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
+    float* tile = thread_buffer(ThreadBuffer::kInputGradTile, ts.out.size());
+    for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
+      const auto& rd = plan.readers(i);
+      if (rd.empty()) {
+        for (int b = 0; b < batch; ++b)
+          std::fill_n(pdx + dx_at.block({b, i, 0, 0}, {1, 1, sp.c_in, t_in}), int64_t(sp.c_in) * t_in, 0.0f);
+        continue;
+      }
+      // Per phase, flipped weight rows [phase, c_in, (reader, c_out, tap j' padded to even)].
+      const auto wf_at = Layout<5>::row_major("block_conv flipped weights [phase, c_in, reader, c_out, j']", s, sp.c_in, rd.size(),
+                                              sp.c_out, 2 * kp);
+      const int n = static_cast<int>(rd.size()) * sp.c_out * kp;  // pairs per row
+      float* wf = thread_buffer(ThreadBuffer::kInputGradWeights, wf_at.size());
+      std::vector<int64_t> off(n);
+      for (size_t r = 0; r < rd.size(); ++r) {
+        auto [o, l] = rd[r];
+        const auto w_at = Layout<4>::row_major("block_conv weights of an output block [c_out, listed block, c_in, k]", sp.c_out,
+                                               sp.reads[o].size(), sp.c_in, k_taps);
+        const float* wo = pw + plan.weight_offset(o);
+        for (int co = 0; co < sp.c_out; ++co) {
+          for (int ci = 0; ci < sp.c_in; ++ci) {
+            const float* src = wo + w_at.row({co, l, ci, 0}, k_taps);
+            for (int p = 0; p < s; ++p) {
+              float* dst = wf + wf_at.row({p, ci, int64_t(r), co, 0}, 2 * kp);
+              for (int j = 0; j < 2 * kp; ++j) {
+                const int k = p + s * (taps - 1 - j);
+                dst[j] = j < taps && k < k_taps ? src[k] : 0.0f;
+              }
+            }
+          }
+          for (int j = 0; j < kp; ++j) off[(r * sp.c_out + co) * kp + j] = g_at.at(0, o, co, 0) + 4 * int64_t(j);
+        }
+      }
+      uint32_t* w2 = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wf_at.size() / 2));
+      bf16::convert(wf, wf_at.size(), reinterpret_cast<Bf16*>(w2));
+      const auto w2_at = Layout<3>::row_major("block_conv bf16 flipped weight pairs [phase, c_in, pair]", s, sp.c_in, n);
+      const int64_t off_max = max_offset(off);
+      for (int p = 0; p < s; ++p) {
+        const int len = (t_in - p + s - 1) / s;  // positions s v + p < t_in
+        for (int b = 0; b < batch; b += pieces) {
+          for (int ci0 = 0; ci0 < sp.c_in; ci0 += max_mr) {
+            const int mr = std::min(max_mr, sp.c_in - ci0);
+            auto fn16 = bf16::tile_gemm_for(mr, nv);
+            for (int t0 = 0; t0 < len; t0 += piece_t) {
+              const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
+              check_reach("block_conv bf16 padded output gradient", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, capacity);
+              fn16(w2 + w2_at.block({p, ci0, 0}, {1, mr, n}), w2_at.stride(1), g2 + first, off.data(), n,
+                   tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+              const int valid = std::min(piece_t, len - t0);
+              for (int m = 0; m < mr; ++m)
+                for (int pc = 0; pc < pieces; ++pc) {
+                  const float* src = tile + ts.out.row({m, pc, 0}, valid);
+                  if (s == 1) {
+                    std::copy_n(src, valid, pdx + dx_at.row({b + pc, i, ci0 + m, t0}, valid));
+                  } else {
+                    float* dst = pdx + dx_at.row({b + pc, i, ci0 + m, 0}, t_in);
+                    for (int t = 0; t < valid; ++t) dst[s * (t0 + t) + p] = src[t];
+                  }
+                }
+            }
+          }
+        }
+      }
+    }
+  });
+  return dx;
+}
+
 Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
+  if (bf16_products() && (sp.stride == 1 || sp.stride == 2)) return input_grad_values_bf16(d_y, w, plan, t_in);
   int batch = d_y.dim(0), t_out = d_y.dim(2);
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
   int rows = sp.c_in * sp.kernel;  // of the transposed weights: one per (c_in, k)
@@ -306,11 +508,111 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   return dx;
 }
 
+// The bf16 weight gradient pairs output times (t, t + 1): d_y rows in bf16 with an even length (a zero
+// after an odd t_out), and each input row as a pair stream (element 2 i holds positions i and i + 1), so a
+// vector read at 2 t gives every tap's pair. Stride 1 streams the row itself (the forward's layout);
+// stride 2 streams each stride phase, phase 1's stream `half` elements after phase 0's (the halves form).
+struct Bf16Taps {
+  const Bf16* data = nullptr;
+  Layout<4> at;          // [B, block, c_in, element]
+  int64_t half = 0;      // stride 2: from phase 0's stream to phase 1's
+  int64_t capacity = 0;  // elements the kernels may read: the layout's and kTailBf16 zeros after it
+};
+
+Bf16Taps bf16_phase_streams(const float* x, int batch, const BlockConvSpec& sp, int t_in) {
+  const Phased ph = split_phases(x, batch, sp, t_in);  // two phases: sp.stride == 2
+  Bf16Taps tp;
+  const int len = ph.len;
+  tp.half = 2 * int64_t(len);
+  tp.at = Layout<4>::row_major("block_conv bf16 phase streams [B, block, c_in, element]", batch, sp.n_in_blocks, sp.c_in, 2 * tp.half);
+  tp.capacity = tp.at.size() + kTailBf16;
+  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (tp.capacity + 1) / 2));
+  std::fill(dst + tp.at.size(), dst + tp.capacity, Bf16{0});
+  const int64_t rows = ph.by_row.extent(0);
+  const auto d_rows = Layout<3>::row_major("block_conv bf16 phase stream rows [B * C_in, phase, element]", rows, 2, tp.half);
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r)
+      for (int p = 0; p < 2; ++p) {
+        const float* a = ph.data + ph.by_row.row({r, p, 0}, len);
+        bf16::interleave(a, a + 1, len, len - 1, dst + d_rows.row({r, p, 0}, tp.half));
+      }
+  }, 64);
+  tp.data = dst;
+  return tp;
+}
+
+struct Bf16GradRows {
+  const Bf16* data = nullptr;
+  Layout<4> at;  // [B, block, c_out, t] with t_out rounded up to even
+};
+
+Bf16GradRows bf16_grad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_out) {
+  Bf16GradRows p;
+  const int len = (t_out + 1) / 2 * 2;
+  p.at = blocked("block_conv bf16 output gradient rows [B, block, c_out, t]", batch, sp.n_out_blocks, sp.c_out, len);
+  Bf16* dst = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16OutputGrad, (p.at.size() + 1) / 2));
+  const int64_t rows = int64_t(batch) * sp.n_out_blocks * sp.c_out;
+  const auto g_rows = Layout<2>::row_major("block_conv output gradient rows [B * C_out, t]", rows, t_out);
+  const auto d_rows = Layout<2>::row_major("block_conv bf16 output gradient rows [B * C_out, t]", rows, len);
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      Bf16* d = dst + d_rows.row({r, 0}, len);
+      bf16::convert(g + g_rows.row({r, 0}, t_out), t_out, d);
+      if (len > t_out) d[t_out] = 0;
+    }
+  }, 256);
+  p.data = dst;
+  return p;
+}
+
+// The bf16 weight gradient of output block o (taps in the lanes: K <= 16).
+void bf16_block_weight_grad(const BlockConvSpec& sp, int o, const Bf16GradRows& g, const Bf16Taps& taps, bool halves, int batch,
+                            int t_out, float* dwo) {
+  const int rows = static_cast<int>(sp.reads[o].size()) * sp.c_in;
+  const auto dw_at = Layout<3>::row_major("block_conv weight gradient of an output block [c_out, (listed block, c_in), k]", sp.c_out,
+                                          rows, sp.kernel);
+  std::vector<int64_t> row_off(rows);
+  for (int l = 0, q = 0; l < static_cast<int>(sp.reads[o].size()); ++l)
+    for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = taps.at.at(0, sp.reads[o][l], ci, 0);
+  const int t_pairs = (t_out + 1) / 2;
+  // How far past a row's first element the kernel reads: a vector (two half vectors) at the last pair.
+  const int64_t reach = halves ? taps.half + 4 * int64_t(t_pairs - 1) + bf16::kVecElems / 2 : 4 * int64_t(t_pairs - 1) + bf16::kVecElems;
+  check_reach("block_conv bf16 tap streams", taps.at.at(batch - 1, 0, 0, 0), max_offset(row_off) + reach, taps.capacity);
+  for (int c0 = 0; c0 < rows; c0 += bf16::kTapNC) {
+    const int nc = std::min(bf16::kTapNC, rows - c0);
+    for (int co0 = 0; co0 < sp.c_out; co0 += bf16::kTapMR) {
+      const int mr = std::min(bf16::kTapMR, sp.c_out - co0);
+      const Bf16* gb = g.data + g.at.block({0, o, co0, 0}, {batch, 1, mr, g.at.extent(3)});
+      bf16::tile_tap_dot_for(mr, nc, halves)(gb, g.at.stride(2), g.at.stride(0), taps.data, row_off.data() + c0, taps.at.stride(0),
+                                            taps.half, batch, t_pairs, sp.kernel, dwo + dw_at.block({co0, c0, 0}, {mr, nc, sp.kernel}),
+                                            dw_at.stride(0));
+    }
+  }
+}
+
 Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPlan& plan) {
   const BlockConvSpec& sp = plan.spec();
   int batch = x.dim(0), t_in = x.dim(2), t_out = d_y.dim(2);
   Tensor dw = Tensor::empty(Shape{static_cast<int>(plan.weight_count())});
   float* pdw = dw.data();
+  if (bf16_products() && sp.kernel <= bf16::kLanes && (sp.stride == 1 || (sp.stride == 2 && (sp.kernel + 1) / 2 <= bf16::kLanes / 2))) {
+    const bool halves = sp.stride == 2;
+    const Bf16GradRows g2 = bf16_grad_rows(d_y.data(), batch, sp, t_out);
+    Bf16Taps taps;
+    if (halves) {
+      taps = bf16_phase_streams(x.data(), batch, sp, t_in);
+    } else {
+      const Bf16Input in = bf16_input(x.data(), batch, sp, t_in);
+      taps.data = in.data;
+      taps.at = in.at;
+      taps.capacity = in.capacity;
+    }
+    parallel_for_cost(out_block_costs(plan), [&](int64_t o_begin, int64_t o_end) {
+      for (int o = static_cast<int>(o_begin); o < o_end; ++o)
+        bf16_block_weight_grad(sp, o, g2, taps, halves, batch, t_out, pdw + plan.weight_offset(o));
+    });
+    return dw;
+  }
   const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
   int tvecs = g.len / kernels::kVL;
   // K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column. Stride 1 reads the
