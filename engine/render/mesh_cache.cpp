@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 namespace p2m::render {
 
@@ -83,24 +84,21 @@ SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh) {
   glGenVertexArrays(1, &g.vao);
   glBindVertexArray(g.vao);
   glGenBuffers(7, g.buffers);
-  upload(GL_ARRAY_BUFFER, g.buffers[0], positions);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  upload(GL_ARRAY_BUFFER, g.buffers[1], normals);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  upload(GL_ARRAY_BUFFER, g.buffers[2], uvs);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-  upload(GL_ARRAY_BUFFER, g.buffers[3], joints);
-  glEnableVertexAttribArray(3);
-  glVertexAttribIPointer(3, 4, GL_UNSIGNED_SHORT, 0, nullptr);
-  upload(GL_ARRAY_BUFFER, g.buffers[4], weights);
-  glEnableVertexAttribArray(4);
-  glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
-  upload(GL_ARRAY_BUFFER, g.buffers[5], colours);
-  glEnableVertexAttribArray(5);
-  glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+  // Attribute i (skinned.vert's locations) from buffer i; the joints stay integers.
+  const auto attribute = [&](GLuint i, const auto& values, GLint size) {
+    upload(GL_ARRAY_BUFFER, g.buffers[i], values);
+    glEnableVertexAttribArray(i);
+    if constexpr (std::is_same_v<std::decay_t<decltype(values[0])>, float>)
+      glVertexAttribPointer(i, size, GL_FLOAT, GL_FALSE, 0, nullptr);
+    else
+      glVertexAttribIPointer(i, size, GL_UNSIGNED_SHORT, 0, nullptr);
+  };
+  attribute(0, positions, 3);
+  attribute(1, normals, 3);
+  attribute(2, uvs, 2);
+  attribute(3, joints, 4);
+  attribute(4, weights, 4);
+  attribute(5, colours, 4);
   upload(GL_ELEMENT_ARRAY_BUFFER, g.buffers[6], indices);
   glBindVertexArray(0);
   return g;
