@@ -130,6 +130,14 @@ std::vector<int64_t> out_block_costs(const BlockConvPlan& plan) {
   return c;
 }
 
+// The input gradient's work per input block: its readers' output channels.
+std::vector<int64_t> in_block_costs(const BlockConvPlan& plan) {
+  const BlockConvSpec& sp = plan.spec();
+  std::vector<int64_t> c(sp.n_in_blocks);
+  for (int i = 0; i < sp.n_in_blocks; ++i) c[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
+  return c;
+}
+
 // Per output block, the offsets of its taps in the phase-split input of one batch element.
 std::vector<int64_t> tap_offsets(const BlockConvSpec& sp, const std::vector<int>& blocks, const Phased& ph) {
   std::vector<int64_t> off;
@@ -348,9 +356,7 @@ Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockCon
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
   const float* pw = w.data();
   float* pdx = dx.data();
-  std::vector<int64_t> cost(sp.n_in_blocks);
-  for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
-  parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
+  parallel_for_cost(in_block_costs(plan), [&](int64_t i_begin, int64_t i_end) {
     float* tile = thread_buffer(ThreadBuffer::kInputGradTile, ts.out.size());
     for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
       const auto& rd = plan.readers(i);
@@ -439,9 +445,7 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
   const TileShape ts = tile_shape(g.len / kernels::kVL, batch, g.by_block.stride(0));
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
-  std::vector<int64_t> cost(sp.n_in_blocks);
-  for (int i = 0; i < sp.n_in_blocks; ++i) cost[i] = int64_t(plan.readers(i).size()) * sp.c_out + 1;
-  parallel_for_cost(cost, [&](int64_t i_begin, int64_t i_end) {
+  parallel_for_cost(in_block_costs(plan), [&](int64_t i_begin, int64_t i_end) {
     float* tile = thread_buffer(ThreadBuffer::kInputGradTile, ts.out.size());
     for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
       const auto& rd = plan.readers(i);
