@@ -29,7 +29,9 @@ Settings tiny_run() {
 bool train_to_end(Studio& s) {
   if (!s.start_training()) return false;
   const auto start = std::chrono::steady_clock::now();
-  while (s.training.busy()) {
+  // The preview is made from the last snapshot by a job of its own, which can still be running once the
+  // training has ended (more likely on a loaded machine): wait for both.
+  while (s.training.busy() || s.preview_pending()) {
     s.update(1.0 / 60.0);
     std::this_thread::yield();
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > 600) return false;
