@@ -8,6 +8,20 @@
 namespace p2m::engine {
 namespace {
 
+bool is_ancestor(const Skeleton& sk, int ancestor, int joint) {
+  for (int j = sk.parent(joint); j >= 0; j = sk.parent(j))
+    if (j == ancestor) return true;
+  return false;
+}
+
+// The local rotations of the joints strictly between `ancestor` and `joint`, composed top down: what takes
+// the ancestor's world frame to the joint's parent's (identity when the ancestor is the parent).
+Quat between_rotation(const Skeleton& sk, int ancestor, int joint, std::span<const Quat> local) {
+  Quat r{};
+  for (int j = sk.parent(joint); j != ancestor; j = sk.parent(j)) r = local[j] * r;
+  return r;
+}
+
 // How much a unit bend hint counts against the input's own bend axis |(b - a) x (c - b)| = l1 l2 sin(knee):
 // the input's axis wins once its knee bends more than about 6 degrees.
 constexpr double kBendHintWeight = 0.1;
@@ -142,7 +156,7 @@ bool LegRotationJob::validate() const {
   if (world_rotations.size() != n || local_rotations.size() != n) return false;
   for (size_t i = 0; i < chain.size(); ++i) {
     if (chain[i] < 0 || static_cast<size_t>(chain[i]) >= n) return false;
-    if (i > 0 && skeleton->parent(chain[i]) != chain[i - 1]) return false;
+    if (i > 0 && !is_ancestor(*skeleton, chain[i - 1], chain[i])) return false;
   }
   return true;
 }
@@ -152,6 +166,7 @@ void LegRotationJob::run() const {
   Quat parent_new = top_parent < 0 ? Quat{} : world_rotations[top_parent];
   for (size_t i = 0; i + 1 < chain.size(); ++i) {
     const int j = chain[i];
+    if (i > 0) parent_new = parent_new * between_rotation(*skeleton, chain[i - 1], j, local_rotations);
     const Vec3 from = old_positions[i + 1] - old_positions[i], to = new_positions[i + 1] - new_positions[i];
     const Quat world_new = normalize(rotation_between(from, to) * world_rotations[j]);
     local_rotations[j] = normalize(conjugate(parent_new) * world_new);

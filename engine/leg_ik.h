@@ -37,11 +37,13 @@ struct LegIkJob {
 };
 
 // Writes a solved chain back as rotations: each chain joint but the foot turns by the smallest rotation that
-// takes its bone from the old direction to the new one (twist about the bone kept), expressed in the local
-// frame of its parent's new world rotation. Bone lengths come from the skeleton, so they stay exact.
+// takes its link (to the next chain joint) from the old direction to the new one (twist about it kept),
+// expressed in the local frame of its parent's new world rotation. Each chain joint is an ancestor of the
+// next; joints between two keep their local rotations, so a link over them is rigid and keeps its length.
+// Bone lengths come from the skeleton, so they stay exact.
 struct LegRotationJob {
   const Skeleton* skeleton = nullptr;
-  std::span<const int> chain;                // joints, limb root first; each the parent of the next
+  std::span<const int> chain;                // joints, limb root first; each an ancestor of the next
   std::span<const Vec3> old_positions;       // the chain's world positions before the solve
   std::span<const Vec3> new_positions;       // after (LegIkJob::solved_positions)
   std::span<const Quat> world_rotations;     // the frame's world rotations before the solve, one per joint

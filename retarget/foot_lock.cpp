@@ -140,6 +140,13 @@ std::vector<ContactInterval> contact_intervals(const std::vector<unsigned char>&
   return out;
 }
 
+std::vector<int> ik_chain(const std::vector<int>& leg, bool keep_foot_bend) {
+  if (!keep_foot_bend || leg.size() < 4) return leg;
+  std::vector<int> chain = leg;
+  chain.erase(chain.end() - 2);
+  return chain;
+}
+
 std::vector<int> leg_chain(const engine::Skeleton& sk, int foot, int limb_root) {
   if (foot < 0 || foot >= sk.joint_count()) return {};
   std::vector<int> up_chain = {foot};
@@ -284,16 +291,22 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
   auto at = [&](int t, int j) { return world[static_cast<size_t>(t) * joints + static_cast<size_t>(j)]; };
 
   struct Leg {
-    std::vector<int> chain;
-    double length = 0;
+    std::vector<int> chain;  // ik_chain: what the IK moves
+    std::vector<double> length;  // per frame: the chain's length, its links as the input pose has them
     std::vector<Vec3> targets;
     Vec3 knee_axis_local;  // the knee's bend axis in the limb root's frame, from the most bent frame
   };
   std::vector<Leg> legs;
   for (const FootLockFoot& f : in.feet) {
     Leg leg;
-    leg.chain = leg_chain(sk, f.joint, f.limb_root);
-    leg.length = bone_length_sum(sk, leg.chain);
+    leg.chain = ik_chain(leg_chain(sk, f.joint, f.limb_root), o.keep_foot_bend);
+    // A link over a kept joint is as long as that joint's bend makes it, frame by frame; the others are bones.
+    leg.length.resize(static_cast<size_t>(frames));
+    for (int t = 0; t < frames; ++t) {
+      double total = 0;
+      for (size_t i = 1; i < leg.chain.size(); ++i) total += engine::length(at(t, leg.chain[i]) - at(t, leg.chain[i - 1]));
+      leg.length[t] = total;
+    }
     std::vector<Vec3> track(static_cast<size_t>(frames));
     for (int t = 0; t < frames; ++t) track[t] = at(t, f.joint);
     const std::vector<ContactInterval> intervals = contact_intervals(f.contact, o);
@@ -316,8 +329,8 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       const double span = engine::length(foot - hip);
       // A leg the input holds above its limb root (tucked up, reaching forward) sets no floor on the root.
       const bool hanging = (hip - foot)[up] > 0;
-      reach.push_back({hip, leg.targets[t], hanging ? std::min(o.min_reach * leg.length, span) : 0.0,
-                       std::min(o.max_reach, o.soft_reach) * leg.length});
+      reach.push_back({hip, leg.targets[t], hanging ? std::min(o.min_reach * leg.length[t], span) : 0.0,
+                       std::min(o.max_reach, o.soft_reach) * leg.length[t]});
     }
     offsets[t] = root_offset(reach, up);
   }
@@ -335,13 +348,13 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     engine::ForwardKinematicsJob fk{&sk, lt, lr, wp, wr};
     P2M_CHECK(fk.run(), "foot_lock sizes its FK buffers from the validated skeleton");
     for (const Leg& leg : legs) {
-      if (engine::length(wp[leg.chain.back()] - leg.targets[t]) <= o.ik_tolerance * leg.length) continue;
+      if (engine::length(wp[leg.chain.back()] - leg.targets[t]) <= o.ik_tolerance * leg.length[t]) continue;
       old_p.resize(leg.chain.size());
       new_p.resize(leg.chain.size());
       for (size_t i = 0; i < leg.chain.size(); ++i) old_p[i] = wp[leg.chain[i]];
       engine::LegIkJob ik;
       ik.positions = old_p;
-      ik.target = soft_target(old_p.front(), leg.targets[t], leg.length, o.soft_reach);
+      ik.target = soft_target(old_p.front(), leg.targets[t], leg.length[t], o.soft_reach);
       ik.bend_hint = engine::rotate(wr[leg.chain[0]], leg.knee_axis_local);
       ik.iterations = o.ik_iterations;
       ik.tolerance = o.ik_tolerance;

@@ -35,6 +35,10 @@ struct FootLockOptions {
   // (0.8: 1.09x, but slide and consistency worse); the feet stay within 0.005 H of their pins.
   double soft_reach = 0.9;
   int root_smooth_frames = 3;  // radius (frames) of the smoothing of the root's offset
+  // The joint above the foot (an ankle, a paw's wrist) keeps its local rotation: the IK bends the leg above
+  // it and the foot turns rigidly with the shin, so the network's paw angle is kept instead of being bent
+  // wherever the solver leaves it. Only for legs of three bones or more (two are left to bend).
+  bool keep_foot_bend = true;
   int ik_iterations = engine::kLegIkIterations;
   double ik_tolerance = 1e-5;  // of each leg's length
 };
@@ -67,6 +71,9 @@ std::vector<ContactInterval> contact_intervals(const std::vector<unsigned char>&
 // The leg: joints from the limb root down to the foot, parent to child (see FootLockFoot::limb_root).
 // Empty when `limb_root` is not an ancestor of `foot`.
 std::vector<int> leg_chain(const engine::Skeleton& skeleton, int foot, int limb_root);
+// The joints the IK moves: the leg without the joint above the foot when `keep_foot_bend` and the leg has
+// three bones or more (each joint then an ancestor of the next, not always its parent), else the leg.
+std::vector<int> ik_chain(const std::vector<int>& leg, bool keep_foot_bend);
 
 // One pin per contact: the foot's mean ground-plane position over the contact (the point its sliding
 // input stays closest to, so the legs stretch least), at the ground's height.

@@ -191,3 +191,43 @@ TEST_CASE("rotation_between turns one direction onto another, opposite ones incl
   const Vec3 c = -a;
   CHECK(dist(rotate(rotation_between(a, c), normalize(a)), normalize(c)) < 1e-12);
 }
+
+TEST_CASE("LegRotationJob over a chain that passes a joint by: that joint keeps its local rotation, the foot lands") {
+  SkeletonDesc d;
+  d.names = {"pelvis", "hip", "knee", "ankle", "toe", "toe_end"};
+  d.parents = {-1, 0, 1, 2, 3, 4};
+  d.rest_offsets = {{0, 5, 0}, {0.5, -0.2, 0}, {0, -2, 0.2}, {0, -1.8, -0.3}, {0, -0.6, 0.3}, {0, -0.1, 0.3}};
+  auto sk = Skeleton::build(d);
+  REQUIRE(sk);
+  std::vector<Vec3> lt(d.rest_offsets);
+  std::vector<Quat> lr = {axis_angle({0, 1, 0}, 0.4), axis_angle({1, 0, 0}, -0.3), axis_angle({1, 0, 0}, 0.5),
+                          axis_angle({0, 0, 1}, 0.1), axis_angle({1, 0, 0}, -0.7), Quat{}};
+  std::vector<Vec3> wp(6);
+  std::vector<Quat> wr(6);
+  ForwardKinematicsJob fk{&*sk, lt, lr, wp, wr};
+  REQUIRE(fk.run());
+  // The toe (4) is not in the chain: the ankle's link runs to the toe's end over it.
+  const std::vector<int> chain = {1, 2, 3, 5};
+  std::vector<Vec3> old_p, new_p(chain.size());
+  for (int j : chain) old_p.push_back(wp[j]);
+  const Vec3 target = old_p.back() + Vec3{0.3, 0.6, -0.2};
+  LegIkJob ik;
+  ik.positions = old_p;
+  ik.target = target;
+  ik.solved_positions = new_p;
+  REQUIRE(ik.run().distance < 1e-5);
+  const Quat toe_before = lr[4];
+  LegRotationJob back{&*sk, chain, old_p, new_p, wr, lr};
+  REQUIRE(back.validate());
+  back.run();
+  CHECK(lr[4].w == toe_before.w);
+  CHECK(lr[4].x == toe_before.x);
+  REQUIRE(fk.run());
+  for (size_t i = 0; i < chain.size(); ++i) CHECK(dist(wp[chain[i]], new_p[i]) < 1e-9);
+  CHECK(dist(wp[5], target) < 1e-5);
+  // A chain out of order, or through a joint that is no ancestor, is refused.
+  const std::vector<int> reversed = {3, 2, 1}, sideways = {0, 5, 4};
+  std::vector<Vec3> three(3);
+  CHECK_FALSE(LegRotationJob{&*sk, reversed, three, three, wr, lr}.validate());
+  CHECK_FALSE(LegRotationJob{&*sk, sideways, three, three, wr, lr}.validate());
+}

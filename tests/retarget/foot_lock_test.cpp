@@ -221,3 +221,42 @@ TEST_CASE("foot lock pins a sliding, sinking gait on the ground, keeps bones and
     for (int j : {1, 2}) CHECK(engine::length((p[j] - p[0]) - (r[j] - r[0])) < 1e-12);
   }
 }
+
+TEST_CASE("ik_chain passes the joint above the foot by on legs of three bones or more, and only then") {
+  CHECK(ik_chain({3, 4, 5, 6}, true) == std::vector<int>{3, 4, 6});
+  CHECK(ik_chain({3, 4, 5, 6}, false) == std::vector<int>{3, 4, 5, 6});
+  CHECK(ik_chain({7, 8, 9}, true) == std::vector<int>{7, 8, 9});
+}
+
+TEST_CASE("foot lock keeps the ankle's bend of a three-bone leg, still pinning the foot; without it the ankle turns") {
+  const engine::Skeleton sk = test_skeleton();
+  const engine::Motion raw = sliding_sinking_motion(sk);
+  const FootLockInput in = test_input(sk, raw);
+  const int ankle = 5, paw = 6;
+  FootLockOptions keep, free;
+  free.keep_foot_bend = false;
+  auto kept = foot_lock(in, keep), bent = foot_lock(in, free);
+  REQUIRE(kept);
+  REQUIRE(bent);
+  double kept_turn = 0, free_turn = 0;
+  for (int t = 0; t < kFrames; ++t) {
+    const auto angle = [&](const engine::Motion& m) {
+      const engine::Quat d = engine::conjugate(raw.rotation(t, ankle)) * m.rotation(t, ankle);
+      return 2 * std::acos(std::min(1.0, std::abs(d.w)));
+    };
+    kept_turn = std::max(kept_turn, angle(*kept));
+    free_turn = std::max(free_turn, angle(*bent));
+  }
+  CHECK(kept_turn < 1e-9);
+  CHECK(free_turn > 0.05);  // FABRIK over the whole leg does bend the ankle: the option changes something
+  FootLockOptions o;
+  for (const ContactInterval& c : contact_intervals(in.feet[0].contact, o)) {
+    const Vec3 first = matrix_fk(sk, *kept, c.first)[paw];
+    for (int t = c.first; t <= c.last; ++t) {
+      const Vec3 p = matrix_fk(sk, *kept, t)[paw];
+      CAPTURE(t);
+      CHECK(std::abs(p.y - in.ground_height) < 1e-4 * kH);
+      CHECK(std::hypot(p.x - first.x, p.z - first.z) < 1e-4 * kH);
+    }
+  }
+}
