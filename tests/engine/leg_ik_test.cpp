@@ -32,6 +32,61 @@ LegIkReport solve(const std::vector<Vec3>& in, Vec3 target, std::vector<Vec3>* o
   return job.run();
 }
 
+// A leg of five bones below a pelvis (hip, knee, ankle, toe, toe end) and a bent pose of it.
+Skeleton toe_leg() {
+  SkeletonDesc d;
+  d.names = {"pelvis", "hip", "knee", "ankle", "toe", "toe_end"};
+  d.parents = {-1, 0, 1, 2, 3, 4};
+  d.rest_offsets = {{0, 5, 0}, {0.5, -0.2, 0}, {0, -2, 0.2}, {0, -1.8, -0.3}, {0, -0.6, 0.3}, {0, -0.1, 0.3}};
+  auto sk = Skeleton::build(d);
+  REQUIRE(sk);
+  return *sk;
+}
+std::vector<Vec3> rest_translations(const Skeleton& sk) {
+  std::vector<Vec3> lt;
+  for (int j = 0; j < sk.joint_count(); ++j) lt.push_back(sk.rest_offset(j));
+  return lt;
+}
+std::vector<Quat> bent_pose(double toe_angle) {
+  return {axis_angle({0, 1, 0}, 0.4), axis_angle({1, 0, 0}, -0.3), axis_angle({1, 0, 0}, 0.5),
+          axis_angle({0, 0, 1}, 0.1), axis_angle({1, 0, 0}, toe_angle), Quat{}};
+}
+
+// FK of the pose, the chain's end moved by `offset` through LegIkJob, the result written back by
+// LegRotationJob, and FK again.
+struct WrittenBack {
+  std::vector<int> chain;
+  std::vector<Vec3> before, solved;  // the chain's positions before and from the solve
+  Vec3 target;
+  std::vector<Vec3> world;  // every joint after the write-back
+  std::vector<Quat> local;
+};
+WrittenBack solve_and_write_back(const Skeleton& sk, std::vector<Quat> pose, std::vector<int> chain, Vec3 offset) {
+  WrittenBack r;
+  r.chain = std::move(chain);
+  r.local = std::move(pose);
+  const std::vector<Vec3> lt = rest_translations(sk);
+  r.world.resize(lt.size());
+  std::vector<Quat> wr(lt.size());
+  ForwardKinematicsJob fk{&sk, lt, r.local, r.world, wr};
+  REQUIRE(fk.validate());
+  REQUIRE(fk.run());
+  for (int j : r.chain) r.before.push_back(r.world[j]);
+  r.solved.resize(r.chain.size());
+  r.target = r.before.back() + offset;
+  LegIkJob ik;
+  ik.positions = r.before;
+  ik.target = r.target;
+  ik.solved_positions = r.solved;
+  REQUIRE(ik.validate());
+  CHECK(ik.run().distance < 1e-5);
+  LegRotationJob back{&sk, r.chain, r.before, r.solved, wr, r.local};
+  REQUIRE(back.validate());
+  back.run();
+  REQUIRE(fk.run());
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("two-bone IK puts the knee where the 3-4-5 triangle says, on the input's side") {
@@ -96,41 +151,13 @@ TEST_CASE("FABRIK with an unreachable target lays the chain straight toward it")
 }
 
 TEST_CASE("LegRotationJob writes the solve back: FK of the new rotations gives the solved positions") {
-  SkeletonDesc d;
-  d.names = {"pelvis", "hip", "knee", "ankle", "toe", "toe_end"};
-  d.parents = {-1, 0, 1, 2, 3, 4};
-  d.rest_offsets = {{0, 5, 0}, {0.5, -0.2, 0}, {0, -2, 0.2}, {0, -1.8, -0.3}, {0, -0.6, 0.3}, {0, -0.1, 0.3}};
-  auto sk = Skeleton::build(d);
-  REQUIRE(sk);
-  const size_t n = 6;
-  std::vector<Vec3> lt(d.rest_offsets);
-  std::vector<Quat> lr = {axis_angle({0, 1, 0}, 0.4), axis_angle({1, 0, 0}, -0.3), axis_angle({1, 0, 0}, 0.5),
-                          axis_angle({0, 0, 1}, 0.1), axis_angle({1, 0, 0}, -0.2), Quat{}};
-  std::vector<Vec3> wp(n);
-  std::vector<Quat> wr(n);
-  ForwardKinematicsJob fk{&*sk, lt, lr, wp, wr};
-  REQUIRE(fk.validate());
-  REQUIRE(fk.run());
-  const std::vector<int> chain = {1, 2, 3, 4, 5};
-  std::vector<Vec3> old_p, new_p(chain.size());
-  for (int j : chain) old_p.push_back(wp[j]);
-  const Vec3 target = old_p.back() + Vec3{0.4, 0.5, -0.3};
-  LegIkJob ik;
-  ik.positions = old_p;
-  ik.target = target;
-  ik.solved_positions = new_p;
-  REQUIRE(ik.validate());
-  const LegIkReport rep = ik.run();
-  CHECK(rep.distance < 1e-5);
-  LegRotationJob back{&*sk, chain, old_p, new_p, wr, lr};
-  REQUIRE(back.validate());
-  back.run();
-  REQUIRE(fk.run());
-  for (size_t i = 0; i < chain.size(); ++i) CHECK(dist(wp[chain[i]], new_p[i]) < 1e-9);
-  CHECK(dist(wp[5], target) < 1e-5);
+  const Skeleton leg = toe_leg();
+  const WrittenBack r = solve_and_write_back(leg, bent_pose(-0.2), {1, 2, 3, 4, 5}, {0.4, 0.5, -0.3});
+  for (size_t i = 0; i < r.chain.size(); ++i) CHECK(dist(r.world[r.chain[i]], r.solved[i]) < 1e-9);
+  CHECK(dist(r.world[5], r.target) < 1e-5);
   // The pelvis and the hip position do not move.
-  CHECK(dist(wp[0], {0, 5, 0}) < 1e-12);
-  CHECK(dist(wp[1], old_p[0]) < 1e-12);
+  CHECK(dist(r.world[0], {0, 5, 0}) < 1e-12);
+  CHECK(dist(r.world[1], r.before[0]) < 1e-12);
 }
 
 TEST_CASE("leg IK jobs reject every invalid configuration") {
@@ -193,41 +220,18 @@ TEST_CASE("rotation_between turns one direction onto another, opposite ones incl
 }
 
 TEST_CASE("LegRotationJob over a chain that passes a joint by: that joint keeps its local rotation, the foot lands") {
-  SkeletonDesc d;
-  d.names = {"pelvis", "hip", "knee", "ankle", "toe", "toe_end"};
-  d.parents = {-1, 0, 1, 2, 3, 4};
-  d.rest_offsets = {{0, 5, 0}, {0.5, -0.2, 0}, {0, -2, 0.2}, {0, -1.8, -0.3}, {0, -0.6, 0.3}, {0, -0.1, 0.3}};
-  auto sk = Skeleton::build(d);
-  REQUIRE(sk);
-  std::vector<Vec3> lt(d.rest_offsets);
-  std::vector<Quat> lr = {axis_angle({0, 1, 0}, 0.4), axis_angle({1, 0, 0}, -0.3), axis_angle({1, 0, 0}, 0.5),
-                          axis_angle({0, 0, 1}, 0.1), axis_angle({1, 0, 0}, -0.7), Quat{}};
-  std::vector<Vec3> wp(6);
-  std::vector<Quat> wr(6);
-  ForwardKinematicsJob fk{&*sk, lt, lr, wp, wr};
-  REQUIRE(fk.run());
+  const Skeleton leg = toe_leg();
+  const std::vector<Quat> pose = bent_pose(-0.7);
   // The toe (4) is not in the chain: the ankle's link runs to the toe's end over it.
-  const std::vector<int> chain = {1, 2, 3, 5};
-  std::vector<Vec3> old_p, new_p(chain.size());
-  for (int j : chain) old_p.push_back(wp[j]);
-  const Vec3 target = old_p.back() + Vec3{0.3, 0.6, -0.2};
-  LegIkJob ik;
-  ik.positions = old_p;
-  ik.target = target;
-  ik.solved_positions = new_p;
-  REQUIRE(ik.run().distance < 1e-5);
-  const Quat toe_before = lr[4];
-  LegRotationJob back{&*sk, chain, old_p, new_p, wr, lr};
-  REQUIRE(back.validate());
-  back.run();
-  CHECK(lr[4].w == toe_before.w);
-  CHECK(lr[4].x == toe_before.x);
-  REQUIRE(fk.run());
-  for (size_t i = 0; i < chain.size(); ++i) CHECK(dist(wp[chain[i]], new_p[i]) < 1e-9);
-  CHECK(dist(wp[5], target) < 1e-5);
+  const WrittenBack r = solve_and_write_back(leg, pose, {1, 2, 3, 5}, {0.3, 0.6, -0.2});
+  CHECK(r.local[4].w == pose[4].w);
+  CHECK(r.local[4].x == pose[4].x);
+  for (size_t i = 0; i < r.chain.size(); ++i) CHECK(dist(r.world[r.chain[i]], r.solved[i]) < 1e-9);
+  CHECK(dist(r.world[5], r.target) < 1e-5);
   // A chain out of order, or through a joint that is no ancestor, is refused.
   const std::vector<int> reversed = {3, 2, 1}, sideways = {0, 5, 4};
   std::vector<Vec3> three(3);
-  CHECK_FALSE(LegRotationJob{&*sk, reversed, three, three, wr, lr}.validate());
-  CHECK_FALSE(LegRotationJob{&*sk, sideways, three, three, wr, lr}.validate());
+  std::vector<Quat> wr(6), lr(pose);
+  CHECK_FALSE(LegRotationJob{&leg, reversed, three, three, wr, lr}.validate());
+  CHECK_FALSE(LegRotationJob{&leg, sideways, three, three, wr, lr}.validate());
 }
