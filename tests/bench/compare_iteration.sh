@@ -22,21 +22,10 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="$root/build"
-if [[ $# -gt 0 && "$1" != --* ]]; then build="$1"; shift; fi
 threads=2 rounds=3 iters=10 batch=16 window=64 config=reference precision=auto
-while [[ $# -gt 0 ]]; do
-  case "$1" in
-    --threads) threads="$2" ;;
-    --rounds) rounds="$2" ;;
-    --iters) iters="$2" ;;
-    --batch) batch="$2" ;;
-    --window) window="$2" ;;
-    --config) config="$2" ;;
-    --precision) precision="$2" ;;
-    *) echo "compare_iteration.sh: unknown option '$1'" >&2; exit 2 ;;
-  esac
-  shift 2
-done
+# shellcheck source=bench_args.sh
+source "$here/bench_args.sh"
+bench_args compare_iteration.sh "threads rounds iters batch window config precision" "$@"
 bench="$build/bin/p2m-bench"
 reference="${P2M_REFERENCE:-$root/../shared/bench/p2m_reference.py}"
 python="${P2M_PYTHON:-/usr/bin/python3}"

@@ -12,16 +12,10 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="$root/build"
-if [[ $# -gt 0 && "$1" != --* ]]; then build="$1"; shift; fi
 rounds=9 file="$root/../shared/data/human/lafan1_walk4_subject1.bvh"
-while [[ $# -gt 0 ]]; do
-  case "$1" in
-    --rounds) rounds="$2" ;;
-    --file) file="$2" ;;
-    *) echo "compare_startup.sh: unknown option '$1'" >&2; exit 2 ;;
-  esac
-  shift 2
-done
+# shellcheck source=bench_args.sh
+source "$here/bench_args.sh"
+bench_args compare_startup.sh "rounds file" "$@"
 p2m="$build/bin/p2m"
 [[ -x "$p2m" ]] || { echo "compare_startup.sh: no $p2m (build the p2m target)" >&2; exit 2; }
 [[ -f "$file" ]] || { echo "compare_startup.sh: no file $file" >&2; exit 2; }

@@ -14,17 +14,10 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="$root/build"
-if [[ $# -gt 0 && "$1" != --* ]]; then build="$1"; shift; fi
 rounds=3 steps=300 size=1600x900
-while [[ $# -gt 0 ]]; do
-  case "$1" in
-    --rounds) rounds="$2" ;;
-    --steps) steps="$2" ;;
-    --size) size="$2" ;;
-    *) echo "compare_studio.sh: unknown option '$1'" >&2; exit 2 ;;
-  esac
-  shift 2
-done
+# shellcheck source=bench_args.sh
+source "$here/bench_args.sh"
+bench_args compare_studio.sh "rounds steps size" "$@"
 data="$root/../shared/data"
 source_clip="$data/dog/D1_009_KAN01_002.bvh" target="$data/gltf/Fox.glb"
 for exe in p2m p2m-studio; do
