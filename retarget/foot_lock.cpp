@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "engine/check.h"
@@ -26,6 +27,9 @@ Vec3 horizontal(Vec3 v, int up) {
   v[up] = 0;
   return v;
 }
+
+// The shortest a leg's link may be, as a share of the leg's bone lengths, for the IK to aim it.
+constexpr double kShortestLink = 0.02;
 
 double bone_length_sum(const engine::Skeleton& sk, const std::vector<int>& chain) {
   double total = 0;
@@ -299,13 +303,24 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
   std::vector<Leg> legs;
   for (const FootLockFoot& f : in.feet) {
     Leg leg;
-    leg.chain = ik_chain(leg_chain(sk, f.joint, f.limb_root), o.keep_foot_bend);
-    // A link over a kept joint is as long as that joint's bend makes it, frame by frame; the others are bones.
-    leg.length.resize(static_cast<size_t>(frames));
-    for (int t = 0; t < frames; ++t) {
-      double total = 0;
-      for (size_t i = 1; i < leg.chain.size(); ++i) total += engine::length(at(t, leg.chain[i]) - at(t, leg.chain[i - 1]));
-      leg.length[t] = total;
+    const std::vector<int> whole = leg_chain(sk, f.joint, f.limb_root);
+    leg.chain = ik_chain(whole, o.keep_foot_bend);
+    // A link over a kept joint is as long as that joint's bend makes it, frame by frame; the others are
+    // bones. A foot folded back onto the knee would leave that link too short to aim: then the whole leg.
+    const auto link_lengths = [&](const std::vector<int>& chain, std::vector<double>* sums) {
+      double shortest = std::numeric_limits<double>::infinity();
+      sums->assign(static_cast<size_t>(frames), 0.0);
+      for (int t = 0; t < frames; ++t)
+        for (size_t i = 1; i < chain.size(); ++i) {
+          const double l = engine::length(at(t, chain[i]) - at(t, chain[i - 1]));
+          (*sums)[t] += l;
+          shortest = std::min(shortest, l);
+        }
+      return shortest;
+    };
+    if (link_lengths(leg.chain, &leg.length) < kShortestLink * bone_length_sum(sk, whole)) {
+      leg.chain = whole;
+      link_lengths(leg.chain, &leg.length);
     }
     std::vector<Vec3> track(static_cast<size_t>(frames));
     for (int t = 0; t < frames; ++t) track[t] = at(t, f.joint);

@@ -260,3 +260,43 @@ TEST_CASE("foot lock keeps the ankle's bend of a three-bone leg, still pinning t
     }
   }
 }
+
+TEST_CASE("foot lock falls back to the whole leg when the foot folds back onto the knee") {
+  // A shin and a foot of the same length: with the ankle bent by 180 degrees the toe sits on the knee,
+  // and the link from the knee over the ankle has no length to aim.
+  engine::SkeletonDesc d;
+  d.names = {"pelvis", "hip", "knee", "ankle", "toe"};
+  d.parents = {-1, 0, 1, 2, 3};
+  d.rest_offsets = {{0, 1, 0}, {0.2, 0, 0}, {0, -0.45, 0.05}, {0, -0.4, 0}, {0, -0.4, 0}};
+  auto sk = engine::Skeleton::build(d);
+  REQUIRE(sk);
+  engine::MotionDesc m;
+  m.frame_count = 40;
+  m.joint_count = 5;
+  for (int t = 0; t < m.frame_count; ++t)
+    for (int j = 0; j < 5; ++j) {
+      Vec3 tr = sk->rest_offset(j);
+      if (j == 0) tr = {0, 0.9 - 0.002 * t, 0.01 * t};  // sinking and sliding
+      m.local_translations.push_back(tr);
+      m.local_rotations.push_back(j == 3 && t >= 10 && t < 20 ? engine::axis_angle({1, 0, 0}, engine::kPi) : engine::Quat{});
+    }
+  auto raw = engine::Motion::build(m, *sk);
+  REQUIRE(raw);
+  FootLockInput in;
+  in.skeleton = &*sk;
+  in.motion = &*raw;
+  in.feet = {{4, 1, std::vector<unsigned char>(40, 1)}};
+  in.feet[0].contact[0] = 0;
+  in.ground_height = 0;
+  in.height = 1.0;
+  auto locked = foot_lock(in);
+  REQUIRE_MESSAGE(locked, locked.message());
+  // The toe reaches its pin on the folded frames too: the whole leg bends where the short link could not.
+  const Vec3 pin = matrix_fk(*sk, *locked, 1)[4];
+  for (int t = 1; t < 40; ++t) {
+    const Vec3 p = matrix_fk(*sk, *locked, t)[4];
+    CAPTURE(t);
+    CHECK(std::abs(p.y - in.ground_height) < 1e-4);
+    CHECK(std::hypot(p.x - pin.x, p.z - pin.z) < 1e-4);
+  }
+}
