@@ -46,20 +46,25 @@ bool close_enough(float radius_px, int segments) {
   return radius_px * (1.0f - std::cos(3.14159265359f / static_cast<float>(segments))) <= kSphereTolerancePx;
 }
 
+// The first of `count` levels whose segments keep a circle of `radius_px` within tolerance; the last
+// serves every larger one.
+template <class Segments>
+int first_close_level(float radius_px, int count, Segments segments) {
+  for (int level = 0; level + 1 < count; ++level)
+    if (close_enough(radius_px, segments(level))) return level;
+  return count - 1;
+}
+
 }  // namespace
 
 int sphere_level(float radius_px) {
   static_assert(std::size(kSphereLevels) == kSphereLevelCount);
-  for (int level = 0; level + 1 < kSphereLevelCount; ++level)
-    if (close_enough(radius_px, kSphereLevels[level].segments)) return level;
-  return kSphereLevelCount - 1;
+  return first_close_level(radius_px, kSphereLevelCount, [](int l) { return kSphereLevels[l].segments; });
 }
 
 int tube_level(float radius_px) {
   static_assert(std::size(kTubeLevels) == kTubeLevelCount);
-  for (int level = 0; level + 1 < kTubeLevelCount; ++level)
-    if (close_enough(radius_px, kTubeLevels[level])) return level;
-  return kTubeLevelCount - 1;
+  return first_close_level(radius_px, kTubeLevelCount, [](int l) { return kTubeLevels[l]; });
 }
 
 MeshData unit_tube(int segments) {

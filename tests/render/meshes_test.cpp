@@ -46,38 +46,37 @@ TEST_CASE("the unit sphere has no degenerate triangles: two per quad, one per po
   }
 }
 
-TEST_CASE("a joint sphere's level keeps its silhouette within a third of a pixel; big spheres get the finest") {
+namespace {
+
+// Levels grow finer with the radius, and every radius a level serves (all but the last's) keeps the
+// silhouette of a polygon of its segments within kSphereTolerancePx of the circle.
+template <class LevelOf, class SegmentsOf>
+void check_levels(LevelOf level_of, int count, SegmentsOf segments_of) {
   int previous = 0;
   for (float r = 0.25f; r < 400.0f; r *= 1.1f) {
     CAPTURE(r);
-    const int level = sphere_level(r);
+    const int level = level_of(r);
     REQUIRE(level >= 0);
-    REQUIRE(level < kSphereLevelCount);
-    CHECK(level >= previous);  // finer as spheres grow
+    REQUIRE(level < count);
+    CHECK(level >= previous);
     previous = level;
-    if (level + 1 < kSphereLevelCount)
-      CHECK(r * (1.0f - std::cos(3.14159265f / static_cast<float>(kSphereLevels[level].segments))) <= kSphereTolerancePx + 1e-6f);
+    if (level + 1 < count)
+      CHECK(r * (1.0f - std::cos(3.14159265f / static_cast<float>(segments_of(level)))) <= kSphereTolerancePx + 1e-6f);
   }
-  CHECK(sphere_level(1.0f) == 0);
-  CHECK(sphere_level(1e30f) == kSphereLevelCount - 1);
+  CHECK(level_of(1.0f) == 0);
+  CHECK(level_of(1e30f) == count - 1);
+}
+
+}  // namespace
+
+TEST_CASE("a joint sphere's level keeps its silhouette within a third of a pixel; big spheres get the finest") {
+  check_levels(sphere_level, kSphereLevelCount, [](int l) { return kSphereLevels[l].segments; });
   CHECK(kSphereLevels[kSphereLevelCount - 1].rings == 10);
   CHECK(kSphereLevels[kSphereLevelCount - 1].segments == 16);
 }
 
 TEST_CASE("a bone's tube level keeps its silhouette within a third of a pixel; big tubes get the old 14 segments") {
-  int previous = 0;
-  for (float r = 0.25f; r < 400.0f; r *= 1.1f) {
-    CAPTURE(r);
-    const int level = tube_level(r);
-    REQUIRE(level >= 0);
-    REQUIRE(level < kTubeLevelCount);
-    CHECK(level >= previous);
-    previous = level;
-    if (level + 1 < kTubeLevelCount)
-      CHECK(r * (1.0f - std::cos(3.14159265f / static_cast<float>(kTubeLevels[level]))) <= kSphereTolerancePx + 1e-6f);
-  }
-  CHECK(tube_level(1.0f) == 0);
-  CHECK(tube_level(1e30f) == kTubeLevelCount - 1);
+  check_levels(tube_level, kTubeLevelCount, [](int l) { return kTubeLevels[l]; });
   CHECK(kTubeLevels[kTubeLevelCount - 1] == 14);
 }
 
