@@ -6,7 +6,6 @@
 #if P2M_RENDER_AVAILABLE && P2M_OFFSCREEN_AVAILABLE
 
 #include <glad/gl.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -23,14 +22,6 @@
 namespace {
 
 using namespace p2m;
-
-// CPU time of the calling thread, seconds: the draw calls' own work (llvmpipe runs vertex
-// shading and binning there; its rasterizer threads do the rest).
-double thread_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
 
 // The shared data beside the checkout (../shared/data), found from this file's own path.
 std::string shared_data_dir() {
@@ -130,14 +121,14 @@ int bench_render(const std::vector<std::string>& args) {
   if (Status warm = frame(0, times); !warm) return std::fprintf(stderr, "p2m-bench: %s\n", warm.message().c_str()), 1;
   times = {};
   std::vector<double> walls;
-  const double cpu0 = bench::cpu_s(), main_cpu0 = thread_cpu_s();
+  const double cpu0 = bench::cpu_s(), main_cpu0 = bench::thread_cpu_s();
   for (int i = 0; i < frames; ++i) {
     const double t0 = bench::now_s();
     const Status st = frame(i + 1, times);
     walls.push_back(bench::now_s() - t0);
     if (!st) return std::fprintf(stderr, "p2m-bench: %s\n", st.message().c_str()), 1;
   }
-  const double cpu = bench::cpu_s() - cpu0, main_cpu = thread_cpu_s() - main_cpu0;
+  const double cpu = bench::cpu_s() - cpu0, main_cpu = bench::thread_cpu_s() - main_cpu0;
   double total = 0;
   for (double w : walls) total += w;
   std::sort(walls.begin(), walls.end());
