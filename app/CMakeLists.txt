@@ -15,6 +15,13 @@ if(TARGET p2m_render AND TARGET p2m_offscreen)
   target_compile_definitions(p2m PRIVATE P2M_HAVE_RENDER=1)
 endif()
 set_target_properties(p2m PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# libstdc++ linked in: resolving its ~1,400 symbols at every start took about 1 ms of a
+# `p2m --version` (issue 15: 5 ms). No C++ object crosses into what is loaded later (OSMesa is a C
+# API, opened with dlopen), so its own libstdc++.so does not meet ours. Sanitizer builds keep the
+# shared runtime their interceptors expect.
+if(P2M_SANITIZE STREQUAL "")
+  target_link_options(p2m PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 if(P2M_BUILD_GUI)
   add_subdirectory(studio)

@@ -33,10 +33,17 @@ int main(int argc, char** argv) {
                   "  p2m COMMAND --help   the command's arguments and options\n  p2m --version");
   cli.set_version_flag("--version", "p2m " P2M_VERSION, "print the version");
   cli.require_subcommand(0, 1);  // one command; a later word named like a command is a file
+  // Only the command named by the first word declares its options: declaring every command's
+  // (each CLI11 option builds strings and functions) took more of a `p2m --version` than the rest
+  // of the start-up. The program's help lists commands by name and summary, which stay declared.
+  std::string chosen;  // the first word that is not an option (`p2m --help inspect` too)
+  for (int i = 1; i < argc && chosen.empty(); ++i)
+    if (argv[i][0] != '-') chosen = argv[i];
   std::vector<std::pair<CLI::App*, CommandRun>> commands;
   for (const Command& c : command_table()) {
     CLI::App* sub = cli.add_subcommand(c.name, c.summary);
     sub->group("commands");
+    if (c.name != chosen) continue;
     set_help_layout(*sub, c.usage, c.details);
     commands.emplace_back(sub, c.declare(*sub));
     refuse_option_words_as_values(*sub);

@@ -31,6 +31,8 @@ for cmd in COMMANDS:
     c.check(f'{cmd} --help starts with its usage', r.returncode == 0 and usage.startswith('usage: p2m ' + cmd), r.stdout[:200])
     c.check(f'{cmd} --help lists every option of its usage', named and named <= listed, sorted(named - listed))
     c.check(f'{cmd} -h is --help', c.run(cmd, '-h').stdout == r.stdout)
+    # Only the named command declares its options (app/p2m_main.cpp): the help flag before it too.
+    c.check(f'--help {cmd} is {cmd} --help', c.run('--help', cmd).stdout == r.stdout)
 r = c.run('train', '--help')
 c.check('train --help says what --steps takes and its default', re.search(r'^\s+--steps N\s+total training steps \(default \d+\)', r.stdout, re.M),
         r.stdout)
