@@ -9,7 +9,7 @@ set(P2M_STUDIO_CORE_SOURCES
     options.cpp pairing_info.cpp playback.cpp scene_views.cpp settings.cpp startup.cpp studio.cpp theme.cpp
     training_session.cpp ui_main.cpp viewport.cpp
     panel_files.cpp panel_inspector.cpp panel_log.cpp panel_pairing.cpp panel_timeline.cpp panel_training.cpp
-    panel_viewports.cpp ui_canvas.cpp ui_damage.cpp)
+    panel_viewports.cpp pixel_rects.cpp ui_blit.cpp ui_canvas.cpp ui_damage.cpp)
 add_library(p2m_studio_core STATIC ${P2M_STUDIO_CORE_SOURCES})
 # The embedded shaders (shaders/imgui.*) come from engine/render's generated header.
 add_dependencies(p2m_studio_core p2m_render)

@@ -73,17 +73,27 @@ Status Frontend::draw(Studio& studio, int fb_width, int fb_height) {
           if (tex == textures[side]) return view_version_[side];
         return 0;
       });
+  std::vector<BlitImage> blits;
+  if (copy_viewports_)
+    blits = find_blit_images(ImGui::GetDrawData(), fb_width, fb_height, [&](std::uintptr_t tex) -> BlitSource {
+      for (int side = 0; side < 2; ++side)
+        if (tex == textures[side]) return views_.blit_source(side);
+      return {};
+    });
+  copied_viewports_ = static_cast<int>(blits.size());
+  const std::vector<RedrawRegion> regions = redraw_regions(dirty, blits);
   redrawn_pixels_ = 0;
-  if (!dirty.empty()) {
+  if (!regions.empty()) {
     glClearColor(0.08f, 0.085f, 0.095f, 1);
     glEnable(GL_SCISSOR_TEST);
-    for (const PixelRect& r : dirty) {
-      glScissor(r.x0, fb_height - r.y1, r.x1 - r.x0, r.y1 - r.y0);
+    for (const RedrawRegion& r : regions) {
+      redrawn_pixels_ += r.rect.area();
+      if (r.first_command > 0) continue;  // an opaque image is copied over all of it
+      glScissor(r.rect.x0, fb_height - r.rect.y1, r.rect.x1 - r.rect.x0, r.rect.y1 - r.rect.y0);
       glClear(GL_COLOR_BUFFER_BIT);
-      redrawn_pixels_ += r.area();
     }
     glDisable(GL_SCISSOR_TEST);
-    if (Status s = renderer_.render(ImGui::GetDrawData(), fb_width, fb_height, &dirty); !s) return s;
+    if (Status s = renderer_.render(ImGui::GetDrawData(), fb_width, fb_height, &regions, &blits); !s) return s;
   }
   canvas_.present();
   glViewport(0, 0, fb_width, fb_height);

@@ -27,6 +27,9 @@ class Frontend {
     damage_.invalidate();
     view_key_[0] = view_key_[1] = {};
   }
+  // Viewport images copied with a blit (on, the default) or drawn as ImGui quads; the same pixels.
+  void copy_viewports(bool on) { copy_viewports_ = on; }
+  int copied_viewports() const { return copied_viewports_; }  // in the last draw()
   // Pixels the last draw() rasterised again (the rest came from the canvas), for statistics.
   long long redrawn_pixels() const { return redrawn_pixels_; }
 
@@ -48,6 +51,8 @@ class Frontend {
   ViewKey view_key_[2];
   std::uint64_t view_version_[2] = {1, 1};
   long long redrawn_pixels_ = 0;
+  bool copy_viewports_ = true;
+  int copied_viewports_ = 0;
   UiFrame ui_;
   double fps_smoothed_ = 0;
 };

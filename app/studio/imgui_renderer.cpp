@@ -83,7 +83,29 @@ Result<ImGuiRenderer> ImGuiRenderer::create() {
   return r;
 }
 
-Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height, const std::vector<PixelRect>* only) {
+namespace {
+
+// The parts of `image` inside the regions that draw its command, copied from its source
+// framebuffer (rows bottom-up, like the canvas's, so no flip). Blits ignore blending but not the
+// scissor, which is off for them.
+void blit_image(const BlitImage& b, const std::vector<RedrawRegion>& regions, int fb_height, unsigned target) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, b.source.framebuffer);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+  glDisable(GL_SCISSOR_TEST);
+  for (const RedrawRegion& r : regions) {
+    if (b.command < r.first_command) continue;
+    const PixelRect p = intersect(r.rect, b.screen);
+    if (p.empty()) continue;
+    glBlitFramebuffer(p.x0 - b.image.x0, b.image.y1 - p.y1, p.x1 - b.image.x0, b.image.y1 - p.y0,  // source, bottom-up
+                      p.x0, fb_height - p.y1, p.x1, fb_height - p.y0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  glEnable(GL_SCISSOR_TEST);
+}
+
+}  // namespace
+
+Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height, const std::vector<RedrawRegion>* only,
+                             const std::vector<BlitImage>* blits) {
   if (!data || fb_width <= 0 || fb_height <= 0) return Status::ok();
   Impl& m = *impl_;
   glViewport(0, 0, fb_width, fb_height);
@@ -111,16 +133,27 @@ Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
 
   const ImVec2 clip_off = data->DisplayPos, clip_scale = data->FramebufferScale;
-  const std::vector<PixelRect> whole = {{0, 0, fb_width, fb_height}};
-  const std::vector<PixelRect>& limits = only ? *only : whole;
+  GLint target = 0;  // the canvas: blits read from a viewport and write here
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  static const std::vector<BlitImage> no_blits;
+  const std::vector<BlitImage>& blit_list = blits ? *blits : no_blits;
+  const std::vector<RedrawRegion> whole = redraw_regions({{0, 0, fb_width, fb_height}}, blit_list);
+  const std::vector<RedrawRegion>& limits = only ? *only : whole;
+  size_t next_blit = 0;
+  int index = 0;
   for (int n = 0; n < data->CmdListsCount; ++n) {
     const ImDrawList* list = data->CmdLists[n];
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(list->VtxBuffer.Size) * static_cast<GLsizeiptr>(sizeof(ImDrawVert)),
                  list->VtxBuffer.Data, GL_STREAM_DRAW);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(list->IdxBuffer.Size) * static_cast<GLsizeiptr>(sizeof(ImDrawIdx)),
                  list->IdxBuffer.Data, GL_STREAM_DRAW);
-    for (int c = 0; c < list->CmdBuffer.Size; ++c) {
+    for (int c = 0; c < list->CmdBuffer.Size; ++c, ++index) {
       const ImDrawCmd& cmd = list->CmdBuffer[c];
+      while (next_blit < blit_list.size() && blit_list[next_blit].command < index) ++next_blit;
+      if (next_blit < blit_list.size() && blit_list[next_blit].command == index) {
+        blit_image(blit_list[next_blit], limits, fb_height, static_cast<unsigned>(target));
+        continue;
+      }
       if (cmd.UserCallback) {
         // ImDrawCallback_ResetRenderState is not used by the studio; other callbacks run as given.
         if (cmd.UserCallback != ImDrawCallback_ResetRenderState) cmd.UserCallback(list, &cmd);
@@ -131,9 +164,10 @@ Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height
       if (x1 <= x0 || y1 <= y0) continue;
       glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd.GetTexID())));
       // One draw per limit it overlaps: llvmpipe bins by scissor, so pixels outside cost nothing.
-      for (const PixelRect& lim : limits) {
-        const int sx0 = std::max(static_cast<int>(x0), lim.x0), sy0 = std::max(static_cast<int>(y0), lim.y0);
-        const int sx1 = std::min(static_cast<int>(x1), lim.x1), sy1 = std::min(static_cast<int>(y1), lim.y1);
+      for (const RedrawRegion& lim : limits) {
+        if (index < lim.first_command) continue;  // under an opaque image there
+        const int sx0 = std::max(static_cast<int>(x0), lim.rect.x0), sy0 = std::max(static_cast<int>(y0), lim.rect.y0);
+        const int sx1 = std::min(static_cast<int>(x1), lim.rect.x1), sy1 = std::min(static_cast<int>(y1), lim.rect.y1);
         if (sx1 <= sx0 || sy1 <= sy0) continue;
         glScissor(sx0, fb_height - sy1, sx1 - sx0, sy1 - sy0);
         glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
@@ -143,6 +177,7 @@ Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height
       }
     }
   }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(target));
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_2D, 0);
   glDisable(GL_SCISSOR_TEST);

@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "app/studio/ui_damage.h"
+#include "app/studio/ui_blit.h"
 
 #include "engine/render/image.h"
 #include "engine/status.h"
@@ -24,8 +24,10 @@ class ImGuiRenderer {
   ~ImGuiRenderer();  // with the same context current
 
   // Draws ImGui::GetDrawData() into the bound framebuffer of size fb_width x fb_height; with
-  // `only`, just inside those rectangles (the rest of the framebuffer keeps its pixels).
-  Status render(const ImDrawData* draw_data, int fb_width, int fb_height, const std::vector<PixelRect>* only = nullptr);
+  // `only`, just inside those regions (disjoint; the rest of the framebuffer keeps its pixels).
+  // The commands in `blits` (find_blit_images, in command order) are copied, not drawn.
+  Status render(const ImDrawData* draw_data, int fb_width, int fb_height, const std::vector<RedrawRegion>* only = nullptr,
+                const std::vector<BlitImage>* blits = nullptr);
 
  private:
   ImGuiRenderer();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/studio/studio.h"
+#include "app/studio/ui_blit.h"
 #include "app/studio/viewport.h"
 #include "engine/render/renderer.h"
 
@@ -21,6 +22,10 @@ class SceneViews {
   static Result<SceneViews> create();  // with the context current and GL loaded
   // Texture names for the panel (stable), per side.
   unsigned texture(int side) { return targets_[side].texture(); }
+  // Where a side's picture can be copied from (the renderer clears to an opaque background).
+  BlitSource blit_source(int side) const {
+    return {targets_[side].framebuffer(), targets_[side].width(), targets_[side].height()};
+  }
   Status render(Studio& studio, const ViewportRequest requests[2]);
 
  private:

@@ -1,10 +1,10 @@
 // UiDamage: a 64-bit hash per draw list (its bytes, its commands, the versions of the textures
-// it samples, its index in the draw order) and the union of its clip rectangles.
+// it samples, its index in the draw order) says whether it changed; last frame's vertices and
+// indices say which triangles did.
 #include "app/studio/ui_damage.h"
 
-#include <imgui.h>
-
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace p2m::studio {
@@ -31,34 +31,78 @@ struct Hasher {
   }
 };
 
-PixelRect unite(const PixelRect& a, const PixelRect& b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+// More rectangles than this from one list: its whole rectangle is cheaper to clip against.
+constexpr size_t kMaxRectsPerList = 24;
+// Changed triangles closer than this many pixels share a rectangle (a line of digits).
+constexpr int kJoinGap = 4;
+
+struct Frame {  // display coordinates to framebuffer pixels, clamped to the framebuffer
+  ImVec2 off, scale;
+  int width, height;
+  PixelRect box(float x0, float y0, float x1, float y1, int pad) const {
+    const PixelRect r{static_cast<int>(std::floor((x0 - off.x) * scale.x)) - pad, static_cast<int>(std::floor((y0 - off.y) * scale.y)) - pad,
+                      static_cast<int>(std::ceil((x1 - off.x) * scale.x)) + pad, static_cast<int>(std::ceil((y1 - off.y) * scale.y)) + pad};
+    return intersect(r, {0, 0, width, height});
+  }
+  PixelRect clip(const ImVec4& c) const { return box(c.x, c.y, c.z, c.w, 1); }
+  PixelRect triangle(const ImDrawVert& a, const ImDrawVert& b, const ImDrawVert& c) const {
+    return box(std::min({a.pos.x, b.pos.x, c.pos.x}), std::min({a.pos.y, b.pos.y, c.pos.y}), std::max({a.pos.x, b.pos.x, c.pos.x}),
+               std::max({a.pos.y, b.pos.y, c.pos.y}), 1);
+  }
+};
+
+bool near(const PixelRect& a, const PixelRect& b) {
+  return a.x0 <= b.x1 + kJoinGap && b.x0 <= a.x1 + kJoinGap && a.y0 <= b.y1 + kJoinGap && b.y0 <= a.y1 + kJoinGap;
 }
 
-bool touch(const PixelRect& a, const PixelRect& b) { return a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1; }
+bool same_vertex(const ImDrawVert& a, const ImDrawVert& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 }  // namespace
 
-std::vector<PixelRect> merge_rects(std::vector<PixelRect> rects, int max_rects) {
-  std::erase_if(rects, [](const PixelRect& r) { return r.empty(); });
-  for (bool merged = true; merged;) {
-    merged = false;
-    for (size_t i = 0; i < rects.size() && !merged; ++i)
-      for (size_t j = i + 1; j < rects.size() && !merged; ++j)
-        if (touch(rects[i], rects[j]) && unite(rects[i], rects[j]).area() <= (rects[i].area() + rects[j].area()) * 11 / 10) {
-          rects[i] = unite(rects[i], rects[j]);
-          rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(j));
-          merged = true;
-        }
+bool UiDamage::CommandState::same_layout(const CommandState& o) const {
+  return std::memcmp(&clip, &o.clip, sizeof clip) == 0 && texture == o.texture && elements == o.elements &&
+         index_offset == o.index_offset && vertex_offset == o.vertex_offset && callback == o.callback;
+}
+
+bool UiDamage::changed_triangles(const ListState& before, const ListState& now, const ImDrawData& data, int fb_width,
+                                 int fb_height, std::vector<PixelRect>* out) {
+  if (before.order != now.order || before.vertices.size() != now.vertices.size() || before.indices != now.indices ||
+      before.commands.size() != now.commands.size())
+    return false;
+  for (size_t k = 0; k < now.commands.size(); ++k)
+    if (!now.commands[k].same_layout(before.commands[k]) || now.commands[k].callback) return false;
+  const Frame frame{data.DisplayPos, data.FramebufferScale, fb_width, fb_height};
+  std::vector<PixelRect> rects;
+  PixelRect run;
+  const auto add = [&](const PixelRect& r) {
+    if (r.empty()) return;
+    if (run.empty() || near(run, r)) {
+      run = unite(run, r);
+      return;
+    }
+    rects.push_back(run);
+    run = r;
+  };
+  for (const CommandState& cmd : now.commands) {
+    const PixelRect clip = frame.clip(cmd.clip);
+    const bool redrawn_texture = cmd.version != before.commands[static_cast<size_t>(&cmd - now.commands.data())].version;
+    for (unsigned e = 0; e + 2 < cmd.elements; e += 3) {
+      size_t v[3];
+      for (int i = 0; i < 3; ++i) {
+        v[i] = static_cast<size_t>(now.indices[cmd.index_offset + e + i]) + cmd.vertex_offset;
+        if (v[i] >= now.vertices.size()) return false;
+      }
+      const ImDrawVert *a = &now.vertices[v[0]], *b = &now.vertices[v[1]], *c = &now.vertices[v[2]];
+      const ImDrawVert *pa = &before.vertices[v[0]], *pb = &before.vertices[v[1]], *pc = &before.vertices[v[2]];
+      if (!redrawn_texture && same_vertex(*a, *pa) && same_vertex(*b, *pb) && same_vertex(*c, *pc)) continue;
+      add(intersect(frame.triangle(*pa, *pb, *pc), clip));
+      add(intersect(frame.triangle(*a, *b, *c), clip));
+      if (rects.size() > kMaxRectsPerList) return false;
+    }
   }
-  if (static_cast<int>(rects.size()) > max_rects) {
-    PixelRect all;
-    for (const PixelRect& r : rects) all = unite(all, r);
-    rects = {all};
-  }
-  return rects;
+  if (!run.empty()) rects.push_back(run);
+  out->insert(out->end(), rects.begin(), rects.end());
+  return true;
 }
 
 std::vector<PixelRect> UiDamage::update(const ImDrawData* data, int fb_width, int fb_height, const TextureVersion& version) {
@@ -69,25 +113,33 @@ std::vector<PixelRect> UiDamage::update(const ImDrawData* data, int fb_width, in
   height_ = fb_height;
   for (auto& [list, state] : last_) state.seen = false;
   if (data) {
-    const ImVec2 off = data->DisplayPos, scale = data->FramebufferScale;
+    const Frame frame{data->DisplayPos, data->FramebufferScale, fb_width, fb_height};
     for (int n = 0; n < data->CmdListsCount; ++n) {
       const ImDrawList* list = data->CmdLists[n];
       Hasher h;
       h.mix(static_cast<std::uint64_t>(n));
       h.bytes(list->VtxBuffer.Data, static_cast<size_t>(list->VtxBuffer.Size) * sizeof(ImDrawVert));
       h.bytes(list->IdxBuffer.Data, static_cast<size_t>(list->IdxBuffer.Size) * sizeof(ImDrawIdx));
+      ListState now;
+      now.order = n;
+      now.seen = true;
       PixelRect rect;
       for (const ImDrawCmd& cmd : list->CmdBuffer) {
-        const auto tex = reinterpret_cast<std::uintptr_t>(cmd.GetTexID());
-        h.bytes(&cmd.ClipRect, sizeof cmd.ClipRect);
-        h.mix(tex);
-        h.mix(version ? version(tex) : 0);
-        h.mix((static_cast<std::uint64_t>(cmd.ElemCount) << 32) ^ cmd.IdxOffset ^ (static_cast<std::uint64_t>(cmd.VtxOffset) << 20));
-        h.mix(reinterpret_cast<std::uintptr_t>(cmd.UserCallback));
-        // Clip rectangles are in display coordinates; widen by a pixel for rounding.
-        PixelRect r{static_cast<int>((cmd.ClipRect.x - off.x) * scale.x) - 1, static_cast<int>((cmd.ClipRect.y - off.y) * scale.y) - 1,
-                    static_cast<int>((cmd.ClipRect.z - off.x) * scale.x) + 2, static_cast<int>((cmd.ClipRect.w - off.y) * scale.y) + 2};
-        rect = unite(rect, r);
+        CommandState c;
+        c.clip = cmd.ClipRect;
+        c.texture = reinterpret_cast<std::uintptr_t>(cmd.GetTexID());
+        c.version = version ? version(c.texture) : 0;
+        c.elements = cmd.ElemCount;
+        c.index_offset = cmd.IdxOffset;
+        c.vertex_offset = cmd.VtxOffset;
+        c.callback = reinterpret_cast<std::uintptr_t>(cmd.UserCallback);
+        h.bytes(&c.clip, sizeof c.clip);
+        h.mix(c.texture);
+        h.mix(c.version);
+        h.mix((static_cast<std::uint64_t>(c.elements) << 32) ^ c.index_offset ^ (static_cast<std::uint64_t>(c.vertex_offset) << 20));
+        h.mix(c.callback);
+        rect = unite(rect, frame.clip(cmd.ClipRect));
+        now.commands.push_back(c);
       }
       // A window's first commands clip to the whole display: its vertices bound it tighter.
       float vx0 = 1e30f, vy0 = 1e30f, vx1 = -1e30f, vy1 = -1e30f;
@@ -95,17 +147,22 @@ std::vector<PixelRect> UiDamage::update(const ImDrawData* data, int fb_width, in
         vx0 = std::min(vx0, v.pos.x), vy0 = std::min(vy0, v.pos.y);
         vx1 = std::max(vx1, v.pos.x), vy1 = std::max(vy1, v.pos.y);
       }
-      if (list->VtxBuffer.Size > 0)
-        rect = {std::max(rect.x0, static_cast<int>((vx0 - off.x) * scale.x) - 1), std::max(rect.y0, static_cast<int>((vy0 - off.y) * scale.y) - 1),
-                std::min(rect.x1, static_cast<int>((vx1 - off.x) * scale.x) + 2), std::min(rect.y1, static_cast<int>((vy1 - off.y) * scale.y) + 2)};
-      rect = {std::max(rect.x0, 0), std::max(rect.y0, 0), std::min(rect.x1, fb_width), std::min(rect.y1, fb_height)};
+      if (list->VtxBuffer.Size > 0) rect = intersect(rect, frame.box(vx0, vy0, vx1, vy1, 1));
+      now.rect = rect;
+      now.hash = h.h;
       auto [it, fresh] = last_.try_emplace(list);
-      ListState& s = it->second;
-      if (fresh || s.hash != h.h) {
-        dirty.push_back(s.rect);  // where it was (empty when new) ...
-        dirty.push_back(rect);    // ... and where it is
+      ListState& before = it->second;
+      if (!fresh && before.hash == now.hash) {
+        before.seen = true;
+        continue;
       }
-      s = {h.h, rect, true};
+      now.vertices.assign(list->VtxBuffer.Data, list->VtxBuffer.Data + list->VtxBuffer.Size);
+      now.indices.assign(list->IdxBuffer.Data, list->IdxBuffer.Data + list->IdxBuffer.Size);
+      if (fresh || !changed_triangles(before, now, *data, fb_width, fb_height, &dirty)) {
+        dirty.push_back(before.rect);  // where it was (empty when new) ...
+        dirty.push_back(now.rect);     // ... and where it is
+      }
+      before = std::move(now);
     }
   }
   // Lists gone since last frame (a closed popup, a tooltip): their pixels must be redrawn.
@@ -121,7 +178,7 @@ std::vector<PixelRect> UiDamage::update(const ImDrawData* data, int fb_width, in
     full_ = false;
     return {screen};
   }
-  return merge_rects(std::move(dirty), kMaxRects);
+  return make_disjoint(merge_rects(std::move(dirty), kMaxRects));
 }
 
 }  // namespace p2m::studio

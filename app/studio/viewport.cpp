@@ -73,6 +73,7 @@ Status ViewportTarget::render(render::Renderer& renderer, const render::Scene& s
 }
 
 unsigned ViewportTarget::texture() { return impl_->texture(); }
+unsigned ViewportTarget::framebuffer() const { return impl_->fbo; }
 int ViewportTarget::width() const { return impl_->width; }
 int ViewportTarget::height() const { return impl_->height; }
 

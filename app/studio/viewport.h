@@ -22,6 +22,7 @@ class ViewportTarget {
   Status render(render::Renderer& renderer, const render::Scene& scene, const render::Camera& camera, int width, int height);
   // The GL texture name, stable for the viewport's life; row 0 at the bottom (flip UVs to show it).
   unsigned texture();
+  unsigned framebuffer() const;  // the framebuffer the texture is attached to (0 before the first render)
   int width() const;
   int height() const;
 

@@ -1,10 +1,8 @@
-// When the studio draws (FramePacer, screen_state) and which rectangles it redraws (merge_rects):
-// pure logic, hand-checked cases.
+// When the studio draws (FramePacer, screen_state): pure logic, hand-checked cases.
 #include <doctest/doctest.h>
 
 #include "app/studio/frame_pacer.h"
 #include "app/studio/studio.h"
-#include "app/studio/ui_damage.h"
 #include "tests/test_paths.h"
 
 using namespace p2m::studio;
@@ -50,23 +48,6 @@ TEST_CASE("screen_state follows the playback frame, not the time between two fra
   const ScreenState b = screen_state(studio);
   studio.log.info("a new line");
   CHECK_FALSE(screen_state(studio) == b);
-}
-
-TEST_CASE("damage rectangles merge when they touch and waste little, and stay apart otherwise") {
-  // Side by side: one rectangle, no waste.
-  auto m = merge_rects({{0, 0, 10, 10}, {10, 0, 20, 10}}, 6);
-  REQUIRE(m.size() == 1);
-  CHECK(m[0].x0 == 0);
-  CHECK(m[0].x1 == 20);
-  // Touching at a corner: their box would be twice their area, so they stay two.
-  m = merge_rects({{0, 0, 10, 10}, {10, 10, 20, 20}}, 6);
-  CHECK(m.size() == 2);
-  // Far apart, more than the cap: one bounding box.
-  m = merge_rects({{0, 0, 1, 1}, {5, 5, 6, 6}, {9, 9, 10, 10}}, 2);
-  REQUIRE(m.size() == 1);
-  CHECK(m[0].area() == 100);
-  // Empty ones vanish.
-  CHECK(merge_rects({{3, 3, 3, 9}}, 6).empty());
 }
 
 TEST_CASE("while training, a slow frame is followed by enough idle time to keep the UI's duty cycle") {

@@ -97,7 +97,7 @@ TEST_CASE("headless UI: with no files every panel still draws and the viewports 
   CHECK(count_in(s.image, images, render::track_colour(1)) == 0);
 }
 
-TEST_CASE("headless UI: frames redraw only what changed, and the picture equals a full redraw") {
+TEST_CASE("headless UI: frames redraw only what changed, and the picture equals a full redraw, viewports copied or drawn") {
   const int w = 1280, h = 800;
   auto context = offscreen::OffscreenContext::create(w, h);
   REQUIRE(context);
@@ -119,7 +119,7 @@ TEST_CASE("headless UI: frames redraw only what changed, and the picture equals 
       REQUIRE(frontend->frame(studio, w, h));
       if (i > 2) smallest = std::min(smallest, frontend->redrawn_pixels());
     }
-    CHECK(smallest < whole * 9 / 10);
+    CHECK(smallest < whole / 2);  // the two viewports, a cursor and a few numbers
     const std::vector<std::uint8_t> partial = context->read_rgba();
     // The same state drawn from scratch: every pixel must match the incrementally drawn one.
     frontend->redraw_all();
@@ -131,6 +131,18 @@ TEST_CASE("headless UI: frames redraw only what changed, and the picture equals 
     for (size_t i = 0; i < full.size(); ++i) differing += full[i] != partial[i];
     if (differing) MESSAGE("kept: " << test::keep_artifact({w, h, partial}, "studio_partial_redraw"));
     CHECK(differing == 0);
+    // The viewports copied with a blit are the pixels ImGui's textured quads draw.
+    CHECK(frontend->copied_viewports() == 2);
+    frontend->copy_viewports(false);
+    frontend->redraw_all();
+    REQUIRE(frontend->draw(studio, w, h));
+    CHECK(frontend->copied_viewports() == 0);
+    const std::vector<std::uint8_t> drawn = context->read_rgba();
+    size_t differing_copy = 0;
+    for (size_t i = 0; i < full.size(); ++i) differing_copy += full[i] != drawn[i];
+    if (differing_copy) MESSAGE("kept: " << test::keep_artifact({w, h, drawn}, "studio_viewports_drawn"));
+    CHECK(differing_copy == 0);
+    frontend->copy_viewports(true);
     // Paused and untouched: nothing is rasterised at all.
     studio.playback.pause();
     REQUIRE(frontend->draw(studio, w, h));
