@@ -4,6 +4,7 @@
 #include "app/studio/imgui_renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -102,6 +103,18 @@ void blit_image(const BlitImage& b, const std::vector<RedrawRegion>& regions, in
   glEnable(GL_SCISSOR_TEST);
 }
 
+// The pixels a command's triangles can cover: floor and ceil of its vertices' bounds.
+PixelRect command_bounds(const ImDrawList& list, const ImDrawCmd& cmd, ImVec2 off, ImVec2 scale) {
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  for (unsigned e = 0; e < cmd.ElemCount; ++e) {
+    const ImDrawVert& v = list.VtxBuffer.Data[list.IdxBuffer.Data[cmd.IdxOffset + e] + cmd.VtxOffset];
+    x0 = std::min(x0, v.pos.x), y0 = std::min(y0, v.pos.y), x1 = std::max(x1, v.pos.x), y1 = std::max(y1, v.pos.y);
+  }
+  if (x1 < x0) return {};
+  return {static_cast<int>(std::floor((x0 - off.x) * scale.x)), static_cast<int>(std::floor((y0 - off.y) * scale.y)),
+          static_cast<int>(std::ceil((x1 - off.x) * scale.x)), static_cast<int>(std::ceil((y1 - off.y) * scale.y))};
+}
+
 }  // namespace
 
 Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height, const std::vector<RedrawRegion>* only,
@@ -163,12 +176,15 @@ Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height
       const float x1 = (cmd.ClipRect.z - clip_off.x) * clip_scale.x, y1 = (cmd.ClipRect.w - clip_off.y) * clip_scale.y;
       if (x1 <= x0 || y1 <= y0) continue;
       glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd.GetTexID())));
-      // One draw per limit it overlaps: llvmpipe bins by scissor, so pixels outside cost nothing.
+      // One draw per limit its triangles overlap: llvmpipe bins by scissor, so pixels outside cost
+      // nothing, but each draw shades all the command's vertices, so limits it misses are skipped.
+      const PixelRect drawn = intersect({static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1), static_cast<int>(y1)},
+                                        command_bounds(*list, cmd, clip_off, clip_scale));
       for (const RedrawRegion& lim : limits) {
         if (index < lim.first_command) continue;  // under an opaque image there
-        const int sx0 = std::max(static_cast<int>(x0), lim.rect.x0), sy0 = std::max(static_cast<int>(y0), lim.rect.y0);
-        const int sx1 = std::min(static_cast<int>(x1), lim.rect.x1), sy1 = std::min(static_cast<int>(y1), lim.rect.y1);
-        if (sx1 <= sx0 || sy1 <= sy0) continue;
+        const PixelRect scissor = intersect(drawn, lim.rect);
+        if (scissor.empty()) continue;
+        const int sx0 = scissor.x0, sy0 = scissor.y0, sx1 = scissor.x1, sy1 = scissor.y1;
         glScissor(sx0, fb_height - sy1, sx1 - sx0, sy1 - sy0);
         glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
                                  sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,

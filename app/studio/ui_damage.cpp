@@ -44,10 +44,11 @@ struct Frame {  // display coordinates to framebuffer pixels, clamped to the fra
                       static_cast<int>(std::ceil((x1 - off.x) * scale.x)) + pad, static_cast<int>(std::ceil((y1 - off.y) * scale.y)) + pad};
     return intersect(r, {0, 0, width, height});
   }
-  PixelRect clip(const ImVec4& c) const { return box(c.x, c.y, c.z, c.w, 1); }
+  // GL covers a pixel whose centre is inside: floor and ceil hold every covered pixel, no pad.
+  PixelRect clip(const ImVec4& c) const { return box(c.x, c.y, c.z, c.w, 0); }
   PixelRect triangle(const ImDrawVert& a, const ImDrawVert& b, const ImDrawVert& c) const {
     return box(std::min({a.pos.x, b.pos.x, c.pos.x}), std::min({a.pos.y, b.pos.y, c.pos.y}), std::max({a.pos.x, b.pos.x, c.pos.x}),
-               std::max({a.pos.y, b.pos.y, c.pos.y}), 1);
+               std::max({a.pos.y, b.pos.y, c.pos.y}), 0);
   }
 };
 

@@ -106,8 +106,8 @@ TEST_CASE("a moved quad is redrawn where it was and where it is, not over its wh
   q.move(1, 50);
   const std::vector<PixelRect> dirty = damage.update(&q.data, 200, 100, nullptr);
   CHECK_FALSE(overlap(dirty));
-  // Each 10x10 quad padded by a pixel on every side: 12x12, twice.
-  CHECK(total_area(dirty) == 2 * 144);
+  // Exactly the two 10x10 places (GL covers pixels whose centres are inside: no padding).
+  CHECK(total_area(dirty) == 2 * 100);
   long long old_place = 0, new_place = 0;
   for (const PixelRect& r : dirty) {
     old_place += intersect(r, {10, 10, 20, 20}).area();
@@ -127,7 +127,7 @@ TEST_CASE("a list whose indices change, or that samples a redrawn texture, is re
   damage.update(&q.data, 200, 100, versions);
   ++version;  // the viewport drew again: only its quad's pixels
   std::vector<PixelRect> dirty = damage.update(&q.data, 200, 100, versions);
-  CHECK(total_area(dirty) == 62 * 52);
+  CHECK(total_area(dirty) == 60 * 50);
   // Another layout (a quad more): the list's rectangle, before and after.
   q.quad(0, 0, 5, 5, 1);
   dirty = damage.update(&q.data, 200, 100, versions);
