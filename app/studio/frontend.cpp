@@ -16,12 +16,14 @@ Result<Frontend> Frontend::create() {
   apply_theme();
   auto renderer = ImGuiRenderer::create();
   if (!renderer) return renderer.status();
-  auto views = SceneViews::create();
+  // Software GL keeps framebuffer 0's pixels across swaps (see ui_canvas.h): draw there directly.
+  // Its rows are stored top-down, so the viewports store theirs so too and copy over unflipped.
+  const std::string gl = render::gl_description();
+  const bool direct = gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos;
+  auto views = SceneViews::create(direct);
   if (!views) return views.status();
   Frontend f(std::move(*renderer), std::move(*views));
-  // Software GL keeps framebuffer 0's pixels across swaps (see ui_canvas.h): draw there directly.
-  const std::string gl = render::gl_description();
-  f.canvas_ = UiCanvas(gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos);
+  f.canvas_ = UiCanvas(direct);
   return f;
 }
 
@@ -38,6 +40,7 @@ Status Frontend::draw(Studio& studio, int fb_width, int fb_height) {
   ui_.ui_fps = fps_smoothed_;
   ui_.viewport[0] = ui_.viewport[1] = {};
   for (int side = 0; side < 2; ++side) ui_.viewport_texture[side] = views_.texture(side);
+  ui_.viewport_top_down = views_.top_down();
   ImGui::NewFrame();
   draw_ui(studio, ui_);
   ImGui::Render();

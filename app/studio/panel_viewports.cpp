@@ -39,7 +39,8 @@ void one_view(Studio& studio, UiFrame& frame, int side, float width, float heigh
   const int w = static_cast<int>(width), h = static_cast<int>(image_h);
   frame.viewport[side] = {w, h};
   const auto texture = reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(frame.viewport_texture[side]));
-  ImGui::Image(texture, ImVec2(static_cast<float>(w), static_cast<float>(h)), ImVec2(0, 1), ImVec2(1, 0));
+  const float top_v = frame.viewport_top_down ? 0.0f : 1.0f;
+  ImGui::Image(texture, ImVec2(static_cast<float>(w), static_cast<float>(h)), ImVec2(0, top_v), ImVec2(1, 1 - top_v));
   if (ImGui::IsItemHovered()) {
     const ImGuiIO& io = ImGui::GetIO();
     render::Camera& cam = studio.camera[side];

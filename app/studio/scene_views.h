@@ -19,17 +19,20 @@ struct ViewportRequest {  // what the viewport panel asked for this frame
 
 class SceneViews {
  public:
-  static Result<SceneViews> create();  // with the context current and GL loaded
+  // With the context current and GL loaded. top_down: textures with the rows of a window's
+  // framebuffer, where the driver can, so copying them there is a plain copy.
+  static Result<SceneViews> create(bool top_down);
+  bool top_down() const { return targets_[0].top_down(); }
   // Texture names for the panel (stable), per side.
   unsigned texture(int side) { return targets_[side].texture(); }
   // Where a side's picture can be copied from (the renderer clears to an opaque background).
   BlitSource blit_source(int side) const {
-    return {targets_[side].framebuffer(), targets_[side].width(), targets_[side].height()};
+    return {targets_[side].framebuffer(), targets_[side].width(), targets_[side].height(), targets_[side].top_down()};
   }
   Status render(Studio& studio, const ViewportRequest requests[2]);
 
  private:
-  SceneViews(render::Renderer r) : renderer_(std::move(r)) {}
+  SceneViews(render::Renderer r, bool top_down) : renderer_(std::move(r)), targets_{ViewportTarget(top_down), ViewportTarget(top_down)} {}
   render::Renderer renderer_;
   ViewportTarget targets_[2];
   // The track a side draws: the view's own, or a copy with the skinned mesh of the side's glTF

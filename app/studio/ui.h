@@ -10,6 +10,7 @@ namespace p2m::studio {
 
 struct UiFrame {
   unsigned viewport_texture[2] = {0, 0};  // in: the scene views' textures
+  bool viewport_top_down = false;         // in: their row 0 is the top (else the bottom, GL's way)
   ViewportRequest viewport[2];            // out: the image sizes the viewport panel placed
   bool quit = false;                      // out: File > Quit
   Layout layout;                          // out: where the panels went

@@ -17,7 +17,9 @@ bool whole(float v, int* out) {
 }
 
 // The quad's pixel rectangle, when the command is one upright, untinted image quad of size w x h.
-bool image_quad(const ImDrawList& list, const ImDrawCmd& cmd, const ImDrawData& data, int w, int h, PixelRect* out) {
+bool image_quad(const ImDrawList& list, const ImDrawCmd& cmd, const ImDrawData& data, const BlitSource& source, PixelRect* out) {
+  const int w = source.width, h = source.height;
+  const float top_v = source.top_down ? 0.0f : 1.0f;
   if (cmd.ElemCount != 6 || cmd.UserCallback) return false;
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
   for (unsigned e = 0; e < 6; ++e) {
@@ -27,12 +29,12 @@ bool image_quad(const ImDrawList& list, const ImDrawCmd& cmd, const ImDrawData& 
     if (v.col != IM_COL32_WHITE) return false;
     x0 = std::min(x0, v.pos.x), y0 = std::min(y0, v.pos.y), x1 = std::max(x1, v.pos.x), y1 = std::max(y1, v.pos.y);
   }
-  // Every corner carries its own UV: (0,1) top left ... (1,0) bottom right.
+  // Every corner carries its own UV: u 0 on the left, v top_v at the top.
   for (unsigned e = 0; e < 6; ++e) {
     const ImDrawVert& v = list.VtxBuffer[static_cast<int>(list.IdxBuffer[static_cast<int>(cmd.IdxOffset + e)] + cmd.VtxOffset)];
     const bool left = v.pos.x == x0, top = v.pos.y == y0;
     if ((!left && v.pos.x != x1) || (!top && v.pos.y != y1)) return false;
-    if (v.uv.x != (left ? 0.0f : 1.0f) || v.uv.y != (top ? 1.0f : 0.0f)) return false;
+    if (v.uv.x != (left ? 0.0f : 1.0f) || v.uv.y != (top ? top_v : 1.0f - top_v)) return false;
   }
   PixelRect r;
   const ImVec2 off = data.DisplayPos, scale = data.FramebufferScale;
@@ -58,7 +60,7 @@ std::vector<BlitImage> find_blit_images(const ImDrawData* data, int fb_width, in
       const BlitSource source = source_of(reinterpret_cast<std::uintptr_t>(cmd.GetTexID()));
       if (!source.framebuffer) continue;
       PixelRect image;
-      if (!image_quad(*list, cmd, *data, source.width, source.height, &image)) continue;
+      if (!image_quad(*list, cmd, *data, source, &image)) continue;
       // The renderer's scissor: the clip rectangle's pixels, truncated as it truncates them.
       const PixelRect clip{static_cast<int>((cmd.ClipRect.x - off.x) * scale.x), static_cast<int>((cmd.ClipRect.y - off.y) * scale.y),
                            static_cast<int>((cmd.ClipRect.z - off.x) * scale.x), static_cast<int>((cmd.ClipRect.w - off.y) * scale.y)};

@@ -15,9 +15,10 @@ struct ImDrawData;
 
 namespace p2m::studio {
 
-struct BlitSource {  // a framebuffer holding an opaque texture's pixels, row 0 at the bottom
+struct BlitSource {  // a framebuffer holding an opaque texture's pixels
   unsigned framebuffer = 0;
   int width = 0, height = 0;
+  bool top_down = false;  // texture row 0 is the picture's top (else its bottom)
 };
 // The blit source for a texture, or framebuffer 0 when it must be drawn as usual.
 using BlitSourceOf = std::function<BlitSource(std::uintptr_t texture)>;
@@ -30,8 +31,8 @@ struct BlitImage {
 };
 
 // The commands of `data` that can be copied: one quad (6 indices, 4 vertices) of a texture with a
-// source of its size, white, on whole pixels, with UVs (0,1) at the top left and (1,0) at the
-// bottom right (the viewports' bottom-up rows shown upright).
+// source of its size, white, on whole pixels, showing the texture upright: UVs (0,1) at the top
+// left and (1,0) at the bottom right for bottom-up rows, (0,0) and (1,1) for top-down ones.
 std::vector<BlitImage> find_blit_images(const ImDrawData* data, int fb_width, int fb_height, const BlitSourceOf& source_of);
 
 struct RedrawRegion {

@@ -10,6 +10,7 @@ namespace p2m::studio {
 struct ViewportTarget::Impl {
   GLuint fbo = 0, colour = 0, depth = 0;
   int width = 0, height = 0;
+  bool top_down = false;
   // The texture keeps its name across resizes: the UI records it before the viewport is drawn.
   void release() {
     if (fbo) glDeleteFramebuffers(1, &fbo);
@@ -42,6 +43,11 @@ struct ViewportTarget::Impl {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour, 0);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    // GL coordinates stay bottom-up; only the storage turns, as a window's framebuffer's does.
+    if (top_down) {
+      if (glFramebufferParameteri) glFramebufferParameteri(GL_FRAMEBUFFER, GL_FRAMEBUFFER_FLIP_Y_MESA, GL_TRUE);
+      else glFramebufferParameteriMESA(GL_FRAMEBUFFER, GL_FRAMEBUFFER_FLIP_Y_MESA, GL_TRUE);
+    }
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       release();
       return Status::error(format_error("viewport", 0, "framebuffer incomplete", "GL_FRAMEBUFFER_COMPLETE",
@@ -53,7 +59,9 @@ struct ViewportTarget::Impl {
   }
 };
 
-ViewportTarget::ViewportTarget() : impl_(std::make_unique<Impl>()) {}
+ViewportTarget::ViewportTarget(bool top_down) : impl_(std::make_unique<Impl>()) {
+  impl_->top_down = top_down && GLAD_GL_MESA_framebuffer_flip_y && (glFramebufferParameteri || glFramebufferParameteriMESA);
+}
 ViewportTarget::ViewportTarget(ViewportTarget&&) noexcept = default;
 ViewportTarget& ViewportTarget::operator=(ViewportTarget&&) noexcept = default;
 ViewportTarget::~ViewportTarget() = default;
@@ -74,6 +82,7 @@ Status ViewportTarget::render(render::Renderer& renderer, const render::Scene& s
 
 unsigned ViewportTarget::texture() { return impl_->texture(); }
 unsigned ViewportTarget::framebuffer() const { return impl_->fbo; }
+bool ViewportTarget::top_down() const { return impl_->top_down; }
 int ViewportTarget::width() const { return impl_->width; }
 int ViewportTarget::height() const { return impl_->height; }
 

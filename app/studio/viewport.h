@@ -13,7 +13,9 @@ namespace p2m::studio {
 
 class ViewportTarget {
  public:
-  ViewportTarget();
+  // top_down: row 0 of the texture is the picture's top (GL_MESA_framebuffer_flip_y, where the
+  // driver has it), as in a window's framebuffer; otherwise GL's bottom-up rows.
+  explicit ViewportTarget(bool top_down = false);  // with GL loaded
   ViewportTarget(ViewportTarget&&) noexcept;
   ViewportTarget& operator=(ViewportTarget&&) noexcept;
   ~ViewportTarget();  // with the context current
@@ -22,7 +24,8 @@ class ViewportTarget {
   Status render(render::Renderer& renderer, const render::Scene& scene, const render::Camera& camera, int width, int height);
   // The GL texture name, stable for the viewport's life; row 0 at the bottom (flip UVs to show it).
   unsigned texture();
-  unsigned framebuffer() const;  // the framebuffer the texture is attached to (0 before the first render)
+  unsigned framebuffer() const;
+  bool top_down() const;  // what the texture's rows are (false when asked but the driver cannot)  // the framebuffer the texture is attached to (0 before the first render)
   int width() const;
   int height() const;
 

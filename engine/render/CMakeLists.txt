@@ -1,12 +1,14 @@
 # p2m_render: the OpenGL 3.3 core renderer (scene description, camera, meshes, shaders, PNG).
 # It knows no context: whoever owns one makes it current and calls load_gl with its loader.
 
-# glad: a GL 3.3 core loader generated at configure/build time from python3-glad's bundled spec.
+# glad: a GL 3.3 core loader generated at configure/build time from python3-glad's bundled spec,
+# with GL_MESA_framebuffer_flip_y: the studio's viewport framebuffers store their rows the way a
+# window's do, so llvmpipe copies them to the window instead of drawing them (app/studio/ui_blit.h).
 find_program(P2M_GLAD_EXECUTABLE glad REQUIRED)
 set(P2M_GLAD_DIR ${CMAKE_CURRENT_BINARY_DIR}/glad)
 add_custom_command(
   OUTPUT ${P2M_GLAD_DIR}/src/gl.c ${P2M_GLAD_DIR}/include/glad/gl.h
-  COMMAND ${P2M_GLAD_EXECUTABLE} --api gl:core=3.3 --extensions= --out-path ${P2M_GLAD_DIR} --reproducible --quiet c
+  COMMAND ${P2M_GLAD_EXECUTABLE} --api gl:core=3.3 --extensions=GL_MESA_framebuffer_flip_y,GL_ARB_framebuffer_no_attachments --out-path ${P2M_GLAD_DIR} --reproducible --quiet c
   COMMENT "Generating the glad GL 3.3 core loader"
   VERBATIM)
 add_library(p2m_glad STATIC ${P2M_GLAD_DIR}/src/gl.c)
