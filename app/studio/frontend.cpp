@@ -12,7 +12,7 @@
 
 namespace p2m::studio {
 
-Result<Frontend> Frontend::create() {
+Result<Frontend> Frontend::create(bool framebuffer_bgra) {
   apply_theme();
   auto renderer = ImGuiRenderer::create();
   if (!renderer) return renderer.status();
@@ -20,7 +20,7 @@ Result<Frontend> Frontend::create() {
   // Its rows are stored top-down, so the viewports store theirs so too and copy over unflipped.
   const std::string gl = render::gl_description();
   const bool direct = gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos;
-  auto views = SceneViews::create(direct);
+  auto views = SceneViews::create(direct, framebuffer_bgra);
   if (!views) return views.status();
   Frontend f(std::move(*renderer), std::move(*views));
   f.canvas_ = UiCanvas(direct);

@@ -14,7 +14,11 @@ namespace p2m::studio {
 class Frontend {
  public:
   // With a current context, GL loaded and the ImGui context created (platform backend first).
-  static Result<Frontend> create();
+  // framebuffer_bgra: framebuffer 0 stores its pixels B, G, R, A (an X11 window on a
+  // little-endian machine) rather than R, G, B, A (OSMesa as ours asks for it); the viewports'
+  // textures take the same order so copying them there stays a copy. A wrong guess is slower,
+  // not wrong.
+  static Result<Frontend> create(bool framebuffer_bgra = false);
   // The caller has set io.DisplaySize and io.DeltaTime (a platform backend or the headless loop)
   // and binds the framebuffer to draw into (0 = the window's or OSMesa's).
   Status frame(Studio& studio, int fb_width, int fb_height);

@@ -13,13 +13,13 @@
 
 namespace p2m::studio {
 
-Result<SceneViews> SceneViews::create(bool top_down) {
+Result<SceneViews> SceneViews::create(bool top_down, bool bgra) {
   // 4x MSAA keeps thin bones smooth on a GPU; on llvmpipe (Xvfb, OSMesa) it costs ~10 ms of
   // CPU per frame, which the training worker needs more, so software GL draws without it.
   const bool software = render::gl_description().find("llvmpipe") != std::string::npos;
   auto r = render::Renderer::create({software ? 0 : 4});
   if (!r) return r.status();
-  return SceneViews(std::move(*r), top_down);
+  return SceneViews(std::move(*r), top_down, bgra);
 }
 
 namespace {

@@ -19,9 +19,9 @@ struct ViewportRequest {  // what the viewport panel asked for this frame
 
 class SceneViews {
  public:
-  // With the context current and GL loaded. top_down: textures with the rows of a window's
-  // framebuffer, where the driver can, so copying them there is a plain copy.
-  static Result<SceneViews> create(bool top_down);
+  // With the context current and GL loaded. top_down and bgra: textures with the rows and the
+  // channel order of framebuffer 0, where the driver can, so copying them there is a plain copy.
+  static Result<SceneViews> create(bool top_down, bool bgra);
   bool top_down() const { return targets_[0].top_down(); }
   // Texture names for the panel (stable), per side.
   unsigned texture(int side) { return targets_[side].texture(); }
@@ -32,7 +32,8 @@ class SceneViews {
   Status render(Studio& studio, const ViewportRequest requests[2]);
 
  private:
-  SceneViews(render::Renderer r, bool top_down) : renderer_(std::move(r)), targets_{ViewportTarget(top_down), ViewportTarget(top_down)} {}
+  SceneViews(render::Renderer r, bool top_down, bool bgra)
+      : renderer_(std::move(r)), targets_{ViewportTarget(top_down, bgra), ViewportTarget(top_down, bgra)} {}
   render::Renderer renderer_;
   ViewportTarget targets_[2];
   // The track a side draws: the view's own, or a copy with the skinned mesh of the side's glTF

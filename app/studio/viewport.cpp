@@ -10,7 +10,7 @@ namespace p2m::studio {
 struct ViewportTarget::Impl {
   GLuint fbo = 0, colour = 0, depth = 0;
   int width = 0, height = 0;
-  bool top_down = false;
+  bool top_down = false, bgra = false;
   // The texture keeps its name across resizes: the UI records it before the viewport is drawn.
   void release() {
     if (fbo) glDeleteFramebuffers(1, &fbo);
@@ -30,7 +30,8 @@ struct ViewportTarget::Impl {
     if (fbo && w == width && h == height) return Status::ok();
     release();
     glBindTexture(GL_TEXTURE_2D, texture());
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    if (bgra) glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_BGRA, GL_UNSIGNED_BYTE, nullptr);
+    else glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -59,7 +60,8 @@ struct ViewportTarget::Impl {
   }
 };
 
-ViewportTarget::ViewportTarget(bool top_down) : impl_(std::make_unique<Impl>()) {
+ViewportTarget::ViewportTarget(bool top_down, bool bgra) : impl_(std::make_unique<Impl>()) {
+  impl_->bgra = bgra;
   impl_->top_down = top_down && GLAD_GL_MESA_framebuffer_flip_y && (glFramebufferParameteri || glFramebufferParameteriMESA);
 }
 ViewportTarget::ViewportTarget(ViewportTarget&&) noexcept = default;

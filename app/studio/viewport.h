@@ -15,7 +15,9 @@ class ViewportTarget {
  public:
   // top_down: row 0 of the texture is the picture's top (GL_MESA_framebuffer_flip_y, where the
   // driver has it), as in a window's framebuffer; otherwise GL's bottom-up rows.
-  explicit ViewportTarget(bool top_down = false);  // with GL loaded
+  // bgra: the texture stores B, G, R, A. Mesa picks a layout matching the data format only for
+  // an unsized internal format, so that case allocates GL_RGBA with GL_BGRA data.
+  explicit ViewportTarget(bool top_down = false, bool bgra = false);  // with GL loaded
   ViewportTarget(ViewportTarget&&) noexcept;
   ViewportTarget& operator=(ViewportTarget&&) noexcept;
   ~ViewportTarget();  // with the context current

@@ -40,7 +40,7 @@ int run_windowed(Studio& studio, const StudioOptions& options) {
   window->init_imgui();
   int code = 0;
   {
-    auto frontend = Frontend::create();
+    auto frontend = Frontend::create(/*framebuffer_bgra=*/true);  // X11 TrueColor visuals
     if (!frontend) {
       window->shutdown_imgui();
       ImGui::DestroyContext();

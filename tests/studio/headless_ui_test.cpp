@@ -148,6 +148,19 @@ TEST_CASE("headless UI: frames redraw only what changed, and the picture equals 
     REQUIRE(frontend->draw(studio, w, h));
     REQUIRE(frontend->draw(studio, w, h));
     CHECK(frontend->redrawn_pixels() == 0);
+    // Viewport textures in B, G, R, A order (the window's): the same picture.
+    {
+      auto bgra = Frontend::create(/*framebuffer_bgra=*/true);
+      REQUIRE(bgra);
+      studio.playback.play();  // the same frame as `full`: playback was paused after it
+      REQUIRE(bgra->draw(studio, w, h));
+      CHECK(bgra->copied_viewports() == 2);
+      const std::vector<std::uint8_t> swapped = context->read_rgba();
+      size_t differing_bgra = 0;
+      for (size_t i = 0; i < full.size(); ++i) differing_bgra += full[i] != swapped[i];
+      if (differing_bgra) MESSAGE("kept: " << test::keep_artifact({w, h, swapped}, "studio_viewports_bgra"));
+      CHECK(differing_bgra == 0);
+    }
   }
   ImGui::DestroyContext();
 }
