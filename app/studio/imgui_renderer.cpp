@@ -4,7 +4,6 @@
 #include "app/studio/imgui_renderer.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -87,7 +86,7 @@ Result<ImGuiRenderer> ImGuiRenderer::create() {
 namespace {
 
 // The parts of `image` inside the regions that draw its command, copied from its source
-// framebuffer (rows bottom-up, like the canvas's, so no flip). Blits ignore blending but not the
+// framebuffer (GL coordinates are bottom-up on both sides, whatever their storage, so no flip). Blits ignore blending but not the
 // scissor, which is off for them.
 void blit_image(const BlitImage& b, const std::vector<RedrawRegion>& regions, int fb_height, unsigned target) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, b.source.framebuffer);
@@ -103,7 +102,7 @@ void blit_image(const BlitImage& b, const std::vector<RedrawRegion>& regions, in
   glEnable(GL_SCISSOR_TEST);
 }
 
-// The pixels a command's triangles can cover: floor and ceil of its vertices' bounds.
+// The pixels a command's triangles can cover.
 PixelRect command_bounds(const ImDrawList& list, const ImDrawCmd& cmd, ImVec2 off, ImVec2 scale) {
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
   for (unsigned e = 0; e < cmd.ElemCount; ++e) {
@@ -111,8 +110,7 @@ PixelRect command_bounds(const ImDrawList& list, const ImDrawCmd& cmd, ImVec2 of
     x0 = std::min(x0, v.pos.x), y0 = std::min(y0, v.pos.y), x1 = std::max(x1, v.pos.x), y1 = std::max(y1, v.pos.y);
   }
   if (x1 < x0) return {};
-  return {static_cast<int>(std::floor((x0 - off.x) * scale.x)), static_cast<int>(std::floor((y0 - off.y) * scale.y)),
-          static_cast<int>(std::ceil((x1 - off.x) * scale.x)), static_cast<int>(std::ceil((y1 - off.y) * scale.y))};
+  return covering((x0 - off.x) * scale.x, (y0 - off.y) * scale.y, (x1 - off.x) * scale.x, (y1 - off.y) * scale.y);
 }
 
 }  // namespace
@@ -172,20 +170,16 @@ Status ImGuiRenderer::render(const ImDrawData* data, int fb_width, int fb_height
         if (cmd.UserCallback != ImDrawCallback_ResetRenderState) cmd.UserCallback(list, &cmd);
         continue;
       }
-      const float x0 = (cmd.ClipRect.x - clip_off.x) * clip_scale.x, y0 = (cmd.ClipRect.y - clip_off.y) * clip_scale.y;
-      const float x1 = (cmd.ClipRect.z - clip_off.x) * clip_scale.x, y1 = (cmd.ClipRect.w - clip_off.y) * clip_scale.y;
-      if (x1 <= x0 || y1 <= y0) continue;
-      glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd.GetTexID())));
       // One draw per limit its triangles overlap: llvmpipe bins by scissor, so pixels outside cost
       // nothing, but each draw shades all the command's vertices, so limits it misses are skipped.
-      const PixelRect drawn = intersect({static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1), static_cast<int>(y1)},
-                                        command_bounds(*list, cmd, clip_off, clip_scale));
+      const PixelRect drawn = intersect(command_scissor(cmd, *data), command_bounds(*list, cmd, clip_off, clip_scale));
+      if (drawn.empty()) continue;
+      glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd.GetTexID())));
       for (const RedrawRegion& lim : limits) {
         if (index < lim.first_command) continue;  // under an opaque image there
-        const PixelRect scissor = intersect(drawn, lim.rect);
-        if (scissor.empty()) continue;
-        const int sx0 = scissor.x0, sy0 = scissor.y0, sx1 = scissor.x1, sy1 = scissor.y1;
-        glScissor(sx0, fb_height - sy1, sx1 - sx0, sy1 - sy0);
+        const PixelRect s = intersect(drawn, lim.rect);
+        if (s.empty()) continue;
+        glScissor(s.x0, fb_height - s.y1, s.x1 - s.x0, s.y1 - s.y0);
         glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
                                  sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
                                  reinterpret_cast<void*>(static_cast<std::intptr_t>(cmd.IdxOffset * sizeof(ImDrawIdx))),

@@ -1,6 +1,7 @@
 #include "app/studio/pixel_rects.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 
@@ -11,6 +12,11 @@ namespace {
 bool touch(const PixelRect& a, const PixelRect& b) { return a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1; }
 
 }  // namespace
+
+PixelRect covering(float x0, float y0, float x1, float y1) {
+  return {static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0)), static_cast<int>(std::ceil(x1)),
+          static_cast<int>(std::ceil(y1))};
+}
 
 PixelRect unite(const PixelRect& a, const PixelRect& b) {
   if (a.empty()) return b;

@@ -13,6 +13,9 @@ struct PixelRect {  // framebuffer pixels, origin top left, half-open [x0, x1) x
   bool operator==(const PixelRect&) const = default;
 };
 
+// The pixels a shape spanning [x0, x1] x [y0, y1] (in pixels) can cover: GL covers a pixel whose
+// centre is inside, so floor and ceil hold all of them.
+PixelRect covering(float x0, float y0, float x1, float y1);
 PixelRect unite(const PixelRect& a, const PixelRect& b);  // the bounding box; an empty side adds nothing
 PixelRect intersect(const PixelRect& a, const PixelRect& b);
 // a without b: at most four rectangles (bands above and below, pieces left and right).

@@ -48,10 +48,15 @@ bool image_quad(const ImDrawList& list, const ImDrawCmd& cmd, const ImDrawData& 
 
 }  // namespace
 
+PixelRect command_scissor(const ImDrawCmd& cmd, const ImDrawData& data) {
+  const ImVec2 off = data.DisplayPos, scale = data.FramebufferScale;
+  return {static_cast<int>((cmd.ClipRect.x - off.x) * scale.x), static_cast<int>((cmd.ClipRect.y - off.y) * scale.y),
+          static_cast<int>((cmd.ClipRect.z - off.x) * scale.x), static_cast<int>((cmd.ClipRect.w - off.y) * scale.y)};
+}
+
 std::vector<BlitImage> find_blit_images(const ImDrawData* data, int fb_width, int fb_height, const BlitSourceOf& source_of) {
   std::vector<BlitImage> out;
   if (!data || !source_of) return out;
-  const ImVec2 off = data->DisplayPos, scale = data->FramebufferScale;
   int index = 0;
   for (int n = 0; n < data->CmdListsCount; ++n) {
     const ImDrawList* list = data->CmdLists[n];
@@ -61,10 +66,7 @@ std::vector<BlitImage> find_blit_images(const ImDrawData* data, int fb_width, in
       if (!source.framebuffer) continue;
       PixelRect image;
       if (!image_quad(*list, cmd, *data, source, &image)) continue;
-      // The renderer's scissor: the clip rectangle's pixels, truncated as it truncates them.
-      const PixelRect clip{static_cast<int>((cmd.ClipRect.x - off.x) * scale.x), static_cast<int>((cmd.ClipRect.y - off.y) * scale.y),
-                           static_cast<int>((cmd.ClipRect.z - off.x) * scale.x), static_cast<int>((cmd.ClipRect.w - off.y) * scale.y)};
-      const PixelRect screen = intersect(intersect(image, clip), {0, 0, fb_width, fb_height});
+      const PixelRect screen = intersect(intersect(image, command_scissor(cmd, *data)), {0, 0, fb_width, fb_height});
       if (screen.empty()) continue;
       out.push_back({index, screen, image, source});
     }

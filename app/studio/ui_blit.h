@@ -11,9 +11,13 @@
 
 #include "app/studio/pixel_rects.h"
 
+struct ImDrawCmd;
 struct ImDrawData;
 
 namespace p2m::studio {
+
+// The pixels a command's clip rectangle lets through, truncated as the renderer's scissor is.
+PixelRect command_scissor(const ImDrawCmd& cmd, const ImDrawData& data);
 
 struct BlitSource {  // a framebuffer holding an opaque texture's pixels
   unsigned framebuffer = 0;

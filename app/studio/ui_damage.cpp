@@ -4,7 +4,6 @@
 #include "app/studio/ui_damage.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 
 namespace p2m::studio {
@@ -40,11 +39,9 @@ struct Frame {  // display coordinates to framebuffer pixels, clamped to the fra
   ImVec2 off, scale;
   int width, height;
   PixelRect box(float x0, float y0, float x1, float y1, int pad) const {
-    const PixelRect r{static_cast<int>(std::floor((x0 - off.x) * scale.x)) - pad, static_cast<int>(std::floor((y0 - off.y) * scale.y)) - pad,
-                      static_cast<int>(std::ceil((x1 - off.x) * scale.x)) + pad, static_cast<int>(std::ceil((y1 - off.y) * scale.y)) + pad};
-    return intersect(r, {0, 0, width, height});
+    const PixelRect r = covering((x0 - off.x) * scale.x, (y0 - off.y) * scale.y, (x1 - off.x) * scale.x, (y1 - off.y) * scale.y);
+    return intersect({r.x0 - pad, r.y0 - pad, r.x1 + pad, r.y1 + pad}, {0, 0, width, height});
   }
-  // GL covers a pixel whose centre is inside: floor and ceil hold every covered pixel, no pad.
   PixelRect clip(const ImVec4& c) const { return box(c.x, c.y, c.z, c.w, 0); }
   PixelRect triangle(const ImDrawVert& a, const ImDrawVert& b, const ImDrawVert& c) const {
     return box(std::min({a.pos.x, b.pos.x, c.pos.x}), std::min({a.pos.y, b.pos.y, c.pos.y}), std::max({a.pos.x, b.pos.x, c.pos.x}),

@@ -49,6 +49,17 @@ Shot draw_studio(const std::vector<std::string>& files, int w, int h, int frames
   return shot;
 }
 
+// Bytes of the current framebuffer that differ from `expected`; a differing picture is kept.
+size_t differing_bytes(const offscreen::OffscreenContext& context, const std::vector<std::uint8_t>& expected, int w, int h,
+                       const char* name) {
+  const std::vector<std::uint8_t> got = context.read_rgba();
+  REQUIRE(got.size() == expected.size());
+  size_t differing = 0;
+  for (size_t i = 0; i < got.size(); ++i) differing += got[i] != expected[i];
+  if (differing) MESSAGE("kept: " << test::keep_artifact({w, h, got}, name));
+  return differing;
+}
+
 int count_in(const render::Image& im, const Rect& r, glm::vec4 colour) {
   int n = 0;
   for (int y = static_cast<int>(r.y); y < static_cast<int>(r.y + r.h); ++y)
@@ -137,11 +148,7 @@ TEST_CASE("headless UI: frames redraw only what changed, and the picture equals 
     frontend->redraw_all();
     REQUIRE(frontend->draw(studio, w, h));
     CHECK(frontend->copied_viewports() == 0);
-    const std::vector<std::uint8_t> drawn = context->read_rgba();
-    size_t differing_copy = 0;
-    for (size_t i = 0; i < full.size(); ++i) differing_copy += full[i] != drawn[i];
-    if (differing_copy) MESSAGE("kept: " << test::keep_artifact({w, h, drawn}, "studio_viewports_drawn"));
-    CHECK(differing_copy == 0);
+    CHECK(differing_bytes(*context, full, w, h, "studio_viewports_drawn") == 0);
     frontend->copy_viewports(true);
     // Paused and untouched: nothing is rasterised at all.
     studio.playback.pause();
@@ -155,11 +162,7 @@ TEST_CASE("headless UI: frames redraw only what changed, and the picture equals 
       studio.playback.play();  // the same frame as `full`: playback was paused after it
       REQUIRE(bgra->draw(studio, w, h));
       CHECK(bgra->copied_viewports() == 2);
-      const std::vector<std::uint8_t> swapped = context->read_rgba();
-      size_t differing_bgra = 0;
-      for (size_t i = 0; i < full.size(); ++i) differing_bgra += full[i] != swapped[i];
-      if (differing_bgra) MESSAGE("kept: " << test::keep_artifact({w, h, swapped}, "studio_viewports_bgra"));
-      CHECK(differing_bgra == 0);
+      CHECK(differing_bytes(*context, full, w, h, "studio_viewports_bgra") == 0);
     }
   }
   ImGui::DestroyContext();
