@@ -108,6 +108,7 @@ struct WorkerOptions {
 };
 
 // Owns a Trainer on its own thread. The GUI calls latest() each frame; it never blocks on training.
+// The thread yields to nn::ComputeHold (a GUI holds the cores while it draws a frame).
 class TrainingWorker {
  public:
   TrainingWorker(std::unique_ptr<Trainer> trainer, WorkerOptions options);

@@ -2,6 +2,7 @@
 // checkpoints and publishes immutable snapshots (at most every 50 ms, and at every change of state).
 #include <chrono>
 
+#include "retarget/nn/parallel.h"
 #include "retarget/trainer.h"
 
 namespace p2m::retarget {
@@ -105,6 +106,8 @@ void TrainingWorker::publish(TrainingState state, const std::string& message, bo
 }
 
 void TrainingWorker::run() {
+  // A GUI drawing a frame holds the cores (nn::ComputeHold); the training steps between its frames.
+  nn::set_thread_yields_to_holds(true);
   first_step_ = trainer_->step_count();
   double last_publish = 0;
   publish(TrainingState::kRunning, "", options_.preview_every > 0);

@@ -27,12 +27,13 @@ class FramePacer {
   // Whether to draw this turn of the loop; input makes ImGui need a few frames to settle.
   // A change that arrives before the frame budget allows (see drew) is drawn a turn later.
   bool should_draw(const ScreenState& state, bool input, double now_s = 0);
-  // A frame was drawn from start_s to end_s. While sharing the cores with training, the next
-  // one waits so that drawing takes at most kTrainingDuty of the wall time: on a loaded
-  // machine a frame that took 100 ms is followed by 100 ms / duty - 100 ms of sleep, so the UI
-  // never takes a training thread's whole share of the CPU, however slow llvmpipe gets.
+  // A frame was drawn from start_s to end_s. While training runs, the next one waits so that
+  // drawing takes at most kTrainingDuty of the wall time. A frame holds the cores
+  // (nn::ComputeHold: the training waits while it draws), so its whole wall time is the
+  // training's loss: a quarter keeps the training at three quarters of its speed alone (issue
+  // 15's bound), and a frame that took 100 ms on a loaded machine is followed by 300 ms of sleep.
   void drew(double start_s, double end_s, bool sharing_with_training);
-  static constexpr double kTrainingDuty = 0.3;
+  static constexpr double kTrainingDuty = 0.25;
   // A turn of the loop starts (after its wait): turns are at least one frame slot apart.
   void begin_turn(double now_s) { last_turn_s_ = now_s; }
   // How long to wait for events before the next turn: to the next frame slot while something

@@ -14,6 +14,21 @@ namespace p2m::nn {
 namespace {
 
 thread_local bool t_inside_pool = false;
+thread_local bool t_yields_to_holds = false;
+
+// The holds (ComputeHold): a count, and a condition a yielding thread waits on while it is positive.
+std::atomic<int> g_holds{0};
+std::atomic<int64_t> g_hold_waits{0};
+std::mutex g_hold_mu;
+std::condition_variable g_hold_released;
+
+// At the start of a parallel op on a yielding thread: a relaxed load when nothing holds.
+inline void yield_to_holds() {
+  if (!t_yields_to_holds || g_holds.load(std::memory_order_acquire) == 0) return;
+  g_hold_waits.fetch_add(1, std::memory_order_relaxed);
+  std::unique_lock<std::mutex> lock(g_hold_mu);
+  g_hold_released.wait_for(lock, kMaxHoldWait, [] { return g_holds.load(std::memory_order_acquire) == 0; });
+}
 
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -126,8 +141,24 @@ void set_num_threads(int n) {
 
 int num_threads() { return g_threads; }
 
+ComputeHold::ComputeHold() { g_holds.fetch_add(1, std::memory_order_acq_rel); }
+
+ComputeHold::~ComputeHold() {
+  {
+    // Under the mutex, so that a thread checking the count before it sleeps cannot miss the release.
+    std::lock_guard<std::mutex> lock(g_hold_mu);
+    g_holds.fetch_sub(1, std::memory_order_acq_rel);
+  }
+  g_hold_released.notify_all();
+}
+
+void set_thread_yields_to_holds(bool yields) { t_yields_to_holds = yields; }
+int active_holds() { return g_holds.load(std::memory_order_acquire); }
+int64_t hold_waits() { return g_hold_waits.load(std::memory_order_relaxed); }
+
 void parallel_for(int64_t n, const std::function<void(int64_t, int64_t)>& fn, int64_t grain) {
   if (n <= 0) return;
+  yield_to_holds();
   int parts = g_threads;
   if (t_inside_pool || parts == 1 || n < 2 * grain || n < parts) {
     fn(0, n);
@@ -142,6 +173,7 @@ void parallel_for(int64_t n, const std::function<void(int64_t, int64_t)>& fn, in
 void parallel_for_cost(const std::vector<int64_t>& cost, const std::function<void(int64_t, int64_t)>& fn) {
   int64_t n = static_cast<int64_t>(cost.size());
   if (n <= 0) return;
+  yield_to_holds();
   int parts = g_threads;
   if (t_inside_pool || parts == 1 || n < parts) {
     fn(0, n);

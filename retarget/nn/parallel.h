@@ -2,6 +2,7 @@
 // work the same way and every output element is computed by one thread in one order (bit-identical runs).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -20,5 +21,26 @@ void parallel_for(int64_t n, const std::function<void(int64_t, int64_t)>& fn, in
 
 // Like parallel_for, but ranges are cut so that their total cost (cost[i] per item) is balanced.
 void parallel_for_cost(const std::vector<int64_t>& cost, const std::function<void(int64_t, int64_t)>& fn);
+
+// Holds: while a ComputeHold is alive anywhere in the process, a thread that yields to holds waits at
+// the start of its next parallel_for (or parallel_for_cost) until no hold is left, or for at most
+// kMaxHoldWait per call. A GUI thread holds the cores while it draws a frame, so the frame does not
+// share them with training ops whose threads would be preempted mid-range (each such op waits for
+// its slowest range, so contention costs the training more than the frame's own CPU time). Values
+// are unaffected: only when the ops run changes. The wait is bounded so that no hold, however
+// long, can stall a yielding thread for good.
+constexpr auto kMaxHoldWait = std::chrono::milliseconds(100);
+class ComputeHold {
+ public:
+  ComputeHold();
+  ~ComputeHold();
+  ComputeHold(const ComputeHold&) = delete;
+  ComputeHold& operator=(const ComputeHold&) = delete;
+};
+// Whether the calling thread waits for holds (default: no). A training thread opts in.
+void set_thread_yields_to_holds(bool yields);
+// Holds alive now, and how many times a yielding thread has waited for one (for tests and stats).
+int active_holds();
+int64_t hold_waits();
 
 }  // namespace p2m::nn

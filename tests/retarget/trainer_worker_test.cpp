@@ -2,9 +2,11 @@
 // the loss history and a preview, obeys pause and stop between steps, and trains exactly like step().
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cstring>
 #include <thread>
 
+#include "retarget/nn/parallel.h"
 #include "trainer_fixture.h"
 
 using namespace p2m;
@@ -63,6 +65,29 @@ TEST_CASE("the worker's run gives the same losses as stepping the trainer direct
   auto t = w.take_trainer();
   REQUIRE(t);
   CHECK(t->step_count() == 3);
+}
+
+TEST_CASE("the worker's thread waits for a GUI's ComputeHold and still trains the same losses") {
+  auto direct = test::make_trainer(test::tiny_inputs());
+  for (int i = 0; i < 3; ++i) REQUIRE(direct->step());
+  WorkerOptions o;
+  o.total_steps = 3;
+  o.preview_every = 0;
+  TrainingWorker w(test::make_trainer(test::tiny_inputs()), o);
+  const int64_t waits_before = nn::hold_waits();
+  {
+    nn::ComputeHold hold;  // held from before the first step: the worker's first parallel op waits
+    w.start();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (nn::hold_waits() == waits_before && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    CHECK(nn::hold_waits() > waits_before);
+  }
+  w.join();
+  auto s = w.latest();
+  CHECK(s->state == TrainingState::kFinished);
+  REQUIRE(s->history.size() == 3);
+  for (int i = 0; i < 3; ++i)
+    CHECK(std::memcmp(&s->history[i].losses, &direct->history()[i].losses, sizeof(IterationLosses)) == 0);
 }
 
 TEST_CASE("a paused worker stops stepping until resumed, and a stop ends the run early") {
