@@ -24,6 +24,25 @@ std::shared_ptr<const TrainingSnapshot> wait_for(const TrainingWorker& w, F done
   }
 }
 
+// A trainer stepped directly three times, and a worker set up for the same three steps without
+// previews: the references for "the worker trains exactly like step()".
+std::unique_ptr<Trainer> three_direct_steps() {
+  auto direct = test::make_trainer(test::tiny_inputs());
+  for (int i = 0; i < 3; ++i) REQUIRE(direct->step());
+  return direct;
+}
+WorkerOptions three_steps_without_previews() {
+  WorkerOptions o;
+  o.total_steps = 3;
+  o.preview_every = 0;
+  return o;
+}
+void check_same_losses(const TrainingSnapshot& s, const Trainer& direct) {
+  REQUIRE(s.history.size() == 3);
+  for (int i = 0; i < 3; ++i)
+    CHECK(std::memcmp(&s.history[i].losses, &direct.history()[i].losses, sizeof(IterationLosses)) == 0);
+}
+
 }  // namespace
 
 TEST_CASE("the worker trains to its budget and publishes history, rate and a preview") {
@@ -49,18 +68,12 @@ TEST_CASE("the worker trains to its budget and publishes history, rate and a pre
 }
 
 TEST_CASE("the worker's run gives the same losses as stepping the trainer directly") {
-  auto direct = test::make_trainer(test::tiny_inputs());
-  for (int i = 0; i < 3; ++i) REQUIRE(direct->step());
-  WorkerOptions o;
-  o.total_steps = 3;
-  o.preview_every = 0;
-  TrainingWorker w(test::make_trainer(test::tiny_inputs()), o);
+  const auto direct = three_direct_steps();
+  TrainingWorker w(test::make_trainer(test::tiny_inputs()), three_steps_without_previews());
   w.start();
   w.join();
   auto s = w.latest();
-  REQUIRE(s->history.size() == 3);
-  for (int i = 0; i < 3; ++i)
-    CHECK(std::memcmp(&s->history[i].losses, &direct->history()[i].losses, sizeof(IterationLosses)) == 0);
+  check_same_losses(*s, *direct);
   CHECK_FALSE(s->preview);  // previews were off
   auto t = w.take_trainer();
   REQUIRE(t);
@@ -68,12 +81,8 @@ TEST_CASE("the worker's run gives the same losses as stepping the trainer direct
 }
 
 TEST_CASE("the worker's thread waits for a GUI's ComputeHold and still trains the same losses") {
-  auto direct = test::make_trainer(test::tiny_inputs());
-  for (int i = 0; i < 3; ++i) REQUIRE(direct->step());
-  WorkerOptions o;
-  o.total_steps = 3;
-  o.preview_every = 0;
-  TrainingWorker w(test::make_trainer(test::tiny_inputs()), o);
+  const auto direct = three_direct_steps();
+  TrainingWorker w(test::make_trainer(test::tiny_inputs()), three_steps_without_previews());
   const int64_t waits_before = nn::hold_waits();
   {
     nn::ComputeHold hold;  // held from before the first step: the worker's first parallel op waits
@@ -85,9 +94,7 @@ TEST_CASE("the worker's thread waits for a GUI's ComputeHold and still trains th
   w.join();
   auto s = w.latest();
   CHECK(s->state == TrainingState::kFinished);
-  REQUIRE(s->history.size() == 3);
-  for (int i = 0; i < 3; ++i)
-    CHECK(std::memcmp(&s->history[i].losses, &direct->history()[i].losses, sizeof(IterationLosses)) == 0);
+  check_same_losses(*s, *direct);
 }
 
 TEST_CASE("a paused worker stops stepping until resumed, and a stop ends the run early") {
