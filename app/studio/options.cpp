@@ -40,7 +40,7 @@ void declare(CLI::App& cli, StudioOptions* o, std::string* size) {
       ->type_name("PATH");
   cli.add_option("--size", *size, "the window's first size, or --headless's framebuffer (default 1280x800)")
       ->type_name("WxH")->check(app::pixel_size(kMinSize, kMaxSize));
-  cli.add_option("--threads", o->threads, "compute threads for training (default: cores - 1)")
+  cli.add_option("--threads", o->threads, "compute threads for training (default: every core, like p2m train)")
       ->type_name("K")->check(app::integer_in(0, 64));
   cli.add_option("--variant", o->variant, retarget::variant_choices() + " (default: the saved setting)")
       ->type_name("V")->check(app::one_of(variants, "unknown variant"));

@@ -101,7 +101,7 @@ void draw_training_panel(Studio& studio, const Rect& r) {
     ImGui::SetNextItemWidth(70);
     ImGui::InputInt("threads", &s.compute_threads, 1, 1);
     s.compute_threads = std::clamp(s.compute_threads, 0, 64);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("compute threads of the worker; 0 = cores - 1 (%d here)", studio.threads_for_training());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("compute threads of the worker; 0 = every core (%d here)", studio.threads_for_training());
     ImGui::EndDisabled();
 
     ImGui::BeginDisabled(busy || !studio.source || !studio.target);

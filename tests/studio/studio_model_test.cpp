@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <thread>
 
 #include "app/studio/studio.h"
 #include "engine/analysis.h"
@@ -112,9 +113,9 @@ TEST_CASE("contact strip disagreements count frames where source and target diff
   CHECK(c.disagreements(1) == 0);
 }
 
-TEST_CASE("training threads default to cores - 1, at least one; the setting wins") {
+TEST_CASE("training threads default to every core, at least one; the setting wins") {
   Studio s{Settings{}};
-  CHECK(s.threads_for_training() >= 1);
+  CHECK(s.threads_for_training() == static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   s.settings.compute_threads = 3;
   CHECK(s.threads_for_training() == 3);
 }
