@@ -4,7 +4,6 @@
 // the loop is paced like the window's and draws only frames whose content changed).
 #include <chrono>
 #include <cstdio>
-#include <optional>
 #include <thread>
 
 #include <imgui.h>
@@ -15,8 +14,8 @@
 #include "app/studio/run.h"
 #include "engine/offscreen/offscreen_context.h"
 #include "engine/render/gl_loader.h"
-#include "retarget/nn/parallel.h"
 #include "engine/render/image.h"
+#include "retarget/nn/parallel.h"
 
 namespace p2m::studio {
 
@@ -88,13 +87,14 @@ int run_headless(Studio& studio, const StudioOptions& options) {
       if (!measuring && measure_from >= 0) measured_s += turn - measure_from, measure_from = -1;
       if (paced && !pacer.should_draw(screen_state(studio), false, turn)) continue;
       const auto frame_start = Clock::now();
-      std::optional<nn::ComputeHold> hold(std::in_place);  // the training waits while the frame has the cores
-      if (Status s = frontend->draw(studio, options.width, options.height); !s) {
-        code = fail(s.message());
-        break;
+      {
+        const nn::ComputeHold hold;  // the training waits while the frame has the cores
+        if (Status s = frontend->draw(studio, options.width, options.height); !s) {
+          code = fail(s.message());
+          break;
+        }
+        finish_gl();  // the frame is only done when llvmpipe has drawn it
       }
-      finish_gl();  // the frame is only done when llvmpipe has drawn it
-      hold.reset();
       if (paced) pacer.drew(std::chrono::duration<double>(frame_start - start).count(), seconds(), studio.training.busy());
       if (measuring) {
         stats.add(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());

@@ -3,7 +3,6 @@
 // The loop sleeps in glfwWaitEventsTimeout and draws at most 60 frames a second, only on change.
 #include <chrono>
 #include <cstdio>
-#include <optional>
 
 #include <imgui.h>
 
@@ -72,20 +71,21 @@ int run_windowed(Studio& studio, const StudioOptions& options) {
       window->get_framebuffer_size(&fb_w, &fb_h);
       if (fb_w > 0 && fb_h > 0 && pacer.should_draw(screen_state(studio), input, now)) {
         const auto frame_start = Clock::now();
-        std::optional<nn::ComputeHold> hold(std::in_place);  // the training waits while the frame has the cores
-        window->begin_imgui_frame();
-        if (Status s = frontend->draw(studio, fb_w, fb_h); !s) {
-          code = fail(s.message());
-          break;
+        {
+          const nn::ComputeHold hold;  // the training waits while the frame has the cores
+          window->begin_imgui_frame();
+          if (Status s = frontend->draw(studio, fb_w, fb_h); !s) {
+            code = fail(s.message());
+            break;
+          }
+          if (!studio.screenshot_request.empty()) {
+            const std::string path = studio.screenshot_request;
+            studio.screenshot_request.clear();
+            if (Status s = render::write_png(path, read_framebuffer(fb_w, fb_h)); !s) studio.log.error(s.message());
+            else studio.log.info("screenshot " + path);
+          }
+          window->swap();
         }
-        if (!studio.screenshot_request.empty()) {
-          const std::string path = studio.screenshot_request;
-          studio.screenshot_request.clear();
-          if (Status s = render::write_png(path, read_framebuffer(fb_w, fb_h)); !s) studio.log.error(s.message());
-          else studio.log.info("screenshot " + path);
-        }
-        window->swap();
-        hold.reset();
         pacer.drew(std::chrono::duration<double>(frame_start - start).count(), seconds(), studio.training.busy());
         if (measuring) {
           stats.add(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());

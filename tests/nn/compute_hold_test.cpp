@@ -38,13 +38,13 @@ bool wait_for_waiters(int64_t before) {
   return hold_waits() > before;
 }
 
-}  // namespace
-
 // The op ran after `released_at`, or (on a machine so loaded that the test's sleeps outlasted the
 // bound) after waiting its full kMaxHoldWait since `waiting_since`: never while held within the bound.
 bool ran_only_when_allowed(const OpThread& op, Clock::time_point released_at, Clock::time_point waiting_since) {
   return op.ran_at >= released_at || op.ran_at - waiting_since >= kMaxHoldWait - std::chrono::milliseconds(1);
 }
+
+}  // namespace
 
 TEST_CASE("a yielding thread's parallel op waits for the hold to be released") {
   const int64_t before = hold_waits();
