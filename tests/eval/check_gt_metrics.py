@@ -5,8 +5,9 @@
 
 Builds the dog pair on one short MANN clip (D1_010_KAN01_002, 155 frames) into a temporary directory, then
   copy       the ground truth scored against itself: every error 0, contact agreement with it 1, its jitter its
-             own; and the construction: hind paws (legs and root path both scale by the leg ratio) land exactly
-             at leg_ratio x the source's hind paws
+             own; the construction: hind paws (legs and root path both scale by the leg ratio) land exactly
+             at leg_ratio x the source's hind paws; the nearest-pose oracle: 0 on frames its pose set holds, a
+             plain loop's minimum elsewhere
   perturbed  (a) a constant 12 deg rotation on one joint's local rotation: angle error 12 / J_matched, with
              J_matched = 19 counted by hand from make_paired's dog table (20 joints less the split one);
              (b) the root shifted by 5 cm: global error (5 / H)^2 x 1000, root-relative error and angle error 0
@@ -60,6 +61,14 @@ def test_copy(pair_dir, tmp):
     for t, s in (("l_hind_paw_end", "LeftFoot_end"), ("r_hind_paw_end", "RightFoot_end")):
         d = np.abs(gp[:, gt.skeleton.index(t)] - make_paired.DOG_LEG * sp[:, src.skeleton.index(s)]).max()
         check(d < 1e-3, f"construction: {t} = {make_paired.DOG_LEG} x source {s} (max deviation {d:.2g} cm)")
+    # The nearest-pose oracle: 0 on the frames the pose set holds, elsewhere the minimum a plain loop finds.
+    rot = gt.rotations
+    pose_set = rot[::3]
+    near = gt_metrics.nearest_pose_angle(rot, pose_set)
+    check(np.abs(near[::3]).max() < 1e-3, f"oracle: frames of the pose set score {np.abs(near[::3]).max():.2g} deg, expected 0")
+    for f in (1, 2, 50):
+        want = min(gt_metrics.rotation_angle_deg(rot[f], p).mean() for p in pose_set)
+        check(abs(near[f] - want) < 1e-6 and want > 0, f"oracle: frame {f} scores {near[f]:.6f} deg, a loop {want:.6f}")
 
 
 def test_perturbed(pair_dir, tmp):

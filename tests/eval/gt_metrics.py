@@ -27,6 +27,8 @@ the source's contacts):
   precision(eps)   share of retargeted poses whose root-relative pose (all joints, / H, mean joint distance) is
                    within eps of its nearest pose of the training set; recall(eps): share of training poses within
                    eps of their nearest retargeted pose
+  pose_set_oracle  (no prediction) angle_error_body when every held-out frame is replaced by the pose of the training
+                   set nearest its ground truth in joint angles: the floor of picking poses from the set
 """
 import argparse
 import json
@@ -39,8 +41,11 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bvh  # noqa: E402
 
 EPSILONS = [round(0.025 * k, 3) for k in range(1, 13)]  # 0.025 .. 0.3 H
-NAMED_EPSILON = 0.05  # the threshold the report names: where the held-out ground truth itself is ~100 % precise
-# (fixed on the ground truth and an untrained model, before any trained model was scored)
+# The threshold the report names. 0.05 H (sessions 5-10) is where the held-out ground truth itself is ~100 %
+# precise, and there every trained variant scored 99.6-100 % too: it could not rank them. 0.025 H, the first
+# point of the curve, was named in session 11 before the models of that session's report were trained (seeds
+# never run before for no-gan and for the human pair); session 9 had seen the curves of session 8's models.
+NAMED_EPSILON = 0.025
 CONTACT_EPS = 0.003
 UP = 1  # both pairs are Y-up
 
@@ -119,6 +124,26 @@ class Pair:
         if self._source_H is None:
             self._source_H = height(src_sk, [src_sk.index(s) for s in self.info["feet"].values()])
         return self._source_H
+
+
+def nearest_pose_angle(rotations, pose_rotations, chunk=32):
+    """For each frame of rotations [F, J, 3, 3], the smallest mean joint angle (deg) to a pose of pose_rotations
+    [P, J, 3, 3]: the error of the best single pose of the set, chosen knowing the answer."""
+    out = np.empty(rotations.shape[0])
+    for s in range(0, rotations.shape[0], chunk):
+        ang = rotation_angle_deg(rotations[s:s + chunk, None], pose_rotations[None])  # [f, P, J]
+        out[s:s + chunk] = ang.mean(-1).min(1)
+    return out
+
+
+def pose_set_oracle(pair_dir):
+    """angle_error_body of an oracle that replaces every held-out frame by the training pose nearest to its ground
+    truth in joint angles: what picking poses from the target's pose set can reach at best (frame-weighted)."""
+    pair = Pair(pair_dir)
+    body = [j for j in pair.matched_rot if pair.sk.parents[j] >= 0]
+    errors = [nearest_pose_angle(bvh.read(os.path.join(pair_dir, "eval_gt", name + ".bvh")).rotations[:, body],
+                                 pair.poses.rotations[:, body]) for name in pair.info["eval"]]
+    return float(np.concatenate(errors).mean())
 
 
 def clip_metrics(pair, pred, gt, src):

@@ -50,7 +50,9 @@ RUNS = {
     "dog": [("p2m", 1), ("frame-level", 1), ("no-gan", 1), ("no-dm-to-g", 1), ("no-contact", 1), ("no-ee", 1)],
     "human": [("p2m", 1), ("no-gan", 1)],
 }
-SEED2 = {"dog": [("p2m", 2), ("frame-level", 2)], "human": []}  # with --no-train: those trained
+# Seed 2 where the acceptance turns on a comparison: the dog's method against frame-level (errors) and
+# against no-gan (precision), the human's method against no-gan (precision).
+SEED2 = {"dog": [("p2m", 2), ("frame-level", 2), ("no-gan", 2)], "human": [("p2m", 2), ("no-gan", 2)]}
 
 COLUMNS = [("angle_error", "angle err (deg)", "{:.2f}"), ("angle_error_body", "angle err w/o root", "{:.2f}"),
            ("rr_error", "root-rel err x1000/H²", "{:.2f}"),
@@ -359,11 +361,17 @@ def main():
                           f"{p['rr_error'][0]:.2f} vs {f['rr_error'][0]:.2f}"))
             lines.append(("joint angle error < 10 deg", p["angle_error"][0] < 10, f"{p['angle_error'][0]:.2f} deg"))
         if "no-gan" in m:
-            lines.append((f"precision at ε = {gt_metrics.NAMED_EPSILON} H: method > no-gan",
-                          m["p2m"]["precision"][0] > m["no-gan"]["precision"][0],
-                          f"{m['p2m']['precision'][0]:.1%} vs {m['no-gan']['precision'][0]:.1%}"))
+            # By the seeds' extremes: the method's worst seed above no-gan's best.
+            worst = min(r["mean"]["precision"] for r in results["p2m"])
+            best = max(r["mean"]["precision"] for r in results["no-gan"])
+            lines.append((f"precision at ε = {gt_metrics.NAMED_EPSILON} H: method's lowest seed > no-gan's highest",
+                          worst > best, f"{worst:.1%} vs {best:.1%}"))
         verdicts.append((pair, lines))
-        md_tables.append((pair, table_md(rows)))
+        oracle = gt_metrics.pose_set_oracle(pair_dir)
+        floor = (f"Nearest training pose (an oracle: every held-out frame replaced by the pose of the target's pose set "
+                 f"nearest its ground truth in joint angles): {oracle:.2f} deg w/o root, against the method's "
+                 f"{m['p2m']['angle_error_body'][0]:.2f}. What picking poses from the set can reach at best.")
+        md_tables.append((pair, table_md(rows) + "\n\n" + floor))
         ver = "".join(f"<li class='{'pass' if ok else 'fail'}'>{'holds' if ok else 'does not hold'}: "
                       f"{html.escape(t)} ({html.escape(v)})</li>" for t, ok, v in lines)
         gt_m = results["gt"][0]["mean"]
@@ -373,6 +381,7 @@ def main():
 the training clips; scored on {sum(c['frames'] for c in results['gt'][0]['clips'])} held-out frames at 30 fps.
 Means over the held-out clips (frame-weighted); with two seeds the mean ± half the range.</p>
 {table_html(rows)}
+<p>{html.escape(floor)}</p>
 <ul>{ver}</ul>
 <img src="{pair}_pr.png" alt="precision/recall"><br>
 <img src="{pair}_joints.png" alt="per-joint errors"><br>
@@ -394,7 +403,7 @@ img{{max-width:100%;margin:4px 0}}code{{background:#f3f3f3;padding:0 3px}}</styl
 by the convention of the paper's Mixamo data (matched joints keep their local rotations, rest-pose differences
 composed in; the root path scales by the leg ratio). Budget: <b>{'/'.join(map(str, sorted(budgets)))} steps</b> per model (batch 16,
 --threads {a.threads}, {a.jobs} trainings at once), the same for every variant. Precision and recall at
-ε = {gt_metrics.NAMED_EPSILON} H (named before any run). Metrics: <code>tests/eval/gt_metrics.py</code>; {cleanup_note}.
+ε = {gt_metrics.NAMED_EPSILON} H (named before this report's models were trained; see <code>gt_metrics.NAMED_EPSILON</code>). Metrics: <code>tests/eval/gt_metrics.py</code>; {cleanup_note}.
 Report built in {elapsed / 60:.1f} min (including any training).</p>
 {''.join(sections)}
 </body></html>"""
