@@ -76,7 +76,7 @@ int run_inspect(const InspectArgs& args) {
     return report_error(format_error(path, 0, "--positions frame out of range",
                                      "a frame in [0, " + std::to_string(m.frame_count() - 1) + "]", std::to_string(pos_frame)));
 
-  const SkeletonAnalysis a = analyze_skeleton(sk, m);
+  const SkeletonAnalysis a = analyze_clip(clip);
   const JointLists lists = split_joints(sk);
   std::vector<int> parents;
   for (int j : lists.joints) parents.push_back(sk.parent(j) < 0 ? -1 : lists.listed_index[sk.parent(j)]);

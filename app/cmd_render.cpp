@@ -239,9 +239,9 @@ int run_render(const RenderArgs& a) {
       if (!m) return report_error(m.message());
       mesh = *m;
     }
-    // glTF is +Y up by definition, and so is a clip moving a glTF's mesh: no guessing.
-    std::optional<engine::UpAxis> known_up;
-    if (is_gltf(paths[i]) || mesh) known_up = engine::UpAxis::Y;
+    // A clip moving a glTF's mesh is +Y up like the mesh; otherwise the clip's own up (glTF clips state
+    // +Y), else the analysis' guess.
+    const std::optional<engine::UpAxis> known_up = mesh ? std::optional(engine::UpAxis::Y) : std::nullopt;
     auto t = render::make_clip_track(clips[i], scale, known_up);
     if (!t) return report_error(t.message());
     {

@@ -15,6 +15,10 @@ SkeletonAnalysis analyze_skeleton(const Skeleton& sk, const Motion& motion, cons
   return a ? std::move(*a) : SkeletonAnalysis{};
 }
 
+SkeletonAnalysis analyze_clip(const Clip& clip) {
+  return analyze_skeleton(clip.skeleton, clip.motion, clip.source.empty() ? clip.name : clip.source, clip.up);
+}
+
 std::vector<unsigned char> foot_contacts(const Skeleton& sk, const Motion& m, const std::vector<int>& feet,
                                          double height, double epsilon, double rate_fps) {
   const int nf = m.frame_count();

@@ -18,6 +18,8 @@ using SkeletonAnalysis = SideAnalysis;
 // `known_up`: the file format fixes the up axis (glTF is +Y up), so it is not guessed.
 SkeletonAnalysis analyze_skeleton(const Skeleton& skeleton, const Motion& motion, const std::string& file = "clip",
                                   std::optional<UpAxis> known_up = std::nullopt);
+// A clip's analysis, taking the up axis the clip states (Clip::up) and naming it by its file (else its name).
+SkeletonAnalysis analyze_clip(const Clip& clip);
 
 // Contact labels, [frame * feet.size() + k]: 1 when ||e_t - e_{t-1}|| / H < epsilon (c_0 = 0).
 // `epsilon` is per frame at `rate_fps`; clips at other rates are judged per 1/rate_fps seconds.

@@ -30,7 +30,7 @@ Status unknown_format(const std::string& path) {
 }
 
 Clip rest_clip(const GltfAsset& asset, const std::string& path) {
-  return Clip{path, "rest pose", asset.skeleton, asset.rest_pose};
+  return Clip{path, "rest pose", asset.skeleton, asset.rest_pose, UpAxis::Y};
 }
 
 }  // namespace
@@ -86,7 +86,7 @@ bool root_motion_from_name(const std::string& name, RootMotion* out) {
 }
 
 Clip without_root_travel(const Clip& clip) {
-  const int up = up_index(analyze_skeleton(clip.skeleton, clip.motion).up);
+  const int up = up_index(analyze_clip(clip).up);
   MotionDesc d = clip.motion.desc();
   const Vec3 start = clip.motion.root_translation(0);
   for (int f = 0; f < d.frame_count; ++f) {
@@ -96,7 +96,7 @@ Clip without_root_travel(const Clip& clip) {
   }
   auto motion = Motion::build(std::move(d), clip.skeleton, clip.source);
   // Frame 0's values are finite, so the result is valid whenever the clip was.
-  return motion ? Clip{clip.source, clip.name, clip.skeleton, std::move(*motion)} : clip;
+  return motion ? Clip{clip.source, clip.name, clip.skeleton, std::move(*motion), clip.up} : clip;
 }
 
 Status save_clip(const std::string& path, const Clip& clip, const SaveOptions& options) {

@@ -734,7 +734,7 @@ Result<Clip> read_animation(const tinygltf::Model& m, int index, const Mapping& 
     warnings->push_back(file + ": " + aname + " has non-uniform or negative scale; approximated by its geometric mean");
   auto motion = Motion::build(std::move(md), skeleton, file + ": " + aname);
   if (!motion) return motion.status();
-  return Clip{file, clip_name, skeleton, std::move(*motion)};
+  return Clip{file, clip_name, skeleton, std::move(*motion), UpAxis::Y};
 }
 
 Result<GltfAsset> read_gltf(const std::string& path, const std::span<const unsigned char>* bytes, const GltfReadOptions& opt) {

@@ -217,10 +217,15 @@ std::string chain_list(const Body& b, int root) {
 }
 
 // Stage: the up axis. Feet come back to one plane along up; along a travel direction the leaves'
-// low points spread with the trajectory. The stance: the root stands above its two
+// low points spread with the trajectory. The stance: the body stands above its two
 // lowest leaves with those two level (median over frames), for near-ties of the vote.
 UpAxis find_up_axis(const Body& b) {
   const Skeleton& sk = *b.sk;
+  // The stance test asks whether the body stands above its lowest leaves: the body is the first
+  // branching joint, not a root node standing on the ground beside it (glTF armatures, the Fox's
+  // _rootJoint as our retarget writes it).
+  int body = 0;
+  while (b.kids[body].size() == 1) body = b.kids[body][0];
   int count[3] = {0, 0, 0};
   double fallback[3] = {0, 0, 0};
   for (int axis : {1, 2}) {
@@ -241,7 +246,7 @@ UpAxis find_up_axis(const Body& b) {
       extents.push_back(hi - lo);
       if (leaf_h.size() >= 2) {
         std::sort(leaf_h.begin(), leaf_h.end());
-        scores.push_back(p[0][axis] - 0.5 * (leaf_h[0] + leaf_h[1]) -
+        scores.push_back(p[body][axis] - 0.5 * (leaf_h[0] + leaf_h[1]) -
                          2.0 * std::fabs(leaf_h[1] - leaf_h[0]));
       }
     }

@@ -14,11 +14,9 @@
 #include "engine/motion.h"
 #include "engine/skeleton.h"
 #include "engine/status.h"
+#include "engine/up_axis.h"
 
 namespace p2m::engine {
-
-enum class UpAxis { Y, Z };
-inline int up_index(UpAxis up) { return up == UpAxis::Y ? 1 : 2; }
 
 // A chain of joints from a start joint (the root or a joint of degree > 2, exclusive) down to
 // a leaf or the next branching joint (inclusive). Joint indices in parent-to-child order.

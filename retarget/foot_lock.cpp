@@ -104,6 +104,8 @@ Status FootLockInput::validate() const {
     return fail("the motion does not fit the skeleton", std::to_string(joints) + " joints", std::to_string(motion->joint_count()));
   if (!(std::isfinite(height) && height > 0)) return fail("bad target height H", "a positive number", std::to_string(height));
   if (!std::isfinite(ground_height)) return fail("bad ground height", "a finite number", std::to_string(ground_height));
+  if (body_joint < 0 || body_joint >= joints)
+    return fail("body joint index out of range", "0.." + std::to_string(joints - 1), std::to_string(body_joint));
   std::vector<int> owner(static_cast<size_t>(joints), -1);
   for (size_t k = 0; k < feet.size(); ++k) {
     const FootLockFoot& f = feet[k];
@@ -359,8 +361,15 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     const size_t base = static_cast<size_t>(t) * joints;
     std::copy_n(desc.local_translations.begin() + static_cast<std::ptrdiff_t>(base), joints, lt.begin());
     std::copy_n(desc.local_rotations.begin() + static_cast<std::ptrdiff_t>(base), joints, lr.begin());
-    lt[0][up] += offsets[t];
     engine::ForwardKinematicsJob fk{&sk, lt, lr, wp, wr};
+    // The body moves along the world's up, in its joint's parent frame (a ground root turns with the heading).
+    Vec3 lift{0, 0, 0};
+    lift[up] = offsets[t];
+    if (const int parent = sk.parent(in.body_joint); parent >= 0) {
+      P2M_CHECK(fk.run(), "foot_lock sizes its FK buffers from the validated skeleton");
+      lift = engine::rotate(engine::conjugate(wr[parent]), lift);
+    }
+    lt[in.body_joint] = lt[in.body_joint] + lift;
     P2M_CHECK(fk.run(), "foot_lock sizes its FK buffers from the validated skeleton");
     for (const Leg& leg : legs) {
       if (engine::length(wp[leg.chain.back()] - leg.targets[t]) <= o.ik_tolerance * leg.length[t]) continue;
@@ -380,7 +389,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       engine::LegRotationJob back{&sk, leg.chain, old_p, new_p, wr, lr};
       back.run();
     }
-    desc.local_translations[base] = lt[0];
+    desc.local_translations[base + static_cast<size_t>(in.body_joint)] = lt[in.body_joint];  // IK turns, never moves
     std::copy(lr.begin(), lr.end(), desc.local_rotations.begin() + static_cast<std::ptrdiff_t>(base));
   }
   return engine::Motion::build(std::move(desc), sk, "foot lock");

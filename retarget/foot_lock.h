@@ -56,6 +56,9 @@ struct FootLockInput {
   engine::UpAxis up = engine::UpAxis::Y;
   double ground_height = 0;  // where the target's own poses put its feet, along `up`, file units
   double height = 0;         // the target's H, file units
+  // The joint whose translation the root offset moves: the file's root, or the body's joint when the file's
+  // root stands on the ground under the body (retarget/retarget_clip.h, body_joint).
+  int body_joint = 0;
   // Sizes, indices, legs that exist and share no joint, finite numbers, a positive H.
   Status validate() const;
 };

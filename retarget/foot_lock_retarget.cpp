@@ -5,6 +5,7 @@
 
 #include "engine/analysis.h"
 #include "engine/kinematics.h"
+#include "retarget/retarget_clip.h"
 
 namespace p2m::retarget {
 
@@ -64,6 +65,7 @@ Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine
   in.up = pairing.target.up;
   in.ground_height = ground_height;
   in.height = pairing.target.height;
+  in.body_joint = body_joint(pairing.target.reduced, target_skeleton);
   return foot_lock(in, options);
 }
 

@@ -217,6 +217,7 @@ engine::Clip expand_to_file(const ModelFile& m, const engine::Motion& target_red
   clip.name = source.name.empty() ? "retargeted" : source.name + " (retargeted)";
   clip.skeleton = m.target_skeleton;
   clip.motion = expand_to_original(m.pairing.target.reduced, m.target_skeleton, target_reduced);
+  clip.up = m.pairing.target.up;
   return clip;
 }
 
@@ -231,7 +232,7 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
                                       std::to_string(clip.motion.frame_count())));
   RetargetDetail out;
   // A clip in another up axis or unit than the training source's is first brought into its frame.
-  const engine::Motion in_frame = to_side_frame(m.pairing.source, clip.skeleton, clip.motion);
+  const engine::Motion in_frame = to_side_frame(m.pairing.source, clip.skeleton, clip.motion, clip.up);
   out.source_reduced = reduce_and_resample(m.pairing.source.reduced, m.source_skeleton, in_frame, m.train.fps);
   const ClipFeatures raw =
       motion_features(m.pairing.source.reduced.skeleton, out.source_reduced, m.train.fps, true, source_anchor(m));

@@ -175,7 +175,8 @@ engine::Quat canonical_turn(engine::UpAxis up) {
 
 engine::Quat ReducedSkeleton::to_canonical() const { return canonical_turn(file_up); }
 
-engine::Motion to_side_frame(const SidePairing& side, const Skeleton& sk, const engine::Motion& motion) {
+engine::Motion to_side_frame(const SidePairing& side, const Skeleton& sk, const engine::Motion& motion,
+                             std::optional<engine::UpAxis> known_up) {
   const ReducedSkeleton& red = side.reduced;
   double paired = 0, here = 0;  // bone lengths of the kept joints, in the paired and in this clip's units
   for (int r = 1; r < red.skeleton.joint_count() && r < static_cast<int>(red.original_of.size()); ++r) {
@@ -184,7 +185,7 @@ engine::Motion to_side_frame(const SidePairing& side, const Skeleton& sk, const 
     here += engine::length(sk.rest_offset(red.original_of[r]));
   }
   const double scale = paired > 0 && here > 0 ? paired / here : 1.0;
-  const engine::UpAxis up = engine::analyze_skeleton(sk, motion).up;
+  const engine::UpAxis up = known_up ? *known_up : engine::analyze_skeleton(sk, motion).up;
   if (up == side.up && std::fabs(scale - 1.0) < 1e-9) return motion;
   const engine::Quat turn = engine::normalize(engine::conjugate(canonical_turn(side.up)) * canonical_turn(up));
   engine::MotionDesc d = motion.desc();
@@ -213,7 +214,7 @@ namespace {
 Result<SideAnalysis> analyze(const std::vector<engine::Clip>& clips, const SideOptions& options, const char* side) {
   if (clips.empty()) return Status::error(format_error(side, 0, "no files", "at least one clip or pose file", "none"));
   std::vector<engine::SideFile> files;
-  for (const engine::Clip& c : clips) files.push_back({&c.skeleton, &c.motion, c.source.empty() ? c.name : c.source});
+  for (const engine::Clip& c : clips) files.push_back({&c.skeleton, &c.motion, c.source.empty() ? c.name : c.source, c.up});
   return engine::analyze_side(files, options);
 }
 

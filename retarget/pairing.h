@@ -3,6 +3,7 @@
 // fingers, face joints, an unmatched tail), and end-effectors matched by role.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -95,8 +96,10 @@ engine::Motion reduce_motion(const ReducedSkeleton& reduced, const engine::Skele
 
 // A motion of the side's skeleton in another frame brought into the frame the side was paired
 // in: a Z-up clip in metres retargeted by a model trained on a Y-up clip in cm. The turn comes
-// from the clip's own up axis (engine::analyze_side), the scale from its bone lengths against the
-// reduced skeleton's. Unchanged when both already agree.
-engine::Motion to_side_frame(const SidePairing& side, const engine::Skeleton& skeleton, const engine::Motion& motion);
+// from the clip's own up axis (`known_up` when its format states it, engine::Clip::up, else
+// engine::analyze_side's guess), the scale from its bone lengths against the reduced skeleton's.
+// Unchanged when both already agree.
+engine::Motion to_side_frame(const SidePairing& side, const engine::Skeleton& skeleton, const engine::Motion& motion,
+                             std::optional<engine::UpAxis> known_up = std::nullopt);
 
 }  // namespace p2m::retarget

@@ -10,7 +10,7 @@ Result<ClipView> make_clip_view(std::shared_ptr<const engine::Clip> clip) {
   if (clip->motion.frame_count() < 1)
     return Status::error(format_error(clip->source, 0, "nothing to show", "at least one frame", "0 frames"));
   ClipView v;
-  v.analysis = engine::analyze_skeleton(clip->skeleton, clip->motion);
+  v.analysis = engine::analyze_clip(*clip);
   v.contacts = engine::foot_contacts(clip->skeleton, clip->motion, v.analysis.feet, v.analysis.height);
   auto track = render::make_clip_track(*clip, v.analysis, v.contacts, render::DisplayScale::kCommonHeight);
   if (!track) return track.status();

@@ -138,7 +138,7 @@ Result<ClipTrack> fail(const engine::Clip& clip, const std::string& what, const 
 }  // namespace
 
 Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale, std::optional<engine::UpAxis> known_up) {
-  const engine::SkeletonAnalysis a = engine::analyze_skeleton(clip.skeleton, clip.motion, "clip", known_up);
+  const engine::SkeletonAnalysis a = engine::analyze_skeleton(clip.skeleton, clip.motion, "clip", known_up ? known_up : clip.up);
   const std::vector<unsigned char> contacts = engine::foot_contacts(clip.skeleton, clip.motion, a.feet, a.height);
   return make_clip_track(clip, a, contacts, scale);
 }

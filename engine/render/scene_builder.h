@@ -46,7 +46,8 @@ struct ClipTrack {
 };
 
 // Runs the analysis (up axis, height, feet, contacts) and forward kinematics of every frame.
-// `known_up`: the up axis when the format fixes it (glTF: +Y), instead of the analysis' guess.
+// `known_up`: the up axis when the format fixes it (glTF: +Y), instead of the analysis' guess;
+// without it the clip's own `up` (engine::Clip), else the guess.
 Result<ClipTrack> make_clip_track(const engine::Clip& clip, DisplayScale scale = DisplayScale::kCommonHeight,
                                   std::optional<engine::UpAxis> known_up = std::nullopt);
 // From precomputed parts (tests, or a GUI that already has an analysis).

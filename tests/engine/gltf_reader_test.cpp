@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/analysis.h"
+#include "engine/clip_io.h"
 #include "engine/gltf_reader.h"
 #include "engine/kinematics.h"
 #include "tests/test_paths.h"
@@ -201,6 +203,19 @@ TEST_CASE("Fox.glb: 24 joints and animations Survey, Walk, Run") {
   // Walk's last key is at 0.7083 s: floor(0.7083 * 30) + 1 = 22 frames.
   CHECK(asset->animations[1].motion.frame_count() == 22);
   CHECK(asset->skeleton.name(0) == "_rootJoint");
+}
+
+TEST_CASE("glTF clips state +Y up, which the analysis takes instead of its guess") {
+  // glTF is +Y up by its specification: the analysis takes that instead of its guess.
+  auto asset = read_gltf_file(shared_data("gltf/Fox.glb"));
+  REQUIRE_MESSAGE(asset, asset.message());
+  const Clip& walk = asset->animations[1];
+  REQUIRE(walk.up.has_value());
+  CHECK(*walk.up == UpAxis::Y);
+  CHECK(analyze_skeleton(walk.skeleton, walk.motion, walk.source, walk.up).up == UpAxis::Y);
+  auto poses = load_pose_sources(shared_data("gltf/Fox.glb"));
+  REQUIRE_MESSAGE(poses, poses.message());
+  for (const Clip& c : *poses) CHECK_MESSAGE((c.up && *c.up == UpAxis::Y), c.name);
 }
 
 TEST_CASE("Fox.glb: rest and key frames of Survey match the glTF world transforms") {

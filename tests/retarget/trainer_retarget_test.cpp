@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "engine/analysis.h"
 #include "engine/kinematics.h"
 #include "retarget/evaluation.h"
 #include "retarget/retarget_clip.h"
@@ -27,6 +28,20 @@ double worst_kept_joint_gap(const ReducedSkeleton& red, const engine::Motion& re
   for (int f = 0; f < reduced.frame_count(); ++f)
     for (int r = 0; r < rn; ++r) worst = std::max(worst, engine::length(a[f * rn + r] - b[f * n + red.original_of[r]]));
   return worst;
+}
+
+// A target clip paired with the MANN dog, for the expansion tests.
+struct PairedTarget {
+  engine::Clip clip;
+  Pairing pairing;
+};
+PairedTarget paired_with_dog(const std::string& target_file) {
+  const engine::Clip dog = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
+  PairedTarget t{test::load_shared_clip(target_file), {}};
+  auto p = pair_skeletons(dog.skeleton, dog.motion, t.clip.skeleton, t.clip.motion);
+  REQUIRE_MESSAGE(p, p.message());
+  t.pairing = std::move(*p);
+  return t;
 }
 
 engine::Clip first_frames(const engine::Clip& c, int n) {
@@ -70,6 +85,13 @@ TEST_CASE("retarget takes clips of any length, shorter or longer than a window, 
   }
 }
 
+TEST_CASE("a retargeted clip states the target's up axis") {
+  auto out = trained().retarget(test::load_shared_clip("dog/D1_010_KAN01_002.bvh"));
+  REQUIRE_MESSAGE(out, out.message());
+  REQUIRE(out->up.has_value());
+  CHECK(*out->up == trained().pairing().target.up);
+}
+
 TEST_CASE("retarget refuses a clip whose skeleton is not the model's source and names the joint") {
   const engine::Clip trex = test::sample_clip("trex_poses.bvh");
   auto out = trained().retarget(trex);
@@ -95,19 +117,60 @@ TEST_CASE("expanding a reduced motion keeps the kept joints' world positions and
     }
 }
 
+TEST_CASE("a file root on the ground stays on the ground, under the body and turned with its heading only") {
+  // The Fox's _rootJoint stands on the ground 41 cm below its hip (b_Hip_01, the reduced root), as in the
+  // asset's own animations. A reduced motion that travels and turns must leave it at its rest height, at
+  // the rest pose's horizontal distance from the hip, turned about the up axis only, and every kept joint
+  // where the reduced motion puts it (the hip takes the height and tilt as its own translation).
+  const PairedTarget paired = paired_with_dog("gltf/Fox.glb");
+  const ReducedSkeleton& red = paired.pairing.target.reduced;
+  const engine::Skeleton& sk = paired.clip.skeleton;
+  const int hip = red.original_of[0];
+  REQUIRE(sk.parent(hip) >= 0);
+  REQUIRE(sk.parent(0) < 0);
+  CHECK(body_joint(red, sk) == hip);
+  const engine::Motion still = reduce_motion(red, sk, paired.clip.motion);
+  engine::MotionDesc d = still.desc();
+  const engine::Vec3 up{0, 1, 0};
+  for (int f = 0; f < d.frame_count; ++f) {
+    const engine::Quat turn = engine::axis_angle(up, 0.3 * f);  // 17 degrees a frame
+    const size_t root = static_cast<size_t>(f) * d.joint_count;
+    d.local_rotations[root] = engine::normalize(turn * d.local_rotations[root]);
+    d.local_translations[root] = engine::rotate(turn, d.local_translations[root]) + engine::Vec3{3.0 * f, -0.5 * f, 2.0 * f};
+  }
+  auto turning = engine::Motion::build(d, red.skeleton, "test");
+  REQUIRE_MESSAGE(turning, turning.message());
+  const engine::Motion full = expand_to_original(red, sk, *turning);
+  CHECK(worst_kept_joint_gap(red, *turning, sk, full) < 1e-5 * paired.pairing.target.height);
+  // Read back without a format that states it (a BVH), the result is still judged Y-up.
+  CHECK(engine::analyze_skeleton(sk, full).up == engine::UpAxis::Y);
+  const engine::WorldPose rest = engine::world_pose(sk, engine::Motion::rest_pose(sk), 0);
+  const auto flat = [&](engine::Vec3 v) { return v - up * engine::dot(v, up); };
+  const double rest_gap = engine::length(flat(rest.positions[hip] - rest.positions[0]));
+  for (int f = 0; f < full.frame_count(); ++f) {
+    CAPTURE(f);
+    const engine::WorldPose w = engine::world_pose(sk, full, f);
+    CHECK(engine::dot(w.positions[0], up) == doctest::Approx(engine::dot(rest.positions[0], up)).epsilon(1e-9));
+    CHECK(engine::length(flat(w.positions[hip] - w.positions[0])) == doctest::Approx(rest_gap).epsilon(1e-6));
+    const engine::Quat delta = engine::normalize(w.rotations[0] * engine::conjugate(rest.rotations[0]));
+    CHECK(std::fabs(delta.x) < 1e-9);
+    CHECK(std::fabs(delta.z) < 1e-9);
+    for (int j = 1; j < hip; ++j)
+      if (red.reduced_of[j] < 0) CHECK(std::fabs(engine::dot(full.rotation(f, j), sk.rest_rotation(j))) == doctest::Approx(1.0));
+  }
+}
+
 TEST_CASE("expanding puts the travel on the file's root joint and keeps the joints below it at their offsets") {
   // The Truebones elephant: Hips (the file's root, which carries the travel in Truebones files) over
   // Bip01_Pelvis (the reduced root). A reduced motion that travels must come back with Hips moving and
   // the pelvis at its rest offset, and every kept joint where the reduced motion puts it.
-  const engine::Clip dog = test::load_shared_clip("dog/D1_010_KAN01_002.bvh");
-  const engine::Clip elephant = test::load_shared_clip("zoo/ganimator_Elephant_idle1.bvh");
-  auto p = pair_skeletons(dog.skeleton, dog.motion, elephant.skeleton, elephant.motion);
-  REQUIRE_MESSAGE(p, p.message());
-  const ReducedSkeleton& red = p->target.reduced;
-  const engine::Skeleton& sk = elephant.skeleton;
+  const PairedTarget paired = paired_with_dog("zoo/ganimator_Elephant_idle1.bvh");
+  const ReducedSkeleton& red = paired.pairing.target.reduced;
+  const engine::Skeleton& sk = paired.clip.skeleton;
   const int kept_root = red.original_of[0];
   REQUIRE(sk.parent(kept_root) >= 0);  // the case under test: a folded joint above the reduced root
-  const engine::Motion still = reduce_motion(red, sk, elephant.motion);
+  CHECK(body_joint(red, sk) == 0);      // Hips stands at the body, not on the ground
+  const engine::Motion still = reduce_motion(red, sk, paired.clip.motion);
   engine::MotionDesc d;
   d.frame_time_s = still.frame_time_s();
   d.frame_count = still.frame_count();
@@ -123,11 +186,11 @@ TEST_CASE("expanding puts the travel on the file's root joint and keeps the join
   auto travelling = engine::Motion::build(d, red.skeleton, "test");
   REQUIRE_MESSAGE(travelling, travelling.message());
   const engine::Motion full = expand_to_original(red, sk, *travelling);
-  CHECK(worst_kept_joint_gap(red, *travelling, sk, full) < 1e-5 * p->target.height);
+  CHECK(worst_kept_joint_gap(red, *travelling, sk, full) < 1e-5 * paired.pairing.target.height);
   double worst_pelvis = 0;
   for (int f = 0; f < full.frame_count(); ++f)
     worst_pelvis = std::max(worst_pelvis, engine::length(full.translation(f, kept_root) - sk.rest_offset(kept_root)));
-  CHECK(worst_pelvis < 1e-6 * p->target.height);
+  CHECK(worst_pelvis < 1e-6 * paired.pairing.target.height);
   const engine::Vec3 moved = full.translation(full.frame_count() - 1, 0) - full.translation(0, 0);
   CHECK(moved[0] == doctest::Approx(0.05 * (full.frame_count() - 1)).epsilon(0.01));
 }
