@@ -9,6 +9,7 @@
 #include "engine/kinematics.h"
 #include "retarget/dataset.h"
 #include "retarget/foot_lock_retarget.h"
+#include "retarget/ground_clearance.h"
 #include "retarget/metrics.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/parallel.h"
@@ -260,7 +261,16 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
     auto locked = lock_retargeted_feet(m.pairing, out.source_reduced, m.train.fps, m.train.contact_epsilon,
                                        m.target_skeleton, out.clip.motion, m.target_ground);
     if (!locked) return Status::error(format_error(clip_label(clip), 0, locked.message()));
-    out.clip.motion = std::move(*locked);
+    // 8. Ground clearance: what the foot lock does not hold (a tail, a head) lifted above the ground.
+    GroundClearanceInput clear;
+    clear.skeleton = &m.target_skeleton;
+    clear.motion = &*locked;
+    for (int f : m.pairing.target.feet) clear.feet.push_back(m.pairing.target.reduced.original_of[f]);
+    clear.up = m.pairing.target.up;
+    clear.ground_height = m.target_ground;
+    auto cleared = clear_ground(clear);
+    if (!cleared) return Status::error(format_error(clip_label(clip), 0, cleared.message()));
+    out.clip.motion = std::move(*cleared);
     out.target_reduced = reduce_motion(m.pairing.target.reduced, m.target_skeleton, out.clip.motion);
   }
   return out;

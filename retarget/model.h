@@ -125,7 +125,8 @@ engine::Motion ground_clip(const ModelFile& spec, const engine::Motion& target_r
                            const std::vector<unsigned char>& labels);
 
 // 6. Expand to the file's skeleton: the reduced motion written on the target's own joints. With cleanup
-// the foot lock (foot_lock_retarget.h) then runs on that motion: its legs and IK are the file's joints.
+// the foot lock (foot_lock_retarget.h, step 7) then runs on that motion: its legs and IK are the file's
+// joints; and then the ground clearance (ground_clearance.h, step 8) lifts what hangs free (a tail, a head).
 engine::Clip expand_to_file(const ModelFile& spec, const engine::Motion& target_reduced, const engine::Clip& source);
 
 }  // namespace p2m::retarget

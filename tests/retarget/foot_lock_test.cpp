@@ -8,31 +8,14 @@
 
 #include "engine/math.h"
 #include "retarget/foot_lock.h"
+#include "tests/retarget/matrix_fk.h"
 
 using namespace p2m;
 using namespace p2m::retarget;
 using engine::Vec3;
+using p2m::test::matrix_fk;
 
 namespace {
-
-// Independent FK: world matrices and positions by explicit 3x3 products, parents first.
-std::vector<Vec3> matrix_fk(const engine::Skeleton& sk, const engine::Motion& m, int frame) {
-  const int n = sk.joint_count();
-  std::vector<engine::Mat3> rot(static_cast<size_t>(n));
-  std::vector<Vec3> pos(static_cast<size_t>(n));
-  for (int j = 0; j < n; ++j) {
-    const engine::Mat3 local = engine::to_matrix(m.rotation(frame, j));
-    const int p = sk.parent(j);
-    if (p < 0) {
-      rot[j] = local;
-      pos[j] = m.translation(frame, j);
-    } else {
-      rot[j] = rot[p] * local;
-      pos[j] = pos[p] + rot[p] * m.translation(frame, j);
-    }
-  }
-  return pos;
-}
 
 // A pelvis with a spine and head, a three-bone left leg (FABRIK) and a two-bone right leg (analytic).
 engine::Skeleton test_skeleton() {
