@@ -30,6 +30,7 @@ Json metrics_json(const ClipMetrics& m) {
   j["source_foot_slide"] = m.source_foot_slide;
   j["contact_height"] = m.contact_height;
   j["penetration"] = m.penetration;
+  j["body_penetration"] = m.body_penetration;
   j["source_contact"] = m.source_contact;
   j["contact_entries"] = m.contact_entries;
   j["precision"] = m.precision;
@@ -106,22 +107,23 @@ int run_eval(const EvalArgs& args) {
                              {"source_foot_slide", w.source_foot_slide}, {"contact_height", w.contact_height}};
     // The averages also at the top level, so scripts read `jitter` etc. directly.
     for (const char* key : {"jitter", "contact_consistency", "foot_slide", "precision", "recall", "contact_height",
-                            "penetration", "source_contact"})
+                            "penetration", "body_penetration", "source_contact"})
       j[key] = j["mean"][key];
     print_json(j);
     return 0;
   }
-  std::printf("%-44s %7s %9s %8s %9s %8s %8s %8s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide",
-              "planted", "under", "src_cont", "precision", "recall");
+  std::printf("%-44s %7s %9s %8s %9s %8s %8s %9s %8s %9s %7s\n", "clip", "frames", "jitter", "contact", "foot_slide",
+              "planted", "under", "any_under", "src_cont", "precision", "recall");
   auto row = [](const ClipMetrics& m) {
-    std::printf("%-44s %7d %9.4f %7.1f%% %9.4f %8.3f %7.1f%% %7.1f%% %8.1f%% %6.1f%%\n", m.name.c_str(), m.frames,
+    std::printf("%-44s %7d %9.4f %7.1f%% %9.4f %8.3f %7.1f%% %8.1f%% %7.1f%% %8.1f%% %6.1f%%\n", m.name.c_str(), m.frames,
                 m.jitter, 100 * m.contact_consistency, m.foot_slide, m.contact_height, 100 * m.penetration,
-                100 * m.source_contact, 100 * m.precision, 100 * m.recall);
+                100 * m.body_penetration, 100 * m.source_contact, 100 * m.precision, 100 * m.recall);
   };
   for (const auto& m : all) row(m);
   if (all.size() > 1) row(mean);
   std::printf("(jitter and foot_slide x100 in units of the target's height H; planted: mean |foot height| above the "
               "target's ground / H on the source's contact frames; under: frames with a foot > %g H below it; "
+              "any_under: with any joint (a tail, the hips) that far below; "
               "precision/recall at epsilon %g H)\n",
               kPenetrationTolerance, epsilon);
   return 0;

@@ -56,6 +56,7 @@ Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& sou
                                          kPenetrationTolerance);
   m.contact_height = g.contact_height;
   m.penetration = g.penetration;
+  m.body_penetration = g.body_penetration;
   m.source_contact = g.source_contact;
   m.contact_entries = g.contact_entries;
   m.epsilons = kPoseEpsilons;
@@ -94,7 +95,7 @@ ClipMetrics mean_metrics(const std::vector<ClipMetrics>& clips) {
     for (auto field : {&ClipMetrics::jitter, &ClipMetrics::source_jitter, &ClipMetrics::jitter_root,
                        &ClipMetrics::jitter_root_relative, &ClipMetrics::contact_consistency, &ClipMetrics::foot_slide,
                        &ClipMetrics::source_foot_slide, &ClipMetrics::contact_height, &ClipMetrics::penetration,
-                       &ClipMetrics::source_contact, &ClipMetrics::precision, &ClipMetrics::recall})
+                       &ClipMetrics::body_penetration, &ClipMetrics::source_contact, &ClipMetrics::precision, &ClipMetrics::recall})
       m.*field += c.*field / n;
     for (size_t i = 0; i < m.epsilons.size() && i < c.precision_curve.size(); ++i) {
       m.precision_curve[i] += c.precision_curve[i] / n;

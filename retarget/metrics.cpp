@@ -96,7 +96,7 @@ GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& fe
   GroundMetrics g;
   if (tr.frames == 0 || k == 0 || !(height > 0)) return g;
   double sum = 0;
-  int below = 0;
+  int below = 0, body_below = 0;
   for (int t = 0; t < tr.frames; ++t) {
     bool under = false;
     for (size_t i = 0; i < k; ++i) {
@@ -107,9 +107,13 @@ GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& fe
       ++g.contact_entries;
     }
     below += under ? 1 : 0;
+    bool body_under = under;
+    for (int j = 0; j < tr.joints && !body_under; ++j) body_under = (tr.at(t, j)[up_axis] - ground) / height < -tolerance;
+    body_below += body_under ? 1 : 0;
   }
   g.contact_height = g.contact_entries ? sum / g.contact_entries : 0.0;
   g.penetration = static_cast<double>(below) / tr.frames;
+  g.body_penetration = static_cast<double>(body_below) / tr.frames;
   g.source_contact = static_cast<double>(g.contact_entries) / (static_cast<double>(tr.frames) * k);
   return g;
 }

@@ -56,6 +56,7 @@ double ground_height(const PositionTrack& track, const std::vector<int>& feet, i
 struct GroundMetrics {
   double contact_height = 0;  // mean |foot height above the ground| / H over labelled (frame, foot)
   double penetration = 0;     // share of frames with some foot more than `tolerance` H below the ground
+  double body_penetration = 0;  // the same for any joint of the track (a tail, a head, the hips), feet included
   double source_contact = 0;  // share of (frame, foot) labelled in contact
   int contact_entries = 0;    // how many (frame, foot) were labelled (the weight of a clip in a mean)
 };
