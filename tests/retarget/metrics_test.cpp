@@ -128,6 +128,18 @@ TEST_CASE("grounding metrics: planted height, penetration and source contact sha
   CHECK(none.source_contact == 0.0);
 }
 
+TEST_CASE("grounding metrics: body penetration counts any joint, the feet included") {
+  // Three joints over 4 frames, H = 1, ground 0, Y up, tolerance 0.02: joint 2 (a tail) under at -0.05 on
+  // frames 1 and 2, the foot (joint 0) under at -0.03 on frame 3, joint 1 at exactly -0.02 (not more) on 0.
+  const PositionTrack tr{4, 3, {{0, 0, 0}, {0, -0.02, 0}, {0, 0.1, 0},    // frame 0: nothing more than 0.02 under
+                                {0, 0, 0}, {0, 0.2, 0}, {0, -0.05, 0},     // frame 1: the tail
+                                {0, 0, 0}, {0, 0.2, 0}, {0, -0.05, 0},     // frame 2: the tail
+                                {0, -0.03, 0}, {0, 0.2, 0}, {0, 0.1, 0}}};  // frame 3: the foot
+  const GroundMetrics g = ground_metrics(tr, {0}, std::vector<unsigned char>(4, 0), 0.0, 1.0, 1);
+  CHECK(g.penetration == doctest::Approx(0.25));
+  CHECK(g.body_penetration == doctest::Approx(0.75));
+}
+
 TEST_CASE("nearest distances find the closest pose and ignore the query's order") {
   const auto d = nearest_distances(poses_1d({0.05, 0.5, 2.0}), poses_1d({1.0, 0.0}));
   REQUIRE(d.size() == 3);
