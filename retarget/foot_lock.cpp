@@ -286,6 +286,37 @@ std::vector<double> smooth_root_offsets(const std::vector<double>& offsets, int 
   return out;
 }
 
+std::vector<int> body_floor_joints(const engine::Skeleton& sk, int body_joint, const std::vector<std::vector<int>>& legs) {
+  const int n = sk.joint_count();
+  std::vector<unsigned char> in_leg(static_cast<size_t>(n), 0), carries(static_cast<size_t>(n), 0),
+      under_body(static_cast<size_t>(n), 0);
+  for (const std::vector<int>& leg : legs) {
+    for (int j : leg) in_leg[j] = 1;
+    if (!leg.empty())
+      for (int j = sk.parent(leg.front()); j >= 0; j = sk.parent(j)) carries[j] = 1;
+  }
+  under_body[body_joint] = 1;  // parents come first: the subtree the root offset moves
+  for (int j = 0; j < n; ++j)
+    if (sk.parent(j) >= 0 && under_body[sk.parent(j)]) under_body[j] = 1;
+  std::vector<int> out;
+  for (int j = 0; j < n; ++j) {
+    if (!under_body[j] || in_leg[j]) continue;
+    const int p = sk.parent(j);
+    if (carries[j] || (p >= 0 && carries[p])) out.push_back(j);
+  }
+  return out;
+}
+
+std::vector<double> body_floor_offsets(const std::vector<Vec3>& world, int joints_per_frame, const std::vector<int>& joints,
+                                       int up, double ground) {
+  const size_t per = static_cast<size_t>(joints_per_frame);
+  const size_t frames = per ? world.size() / per : 0;
+  std::vector<double> out(frames, -std::numeric_limits<double>::infinity());
+  for (size_t t = 0; t < frames; ++t)
+    for (int j : joints) out[t] = std::max(out[t], ground - world[t * per + static_cast<size_t>(j)][up]);
+  return out;
+}
+
 Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions& o) {
   if (auto s = in.validate(); !s) return s;
   const engine::Skeleton& sk = *in.skeleton;
@@ -352,6 +383,16 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     offsets[t] = root_offset(reach, up);
   }
   offsets = smooth_root_offsets(offsets, o.root_smooth_frames);
+  // After the smoothing, which could let a lowering next door pull a raised frame down again; the floor
+  // follows joint heights, so it is continuous and the clamp adds no jump.
+  if (o.keep_body_above_ground) {
+    std::vector<std::vector<int>> whole_legs;
+    for (const FootLockFoot& f : in.feet) whole_legs.push_back(leg_chain(sk, f.joint, f.limb_root));
+    const std::vector<double> floor =
+        body_floor_offsets(world, static_cast<int>(joints), body_floor_joints(sk, in.body_joint, whole_legs), up,
+                           in.ground_height);
+    for (int t = 0; t < frames; ++t) offsets[t] = std::max(offsets[t], floor[t]);
+  }
 
   engine::MotionDesc desc = motion.desc();
   std::vector<Vec3> lt(joints), wp(joints);

@@ -35,6 +35,10 @@ struct FootLockOptions {
   // (0.8: 1.09x, but slide and consistency worse); the feet stay within 0.005 H of their pins.
   double soft_reach = 0.9;
   int root_smooth_frames = 3;  // radius (frames) of the smoothing of the root's offset
+  // The root is also raised where the body itself (the joints the legs hang from, and the first joint of a
+  // tail or a neck on them) would be under the ground: a Fox lying down as the dog does had its hips and tail
+  // base up to 0.03 H under it; the ground clearance (ground_clearance.h) cannot turn those joints.
+  bool keep_body_above_ground = true;
   // The joint above the foot (an ankle, a paw's wrist) keeps its local rotation: the IK bends the leg above
   // it and the foot turns rigidly with the shin, so the network's paw angle is kept instead of being bent
   // wherever the solver leaves it. Only for legs of three bones or more (two are left to bend).
@@ -108,6 +112,16 @@ struct LegReach {
 // min_span > 0 also keeps its limb root above the target, one with 0 may have it on either side. When no
 // offset serves all, the one with the least squared shortfall.
 double root_offset(const std::vector<LegReach>& legs, int up_axis);
+
+// The joints the root offset moves that no leg IK and no ground clearance can lift: the foot-carrying
+// joints of the body joint's subtree that are in no leg, and their children in no leg. Sorted.
+std::vector<int> body_floor_joints(const engine::Skeleton& skeleton, int body_joint,
+                                   const std::vector<std::vector<int>>& legs);
+// Per frame, the root offset that brings the lowest of `joints` to the ground: positive when one is under
+// it, negative (how far the root may still go down) when all are above, -infinity with no joints. World
+// positions [frame * joints_per_frame + joint].
+std::vector<double> body_floor_offsets(const std::vector<engine::Vec3>& world, int joints_per_frame,
+                                       const std::vector<int>& joints, int up_axis, double ground_height);
 
 // Smooths per-frame root offsets without giving up what they demand: lowering and raising parts are each
 // widened by a running min / max over 2 * radius frames, then box-filtered twice over radius.

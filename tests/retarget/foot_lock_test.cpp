@@ -205,6 +205,63 @@ TEST_CASE("foot lock pins a sliding, sinking gait on the ground, keeps bones and
   }
 }
 
+TEST_CASE("body_floor_joints: what carries the legs and the first joint hung on it; body_floor_offsets by hand") {
+  const engine::Skeleton sk = test_skeleton();
+  // Legs hipL..pawL and hipR..footR hang from the pelvis: it carries them, the spine hangs on it, the head
+  // (on the spine) is the ground clearance's to lift.
+  CHECK(body_floor_joints(sk, 0, {{3, 4, 5, 6}, {7, 8, 9}}) == std::vector<int>{0, 1});
+  // A body joint below the pelvis (none here but the legs): only its subtree moves with the offset.
+  CHECK(body_floor_joints(sk, 1, {{3, 4, 5, 6}, {7, 8, 9}}) == std::vector<int>{1});
+  // Two frames of three joints; joints 0 and 2 count: frame 0 lowest at -0.2 -> 0.2; frame 1 lowest at 0.1 ->
+  // -0.1 (the root may go 0.1 down); no joints -> no bound.
+  const std::vector<Vec3> world = {{0, -0.1, 0}, {0, -5, 0}, {0, -0.2, 0}, {0, 0.3, 0}, {0, -5, 0}, {0, 0.1, 0}};
+  const std::vector<double> lift = body_floor_offsets(world, 3, {0, 2}, 1, 0.0);
+  REQUIRE(lift.size() == 2);
+  CHECK(lift[0] == doctest::Approx(0.2));
+  CHECK(lift[1] == doctest::Approx(-0.1));
+  CHECK(std::isinf(body_floor_offsets(world, 3, {}, 1, 0.0)[0]));
+}
+
+TEST_CASE("foot lock raises a body lying into the ground to it, and only with keep_body_above_ground") {
+  const engine::Skeleton sk = test_skeleton();
+  // The pelvis sinks from 0.3 to 0.06 under the ground, legs folded forward; nothing in contact and the
+  // swing feet left where they are, so no leg asks anything of the root: only the body's floor does.
+  engine::MotionDesc d;
+  d.frame_count = kFrames;
+  d.joint_count = sk.joint_count();
+  for (int t = 0; t < kFrames; ++t)
+    for (int j = 0; j < sk.joint_count(); ++j) {
+      Vec3 tr = sk.rest_offset(j);
+      if (j == 0) tr = {0, 0.3 - 0.36 * t / (kFrames - 1), 0};
+      d.local_translations.push_back(tr);
+      d.local_rotations.push_back(j == 3 || j == 7 ? engine::axis_angle({1, 0, 0}, -1.5) : engine::Quat{});
+    }
+  auto lying = engine::Motion::build(std::move(d), sk);
+  REQUIRE(lying);
+  FootLockInput in = test_input(sk, *lying);
+  for (FootLockFoot& f : in.feet) f.contact.assign(kFrames, 0);
+  FootLockOptions o;
+  o.keep_swing_above_ground = false;
+  auto out = foot_lock(in, o);
+  o.keep_body_above_ground = false;
+  auto off = foot_lock(in, o);
+  REQUIRE(out);
+  REQUIRE(off);
+  double lowest_on = 1e9, lowest_off = 1e9, most_raised = 0;
+  for (int t = 0; t < kFrames; ++t) {
+    const std::vector<Vec3> p = matrix_fk(sk, *out, t), q = matrix_fk(sk, *off, t), r = matrix_fk(sk, *lying, t);
+    for (int j : {0, 1}) {
+      lowest_on = std::min(lowest_on, p[j].y);
+      lowest_off = std::min(lowest_off, q[j].y);
+    }
+    most_raised = std::max(most_raised, p[0].y - r[0].y);
+    CHECK(engine::length(q[0] - r[0]) < 1e-12);  // off: the root untouched
+  }
+  CHECK(lowest_on > -1e-9);
+  CHECK(lowest_off < -0.05);
+  CHECK(most_raised == doctest::Approx(0.06).epsilon(1e-6));  // as far as the deepest frame needs, no further
+}
+
 TEST_CASE("ik_chain passes the joint above the foot by on legs of three bones or more, and only then") {
   CHECK(ik_chain({3, 4, 5, 6}, true) == std::vector<int>{3, 4, 6});
   CHECK(ik_chain({3, 4, 5, 6}, false) == std::vector<int>{3, 4, 5, 6});
