@@ -7,7 +7,8 @@ One row per (target, variant, cleanup) and held-out clip, then the mean over the
 (D1_053_KAN01_002, D1_ex03_KAN02_012). Columns, all on the clip as written: jitter (x100, / H) and its root
 part, contact consistency, foot slide on the source's contact frames as a multiple of the dog's own,
 contact_height (mean |planted foot height above the target's ground| / H), penetration (frames with a foot
-more than 0.02 H under it), source_contact (share of the dog's (frame, foot) in contact), precision at 0.25 H.
+more than 0.02 H under it), any_under (frames with any joint that far under: a tail, the hips; "-" in
+files written before it existed), source_contact (share of the dog's (frame, foot) in contact), precision at 0.25 H.
 Then the issue's targets on the walks: raw contact_height <= 0.06, penetration <= 5 %, consistency >= 0.85
 and 5 points above frame-level; cleaned contact_height <= 0.03, penetration <= 1 %, slide <= 2x, consistency
 >= 0.92.
@@ -40,9 +41,9 @@ def walk_mean(clips):
     walks = [c for c in clips if short(c["clip"]) in WALKS]
     if not walks:
         return None
-    keys = ("jitter", "jitter_root", "contact_consistency", "contact_height", "penetration", "source_contact",
-            "precision", "foot_slide", "source_foot_slide")
-    m = {k: sum(c[k] for c in walks) / len(walks) for k in keys}
+    keys = ("jitter", "jitter_root", "contact_consistency", "contact_height", "penetration", "body_penetration",
+            "source_contact", "precision", "foot_slide", "source_foot_slide")
+    m = {k: sum(c[k] for c in walks) / len(walks) for k in keys if all(k in c for c in walks)}
     m["clip"] = "walks (mean)"
     return m
 
@@ -50,7 +51,12 @@ def walk_mean(clips):
 def row(target, variant, cleanup, c):
     print(f"{target:9} {variant:12} {cleanup:4} {short(c['clip']):18} {c['jitter']:7.3f} {c['jitter_root']:6.3f} "
           f"{100 * c['contact_consistency']:6.1f}% {slide_ratio(c):6.2f}x {c['contact_height']:7.3f} "
-          f"{100 * c['penetration']:6.1f}% {100 * c['source_contact']:6.1f}% {100 * c['precision']:6.1f}%")
+          f"{100 * c['penetration']:6.1f}% {percent(c.get('body_penetration'))} {100 * c['source_contact']:6.1f}% "
+          f"{100 * c['precision']:6.1f}%")
+
+
+def percent(x):
+    return f"{100 * x:6.1f}%" if x is not None else f"{'-':>7}"
 
 
 def main():
@@ -59,7 +65,7 @@ def main():
         return 2
     out = sys.argv[1]
     print(f"{'target':9} {'variant':12} {'clean':4} {'clip':18} {'jitter':>7} {'root':>6} {'contact':>7} "
-          f"{'slide':>7} {'planted':>7} {'under':>7} {'src_c':>7} {'p@.25':>7}")
+          f"{'slide':>7} {'planted':>7} {'under':>7} {'any_u':>7} {'src_c':>7} {'p@.25':>7}")
     walks = {}
     for target in TARGETS:
         for variant in VARIANTS:
@@ -86,7 +92,7 @@ def main():
                   f"{100 * p_raw['contact_consistency']:.1f} % (>= 85, {gap:+.1f} points over frame-level, >= +5)")
         if p_on:
             print(f"{target} cleaned p2m on the walks: contact_height {p_on['contact_height']:.3f} H (<= 0.03), "
-                  f"penetration {100 * p_on['penetration']:.1f} % (<= 1), slide {slide_ratio(p_on):.2f}x the dog's "
+                  f"penetration {100 * p_on['penetration']:.1f} % (<= 1; any joint {percent(p_on.get('body_penetration')).strip()}), slide {slide_ratio(p_on):.2f}x the dog's "
                   f"(<= 2), consistency {100 * p_on['contact_consistency']:.1f} % (>= 92)")
     return 0
 
