@@ -35,7 +35,7 @@ struct ClipMetrics {
   double source_foot_slide = 0;     // the source's own feet on its contact frames, / H_S (the reference)
   double contact_height = 0;        // mean |target foot height above its ground| / H_T on source contact frames
   double penetration = 0;           // share of frames with a target foot > 0.02 H_T below its ground
-  double body_penetration = 0;      // share of frames with any target joint > 0.02 H_T below it (a tail, the hips)
+  double body_penetration = 0;      // the same for any joint not below a foot (a tail, the hips; not the toes)
   double source_contact = 0;        // share of (frame, foot) where the source is in contact
   int contact_entries = 0;          // how many (frame, foot) the source is in contact: the weight below
   double precision = 0, recall = 0; // at `epsilon`

@@ -104,6 +104,8 @@ Status FootLockInput::validate() const {
     return fail("the motion does not fit the skeleton", std::to_string(joints) + " joints", std::to_string(motion->joint_count()));
   if (!(std::isfinite(height) && height > 0)) return fail("bad target height H", "a positive number", std::to_string(height));
   if (!std::isfinite(ground_height)) return fail("bad ground height", "a finite number", std::to_string(ground_height));
+  if (floor_height && !std::isfinite(*floor_height))
+    return fail("bad floor height", "a finite number", std::to_string(*floor_height));
   if (body_joint < 0 || body_joint >= joints)
     return fail("body joint index out of range", "0.." + std::to_string(joints - 1), std::to_string(body_joint));
   std::vector<int> owner(static_cast<size_t>(joints), -1);
@@ -390,7 +392,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     for (const FootLockFoot& f : in.feet) whole_legs.push_back(leg_chain(sk, f.joint, f.limb_root));
     const std::vector<double> floor =
         body_floor_offsets(world, static_cast<int>(joints), body_floor_joints(sk, in.body_joint, whole_legs), up,
-                           in.ground_height);
+                           in.floor_height.value_or(in.ground_height));
     for (int t = 0; t < frames; ++t) offsets[t] = std::max(offsets[t], floor[t]);
   }
 

@@ -4,6 +4,7 @@
 // only as far as the legs need to reach. Each step is a function of its own; foot_lock() runs them in order.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "engine/analysis.h"
@@ -59,6 +60,9 @@ struct FootLockInput {
   std::vector<FootLockFoot> feet;
   engine::UpAxis up = engine::UpAxis::Y;
   double ground_height = 0;  // where the target's own poses put its feet, along `up`, file units
+  // What the body is kept above (keep_body_above_ground): the target's floor (Model::target_floor), at or
+  // below the ground; unset: the ground.
+  std::optional<double> floor_height;
   double height = 0;         // the target's H, file units
   // The joint whose translation the root offset moves: the file's root, or the body's joint when the file's
   // root stands on the ground under the body (retarget/retarget_clip.h, body_joint).

@@ -50,7 +50,7 @@ std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<
 Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine::Motion& source_reduced, double fps,
                                             double contact_epsilon, const engine::Skeleton& target_skeleton,
                                             const engine::Motion& target_motion, double ground_height,
-                                            const FootLockOptions& options) {
+                                            double floor_height, const FootLockOptions& options) {
   if (source_reduced.frame_count() != target_motion.frame_count())
     return Status::error(format_error("foot lock", 0, "the source and the retargeted clip differ in length",
                                       std::to_string(source_reduced.frame_count()) + " frames",
@@ -64,6 +64,7 @@ Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine
   in.feet = paired_feet(pairing, labels, target_motion.frame_count());
   in.up = pairing.target.up;
   in.ground_height = ground_height;
+  in.floor_height = floor_height;
   in.height = pairing.target.height;
   in.body_joint = body_joint(pairing.target.reduced, target_skeleton);
   return foot_lock(in, options);

@@ -30,6 +30,6 @@ std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<
 Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine::Motion& source_reduced, double fps,
                                             double contact_epsilon, const engine::Skeleton& target_skeleton,
                                             const engine::Motion& target_motion, double ground_height,
-                                            const FootLockOptions& options = {});
+                                            double floor_height, const FootLockOptions& options = {});
 
 }  // namespace p2m::retarget

@@ -96,7 +96,7 @@ GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& fe
   GroundMetrics g;
   if (tr.frames == 0 || k == 0 || !(height > 0)) return g;
   double sum = 0;
-  int below = 0, body_below = 0;
+  int below = 0;
   for (int t = 0; t < tr.frames; ++t) {
     bool under = false;
     for (size_t i = 0; i < k; ++i) {
@@ -107,15 +107,36 @@ GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& fe
       ++g.contact_entries;
     }
     below += under ? 1 : 0;
-    bool body_under = under;
-    for (int j = 0; j < tr.joints && !body_under; ++j) body_under = (tr.at(t, j)[up_axis] - ground) / height < -tolerance;
-    body_below += body_under ? 1 : 0;
   }
   g.contact_height = g.contact_entries ? sum / g.contact_entries : 0.0;
   g.penetration = static_cast<double>(below) / tr.frames;
-  g.body_penetration = static_cast<double>(body_below) / tr.frames;
   g.source_contact = static_cast<double>(g.contact_entries) / (static_cast<double>(tr.frames) * k);
   return g;
+}
+
+double share_below(const PositionTrack& tr, const std::vector<int>& joints, double floor, double height, int up_axis,
+                   double tolerance) {
+  if (tr.frames == 0 || !(height > 0)) return 0;
+  int below = 0;
+  for (int t = 0; t < tr.frames; ++t) {
+    bool under = false;
+    for (size_t i = 0; i < joints.size() && !under; ++i) under = (tr.at(t, joints[i])[up_axis] - floor) / height < -tolerance;
+    below += under ? 1 : 0;
+  }
+  return static_cast<double>(below) / tr.frames;
+}
+
+std::vector<int> joints_not_below_feet(const engine::Skeleton& sk, const std::vector<int>& feet) {
+  const int n = sk.joint_count();
+  std::vector<unsigned char> below(static_cast<size_t>(n), 0);
+  for (int j = 0; j < n; ++j) {  // parents come first
+    const int p = sk.parent(j);
+    if (p >= 0 && (below[p] || std::find(feet.begin(), feet.end(), p) != feet.end())) below[j] = 1;
+  }
+  std::vector<int> out;
+  for (int j = 0; j < n; ++j)
+    if (!below[j]) out.push_back(j);
+  return out;
 }
 
 PoseSet root_relative_poses(const engine::Skeleton& sk, const engine::Motion& m, double height) {

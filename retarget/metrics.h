@@ -56,13 +56,21 @@ double ground_height(const PositionTrack& track, const std::vector<int>& feet, i
 struct GroundMetrics {
   double contact_height = 0;  // mean |foot height above the ground| / H over labelled (frame, foot)
   double penetration = 0;     // share of frames with some foot more than `tolerance` H below the ground
-  double body_penetration = 0;  // the same for any joint of the track (a tail, a head, the hips), feet included
   double source_contact = 0;  // share of (frame, foot) labelled in contact
   int contact_entries = 0;    // how many (frame, foot) were labelled (the weight of a clip in a mean)
 };
 GroundMetrics ground_metrics(const PositionTrack& track, const std::vector<int>& feet,
                              const std::vector<unsigned char>& labels, double ground, double height, int up_axis,
                              double tolerance = 0.02);
+
+// Share of frames with any of `joints` more than `tolerance` H below `floor` (heights along `up_axis`).
+double share_below(const PositionTrack& track, const std::vector<int>& joints, double floor, double height, int up_axis,
+                   double tolerance = 0.02);
+
+// The joints body_penetration looks at: all but those hanging below a foot. A foot joint where toes branch
+// (the chicken's Bip01_L_Foot) stands on the ground, the ground is its height, and its toes lie below it by
+// construction (in the chicken's own walk, 0.05-0.08 H under it on 62-70 % of frames).
+std::vector<int> joints_not_below_feet(const engine::Skeleton& skeleton, const std::vector<int>& feet);
 
 // Poses in the root's frame (root translation and rotation removed) divided by H, root joint
 // excluded: pose k is poses[k * (joints - 1) + j - 1].

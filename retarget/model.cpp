@@ -111,6 +111,30 @@ std::vector<engine::Motion> Model::target_pose_motions() const {
   return out;
 }
 
+double Model::target_floor() const {
+  const SidePairing& t = spec_.pairing.target;
+  const int up = engine::up_index(t.up);
+  std::vector<int> feet;
+  for (int f : t.feet) feet.push_back(t.reduced.original_of[f]);
+  const std::vector<int> body = joints_not_below_feet(spec_.target_skeleton, feet);
+  std::vector<double> below_feet;  // per pose frame: lowest body joint minus lowest foot, when under it
+  for (const engine::Motion& m : target_pose_motions()) {
+    const engine::Motion file = expand_to_original(t.reduced, spec_.target_skeleton, m);
+    const std::vector<engine::Vec3> world = engine::clip_world_positions(spec_.target_skeleton, file);
+    const size_t n = static_cast<size_t>(spec_.target_skeleton.joint_count());
+    for (int f = 0; f < file.frame_count(); ++f) {
+      double low_foot = std::numeric_limits<double>::infinity(), low_body = low_foot;
+      for (int j : feet) low_foot = std::min(low_foot, world[static_cast<size_t>(f) * n + static_cast<size_t>(j)][up]);
+      for (int j : body) low_body = std::min(low_body, world[static_cast<size_t>(f) * n + static_cast<size_t>(j)][up]);
+      if (std::isfinite(low_foot) && std::isfinite(low_body)) below_feet.push_back(std::min(0.0, low_body - low_foot));
+    }
+  }
+  if (below_feet.empty()) return spec_.target_ground;
+  const size_t mid = below_feet.size() / 2;
+  std::nth_element(below_feet.begin(), below_feet.begin() + static_cast<std::ptrdiff_t>(mid), below_feet.end());
+  return spec_.target_ground + below_feet[mid];
+}
+
 // ---- the steps ----
 
 RootAnchor source_anchor(const ModelFile& m) {
@@ -258,8 +282,9 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
   out.clip = expand_to_file(m, out.target_reduced, clip);
   if (options.cleanup) {
     // 7. Foot lock (after step 6, the expansion), on the file's skeleton (its legs and IK work on the joints the file has).
+    const double floor = target_floor();
     auto locked = lock_retargeted_feet(m.pairing, out.source_reduced, m.train.fps, m.train.contact_epsilon,
-                                       m.target_skeleton, out.clip.motion, m.target_ground);
+                                       m.target_skeleton, out.clip.motion, m.target_ground, floor);
     if (!locked) return Status::error(format_error(clip_label(clip), 0, locked.message()));
     // 8. Ground clearance: what the foot lock does not hold (a tail, a head) lifted above the ground.
     GroundClearanceInput clear;
@@ -267,7 +292,7 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
     clear.motion = &*locked;
     for (int f : m.pairing.target.feet) clear.feet.push_back(m.pairing.target.reduced.original_of[f]);
     clear.up = m.pairing.target.up;
-    clear.ground_height = m.target_ground;
+    clear.ground_height = floor;
     auto cleared = clear_ground(clear);
     if (!cleared) return Status::error(format_error(clip_label(clip), 0, cleared.message()));
     out.clip.motion = std::move(*cleared);

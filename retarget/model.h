@@ -76,6 +76,11 @@ class Model {
   const engine::Skeleton& source_skeleton() const { return spec_.source_skeleton; }
   const engine::Skeleton& target_skeleton() const { return spec_.target_skeleton; }
   double target_ground() const { return spec_.target_ground; }
+  // How low a joint of the target may go: target_ground, lowered by how far its own poses put their lowest
+  // joint (of those not below a foot) under their lowest foot, median over the pose frames, on its file
+  // skeleton. An elephant's toe joints sit 0.06 H under the toe ends its feet are; most creatures' floor is
+  // their ground. The ground clearance, the foot lock's body floor and body_penetration use it.
+  double target_floor() const;
   // The target's training poses on its reduced skeleton (one motion per pose source).
   std::vector<engine::Motion> target_pose_motions() const;
 

@@ -8,7 +8,7 @@ kinematics (plain Python), the contact detector of docs/method.md §5 and the me
 The source is sampled at the target's frame rate (frame k at time k / fps), as the model sees it. The
 target's ground is where its own poses put its feet: the median over pose frames of the lowest foot.
 H = chain length (sum of bone offsets) from the first branching joint to the first mapped foot plus
-to the head. Prints planted-foot height, penetration (of the feet, and of any joint), source contact share, foot slide (x the
+to the head. Prints planted-foot height, penetration (of the feet, and of any joint not below a foot), source contact share, foot slide (x the
 source's own), contact consistency and jitter."""
 import argparse
 import json
@@ -181,7 +181,13 @@ def main():
                 slide_t += hdist(tpos[t][tf[k]], tpos[t - 1][tf[k]], up) / ht
                 slide_s += hdist(spos[t][sf[k]], spos[t - 1][sf[k]], up) / hs
     under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in tf) < ground - 0.02 * ht)
-    any_under = sum(1 for t in range(frames) if min(p[up] for p in tpos[t]) < ground - 0.02 * ht)
+    # Any joint but those hanging below a foot (toes under a foot joint where they branch).
+    below = set()
+    for j, p in enumerate(tgt["parents"]):
+        if p >= 0 and (p in below or p in tf):
+            below.add(j)
+    body = [j for j in range(len(tgt["names"])) if j not in below]
+    any_under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in body) < ground - 0.02 * ht)
     agree = sum(1 for k in range(n) for t in range(frames) if sl[k][t] == tl[k][t])
     jit, count = 0.0, 0
     joints = len(tgt["names"])

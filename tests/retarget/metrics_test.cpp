@@ -128,16 +128,29 @@ TEST_CASE("grounding metrics: planted height, penetration and source contact sha
   CHECK(none.source_contact == 0.0);
 }
 
-TEST_CASE("grounding metrics: body penetration counts any joint, the feet included") {
-  // Three joints over 4 frames, H = 1, ground 0, Y up, tolerance 0.02: joint 2 (a tail) under at -0.05 on
-  // frames 1 and 2, the foot (joint 0) under at -0.03 on frame 3, joint 1 at exactly -0.02 (not more) on 0.
+TEST_CASE("share_below: frames with any of the given joints more than the tolerance under the floor") {
+  // Three joints over 4 frames, H = 1, floor 0, Y up, tolerance 0.02: joint 2 (a tail) under at -0.05 on
+  // frames 1 and 2, joint 0 (a foot) under at -0.03 on frame 3, joint 1 at exactly -0.02 (not more) on 0.
   const PositionTrack tr{4, 3, {{0, 0, 0}, {0, -0.02, 0}, {0, 0.1, 0},    // frame 0: nothing more than 0.02 under
                                 {0, 0, 0}, {0, 0.2, 0}, {0, -0.05, 0},     // frame 1: the tail
                                 {0, 0, 0}, {0, 0.2, 0}, {0, -0.05, 0},     // frame 2: the tail
                                 {0, -0.03, 0}, {0, 0.2, 0}, {0, 0.1, 0}}};  // frame 3: the foot
-  const GroundMetrics g = ground_metrics(tr, {0}, std::vector<unsigned char>(4, 0), 0.0, 1.0, 1);
-  CHECK(g.penetration == doctest::Approx(0.25));
-  CHECK(g.body_penetration == doctest::Approx(0.75));
+  CHECK(share_below(tr, {0, 1, 2}, 0.0, 1.0, 1) == doctest::Approx(0.75));
+  CHECK(share_below(tr, {0}, 0.0, 1.0, 1) == doctest::Approx(0.25));
+  CHECK(share_below(tr, {1}, 0.0, 1.0, 1) == 0.0);
+  CHECK(share_below(tr, {0, 1, 2}, -0.02, 1.0, 1) == doctest::Approx(0.5));  // a lower floor: only the tail
+  CHECK(share_below(tr, {0, 1, 2}, 0.0, 2.0, 1) == doctest::Approx(0.5));    // H = 2: 0.02 H = 0.04
+}
+
+TEST_CASE("joints_not_below_feet: everything but what hangs under a foot (toes, claws)") {
+  engine::SkeletonDesc d;  // hips -> leg -> foot -> toe -> toe_end; hips -> tail
+  d.names = {"hips", "leg", "foot", "toe", "toe_end", "tail"};
+  d.parents = {-1, 0, 1, 2, 3, 0};
+  d.rest_offsets = {{0, 1, 0}, {0, -0.5, 0}, {0, -0.5, 0}, {0, -0.05, 0.1}, {0, 0, 0.1}, {0, 0, -0.5}};
+  auto sk = engine::Skeleton::build(d);
+  REQUIRE(sk);
+  CHECK(joints_not_below_feet(*sk, {2}) == std::vector<int>{0, 1, 2, 5});
+  CHECK(joints_not_below_feet(*sk, {4}) == std::vector<int>{0, 1, 2, 3, 4, 5});
 }
 
 TEST_CASE("nearest distances find the closest pose and ignore the query's order") {
