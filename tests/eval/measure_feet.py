@@ -8,8 +8,10 @@ kinematics (plain Python), the contact detector of docs/method.md §5 and the me
 The source is sampled at the target's frame rate (frame k at time k / fps), as the model sees it. The
 target's ground is where its own poses put its feet: the median over pose frames of the lowest foot.
 H = chain length (sum of bone offsets) from the first branching joint to the first mapped foot plus
-to the head. Prints planted-foot height, penetration (of the feet, and of any joint not below a foot), source contact share, foot slide (x the
-source's own), contact consistency and jitter."""
+to the head. Prints planted-foot height, penetration (of the feet against the ground; body_penetration: of
+any joint not below a foot against the floor, the ground lowered by how far the poses put their lowest joint
+under their lowest foot), source contact share, foot slide (x the source's own), contact consistency and
+jitter."""
 import argparse
 import json
 import math
@@ -135,6 +137,15 @@ def labels(track, height, eps):
     return [0] + [1 if dist(track[t], track[t - 1]) / height < eps else 0 for t in range(1, len(track))]
 
 
+def not_below(b, feet):
+    """Every joint but those hanging below a foot (toes under a foot joint where they branch)."""
+    below = set()
+    for j, p in enumerate(b["parents"]):
+        if p >= 0 and (p in below or p in feet):
+            below.add(j)
+    return [j for j in range(len(b["names"])) if j not in below]
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--source", required=True)
@@ -155,15 +166,21 @@ def main():
     hs = chain_length(src, sf[0]) + chain_length(src, index(src, a.source_head))
     ht = chain_length(tgt, tf[0]) + chain_length(tgt, index(tgt, a.target_head))
     # Ground from the target's own poses.
-    lowest = []
+    # The floor: the ground lowered by how far the poses put their lowest joint (toes below a foot aside)
+    # under their lowest foot, median over pose frames.
+    lowest, under_feet = [], []
     for path in a.poses:
         pb = parse_bvh(path)
         pf = [index(pb, t) for _, t in pairs]
+        pbody = not_below(pb, pf)
         for f in range(pb["frames"]):
             p = world_positions(pb, f)
             lowest.append(min(p[j][up] for j in pf))
+            under_feet.append(min(0.0, min(p[j][up] for j in pbody) - lowest[-1]))
     lowest.sort()
+    under_feet.sort()
     ground = lowest[len(lowest) // 2]
+    floor = ground + under_feet[len(under_feet) // 2]
     frames = tgt["frames"]
     step = tgt["frame_time"] / src["frame_time"]
     src_frames = [min(src["frames"] - 1, int(round(k * step))) for k in range(frames)]
@@ -181,13 +198,8 @@ def main():
                 slide_t += hdist(tpos[t][tf[k]], tpos[t - 1][tf[k]], up) / ht
                 slide_s += hdist(spos[t][sf[k]], spos[t - 1][sf[k]], up) / hs
     under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in tf) < ground - 0.02 * ht)
-    # Any joint but those hanging below a foot (toes under a foot joint where they branch).
-    below = set()
-    for j, p in enumerate(tgt["parents"]):
-        if p >= 0 and (p in below or p in tf):
-            below.add(j)
-    body = [j for j in range(len(tgt["names"])) if j not in below]
-    any_under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in body) < ground - 0.02 * ht)
+    body = not_below(tgt, tf)
+    any_under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in body) < floor - 0.02 * ht)
     agree = sum(1 for k in range(n) for t in range(frames) if sl[k][t] == tl[k][t])
     jit, count = 0.0, 0
     joints = len(tgt["names"])
@@ -197,7 +209,7 @@ def main():
             jit += math.sqrt(sum(x * x for x in d)) / ht
             count += 1
     out = {
-        "target": a.target, "frames": frames, "H_target": ht, "H_source": hs, "ground": ground,
+        "target": a.target, "frames": frames, "H_target": ht, "H_source": hs, "ground": ground, "floor": floor,
         "source_contact": contact / (n * frames),
         "contact_height": height_sum / max(1, contact),
         "penetration": under / frames,
