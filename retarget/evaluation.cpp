@@ -54,10 +54,11 @@ Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& sou
                                      engine::up_index(kReducedUp));  // reduced: canonical, Y-up
   const GroundMetrics g = ground_metrics(track, target_feet, source_labels, model.target_ground(), h, up,
                                          kPenetrationTolerance);
-  // Every joint but the toes against the target's floor (at or below its ground: where its own poses put
-  // their lowest joint).
-  m.body_penetration = share_below(track, joints_not_below_feet(tsk, target_feet), model.target_floor(), h, up,
-                                   kPenetrationTolerance);
+  // The feet against the ground, every other joint but the toes against the target's floor (at or below its
+  // ground: where its own poses put their lowest joint), so it never reads less than `penetration`.
+  m.body_penetration = share_below(track, {{target_feet, model.target_ground()},
+                                           {joints_not_below_feet(tsk, target_feet), model.target_floor()}},
+                                   h, up, kPenetrationTolerance);
   m.contact_height = g.contact_height;
   m.penetration = g.penetration;
   m.source_contact = g.source_contact;

@@ -114,13 +114,15 @@ GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& fe
   return g;
 }
 
-double share_below(const PositionTrack& tr, const std::vector<int>& joints, double floor, double height, int up_axis,
+double share_below(const PositionTrack& tr, const std::vector<JointsAbove>& groups, double height, int up_axis,
                    double tolerance) {
   if (tr.frames == 0 || !(height > 0)) return 0;
   int below = 0;
   for (int t = 0; t < tr.frames; ++t) {
     bool under = false;
-    for (size_t i = 0; i < joints.size() && !under; ++i) under = (tr.at(t, joints[i])[up_axis] - floor) / height < -tolerance;
+    for (const JointsAbove& g : groups)
+      for (size_t i = 0; i < g.joints.size() && !under; ++i)
+        under = (tr.at(t, g.joints[i])[up_axis] - g.floor) / height < -tolerance;
     below += under ? 1 : 0;
   }
   return static_cast<double>(below) / tr.frames;

@@ -63,8 +63,13 @@ GroundMetrics ground_metrics(const PositionTrack& track, const std::vector<int>&
                              const std::vector<unsigned char>& labels, double ground, double height, int up_axis,
                              double tolerance = 0.02);
 
-// Share of frames with any of `joints` more than `tolerance` H below `floor` (heights along `up_axis`).
-double share_below(const PositionTrack& track, const std::vector<int>& joints, double floor, double height, int up_axis,
+// Share of frames where any joint of any group is more than `tolerance` H below that group's floor (heights
+// along `up_axis`): e.g. the feet against the ground and the rest of the body against a lower floor.
+struct JointsAbove {
+  std::vector<int> joints;
+  double floor = 0;
+};
+double share_below(const PositionTrack& track, const std::vector<JointsAbove>& groups, double height, int up_axis,
                    double tolerance = 0.02);
 
 // The joints body_penetration looks at: all but those hanging below a foot. A foot joint where toes branch

@@ -8,8 +8,8 @@ kinematics (plain Python), the contact detector of docs/method.md §5 and the me
 The source is sampled at the target's frame rate (frame k at time k / fps), as the model sees it. The
 target's ground is where its own poses put its feet: the median over pose frames of the lowest foot.
 H = chain length (sum of bone offsets) from the first branching joint to the first mapped foot plus
-to the head. Prints planted-foot height, penetration (of the feet against the ground; body_penetration: of
-any joint not below a foot against the floor, the ground lowered by how far the poses put their lowest joint
+to the head. Prints planted-foot height, penetration (of the feet against the ground; body_penetration: that, or
+any other joint not below a foot against the floor, the ground lowered by how far the poses put their lowest joint
 under their lowest foot), source contact share, foot slide (x the source's own), contact consistency and
 jitter."""
 import argparse
@@ -199,7 +199,8 @@ def main():
                 slide_s += hdist(spos[t][sf[k]], spos[t - 1][sf[k]], up) / hs
     under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in tf) < ground - 0.02 * ht)
     body = not_below(tgt, tf)
-    any_under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in body) < floor - 0.02 * ht)
+    any_under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in body) < floor - 0.02 * ht
+                    or min(tpos[t][j][up] for j in tf) < ground - 0.02 * ht)
     agree = sum(1 for k in range(n) for t in range(frames) if sl[k][t] == tl[k][t])
     jit, count = 0.0, 0
     joints = len(tgt["names"])

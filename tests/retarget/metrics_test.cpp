@@ -135,11 +135,14 @@ TEST_CASE("share_below: frames with any of the given joints more than the tolera
                                 {0, 0, 0}, {0, 0.2, 0}, {0, -0.05, 0},     // frame 1: the tail
                                 {0, 0, 0}, {0, 0.2, 0}, {0, -0.05, 0},     // frame 2: the tail
                                 {0, -0.03, 0}, {0, 0.2, 0}, {0, 0.1, 0}}};  // frame 3: the foot
-  CHECK(share_below(tr, {0, 1, 2}, 0.0, 1.0, 1) == doctest::Approx(0.75));
-  CHECK(share_below(tr, {0}, 0.0, 1.0, 1) == doctest::Approx(0.25));
-  CHECK(share_below(tr, {1}, 0.0, 1.0, 1) == 0.0);
-  CHECK(share_below(tr, {0, 1, 2}, -0.02, 1.0, 1) == doctest::Approx(0.5));  // a lower floor: only the tail
-  CHECK(share_below(tr, {0, 1, 2}, 0.0, 2.0, 1) == doctest::Approx(0.5));    // H = 2: 0.02 H = 0.04
+  CHECK(share_below(tr, {{{0, 1, 2}, 0.0}}, 1.0, 1) == doctest::Approx(0.75));
+  CHECK(share_below(tr, {{{0}, 0.0}}, 1.0, 1) == doctest::Approx(0.25));
+  CHECK(share_below(tr, {{{1}, 0.0}}, 1.0, 1) == 0.0);
+  CHECK(share_below(tr, {{{0, 1, 2}, -0.02}}, 1.0, 1) == doctest::Approx(0.5));  // a lower floor: only the tail
+  CHECK(share_below(tr, {{{0, 1, 2}, 0.0}}, 2.0, 1) == doctest::Approx(0.5));    // H = 2: 0.02 H = 0.04
+  // The foot against the ground, the rest against a lower floor: either kind of frame counts.
+  CHECK(share_below(tr, {{{0}, 0.0}, {{1, 2}, -0.02}}, 1.0, 1) == doctest::Approx(0.75));
+  CHECK(share_below(tr, {{{0}, 0.0}, {{1, 2}, -0.04}}, 1.0, 1) == doctest::Approx(0.25));
 }
 
 TEST_CASE("joints_not_below_feet: everything but what hangs under a foot (toes, claws)") {
