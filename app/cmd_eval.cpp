@@ -123,7 +123,8 @@ int run_eval(const EvalArgs& args) {
   if (all.size() > 1) row(mean);
   std::printf("(jitter and foot_slide x100 in units of the target's height H; planted: mean |foot height| above the "
               "target's ground / H on the source's contact frames; under: frames with a foot > %g H below it; "
-              "any_under: with any joint (a tail, the hips) that far below; "
+              "any_under: also any other joint but the toes (a tail, the hips) that far below the floor its own poses "
+              "reach; "
               "precision/recall at epsilon %g H)\n",
               kPenetrationTolerance, epsilon);
   return 0;
