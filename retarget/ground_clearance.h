@@ -18,7 +18,7 @@ struct GroundClearanceInput {
   const engine::Motion* motion = nullptr;
   std::vector<int> feet;  // the joints the foot lock holds; they, their ancestors and their descendants never turn
   engine::UpAxis up = engine::UpAxis::Y;
-  double ground_height = 0;  // along `up`, file units
+  double ground_height = 0;  // what joints are kept above (Model::target_floor), along `up`, file units
   // Sizes, indices, finite numbers.
   Status validate() const;
 };
