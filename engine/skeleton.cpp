@@ -88,4 +88,20 @@ Result<Skeleton> Skeleton::build(SkeletonDesc d, const std::string& source) {
   return s;
 }
 
+std::vector<unsigned char> joints_and_ancestors(const Skeleton& sk, const std::vector<int>& joints) {
+  std::vector<unsigned char> out(static_cast<size_t>(sk.joint_count()), 0);
+  for (int j : joints)
+    for (int a = j; a >= 0 && !out[a]; a = sk.parent(a)) out[a] = 1;
+  return out;
+}
+
+std::vector<unsigned char> joints_below(const Skeleton& sk, const std::vector<int>& joints) {
+  const int n = sk.joint_count();
+  std::vector<unsigned char> top(static_cast<size_t>(n), 0), out(static_cast<size_t>(n), 0);
+  for (int j : joints) top[j] = 1;
+  for (int j = 0; j < n; ++j)  // parents come first
+    if (const int p = sk.parent(j); p >= 0 && (top[p] || out[p])) out[j] = 1;
+  return out;
+}
+
 }  // namespace p2m::engine

@@ -60,4 +60,10 @@ class Skeleton {
   std::vector<EulerOrder> rotation_orders_;
 };
 
+// Joint sets as one flag per joint (indices out of range are the caller's to check):
+// each of `joints` and every ancestor of one ...
+std::vector<unsigned char> joints_and_ancestors(const Skeleton& skeleton, const std::vector<int>& joints);
+// ... and every joint strictly below one of `joints` (its descendants, not itself).
+std::vector<unsigned char> joints_below(const Skeleton& skeleton, const std::vector<int>& joints);
+
 }  // namespace p2m::engine

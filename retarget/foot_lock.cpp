@@ -290,19 +290,17 @@ std::vector<double> smooth_root_offsets(const std::vector<double>& offsets, int 
 
 std::vector<int> body_floor_joints(const engine::Skeleton& sk, int body_joint, const std::vector<std::vector<int>>& legs) {
   const int n = sk.joint_count();
-  std::vector<unsigned char> in_leg(static_cast<size_t>(n), 0), carries(static_cast<size_t>(n), 0),
-      under_body(static_cast<size_t>(n), 0);
+  std::vector<unsigned char> in_leg(static_cast<size_t>(n), 0);
+  std::vector<int> leg_parents;
   for (const std::vector<int>& leg : legs) {
     for (int j : leg) in_leg[j] = 1;
-    if (!leg.empty())
-      for (int j = sk.parent(leg.front()); j >= 0; j = sk.parent(j)) carries[j] = 1;
+    if (!leg.empty() && sk.parent(leg.front()) >= 0) leg_parents.push_back(sk.parent(leg.front()));
   }
-  under_body[body_joint] = 1;  // parents come first: the subtree the root offset moves
-  for (int j = 0; j < n; ++j)
-    if (sk.parent(j) >= 0 && under_body[sk.parent(j)]) under_body[j] = 1;
+  const std::vector<unsigned char> carries = engine::joints_and_ancestors(sk, leg_parents),
+                                   below_body = engine::joints_below(sk, {body_joint});
   std::vector<int> out;
   for (int j = 0; j < n; ++j) {
-    if (!under_body[j] || in_leg[j]) continue;
+    if ((j != body_joint && !below_body[j]) || in_leg[j]) continue;  // the subtree the root offset moves
     const int p = sk.parent(j);
     if (carries[j] || (p >= 0 && carries[p])) out.push_back(j);
   }
@@ -336,9 +334,11 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     Vec3 knee_axis_local;  // the knee's bend axis in the limb root's frame, from the most bent frame
   };
   std::vector<Leg> legs;
+  std::vector<std::vector<int>> whole_legs;  // limb root to foot, whatever the IK moves
+  whole_legs.reserve(in.feet.size());
   for (const FootLockFoot& f : in.feet) {
     Leg leg;
-    const std::vector<int> whole = leg_chain(sk, f.joint, f.limb_root);
+    const std::vector<int>& whole = whole_legs.emplace_back(leg_chain(sk, f.joint, f.limb_root));
     leg.chain = ik_chain(whole, o.keep_foot_bend);
     // A link over a kept joint is as long as that joint's bend makes it, frame by frame; the others are
     // bones. A foot folded back onto the knee would leave that link too short to aim: then the whole leg.
@@ -388,8 +388,6 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
   // After the smoothing, which could let a lowering next door pull a raised frame down again; the floor
   // follows joint heights, so it is continuous and the clamp adds no jump.
   if (o.keep_body_above_ground) {
-    std::vector<std::vector<int>> whole_legs;
-    for (const FootLockFoot& f : in.feet) whole_legs.push_back(leg_chain(sk, f.joint, f.limb_root));
     const std::vector<double> floor =
         body_floor_offsets(world, static_cast<int>(joints), body_floor_joints(sk, in.body_joint, whole_legs), up,
                            in.floor_height.value_or(in.ground_height));

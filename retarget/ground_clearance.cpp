@@ -47,15 +47,9 @@ Status GroundClearanceInput::validate() const {
 }
 
 std::vector<unsigned char> turnable_joints(const engine::Skeleton& sk, const std::vector<int>& feet) {
-  const int n = sk.joint_count();
-  const auto is_foot = [&](int j) { return std::find(feet.begin(), feet.end(), j) != feet.end(); };
-  std::vector<unsigned char> held(static_cast<size_t>(n), 0);  // 1: a foot or above one, 2: below one
-  for (int f : feet)
-    for (int j = f; j >= 0; j = sk.parent(j)) held[j] = 1;  // the foot and what carries it
-  for (int j = 0; j < n; ++j)  // parents come first, so a foot's mark passes down its subtree
-    if (const int p = sk.parent(j); p >= 0 && !held[j] && (is_foot(p) || held[p] == 2)) held[j] = 2;
-  std::vector<unsigned char> out(static_cast<size_t>(n), 0);
-  for (int j = 0; j < n; ++j) out[j] = (sk.parent(j) >= 0 && !held[j]) ? 1 : 0;
+  const std::vector<unsigned char> carrying = engine::joints_and_ancestors(sk, feet), below = engine::joints_below(sk, feet);
+  std::vector<unsigned char> out(static_cast<size_t>(sk.joint_count()), 0);
+  for (int j = 0; j < sk.joint_count(); ++j) out[j] = (sk.parent(j) >= 0 && !carrying[j] && !below[j]) ? 1 : 0;
   return out;
 }
 

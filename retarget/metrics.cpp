@@ -129,14 +129,9 @@ double share_below(const PositionTrack& tr, const std::vector<JointsAbove>& grou
 }
 
 std::vector<int> joints_not_below_feet(const engine::Skeleton& sk, const std::vector<int>& feet) {
-  const int n = sk.joint_count();
-  std::vector<unsigned char> below(static_cast<size_t>(n), 0);
-  for (int j = 0; j < n; ++j) {  // parents come first
-    const int p = sk.parent(j);
-    if (p >= 0 && (below[p] || std::find(feet.begin(), feet.end(), p) != feet.end())) below[j] = 1;
-  }
+  const std::vector<unsigned char> below = engine::joints_below(sk, feet);
   std::vector<int> out;
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < sk.joint_count(); ++j)
     if (!below[j]) out.push_back(j);
   return out;
 }
