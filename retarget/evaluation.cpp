@@ -32,8 +32,7 @@ Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& sou
                                       std::to_string(source.frame_count()) + " frames at " + std::to_string(fps) + " fps",
                                       std::to_string(target.frame_count())));
   const engine::Skeleton& tsk = model.target_skeleton();
-  std::vector<int> target_feet;  // the written skeleton's joints of the reduced feet
-  for (int f : p.target.feet) target_feet.push_back(p.target.reduced.original_of[f]);
+  const std::vector<int> target_feet = p.target.file_feet();  // the written skeleton's joints of the reduced feet
   ClipMetrics m;
   m.name = source_clip.source.empty() ? source_clip.name : source_clip.source;
   m.frames = target.frame_count();

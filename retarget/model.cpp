@@ -114,8 +114,7 @@ std::vector<engine::Motion> Model::target_pose_motions() const {
 double Model::target_floor() const {
   const SidePairing& t = spec_.pairing.target;
   const int up = engine::up_index(t.up);
-  std::vector<int> feet;
-  for (int f : t.feet) feet.push_back(t.reduced.original_of[f]);
+  const std::vector<int> feet = t.file_feet();
   const std::vector<int> body = joints_not_below_feet(spec_.target_skeleton, feet);
   std::vector<double> below_feet;  // per pose frame: lowest body joint minus lowest foot, when under it
   for (const engine::Motion& m : target_pose_motions()) {
@@ -290,7 +289,7 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
     GroundClearanceInput clear;
     clear.skeleton = &m.target_skeleton;
     clear.motion = &*locked;
-    for (int f : m.pairing.target.feet) clear.feet.push_back(m.pairing.target.reduced.original_of[f]);
+    clear.feet = m.pairing.target.file_feet();
     clear.up = m.pairing.target.up;
     clear.ground_height = floor;
     auto cleared = clear_ground(clear);

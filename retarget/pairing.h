@@ -64,6 +64,12 @@ struct SidePairing {
   double height = 0;                  // H = h(foot) + h(head)
   double leg_length = 0;              // mean h of the hind feet: the h of h_T / h_S
   std::vector<std::string> dropped;   // original joint names not kept
+  // The feet as joints of the original (file) skeleton, in `feet` order.
+  std::vector<int> file_feet() const {
+    std::vector<int> out;
+    for (int f : feet) out.push_back(reduced.original_of[f]);
+    return out;
+  }
 };
 
 struct Pairing {
