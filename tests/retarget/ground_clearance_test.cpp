@@ -55,6 +55,16 @@ engine::Motion drooping_motion(const engine::Skeleton& sk) {
   return *built;
 }
 
+// The clearance of `motion` with the test skeleton's foot held, the ground at 0.
+GroundClearanceInput clearance_input(const engine::Skeleton& sk, const engine::Motion& motion) {
+  GroundClearanceInput input;
+  input.skeleton = &sk;
+  input.motion = &motion;
+  input.feet = {kFoot};
+  input.ground_height = 0;
+  return input;
+}
+
 }  // namespace
 
 TEST_CASE("ground clearance: only joints that carry no foot and hang below none may turn") {
@@ -68,12 +78,7 @@ TEST_CASE("ground clearance: only joints that carry no foot and hang below none 
 TEST_CASE("ground clearance: a drooping tail and a nodding head are lifted to the ground, no further") {
   const engine::Skeleton sk = test_skeleton();
   const engine::Motion in = drooping_motion(sk);
-  GroundClearanceInput input;
-  input.skeleton = &sk;
-  input.motion = &in;
-  input.feet = {kFoot};
-  input.ground_height = 0;
-  auto out = clear_ground(input);
+  auto out = clear_ground(clearance_input(sk, in));
   REQUIRE(out);
   int lifted = 0;
   double largest_step_in = 0, largest_step_out = 0;
@@ -112,9 +117,7 @@ TEST_CASE("ground clearance: a drooping tail and a nodding head are lifted to th
 TEST_CASE("ground clearance: bad input is refused with a message") {
   const engine::Skeleton sk = test_skeleton();
   const engine::Motion in = drooping_motion(sk);
-  GroundClearanceInput input;
-  input.skeleton = &sk;
-  input.motion = &in;
+  GroundClearanceInput input = clearance_input(sk, in);
   input.feet = {42};
   auto out = clear_ground(input);
   REQUIRE_FALSE(out);
