@@ -64,7 +64,7 @@ Phased phased_layout(const char* name, int batch, const BlockConvSpec& sp, int t
 }
 
 // The vector width of the register tiles over time for rows of `tvecs` whole vectors.
-int tile_vectors(int tvecs) { return tvecs >= 4 ? 4 : (tvecs >= 2 ? 2 : 1); }
+int tile_vectors(int tvecs) { return tvecs >= 4 && kernels::kMaxNV >= 4 ? 4 : (tvecs >= 2 ? 2 : 1); }
 
 // How rows of `tvecs` vectors become register tiles of nv vectors x up to max_mr rows. Rows of a single
 // vector (t_out <= kVL: the stride-2 layers at the coarse level) take the tile's vectors from
@@ -80,8 +80,8 @@ struct TileShape {
 TileShape tile_shape(int tvecs, int batch, int64_t batch_stride, int lanes = kernels::kVL, int64_t vector_elems = kernels::kVL) {
   const bool across_batch = tvecs == 1 && batch % 2 == 0;
   TileShape ts;
-  ts.nv = across_batch ? (batch % 4 == 0 ? 4 : 2) : tile_vectors(tvecs);
-  ts.max_mr = ts.nv == 4 ? 4 : kernels::kMaxMR;
+  ts.nv = across_batch ? (batch % 4 == 0 && kernels::kMaxNV >= 4 ? 4 : 2) : tile_vectors(tvecs);
+  ts.max_mr = kernels::gemm_rows(ts.nv);
   ts.pieces = across_batch ? ts.nv : 1;
   ts.piece_t = across_batch ? lanes : ts.nv * lanes;
   ts.v_stride = across_batch ? batch_stride : vector_elems;

@@ -5,9 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__AVX512F__)
 #include <immintrin.h>
-#endif
 
 namespace p2m::nn::kernels {
 
@@ -19,6 +17,17 @@ constexpr int kVL = 8;
 constexpr int kVL = 4;
 #endif
 typedef float VecF __attribute__((vector_size(kVL * sizeof(float))));
+
+// Vector registers a tile may fill: 32 with AVX-512, 16 with AVX2 and SSE. A tile's accumulators, the
+// vectors it loads per step and a broadcast must fit, or the compiler keeps accumulators in memory
+// inside the inner loop: with the AVX-512 shapes (16-24 accumulators) an AVX2 core ran the dog layer
+// at 41 % of its FMA peak. The tile shape never changes a sum's order, only which sums run together.
+#if defined(__AVX512F__)
+constexpr int kVectorRegisters = 32;
+#else
+constexpr int kVectorRegisters = 16;
+#endif
+constexpr bool kWideRegisterFile = kVectorRegisters >= 32;
 
 inline VecF loadu(const float* p) {
   VecF v;
@@ -39,6 +48,22 @@ inline VecF load_halves(const float* lo, const float* hi) {
   std::memcpy(reinterpret_cast<char*>(&r) + sizeof(float) * kVL / 2, hi, sizeof(float) * kVL / 2);
   return r;
 #endif
+}
+
+// *p in every lane, loaded straight into the vector (one load, no arithmetic port): `VecF{} + *p` became
+// an add and a register broadcast, which took the FMA ports' slots and held the 16-register tiles at half
+// of an AVX2 core's peak.
+inline VecF splat(const float* p) {
+#if defined(__AVX512F__)
+  __m512 v = _mm512_set1_ps(*p);
+#elif defined(__AVX__)
+  __m256 v = _mm256_broadcast_ss(p);
+#else
+  __m128 v = _mm_load1_ps(p);
+#endif
+  VecF r;
+  std::memcpy(&r, &v, sizeof r);
+  return r;
 }
 
 // Horizontal sum by halving (a fixed tree, so a fixed rounding order).
@@ -78,7 +103,7 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
     for (int v = 0; v < NV; ++v) xv[v] = loadu(xr + v * v_stride);
 #pragma GCC unroll 8
     for (int m = 0; m < MR; ++m) {
-      VecF wb = VecF{} + w[m * w_stride + r];
+      VecF wb = splat(w + m * w_stride + r);
 #pragma GCC unroll 4
       for (int v = 0; v < NV; ++v) acc[m][v] += wb * xv[v];
     }
@@ -91,6 +116,13 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
 
 using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t, int64_t);
 constexpr int kMaxMR = 8;
+// The widest tile_gemm tile in vectors, and its rows for nv vectors: MR x NV accumulators + NV row
+// vectors + 1 broadcast within the registers (AVX-512: 4 x 4 or 8 x 2; 16 registers: 6 x 2 or 8 x 1).
+constexpr int kMaxNV = kWideRegisterFile ? 4 : 2;
+constexpr int gemm_rows(int nv) {
+  if (kWideRegisterFile) return nv == 4 ? 4 : kMaxMR;
+  return nv == 1 ? kMaxMR : 6;
+}
 
 // The tile kernel for mr rows (1..kMaxMR) and nv vectors (1, 2 or 4); with accumulate it adds to out.
 TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);
@@ -126,7 +158,8 @@ void tile_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x, co
 }
 
 using DotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64_t*, int64_t, int, int, float*, int64_t);
-constexpr int kDotMR = 4, kDotNR = 4;
+// MR x NR accumulators + MR + NR loaded vectors: 4 x 4 (24 registers) with AVX-512, 3 x 3 (15) otherwise.
+constexpr int kDotMR = kWideRegisterFile ? 4 : 3, kDotNR = kWideRegisterFile ? 4 : 3;
 DotFn tile_dot_for(int mr, int nr);  // mr 1..kDotMR, nr 1..kDotNR
 
 // Weight gradient with the taps in the vector lanes (needs K <= kVL), so no horizontal sums:
@@ -165,7 +198,7 @@ void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x
       }
 #pragma GCC unroll 4
       for (int m = 0; m < MR; ++m) {
-        VecF gv = VecF{} + gb[m * g_row + t];
+        VecF gv = splat(gb + m * g_row + t);
 #pragma GCC unroll 8
         for (int c = 0; c < NC; ++c) acc[m][c] += gv * xv[c];
       }
@@ -189,7 +222,8 @@ void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x
 
 using TapDotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64_t*, int64_t, int64_t, int, int, int,
                           float*, int64_t);
-constexpr int kTapMR = 4, kTapNC = 6;
+// MR x NC accumulators + NC tap vectors + 1 broadcast: 4 x 6 (31 registers) with AVX-512, 3 x 3 (13) otherwise.
+constexpr int kTapMR = kWideRegisterFile ? 4 : 3, kTapNC = kWideRegisterFile ? 6 : 3;
 TapDotFn tile_tap_dot_for(int mr, int nc, bool halves = false);  // mr 1..kTapMR, nc 1..kTapNC
 
 }  // namespace p2m::nn::kernels

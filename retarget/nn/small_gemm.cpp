@@ -18,7 +18,7 @@ namespace {
 // One column panel of b (k x tile floats) stays in L1/L2 while a thread's row blocks stream past it.
 constexpr int64_t kMaxDepth = 256;
 
-int vectors_for(int64_t m) { return m % (4 * kernels::kVL) == 0 ? 4 : 2; }
+int vectors_for(int64_t m) { return kernels::kMaxNV >= 4 && m % (4 * kernels::kVL) == 0 ? 4 : 2; }
 
 }  // namespace
 
@@ -79,7 +79,7 @@ void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {
   if (bf16_products() && small_gemm_bf16_fits(k, m)) return small_gemm_bf16(a, n, k, b, m, y);
   const int nv = vectors_for(m);
-  const int mr = nv == 4 ? 4 : kernels::kMaxMR;
+  const int mr = kernels::gemm_rows(nv);
   const int64_t tile = int64_t(nv) * kernels::kVL;
   const int64_t depth = std::min(k, kMaxDepth);
   const auto a_at = Layout<2>::row_major("small_gemm a [n, k]", n, k);
@@ -108,8 +108,14 @@ void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m,
 
 namespace {
 
-constexpr int64_t kTallChunk = 2048;  // rows per partial product: a chunk of b (<= 512 KiB) stays in L2
-constexpr int kTallMR = 6;  // 6 x 4 accumulators + 4 row vectors + 1 broadcast fit the 32 AVX-512 registers
+// Rows per partial product. AVX-512: a chunk of b (<= 512 KiB) stays in L2. With 16 registers the
+// panels are half as wide and a chunk's panel of b (512 rows x 2 vectors, 32 KiB) is re-read from L1 by
+// every row tile of a (measured: 3 % of a training iteration on an AVX2 core against 2048 rows).
+constexpr int64_t kTallChunk = kernels::kWideRegisterFile ? 2048 : 512;
+// 6 x kMaxNV accumulators + kMaxNV row vectors + 1 broadcast: 29 of the 32 AVX-512 registers (panels of
+// 4 vectors), 15 of 16 elsewhere (panels of 2).
+constexpr int kTallMR = 6;
+constexpr int64_t kTallPanel = kernels::kMaxNV * kernels::kVL;
 
 // out[i][j] (+)= sum_r a[r * lda + i] b[r * ldb + j] for i < MR, j < NV * kVL, r < rows: the result tile in
 // registers, one row of b loaded per r and MR entries of a's row broadcast against it.
@@ -123,7 +129,7 @@ void tall_tile(const float* a, int64_t lda, const float* b, int64_t ldb, int64_t
     VecF bv[NV];
     for (int v = 0; v < NV; ++v) bv[v] = kernels::loadu(b + r * ldb + v * kernels::kVL);
     for (int i = 0; i < MR; ++i) {
-      const VecF ab = VecF{} + a[r * lda + i];
+      const VecF ab = kernels::splat(a + r * lda + i);
       for (int v = 0; v < NV; ++v) acc[i][v] += ab * bv[v];
     }
   }
@@ -210,7 +216,7 @@ static void tall_gemm_tn_bf16(const float* a, int64_t rows, int64_t n, const flo
 
 void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64_t m, float* y) {
   if (bf16_products() && m % bf16::kLanes == 0) return tall_gemm_tn_bf16(a, rows, n, b, m, y);
-  constexpr int64_t panel = 4 * kernels::kVL;
+  constexpr int64_t panel = kTallPanel;
   const int64_t chunks = (rows + kTallChunk - 1) / kTallChunk, panels = (m + panel - 1) / panel;
   const auto a_at = Layout<2>::row_major("tall_gemm_tn a [row, i]", rows, n);
   const auto b_at = Layout<2>::row_major("tall_gemm_tn b [row, j]", rows, m);
@@ -224,7 +230,7 @@ void tall_gemm_tn(const float* a, int64_t rows, int64_t n, const float* b, int64
     for (int64_t item = s; item < e; ++item) {
       const int64_t c = item / panels, c0 = (item % panels) * panel;
       const int64_t r0 = c * kTallChunk, len = std::min(kTallChunk, rows - r0);
-      const int nv = static_cast<int>(std::min<int64_t>(4, (m - c0) / kernels::kVL));
+      const int nv = static_cast<int>(std::min<int64_t>(kernels::kMaxNV, (m - c0) / kernels::kVL));
       const int64_t width = nv * kernels::kVL;
       float* out = sums + sums_at.block({c, 0, c0}, {1, n, width});
       const float* ac = a + a_at.block({r0, 0}, {len, n});
