@@ -6,6 +6,7 @@
 
 #include "engine/analysis.h"
 #include "engine/kinematics.h"
+#include "retarget/metrics.h"
 
 namespace p2m::retarget {
 
@@ -86,6 +87,14 @@ DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const Ro
   d.mean = nn::Tensor::from(nn::Shape{channels}, stats.mean);
   d.std = nn::Tensor::from(nn::Shape{channels}, stats.std);
   d.chain_lengths = chain_lengths(d.skeleton);
+  d.soles.assign(side.end_effectors.size(), 0.0f);
+  if (!standing.empty()) {
+    const std::vector<double> soles =
+        foot_soles(world_track(sk, standing), side.feet, engine::up_index(kReducedUp));  // reduced: Y-up
+    for (size_t e = 0; e < side.end_effectors.size(); ++e)
+      for (size_t k = 0; k < side.feet.size(); ++k)
+        if (side.end_effectors[e] == side.feet[k]) d.soles[e] = static_cast<float>(soles[k]);
+  }
   if (!standing.empty()) {
     d.reference_positions = standing_end_effectors(side, standing, anchor);
     return d;

@@ -51,13 +51,16 @@ Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& sou
   m.foot_slide = foot_sliding(track, target_feet, source_labels, h, up);
   m.source_foot_slide = foot_sliding(source_track, p.source.feet, source_labels, p.source.height,
                                      engine::up_index(kReducedUp));  // reduced: canonical, Y-up
-  const GroundMetrics g = ground_metrics(track, target_feet, source_labels, model.target_ground(), h, up,
-                                         kPenetrationTolerance);
-  // The feet against the ground, every other joint but the toes against the target's floor (at or below its
-  // ground: where its own poses put their lowest joint), so it never reads less than `penetration`.
-  m.body_penetration = share_below(track, {{target_feet, model.target_ground()},
-                                           {joints_not_below_feet(tsk, target_feet), model.target_floor()}},
-                                   h, up, kPenetrationTolerance);
+  // Each foot against where the target's poses plant it: the ground plus its sole (Model::target_soles).
+  const std::vector<double> soles = model.target_soles();
+  std::vector<double> foot_grounds(target_feet.size(), model.target_ground());
+  for (size_t k = 0; k < foot_grounds.size() && k < soles.size(); ++k) foot_grounds[k] += soles[k];
+  const GroundMetrics g = ground_metrics(track, target_feet, source_labels, foot_grounds, h, up, kPenetrationTolerance);
+  // The feet against their grounds, every other joint but the toes against the target's floor (at or below
+  // its ground: where its own poses put their lowest joint), so it never reads less than `penetration`.
+  std::vector<JointsAbove> above{{joints_not_below_feet(tsk, target_feet), model.target_floor()}};
+  for (size_t k = 0; k < target_feet.size(); ++k) above.push_back({{target_feet[k]}, foot_grounds[k]});
+  m.body_penetration = share_below(track, above, h, up, kPenetrationTolerance);
   m.contact_height = g.contact_height;
   m.penetration = g.penetration;
   m.source_contact = g.source_contact;

@@ -114,6 +114,8 @@ Status FootLockInput::validate() const {
     const std::string which = "foot " + std::to_string(k);
     if (f.joint < 0 || f.joint >= joints)
       return fail(which + ": joint index out of range", "0.." + std::to_string(joints - 1), std::to_string(f.joint));
+    if (!(std::isfinite(f.sole) && f.sole >= 0))
+      return fail(which + ": bad sole height", "a finite number >= 0", std::to_string(f.sole));
     if (static_cast<int>(f.contact.size()) != frames)
       return fail(which + ": contact labels do not cover the motion", std::to_string(frames) + " frames",
                   std::to_string(f.contact.size()));
@@ -330,6 +332,11 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
   struct Leg {
     std::vector<int> chain;  // ik_chain: what the IK moves
     std::vector<double> length;  // per frame: the chain's length, its links as the input pose has them
+    // Per frame, the fraction of its length beyond which the leg's reach is eased: the soft reach, or the
+    // input's own span where the leg is straighter than that (at most the hard reach). With the soft reach
+    // alone a creature that walks on nearly straight legs (the Fox: hips 0.37 H over its feet in its own
+    // walk) was lowered into a crouch (0.30 H) to bring every leg within 0.9 of its length.
+    std::vector<double> soft;
     std::vector<Vec3> targets;
     Vec3 knee_axis_local;  // the knee's bend axis in the limb root's frame, from the most bent frame
   };
@@ -360,10 +367,17 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     std::vector<Vec3> track(static_cast<size_t>(frames));
     for (int t = 0; t < frames; ++t) track[t] = at(t, f.joint);
     const std::vector<ContactInterval> intervals = contact_intervals(f.contact, o);
-    const std::vector<Vec3> pins = pin_positions(track, intervals, up, in.ground_height);
+    const double planted_height = in.ground_height + f.sole;
+    const std::vector<Vec3> pins = pin_positions(track, intervals, up, planted_height);
     leg.knee_axis_local = knee_axis(sk, motion, world, leg.chain);
-    leg.targets = foot_targets(track, lock_offsets(track, intervals, pins, o.blend_frames), up, in.ground_height,
+    leg.targets = foot_targets(track, lock_offsets(track, intervals, pins, o.blend_frames), up, planted_height,
                                o.keep_swing_above_ground);
+    leg.soft.resize(static_cast<size_t>(frames));
+    const double soft = std::min(o.max_reach, o.soft_reach);
+    for (int t = 0; t < frames; ++t) {
+      const double span = engine::length(at(t, leg.chain.back()) - at(t, leg.chain.front()));
+      leg.soft[t] = leg.length[t] > 0 ? std::clamp(span / leg.length[t], soft, std::max(soft, o.max_reach)) : soft;
+    }
     legs.push_back(std::move(leg));
   }
 
@@ -380,7 +394,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       // A leg the input holds above its limb root (tucked up, reaching forward) sets no floor on the root.
       const bool hanging = (hip - foot)[up] > 0;
       reach.push_back({hip, leg.targets[t], hanging ? std::min(o.min_reach * leg.length[t], span) : 0.0,
-                       std::min(o.max_reach, o.soft_reach) * leg.length[t]});
+                       leg.soft[t] * leg.length[t]});
     }
     offsets[t] = root_offset(reach, up);
   }
@@ -419,7 +433,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
       for (size_t i = 0; i < leg.chain.size(); ++i) old_p[i] = wp[leg.chain[i]];
       engine::LegIkJob ik;
       ik.positions = old_p;
-      ik.target = soft_target(old_p.front(), leg.targets[t], leg.length[t], o.soft_reach);
+      ik.target = soft_target(old_p.front(), leg.targets[t], leg.length[t], leg.soft[t]);
       ik.bend_hint = engine::rotate(wr[leg.chain[0]], leg.knee_axis_local);
       ik.iterations = o.ik_iterations;
       ik.tolerance = o.ik_tolerance;

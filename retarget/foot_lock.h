@@ -52,6 +52,9 @@ struct FootLockFoot {
   int joint = -1;      // the foot, usually a leaf (joints below it follow it rigidly)
   int limb_root = -1;  // the top of its leg; -1: the child of the foot's nearest branching ancestor
   std::vector<unsigned char> contact;  // per frame of the motion: 1 when its mapped source foot is in contact
+  // How far above the ground this foot stands when planted (file units, >= 0): its pins are at the ground
+  // plus this, and in swing it is kept above that. A wrist or an ankle carries a paw below it.
+  double sole = 0;
 };
 
 struct FootLockInput {

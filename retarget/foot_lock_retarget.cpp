@@ -26,13 +26,15 @@ double pose_set_ground(const engine::Skeleton& sk, const std::vector<engine::Mot
   return lowest[mid];
 }
 
-std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<unsigned char>& labels, int frames) {
+std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<unsigned char>& labels, int frames,
+                                      const std::vector<double>& soles) {
   const SidePairing& t = pairing.target;
   const size_t n = t.feet.size();
   std::vector<FootLockFoot> feet(n);
   for (size_t k = 0; k < n; ++k) {
     FootLockFoot& f = feet[k];
     f.joint = t.reduced.original_of[t.feet[k]];
+    f.sole = k < soles.size() ? soles[k] : 0.0;
     // The leg starts at the top of its role's chain; a chain hanging straight from the reduced root
     // starts below it, so IK never turns the root (which carries the whole body).
     for (const RoleChain& c : t.chains)
@@ -49,8 +51,8 @@ std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<
 
 Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine::Motion& source_reduced, double fps,
                                             double contact_epsilon, const engine::Skeleton& target_skeleton,
-                                            const engine::Motion& target_motion, double ground_height,
-                                            double floor_height, const FootLockOptions& options) {
+                                            const engine::Motion& target_motion, const TargetGround& ground,
+                                            const FootLockOptions& options) {
   if (source_reduced.frame_count() != target_motion.frame_count())
     return Status::error(format_error("foot lock", 0, "the source and the retargeted clip differ in length",
                                       std::to_string(source_reduced.frame_count()) + " frames",
@@ -61,10 +63,10 @@ Result<engine::Motion> lock_retargeted_feet(const Pairing& pairing, const engine
   FootLockInput in;
   in.skeleton = &target_skeleton;
   in.motion = &target_motion;
-  in.feet = paired_feet(pairing, labels, target_motion.frame_count());
+  in.feet = paired_feet(pairing, labels, target_motion.frame_count(), ground.soles);
   in.up = pairing.target.up;
-  in.ground_height = ground_height;
-  in.floor_height = floor_height;
+  in.ground_height = ground.ground;
+  in.floor_height = ground.floor;
   in.height = pairing.target.height;
   in.body_joint = body_joint(pairing.target.reduced, target_skeleton);
   return foot_lock(in, options);

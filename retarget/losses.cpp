@@ -65,15 +65,19 @@ nn::Tensor contact_loss(const nn::Tensor& target_global, const DomainInfo& targe
 
 namespace {
 
-// [B, T, F] of each foot's height above the ground / h_f.
+// [B, T, F] of each foot's height above its sole / h_f.
 nn::Tensor foot_heights(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet) {
   const int up = target.skeleton.up_axis;
   P2M_CHECK(up >= 0, "the ground losses need the grounded FK (DomainInfo::skeleton.up_axis >= 0)");
   const int f = static_cast<int>(feet.size());
   nn::Tensor y = nn::slice(nn::index_select(target_global, 2, feet), 3, up, up + 1);  // [B, T, F, 1]
-  std::vector<float> inv;
-  for (int k : feet) inv.push_back(target.chain_lengths[k] > 0 ? 1.0f / target.chain_lengths[k] : 1.0f);
-  return nn::mul(nn::reshape(y, nn::Shape{y.dim(0), y.dim(1), f}), nn::Tensor::from(nn::Shape{1, 1, f}, inv));
+  std::vector<float> inv, sole;
+  for (int k : feet) {
+    inv.push_back(target.chain_lengths[k] > 0 ? 1.0f / target.chain_lengths[k] : 1.0f);
+    sole.push_back(static_cast<size_t>(k) < target.soles.size() ? target.soles[k] : 0.0f);
+  }
+  const nn::Tensor above = nn::sub(nn::reshape(y, nn::Shape{y.dim(0), y.dim(1), f}), nn::Tensor::from(nn::Shape{1, 1, f}, sole));
+  return nn::mul(above, nn::Tensor::from(nn::Shape{1, 1, f}, inv));
 }
 
 }  // namespace

@@ -19,6 +19,9 @@ struct DomainInfo {
   nn::Tensor mean, std;                // [C] normalization statistics of this side's features
   std::vector<float> chain_lengths;    // h_e per end-effector
   std::vector<float> reference_positions;  // P0_e per end-effector, [E * 3] (dataset.h domain_info)
+  // Per end-effector, how far above the ground it stands when planted in this side's own data (a foot's
+  // sole, metrics.h foot_soles; 0 for the rest and when unknown): the ground terms measure feet from there.
+  std::vector<float> soles;
 };
 
 // mean |a - b| over every element.
@@ -38,8 +41,10 @@ nn::Tensor contact_loss(const nn::Tensor& target_global, const DomainInfo& targe
                         const std::vector<int>& feet);
 
 // The grounded root's terms; `target_global` [B, T, E, 3] from the grounded FK (its up coordinate is the
-// height above the target's ground). Planted feet: sum_{t, f} c_t |up_f| / h_f / sum c_t with the source's
-// labels (0 when no contact). Penetration: mean over (B, T, F) of max(0, -up_f) / h_f.
+// height above the target's ground), each foot's height taken above its sole: u_f = up_f - sole_f. Planted
+// feet: sum_{t, f} c_t |u_f| / h_f / sum c_t with the source's labels (0 when no contact). Penetration:
+// mean over (B, T, F) of max(0, -u_f) / h_f. Without soles the Fox's wrists, 0.05 H above its hind paws
+// in all its poses, were pulled down to the hind paws' ground against the pose critic.
 nn::Tensor ground_contact_loss(const nn::Tensor& target_global, const DomainInfo& target, const nn::Tensor& contacts,
                                const std::vector<int>& feet);
 nn::Tensor penetration_loss(const nn::Tensor& target_global, const DomainInfo& target, const std::vector<int>& feet);

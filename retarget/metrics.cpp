@@ -16,6 +16,17 @@ PositionTrack world_track(const engine::Skeleton& skeleton, const engine::Motion
   return {motion.frame_count(), skeleton.joint_count(), engine::clip_world_positions(skeleton, motion)};
 }
 
+PositionTrack world_track(const engine::Skeleton& skeleton, const std::vector<engine::Motion>& motions) {
+  PositionTrack all;
+  all.joints = skeleton.joint_count();
+  for (const engine::Motion& m : motions) {
+    const PositionTrack t = world_track(skeleton, m);
+    all.frames += t.frames;
+    all.p.insert(all.p.end(), t.p.begin(), t.p.end());
+  }
+  return all;
+}
+
 namespace {
 
 // p[t+3] - 3 p[t+2] + 3 p[t+1] - p[t] of one joint (docs/method.md §8's jitter term).
@@ -88,11 +99,29 @@ double ground_height(const PositionTrack& tr, const std::vector<int>& feet, int 
   return 0.5 * (upper + *std::max_element(lowest.begin(), lowest.begin() + static_cast<std::ptrdiff_t>(mid)));
 }
 
+std::vector<double> foot_soles(const PositionTrack& tr, const std::vector<int>& feet, int up_axis) {
+  std::vector<double> soles(feet.size(), 0.0);
+  if (tr.frames == 0) return soles;
+  for (size_t i = 0; i < feet.size(); ++i) {
+    std::vector<double> above(static_cast<size_t>(tr.frames));
+    for (int t = 0; t < tr.frames; ++t) {
+      double low = std::numeric_limits<double>::infinity();
+      for (int f : feet) low = std::min(low, tr.at(t, f)[up_axis]);
+      above[static_cast<size_t>(t)] = tr.at(t, feet[i])[up_axis] - low;
+    }
+    const size_t q = above.size() / 4;
+    std::nth_element(above.begin(), above.begin() + static_cast<std::ptrdiff_t>(q), above.end());
+    soles[i] = above[q];
+  }
+  return soles;
+}
+
 GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& feet,
-                             const std::vector<unsigned char>& labels, double ground, double height, int up_axis,
-                             double tolerance) {
+                             const std::vector<unsigned char>& labels, const std::vector<double>& foot_grounds,
+                             double height, int up_axis, double tolerance) {
   const size_t k = feet.size();
   P2M_CHECK(labels.size() == static_cast<size_t>(tr.frames) * k, "one label per frame and foot");
+  P2M_CHECK(foot_grounds.size() == k, "one ground per foot");
   GroundMetrics g;
   if (tr.frames == 0 || k == 0 || !(height > 0)) return g;
   double sum = 0;
@@ -100,7 +129,7 @@ GroundMetrics ground_metrics(const PositionTrack& tr, const std::vector<int>& fe
   for (int t = 0; t < tr.frames; ++t) {
     bool under = false;
     for (size_t i = 0; i < k; ++i) {
-      const double h = (tr.at(t, feet[i])[up_axis] - ground) / height;
+      const double h = (tr.at(t, feet[i])[up_axis] - foot_grounds[i]) / height;
       if (h < -tolerance) under = true;
       if (!labels[static_cast<size_t>(t) * k + i]) continue;
       sum += std::fabs(h);

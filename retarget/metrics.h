@@ -19,6 +19,8 @@ struct PositionTrack {
   engine::Vec3 at(int frame, int joint) const { return p[static_cast<size_t>(frame) * joints + joint]; }
 };
 PositionTrack world_track(const engine::Skeleton& skeleton, const engine::Motion& motion);
+// Several motions of one skeleton as one track, their frames one after another (a pose set's clips).
+PositionTrack world_track(const engine::Skeleton& skeleton, const std::vector<engine::Motion>& motions);
 
 // Mean over joints and t of |p[t+3] - 3 p[t+2] + 3 p[t+1] - p[t]| / H, x 100, at the clip's own
 // rate (no per-second scaling). 0 for fewer than 4 frames. A constant-acceleration motion gives 0.
@@ -51,17 +53,25 @@ double foot_sliding(const PositionTrack& track, const std::vector<int>& feet,
 // foot tucked under do not move it. 0 for an empty track or no feet.
 double ground_height(const PositionTrack& track, const std::vector<int>& feet, int up_axis);
 
+// How far above the ground each foot stands when it is planted, in the creature's own poses: per foot the
+// lower quartile over frames of its height above that frame's lowest foot (`up_axis` component), so a foot
+// lifted in swing half the time still reads its planted height. The Fox's wrists stand 0.04-0.05 H above
+// its hind paws in its Survey and Walk (the paw hangs below the wrist), the elephant's hind toe ends 0.019 H
+// above its front feet; most feet read 0. Zeros for an empty track.
+std::vector<double> foot_soles(const PositionTrack& track, const std::vector<int>& feet, int up_axis);
+
 // The grounding metrics of docs/method.md §8 on a target track, judged by the SOURCE's contact labels
-// (labels[frame * feet.size() + k] for the target foot feet[k]); heights relative to `ground`, / H.
+// (labels[frame * feet.size() + k] for the target foot feet[k]); foot k's heights relative to
+// `foot_grounds[k]` (the ground plus its sole, foot_soles), / H.
 struct GroundMetrics {
-  double contact_height = 0;  // mean |foot height above the ground| / H over labelled (frame, foot)
-  double penetration = 0;     // share of frames with some foot more than `tolerance` H below the ground
+  double contact_height = 0;  // mean |foot height above its ground| / H over labelled (frame, foot)
+  double penetration = 0;     // share of frames with some foot more than `tolerance` H below its ground
   double source_contact = 0;  // share of (frame, foot) labelled in contact
   int contact_entries = 0;    // how many (frame, foot) were labelled (the weight of a clip in a mean)
 };
 GroundMetrics ground_metrics(const PositionTrack& track, const std::vector<int>& feet,
-                             const std::vector<unsigned char>& labels, double ground, double height, int up_axis,
-                             double tolerance = 0.02);
+                             const std::vector<unsigned char>& labels, const std::vector<double>& foot_grounds,
+                             double height, int up_axis, double tolerance = 0.02);
 
 // Share of frames where any joint of any group is more than `tolerance` H below that group's floor (heights
 // along `up_axis`): e.g. the feet against the ground and the rest of the body against a lower floor.

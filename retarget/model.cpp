@@ -134,6 +134,12 @@ double Model::target_floor() const {
   return spec_.target_ground + below_feet[mid];
 }
 
+std::vector<double> Model::target_soles() const {
+  const SidePairing& t = spec_.pairing.target;
+  return foot_soles(world_track(t.reduced.skeleton, target_pose_motions()), t.feet,
+                    engine::up_index(kReducedUp));  // reduced: canonical, Y-up
+}
+
 // ---- the steps ----
 
 RootAnchor source_anchor(const ModelFile& m) {
@@ -215,7 +221,8 @@ Result<engine::Motion> target_motion(const ModelFile& m, const ClipFeatures& out
   return features_to_motion(m.pairing.target.reduced.skeleton, out, start, target_anchor(m));
 }
 
-engine::Motion ground_clip(const ModelFile& m, const engine::Motion& motion, const std::vector<unsigned char>& labels) {
+engine::Motion ground_clip(const ModelFile& m, const engine::Motion& motion, const std::vector<unsigned char>& labels,
+                           const std::vector<double>& soles) {
   const SidePairing& t = m.pairing.target;
   const int up = engine::up_index(kReducedUp);
   const PositionTrack track = world_track(t.reduced.skeleton, motion);
@@ -224,7 +231,7 @@ engine::Motion ground_clip(const ModelFile& m, const engine::Motion& motion, con
   for (int f = 0; f < track.frames; ++f)
     for (size_t i = 0; i < k; ++i)
       if (static_cast<size_t>(f) * k + i < labels.size() && labels[static_cast<size_t>(f) * k + i])
-        planted.push_back(track.at(f, t.feet[i])[up]);
+        planted.push_back(track.at(f, t.feet[i])[up] - (i < soles.size() ? soles[i] : 0.0));
   if (planted.empty()) return motion;
   const size_t mid = planted.size() / 2;
   std::nth_element(planted.begin(), planted.begin() + static_cast<std::ptrdiff_t>(mid), planted.end());
@@ -273,17 +280,18 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
   auto motion = target_motion(m, features, out.source_reduced);
   if (!motion) return Status::error(format_error(clip_label(clip), 0, "retarget failed: " + motion.message()));
   out.target_reduced = std::move(*motion);
+  const std::vector<double> soles = options.cleanup ? target_soles() : std::vector<double>{};
   if (options.cleanup) {
     const auto labels = engine::foot_contacts(m.pairing.source.reduced.skeleton, out.source_reduced, m.pairing.source.feet,
                                               m.pairing.source.height, m.train.contact_epsilon, m.train.fps);
-    out.target_reduced = ground_clip(m, out.target_reduced, labels);
+    out.target_reduced = ground_clip(m, out.target_reduced, labels, soles);
   }
   out.clip = expand_to_file(m, out.target_reduced, clip);
   if (options.cleanup) {
     // 7. Foot lock (after step 6, the expansion), on the file's skeleton (its legs and IK work on the joints the file has).
     const double floor = target_floor();
     auto locked = lock_retargeted_feet(m.pairing, out.source_reduced, m.train.fps, m.train.contact_epsilon,
-                                       m.target_skeleton, out.clip.motion, m.target_ground, floor);
+                                       m.target_skeleton, out.clip.motion, {m.target_ground, floor, soles});
     if (!locked) return Status::error(format_error(clip_label(clip), 0, locked.message()));
     // 8. Ground clearance: what the foot lock does not hold (a tail, a head) lifted above the ground.
     GroundClearanceInput clear;

@@ -81,6 +81,10 @@ class Model {
   // skeleton. An elephant's toe joints sit 0.06 H under the toe ends its feet are; most creatures' floor is
   // their ground. The ground clearance, the foot lock's body floor and body_penetration use it.
   double target_floor() const;
+  // How far above target_ground each target foot (pairing().target.feet order) stands when planted in its
+  // own poses (foot_soles over the pose set, reduced skeleton): the foot lock pins it there, eval measures
+  // it from there. The Fox's wrists: 0.05 H; pinned at the ground, its front legs were pushed into it.
+  std::vector<double> target_soles() const;
   // The target's training poses on its reduced skeleton (one motion per pose source).
   std::vector<engine::Motion> target_pose_motions() const;
 
@@ -124,10 +128,11 @@ Result<engine::Motion> target_motion(const ModelFile& spec, const ClipFeatures& 
                                      const engine::Motion& source_reduced);
 
 // 5. Grounding: the whole clip moved up or down by one offset so that the target's feet, on the frames
-// where the source's feet are planted, stand on the target's ground at their median (a constant
-// offset; no frame's shape changes). `labels` are the source's foot contacts (frame * feet + k).
+// where the source's feet are planted, stand on the target's ground (foot k at target_ground + soles[k],
+// Model::target_soles; empty: 0) at their median (a constant offset; no frame's shape changes). `labels`
+// are the source's foot contacts (frame * feet + k).
 engine::Motion ground_clip(const ModelFile& spec, const engine::Motion& target_reduced,
-                           const std::vector<unsigned char>& labels);
+                           const std::vector<unsigned char>& labels, const std::vector<double>& soles = {});
 
 // 6. Expand to the file's skeleton: the reduced motion written on the target's own joints. With cleanup
 // the foot lock (foot_lock_retarget.h, step 7) then runs on that motion: its legs and IK are the file's

@@ -118,14 +118,8 @@ struct StepBackup {
 
 // Where a side's own clips put its feet: ground_height over all their frames together.
 double side_ground(const SidePairing& side, const std::vector<engine::Motion>& motions) {
-  PositionTrack all;
-  all.joints = side.reduced.skeleton.joint_count();
-  for (const engine::Motion& m : motions) {
-    const PositionTrack t = world_track(side.reduced.skeleton, m);
-    all.frames += t.frames;
-    all.p.insert(all.p.end(), t.p.begin(), t.p.end());
-  }
-  return ground_height(all, side.feet, engine::up_index(kReducedUp));  // reduced: canonical, Y-up
+  return ground_height(world_track(side.reduced.skeleton, motions), side.feet,
+                       engine::up_index(kReducedUp));  // reduced: canonical, Y-up
 }
 
 // A side's body frame (features.h body_frame) over all the side's files on its reduced skeleton.

@@ -6,7 +6,9 @@ kinematics (plain Python), the contact detector of docs/method.md §5 and the me
         --feet SRC_FOOT=TGT_FOOT ... --source-head NAME --target-head NAME [--fps 30] [--json]
 
 The source is sampled at the target's frame rate (frame k at time k / fps), as the model sees it. The
-target's ground is where its own poses put its feet: the median over pose frames of the lowest foot.
+target's ground is where its own poses put its feet: the median over pose frames of the lowest foot. Each
+foot is measured from its own planted height: the ground plus its sole, the lower quartile over pose frames
+of its height above that frame's lowest foot (the Fox's wrists stand 0.05 H above its hind paws).
 H = chain length (sum of bone offsets) from the first branching joint to the first mapped foot plus
 to the head. Prints planted-foot height, penetration (of the feet against the ground; body_penetration: that, or
 any other joint not below a foot against the floor, the ground lowered by how far the poses put their lowest joint
@@ -168,7 +170,7 @@ def main():
     # Ground from the target's own poses.
     # The floor: the ground lowered by how far the poses put their lowest joint (toes below a foot aside)
     # under their lowest foot, median over pose frames.
-    lowest, under_feet = [], []
+    lowest, under_feet, above_lowest = [], [], [[] for _ in pairs]
     for path in a.poses:
         pb = parse_bvh(path)
         pf = [index(pb, t) for _, t in pairs]
@@ -177,10 +179,14 @@ def main():
             p = world_positions(pb, f)
             lowest.append(min(p[j][up] for j in pf))
             under_feet.append(min(0.0, min(p[j][up] for j in pbody) - lowest[-1]))
+            for k, j in enumerate(pf):
+                above_lowest[k].append(p[j][up] - lowest[-1])
     lowest.sort()
     under_feet.sort()
     ground = lowest[len(lowest) // 2]
     floor = ground + under_feet[len(under_feet) // 2]
+    soles = [sorted(v)[len(v) // 4] for v in above_lowest]
+    foot_ground = [ground + s for s in soles]
     frames = tgt["frames"]
     step = tgt["frame_time"] / src["frame_time"]
     src_frames = [min(src["frames"] - 1, int(round(k * step))) for k in range(frames)]
@@ -194,13 +200,14 @@ def main():
     for k in range(n):
         for t in range(frames):
             if sl[k][t]:
-                height_sum += abs(tpos[t][tf[k]][up] - ground) / ht
+                height_sum += abs(tpos[t][tf[k]][up] - foot_ground[k]) / ht
                 slide_t += hdist(tpos[t][tf[k]], tpos[t - 1][tf[k]], up) / ht
                 slide_s += hdist(spos[t][sf[k]], spos[t - 1][sf[k]], up) / hs
-    under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in tf) < ground - 0.02 * ht)
+    def feet_under(t):
+        return any(tpos[t][tf[k]][up] < foot_ground[k] - 0.02 * ht for k in range(len(tf)))
+    under = sum(1 for t in range(frames) if feet_under(t))
     body = not_below(tgt, tf)
-    any_under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in body) < floor - 0.02 * ht
-                    or min(tpos[t][j][up] for j in tf) < ground - 0.02 * ht)
+    any_under = sum(1 for t in range(frames) if min(tpos[t][j][up] for j in body) < floor - 0.02 * ht or feet_under(t))
     agree = sum(1 for k in range(n) for t in range(frames) if sl[k][t] == tl[k][t])
     jit, count = 0.0, 0
     joints = len(tgt["names"])
@@ -210,7 +217,7 @@ def main():
             jit += math.sqrt(sum(x * x for x in d)) / ht
             count += 1
     out = {
-        "target": a.target, "frames": frames, "H_target": ht, "H_source": hs, "ground": ground, "floor": floor,
+        "target": a.target, "frames": frames, "H_target": ht, "H_source": hs, "ground": ground, "floor": floor, "soles": soles,
         "source_contact": contact / (n * frames),
         "contact_height": height_sum / max(1, contact),
         "penetration": under / frames,

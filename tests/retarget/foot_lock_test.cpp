@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/math.h"
@@ -202,6 +204,79 @@ TEST_CASE("foot lock pins a sliding, sinking gait on the ground, keeps bones and
     CHECK(std::abs(p[0].x - r[0].x) < 1e-12);
     CHECK(std::abs(p[0].z - r[0].z) < 1e-12);
     for (int j : {1, 2}) CHECK(engine::length((p[j] - p[0]) - (r[j] - r[0])) < 1e-12);
+  }
+}
+
+TEST_CASE("foot lock pins a foot with a sole at the ground plus its sole") {
+  const engine::Skeleton sk = test_skeleton();
+  const engine::Motion raw = sliding_sinking_motion(sk);
+  FootLockInput in = test_input(sk, raw);
+  const double sole = 0.05 * kH;  // the right foot stands this high in its creature's own poses
+  in.feet[1].sole = sole;
+  auto locked = foot_lock(in);
+  REQUIRE(locked);
+  FootLockOptions o;
+  for (size_t k = 0; k < in.feet.size(); ++k)
+    for (const ContactInterval& c : contact_intervals(in.feet[k].contact, o))
+      for (int t = c.first; t <= c.last; ++t) {
+        CAPTURE(k);
+        CAPTURE(t);
+        CHECK(std::abs(matrix_fk(sk, *locked, t)[in.feet[k].joint].y - (in.ground_height + in.feet[k].sole)) < 1e-4 * kH);
+      }
+  // In swing it stays above its sole's height too.
+  for (int t = 0; t < kFrames; ++t) CHECK(matrix_fk(sk, *locked, t)[9].y > in.ground_height + sole - 0.02 * kH);
+  in.feet[1].sole = -0.01;
+  CHECK(!in.validate());
+  CHECK(in.validate().message().find("foot 1: bad sole height") != std::string::npos);
+}
+
+TEST_CASE("foot lock leaves a stance on nearly straight legs at its height") {
+  // Standing with both feet planted, on legs at 0.90-0.98 of their length (a Fox walks so), the body
+  // swaying 0.0005 a frame forward, so the feet slide a little off their pins: the legs reach almost as far
+  // as they are, and the root must hardly drop. With the soft reach as every leg's limit it was lowered
+  // until each leg spanned 0.9 of its length (~0.06 here).
+  const engine::Skeleton sk = test_skeleton();
+  engine::MotionDesc d;
+  d.frame_count = kFrames;
+  d.joint_count = sk.joint_count();
+  const auto bent = [](int j) {
+    if (j == 4 || j == 8) return engine::axis_angle({1, 0, 0}, -0.6);  // knees
+    if (j == 3 || j == 7) return engine::axis_angle({1, 0, 0}, 0.3);  // hips
+    return engine::Quat{};
+  };
+  for (int t = 0; t < kFrames; ++t)
+    for (int j = 0; j < sk.joint_count(); ++j) {
+      d.local_translations.push_back(j == 0 ? sk.rest_offset(0) + Vec3{0, 0, 0.0005 * (t - kFrames / 2)} : sk.rest_offset(j));
+      d.local_rotations.push_back(bent(j));
+    }
+  auto standing = engine::Motion::build(d, sk);
+  REQUIRE(standing);
+  const std::vector<Vec3> p0 = matrix_fk(sk, *standing, kFrames / 2);
+  const double ground = std::min(p0[6].y, p0[9].y);
+  for (auto [foot, hip] : {std::pair{6, 3}, std::pair{9, 7}}) {
+    double length = 0;
+    for (int j = foot; j != hip; j = sk.parent(j)) length += engine::length(sk.rest_offset(j));
+    const double span = engine::length(p0[foot] - p0[hip]);
+    CAPTURE(foot);
+    REQUIRE(span > 0.9 * length);
+    REQUIRE(span < 0.98 * length);
+  }
+  FootLockInput in = test_input(sk, *standing);
+  in.ground_height = ground;
+  in.feet[0].sole = p0[6].y - ground;
+  in.feet[1].sole = p0[9].y - ground;
+  for (FootLockFoot& f : in.feet) f.contact.assign(kFrames, 1);
+  auto out = foot_lock(in);
+  REQUIRE(out);
+  const std::vector<Vec3> first = matrix_fk(sk, *out, 0);
+  for (int t = 0; t < kFrames; ++t) {
+    const std::vector<Vec3> p = matrix_fk(sk, *out, t);
+    CAPTURE(t);
+    CHECK(std::abs(p[0].y - p0[0].y) < 0.005);
+    for (int foot : {6, 9}) {
+      CHECK(engine::length(p[foot] - first[foot]) < 1e-4 * kH);  // held on its pin
+      CHECK(engine::length(p[foot] - p0[foot]) < 1e-3);          // the middle of its slide
+    }
   }
 }
 

@@ -106,6 +106,40 @@ TEST_CASE("the ground is the median over frames of the lowest foot") {
   CHECK(ground_height(tr, {}, 1) == 0.0);
 }
 
+TEST_CASE("foot_soles: each foot's lower-quartile height above the frame's lowest foot, by hand") {
+  // Y up, 8 frames, three feet. Foot 0 is the lowest in every frame: 0. Foot 1 stands 0.3 above foot 0 and
+  // swings to 1.0 on frames 5-7 (3 of 8): sorted 0.3 x5, 1.0 x3, the quartile (index 2) 0.3. Foot 2 is the
+  // lowest with foot 0 on frames 0-3 and lifted to 0.5 on frames 4-7: sorted 0 x4, 0.5 x4 -> 0.
+  std::vector<Vec3> p;
+  for (int t = 0; t < 8; ++t) {
+    const double body = 0.1 * t;  // the whole creature rises: heights count from each frame's lowest foot
+    p.push_back({0, body, 0});
+    p.push_back({0, body + (t >= 5 ? 1.0 : 0.3), 0});
+    p.push_back({0, body + (t >= 4 ? 0.5 : 0.0), 0});
+  }
+  const PositionTrack tr{8, 3, p};
+  const std::vector<double> soles = foot_soles(tr, {0, 1, 2}, 1);
+  REQUIRE(soles.size() == 3);
+  CHECK(soles[0] == doctest::Approx(0.0));
+  CHECK(soles[1] == doctest::Approx(0.3));
+  CHECK(soles[2] == doctest::Approx(0.0));
+  CHECK(foot_soles(PositionTrack{0, 3, {}}, {0, 1, 2}, 1) == std::vector<double>(3, 0.0));
+}
+
+TEST_CASE("grounding metrics measure each foot from its own ground") {
+  // H = 1, Y up, one frame, both feet labelled. Foot 0 at 0.0 on ground 0; foot 1 at 0.05 with ground
+  // 0.3 (its sole): 0.25 under it, so the frame counts as penetrating and its planted height is 0.25.
+  const PositionTrack tr{1, 2, {{0, 0.0, 0}, {0, 0.05, 0}}};
+  const GroundMetrics g = ground_metrics(tr, {0, 1}, {1, 1}, {0.0, 0.3}, 1.0, 1);
+  CHECK(g.contact_height == doctest::Approx(0.125));
+  CHECK(g.penetration == doctest::Approx(1.0));
+  // At its sole it reads 0 like the other.
+  const PositionTrack on{1, 2, {{0, 0.0, 0}, {0, 0.3, 0}}};
+  const GroundMetrics h = ground_metrics(on, {0, 1}, {1, 1}, {0.0, 0.3}, 1.0, 1);
+  CHECK(h.contact_height == doctest::Approx(0.0));
+  CHECK(h.penetration == 0.0);
+}
+
 TEST_CASE("grounding metrics: planted height, penetration and source contact share by hand") {
   // H = 2, ground 0.1, Z up. Two feet over 4 frames; heights (z) foot 0: 0.1, 0.3, 0.0, 0.1;
   // foot 1: 0.14, 0.1, 0.1, -0.5. Source labels: foot 0 on frames 1, 2; foot 1 on frame 3.
@@ -115,15 +149,15 @@ TEST_CASE("grounding metrics: planted height, penetration and source contact sha
   const PositionTrack tr{4, 2, {{0, 0, 0.1}, {0, 0, 0.14}, {0, 0, 0.3}, {0, 0, 0.1}, {0, 0, 0.0}, {0, 0, 0.1},
                                 {0, 0, 0.1}, {0, 0, -0.5}}};
   const std::vector<unsigned char> labels = {0, 0, 1, 0, 1, 0, 0, 1};
-  const GroundMetrics g = ground_metrics(tr, {0, 1}, labels, 0.1, 2.0, 2);
+  const GroundMetrics g = ground_metrics(tr, {0, 1}, labels, {0.1, 0.1}, 2.0, 2);
   CHECK(g.contact_height == doctest::Approx(0.15));
   CHECK(g.penetration == doctest::Approx(0.5));
   CHECK(g.source_contact == doctest::Approx(3.0 / 8.0));
   CHECK(g.contact_entries == 3);
   // A stricter tolerance (0.01 H = 0.02): frame 0's foot 1 is above, still 2 frames.
-  CHECK(ground_metrics(tr, {0, 1}, labels, 0.1, 2.0, 2, 0.01).penetration == doctest::Approx(0.5));
+  CHECK(ground_metrics(tr, {0, 1}, labels, {0.1, 0.1}, 2.0, 2, 0.01).penetration == doctest::Approx(0.5));
   // No labels: no planted height, nothing in contact.
-  const GroundMetrics none = ground_metrics(tr, {0, 1}, std::vector<unsigned char>(8, 0), 0.1, 2.0, 2);
+  const GroundMetrics none = ground_metrics(tr, {0, 1}, std::vector<unsigned char>(8, 0), {0.1, 0.1}, 2.0, 2);
   CHECK(none.contact_height == 0.0);
   CHECK(none.source_contact == 0.0);
 }

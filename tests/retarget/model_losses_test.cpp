@@ -69,6 +69,13 @@ TEST_CASE("the planted-foot loss is |height| / h on the source's contact frames,
   CHECK(ground_contact_loss(et, t, nn::Tensor::zeros(nn::Shape{1, 3, 1}), {1}).item() == 0.0f);
   // Only frame 1 is below: (1 / 2) / 3 frames.
   CHECK(penetration_loss(et, t, {1}).item() == doctest::Approx(0.5 / 3.0));
+  // With a sole of 0.6 the foot is measured from 0.6: heights -0.2, -1.6, -0.6. Planted: (0.2 / 2 + 1.6 / 2) / 2;
+  // below on every frame: (0.2 / 2 + 1.6 / 2 + 0.6 / 2) / 3.
+  t.soles = {0.0f, 0.6f};
+  CHECK(ground_contact_loss(et, t, c, {1}).item() == doctest::Approx(0.45));
+  CHECK(penetration_loss(et, t, {1}).item() == doctest::Approx(1.2 / 3.0));
+  t.soles = {0.0f, -1.0f};  // a sole at -1: frame 1 stands on it, nothing is below
+  CHECK(penetration_loss(et, t, {1}).item() == doctest::Approx(0.0));
 }
 
 TEST_CASE("the critic loss is half of mean fake minus mean real") {
