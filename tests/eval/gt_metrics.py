@@ -19,9 +19,11 @@ the source's contacts):
   contact          share of (frame, foot) where the source foot's contact label equals the mapped target foot's;
                    contact: |e_t - e_(t-1)| / H < 0.003 per frame at 30 fps, frame 0 not in contact
   contact_gt       the same against the ground truth's labels (1 for a copy)
-  foot_height      mean |target foot height above the ground| / H x100 over (frame, foot) with the source foot in
-                   contact; the ground: the median over the target's pose set of its lowest foot
-  penetration      share of frames with a target foot more than 0.02 H below that ground
+  foot_height      mean |target foot height above its planted height| / H x100 over (frame, foot) with the source
+                   foot in contact; the ground: the median over the target's pose set of its lowest foot; a foot's
+                   planted height: the ground plus its sole, the lower quartile over the pose set of its height
+                   above the frame's lowest foot (the dog's front paw ends stand ~0.016 H above its hind ones)
+  penetration      share of frames with a target foot more than 0.02 H below its planted height
   foot_slide       mean horizontal foot displacement per frame / H x100 over (frame, foot) with the source foot
                    in contact
   precision(eps)   share of retargeted poses whose root-relative pose (all joints, / H, mean joint distance) is
@@ -117,7 +119,13 @@ class Pair:
         self.matched_rot = [j for j in self.matched if not sk.end[j]]
         pr, pp = bvh.fk(self.poses)
         self.pose_set = root_relative(pr, pp) / self.H
-        self.ground = float(np.median(pp[:, self.target_feet, UP].min(axis=1)))
+        feet_up = pp[:, self.target_feet, UP]
+        lowest = feet_up.min(axis=1)
+        self.ground = float(np.median(lowest))
+        # Each foot's sole: the lower quartile of its height above the frame's lowest foot (the C++ foot_soles;
+        # index len // 4 of the sorted heights, as there); a foot is measured from the ground plus its sole.
+        above = np.sort(feet_up - lowest[:, None], axis=0)
+        self.foot_grounds = self.ground + above[len(above) // 4]
         self._source_H = None
 
     def source_H(self, src_sk):
@@ -183,7 +191,7 @@ def clip_metrics(pair, pred, gt, src):
     m["contact"] = float((sc == tc).mean())
     m["contact_gt"] = float((gc == tc).mean())
     m["source_contact_share"] = float(sc.mean())
-    feet_h = pp[:, pair.target_feet, UP] - pair.ground
+    feet_h = pp[:, pair.target_feet, UP] - pair.foot_grounds[None, :]
     m["foot_height"] = float(np.abs(feet_h[sc]).mean() / H * 100) if sc.any() else 0.0
     m["penetration"] = float((feet_h < -0.02 * H).any(axis=1).mean())
     slide = np.zeros_like(feet_h)
