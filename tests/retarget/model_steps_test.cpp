@@ -157,6 +157,10 @@ TEST_CASE("grounding moves the whole clip by one offset that puts the planted fe
     CHECK(g.root_translation(f)[up] - d.target_reduced.root_translation(f)[up] == doctest::Approx(offset));
     CHECK(g.rotation(f, 3).w == doctest::Approx(d.target_reduced.rotation(f, 3).w).scale(1.0).epsilon(1e-12));  // build renormalizes
   }
+  // Every foot standing 0.05 H higher when planted (its sole): the same clip, 0.05 H higher.
+  const double sole = 0.05 * m.pairing.target.height;
+  const engine::Motion raised = ground_clip(m, d.target_reduced, labels, std::vector<double>(m.pairing.target.feet.size(), sole));
+  CHECK(raised.root_translation(0)[up] - g.root_translation(0)[up] == doctest::Approx(sole));
   // No contact at all: nothing to ground on, the clip is kept.
   const engine::Motion same = ground_clip(m, d.target_reduced, std::vector<unsigned char>(labels.size(), 0));
   CHECK(same.root_translation(5)[up] == d.target_reduced.root_translation(5)[up]);
