@@ -94,8 +94,6 @@ DomainInfo domain_info(const SidePairing& side, const NormStats& stats, const Ro
     for (size_t e = 0; e < side.end_effectors.size(); ++e)
       for (size_t k = 0; k < side.feet.size(); ++k)
         if (side.end_effectors[e] == side.feet[k]) d.soles[e] = static_cast<float>(soles[k]);
-  }
-  if (!standing.empty()) {
     d.reference_positions = standing_end_effectors(side, standing, anchor);
     return d;
   }

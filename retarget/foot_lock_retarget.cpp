@@ -1,30 +1,10 @@
 // Wiring the foot lock to a pairing: labels from the source, feet and legs on the target's own skeleton.
 #include "retarget/foot_lock_retarget.h"
 
-#include <algorithm>
-
 #include "engine/analysis.h"
-#include "engine/kinematics.h"
 #include "retarget/retarget_clip.h"
 
 namespace p2m::retarget {
-
-double pose_set_ground(const engine::Skeleton& sk, const std::vector<engine::Motion>& poses,
-                       const std::vector<int>& feet, engine::UpAxis up) {
-  const int u = engine::up_index(up);
-  std::vector<double> lowest;
-  for (const engine::Motion& m : poses)
-    for (int f = 0; f < m.frame_count(); ++f) {
-      const engine::WorldPose p = engine::world_pose(sk, m, f);
-      double low = 1e300;
-      for (int j : feet) low = std::min(low, p.positions[j][u]);
-      if (!feet.empty()) lowest.push_back(low);
-    }
-  if (lowest.empty()) return 0;
-  const size_t mid = lowest.size() / 2;
-  std::nth_element(lowest.begin(), lowest.begin() + static_cast<std::ptrdiff_t>(mid), lowest.end());
-  return lowest[mid];
-}
 
 std::vector<FootLockFoot> paired_feet(const Pairing& pairing, const std::vector<unsigned char>& labels, int frames,
                                       const std::vector<double>& soles) {

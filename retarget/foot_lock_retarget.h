@@ -13,11 +13,6 @@
 
 namespace p2m::retarget {
 
-// Where a pose set puts its feet: over the poses, the median of the lowest foot's height along `up`.
-// The median, so that a few jumping, rearing or lying poses do not move the ground. 0 without poses.
-double pose_set_ground(const engine::Skeleton& skeleton, const std::vector<engine::Motion>& poses,
-                       const std::vector<int>& feet, engine::UpAxis up);
-
 // foot_lock's feet on the target's ORIGINAL skeleton: foot k is pairing.target.feet[k] (mapped through
 // reduced.original_of) with source foot k's labels (`source_labels[frame * feet + k]`, as
 // engine::foot_contacts returns them), its leg from the top of its role's chain and soles[k] (empty: 0).

@@ -84,14 +84,21 @@ double foot_sliding(const PositionTrack& tr, const std::vector<int>& feet, const
   return n == 0 ? 0.0 : 100.0 * sum / (static_cast<double>(n) * height);
 }
 
+namespace {
+
+// Per frame, the lowest foot's height (`up_axis` component).
+std::vector<double> lowest_foot_heights(const PositionTrack& tr, const std::vector<int>& feet, int up_axis) {
+  std::vector<double> lowest(static_cast<size_t>(tr.frames), std::numeric_limits<double>::infinity());
+  for (int t = 0; t < tr.frames; ++t)
+    for (int f : feet) lowest[static_cast<size_t>(t)] = std::min(lowest[static_cast<size_t>(t)], tr.at(t, f)[up_axis]);
+  return lowest;
+}
+
+}  // namespace
+
 double ground_height(const PositionTrack& tr, const std::vector<int>& feet, int up_axis) {
   if (tr.frames == 0 || feet.empty()) return 0.0;
-  std::vector<double> lowest(static_cast<size_t>(tr.frames));
-  for (int t = 0; t < tr.frames; ++t) {
-    double low = std::numeric_limits<double>::infinity();
-    for (int f : feet) low = std::min(low, tr.at(t, f)[up_axis]);
-    lowest[static_cast<size_t>(t)] = low;
-  }
+  std::vector<double> lowest = lowest_foot_heights(tr, feet, up_axis);
   const size_t mid = lowest.size() / 2;
   std::nth_element(lowest.begin(), lowest.begin() + static_cast<std::ptrdiff_t>(mid), lowest.end());
   if (lowest.size() % 2 == 1) return lowest[mid];
@@ -102,13 +109,10 @@ double ground_height(const PositionTrack& tr, const std::vector<int>& feet, int 
 std::vector<double> foot_soles(const PositionTrack& tr, const std::vector<int>& feet, int up_axis) {
   std::vector<double> soles(feet.size(), 0.0);
   if (tr.frames == 0) return soles;
+  const std::vector<double> lowest = lowest_foot_heights(tr, feet, up_axis);
   for (size_t i = 0; i < feet.size(); ++i) {
     std::vector<double> above(static_cast<size_t>(tr.frames));
-    for (int t = 0; t < tr.frames; ++t) {
-      double low = std::numeric_limits<double>::infinity();
-      for (int f : feet) low = std::min(low, tr.at(t, f)[up_axis]);
-      above[static_cast<size_t>(t)] = tr.at(t, feet[i])[up_axis] - low;
-    }
+    for (int t = 0; t < tr.frames; ++t) above[static_cast<size_t>(t)] = tr.at(t, feet[i])[up_axis] - lowest[static_cast<size_t>(t)];
     const size_t q = above.size() / 4;
     std::nth_element(above.begin(), above.begin() + static_cast<std::ptrdiff_t>(q), above.end());
     soles[i] = above[q];
