@@ -275,6 +275,93 @@ double root_offset(const std::vector<LegReach>& legs, int up) {
   return 0.5 * (a + b);
 }
 
+namespace {
+
+// Solves the symmetric positive definite 3x3 system a x = b (Cholesky).
+Vec3 solve_spd3(const double (&a)[3][3], Vec3 b) {
+  double l[3][3] = {};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double s = a[i][j];
+      for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+      l[i][j] = i == j ? std::sqrt(std::max(s, 1e-300)) : s / l[j][j];
+    }
+  double y[3], x[3];
+  for (int i = 0; i < 3; ++i) {
+    double s = b[i];
+    for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
+    y[i] = s / l[i][i];
+  }
+  for (int i = 2; i >= 0; --i) {
+    double s = y[i];
+    for (int k = i + 1; k < 3; ++k) s -= l[k][i] * x[k];
+    x[i] = s / l[i][i];
+  }
+  return {x[0], x[1], x[2]};
+}
+
+}  // namespace
+
+Vec3 root_shift(const std::vector<LegReach>& legs, int up, double horizontal_cost) {
+  Vec3 d{0, 0, 0};
+  if (legs.empty()) return d;
+  Vec3 weight{horizontal_cost, horizontal_cost, horizontal_cost};
+  weight[up] = 1;
+  double scale = 0;
+  for (const LegReach& l : legs) scale = std::max(scale, l.max_span);
+  // A penalty whose weight grows, each stage Gauss-Newton from the last with a backtracking line search: the
+  // spans are balls around the targets (a convex set, minus the min_span holes, which make a plain
+  // Gauss-Newton step overshoot), so this ends on the least-cost point of their intersection, or, when they
+  // do not meet, where the weighted shortfalls balance.
+  auto violation = [&](const LegReach& l, Vec3 at, Vec3* direction) {
+    const Vec3 v = l.limb_root + at - l.target;
+    const double len = engine::length(v);
+    if (len <= 1e-12 * scale) return 0.0;
+    if (direction) *direction = v / len;
+    return len > l.max_span ? len - l.max_span : (len < l.min_span ? len - l.min_span : 0.0);
+  };
+  // A leg with a min_span also keeps its limb root above its target, as root_offset does.
+  auto below = [&](const LegReach& l, Vec3 at) {
+    return l.min_span > 0 ? std::min(0.0, (l.limb_root + at - l.target)[up]) : 0.0;
+  };
+  for (const double penalty : {1e2, 1e4, 1e6, 1e8}) {
+    auto objective = [&](Vec3 at) {
+      double f = 0;
+      for (int i = 0; i < 3; ++i) f += weight[i] * at[i] * at[i];
+      for (const LegReach& l : legs) f += penalty * (std::pow(violation(l, at, nullptr), 2) + std::pow(below(l, at), 2));
+      return f;
+    };
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      double a[3][3] = {};
+      Vec3 g{0, 0, 0};
+      for (int i = 0; i < 3; ++i) {
+        a[i][i] = weight[i];
+        g[i] = weight[i] * d[i];
+      }
+      for (const LegReach& l : legs) {
+        if (const double b = below(l, d); b != 0) {
+          a[up][up] += penalty;
+          g[up] += penalty * b;
+        }
+        Vec3 u{0, 0, 0};
+        const double v = violation(l, d, &u);
+        if (v == 0) continue;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) a[i][j] += penalty * u[i] * u[j];
+        g = g + u * (penalty * v);
+      }
+      Vec3 step = solve_spd3(a, -g);
+      const double before = objective(d);
+      int halvings = 0;
+      while (objective(d + step) > before && halvings++ < 40) step = step * 0.5;
+      if (halvings > 40) break;  // no descent along the step: converged as far as rounding allows
+      d = d + step;
+      if (engine::length(step) <= 1e-12 * scale) break;
+    }
+  }
+  return d;
+}
+
 std::vector<double> smooth_root_offsets(const std::vector<double>& offsets, int radius) {
   if (radius <= 0 || offsets.empty()) return offsets;
   std::vector<double> down(offsets.size()), up(offsets.size());
@@ -333,7 +420,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     std::vector<int> chain;  // ik_chain: what the IK moves
     std::vector<double> length;  // per frame: the chain's length, its links as the input pose has them
     // Per frame, the fraction of its length beyond which the leg's reach is eased: the soft reach, or the
-    // input's own span where the leg is straighter than that (at most the hard reach). With the soft reach
+    // input's own span plus the reach margin where the leg is straighter than that (at most the hard reach). With the soft reach
     // alone a creature that walks on nearly straight legs (the Fox: hips 0.37 H over its feet in its own
     // walk) was lowered into a crouch (0.30 H) to bring every leg within 0.9 of its length.
     std::vector<double> soft;
@@ -376,7 +463,7 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     const double soft = std::min(o.max_reach, o.soft_reach);
     for (int t = 0; t < frames; ++t) {
       const double span = engine::length(at(t, leg.chain.back()) - at(t, leg.chain.front()));
-      leg.soft[t] = leg.length[t] > 0 ? std::clamp(span / leg.length[t], soft, std::max(soft, o.max_reach)) : soft;
+      leg.soft[t] = leg.length[t] > 0 ? std::clamp(span / leg.length[t] + o.reach_margin, soft, std::max(soft, o.max_reach)) : soft;
     }
     legs.push_back(std::move(leg));
   }
@@ -384,19 +471,35 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
   // Only legs whose foot has somewhere else to be ask anything of the root; it lowers them to within the
   // soft reach too, so the easing only acts where no root height serves every leg.
   const double still = 1e-9 * in.height;
-  std::vector<double> offsets(static_cast<size_t>(frames), 0.0);
-  for (int t = 0; t < frames; ++t) {
-    std::vector<LegReach> reach;
+  const bool shift_along_ground = o.horizontal_root_cost > 0;
+  std::vector<std::vector<LegReach>> reach(static_cast<size_t>(frames));
+  for (int t = 0; t < frames; ++t)
     for (const Leg& leg : legs) {
       const Vec3 foot = at(t, leg.chain.back()), hip = at(t, leg.chain.front());
       if (engine::length(leg.targets[t] - foot) <= still) continue;
       const double span = engine::length(foot - hip);
       // A leg the input holds above its limb root (tucked up, reaching forward) sets no floor on the root.
       const bool hanging = (hip - foot)[up] > 0;
-      reach.push_back({hip, leg.targets[t], hanging ? std::min(o.min_reach * leg.length[t], span) : 0.0,
-                       leg.soft[t] * leg.length[t]});
+      reach[t].push_back({hip, leg.targets[t], hanging ? std::min(o.min_reach * leg.length[t], span) : 0.0,
+                          leg.soft[t] * leg.length[t]});
     }
-    offsets[t] = root_offset(reach, up);
+  // Along the ground first (smoothed plainly: it only eases what the vertical part must do), then up and
+  // down exactly as far as the legs still need with the body moved along.
+  std::vector<Vec3> along(static_cast<size_t>(frames), Vec3{0, 0, 0});
+  if (shift_along_ground) {
+    for (int t = 0; t < frames; ++t) along[t] = horizontal(root_shift(reach[t], up, o.horizontal_root_cost), up);
+    for (int axis = 0; axis < 3; ++axis) {
+      if (axis == up) continue;
+      std::vector<double> c(static_cast<size_t>(frames));
+      for (int t = 0; t < frames; ++t) c[t] = along[t][axis];
+      c = box_filter(box_filter(c, o.root_smooth_frames), o.root_smooth_frames);
+      for (int t = 0; t < frames; ++t) along[t][axis] = c[t];
+    }
+  }
+  std::vector<double> offsets(static_cast<size_t>(frames), 0.0);
+  for (int t = 0; t < frames; ++t) {
+    for (LegReach& l : reach[t]) l.limb_root = l.limb_root + along[t];
+    offsets[t] = root_offset(reach[t], up);
   }
   offsets = smooth_root_offsets(offsets, o.root_smooth_frames);
   // After the smoothing, which could let a lowering next door pull a raised frame down again; the floor
@@ -417,8 +520,8 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     std::copy_n(desc.local_translations.begin() + static_cast<std::ptrdiff_t>(base), joints, lt.begin());
     std::copy_n(desc.local_rotations.begin() + static_cast<std::ptrdiff_t>(base), joints, lr.begin());
     engine::ForwardKinematicsJob fk{&sk, lt, lr, wp, wr};
-    // The body moves along the world's up, in its joint's parent frame (a ground root turns with the heading).
-    Vec3 lift{0, 0, 0};
+    // The body moves in world space, applied in its joint's parent frame (a ground root turns with the heading).
+    Vec3 lift = along[t];
     lift[up] = offsets[t];
     if (const int parent = sk.parent(in.body_joint); parent >= 0) {
       P2M_CHECK(fk.run(), "foot_lock sizes its FK buffers from the validated skeleton");

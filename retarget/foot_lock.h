@@ -1,7 +1,8 @@
 // Foot lock: a cleanup of a retargeted clip on the target's own (file) skeleton. Where the mapped source
 // foot is in contact, the target foot is pinned at one ground-level position for the whole contact, eased
-// on and off over a few frames, reached by leg IK with bone lengths kept, and the root is lowered or raised
-// only as far as the legs need to reach. Each step is a function of its own; foot_lock() runs them in order.
+// on and off over a few frames, reached by leg IK with bone lengths kept, and the root is moved (along the
+// ground, then up or down) only as far as the legs need to reach. Each step is a function of its own;
+// foot_lock() runs them in order.
 #pragma once
 
 #include <optional>
@@ -27,8 +28,8 @@ struct FootLockOptions {
   // Feet out of contact are lifted to the ground where they would be under it.
   bool keep_swing_above_ground = true;
   // The root moves so every moved foot's leg spans, from its limb root to its target, between these
-  // fractions of its bone-length sum (at most soft_reach, at least the input pose's own span when that is
-  // shorter than min_reach).
+  // fractions of its bone-length sum (at most soft_reach, or the input pose's own span plus reach_margin
+  // when that is longer; at least the input pose's own span when that is shorter than min_reach).
   double max_reach = 0.98;
   double min_reach = 0.4;
   // Beyond this fraction of a leg's length the reach is eased (soft IK); 1 turns it off. On Fox retargets of
@@ -36,6 +37,17 @@ struct FootLockOptions {
   // (0.8: 1.09x, but slide and consistency worse); the feet stay within 0.005 H of their pins.
   double soft_reach = 0.9;
   int root_smooth_frames = 3;  // radius (frames) of the smoothing of the root's offset
+  // The root may also move along the ground, at this cost per unit squared against 1 for up and down
+  // (root_shift); 0 or less: up and down only (root_offset). A leg left behind by the sliding raw feet then
+  // draws the body after its pin instead of lowering it into a crouch. Fox retargets of D1_053 / D1_ex03,
+  // hips over the ground (median, raw 0.292 / 0.297 H): up and down only 0.265 / 0.273; cost 1: 0.268 /
+  // 0.276; 0.25 with reach_margin 0.03: 0.278 / 0.281 (hips moved along the ground by 0.006 H median,
+  // 0.045 H at most; jitter, contact and slide unchanged to 1 %).
+  double horizontal_root_cost = 0.25;
+  // How much straighter than the input pose has it a leg may be made before the root moves for it (a share
+  // of its length; within max_reach). At 0 every pin a little farther than the sliding raw foot lowered the
+  // body of a creature that walks on straight legs.
+  double reach_margin = 0.03;
   // The root is also raised where the body itself (the joints the legs hang from, and the first joint of a
   // tail or a neck on them) would be under the ground: a Fox lying down as the dog does had its hips and tail
   // base up to 0.03 H under it; the ground clearance (ground_clearance.h) cannot turn those joints.
@@ -119,6 +131,11 @@ struct LegReach {
 // min_span > 0 also keeps its limb root above the target, one with 0 may have it on either side. When no
 // offset serves all, the one with the least squared shortfall.
 double root_offset(const std::vector<LegReach>& legs, int up_axis);
+// The root offset in 3D of least cost horizontal_cost * |horizontal part|^2 + |vertical part|^2 that puts
+// every leg's target within its span (the same spans as root_offset's, a leg with min_span > 0 keeping its
+// limb root above its target).
+// When none serves all, the least cost plus squared shortfall under a large weight. horizontal_cost > 0.
+engine::Vec3 root_shift(const std::vector<LegReach>& legs, int up_axis, double horizontal_cost);
 
 // The joints the root offset moves that no leg IK and no ground clearance can lift: the foot-carrying
 // joints of the body joint's subtree that are in no leg, and their children in no leg. Sorted.

@@ -158,6 +158,7 @@ def main():
     ap.add_argument("--target-head", required=True)
     ap.add_argument("--up", type=int, default=1)
     ap.add_argument("--epsilon", type=float, default=0.003)
+    ap.add_argument("--hips", help="a body joint of the target: report its median height over the ground (/ H)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     up = a.up
@@ -228,6 +229,10 @@ def main():
         "contact_consistency": agree / (n * frames),
         "jitter": 100 * jit / max(1, count),
     }
+    if a.hips:
+        j = index(tgt, a.hips)
+        heights = sorted((tpos[t][j][up] - ground) / ht for t in range(frames))
+        out["hips_height"] = heights[len(heights) // 2]
     if a.json:
         print(json.dumps(out))
     else:

@@ -132,6 +132,57 @@ TEST_CASE("root_offset lowers the root just enough for a 3-4-5 reach, and not at
   CHECK(root_offset({{{0, 10, 0}, {0, 0, 0}, 0, 4}, {{5, 10, 0}, {5, 8, 0}, 3, 5}}, 1) == doctest::Approx(-2.5).epsilon(1e-6));
 }
 
+TEST_CASE("root_shift moves the root the least weighted distance that lets every leg reach") {
+  using engine::Vec3;
+  // One leg, equal costs: the nearest point of the reach ball, along the line from the hip to the target.
+  const Vec3 to_target{3, -10, 0};
+  const Vec3 d = root_shift({{{0, 10, 0}, {3, 0, 0}, 2, 5}}, 1, 1.0);
+  const Vec3 expected = to_target * (1 - 5 / engine::length(to_target));
+  for (int i = 0; i < 3; ++i) CHECK(d[i] == doctest::Approx(expected[i]).epsilon(1e-6));
+  // Horizontal moves four times cheaper: the optimum sits on the ball where the weighted cost's gradient
+  // (0.25 dx, dy) is parallel to the leg (dx - 3, 10 + dy) (the Lagrange condition).
+  const Vec3 w = root_shift({{{0, 10, 0}, {3, 0, 0}, 2, 5}}, 1, 0.25);
+  const Vec3 leg{w.x - 3, 10 + w.y, w.z};
+  CHECK(engine::length(leg) == doctest::Approx(5).epsilon(1e-6));
+  CHECK(0.25 * w.x * leg.y == doctest::Approx(w.y * leg.x).epsilon(1e-6));
+  CHECK(w.x > expected.x);  // more of the move along the ground than with equal costs
+  CHECK(w.z == doctest::Approx(0).scale(1));
+  // A leg folded past its minimum span, the hip straight above: the root rises, whatever the cost.
+  const Vec3 r = root_shift({{{0, 1, 0}, {0, 0, 0}, 2, 5}}, 1, 0.25);
+  CHECK(r.y == doctest::Approx(1).epsilon(1e-6));
+  CHECK(std::abs(r.x) + std::abs(r.z) < 1e-9);
+  // With the ground made very dear it is root_offset: the same vertical offsets as above.
+  CHECK(root_shift({{{0, 10, 0}, {3, 0, 0}, 2, 5}}, 1, 1e12).y == doctest::Approx(-6).epsilon(1e-5));
+  CHECK(root_shift({{{0, 3.5, 0}, {3, 0, 0}, 2, 5}}, 1, 1e12).y == doctest::Approx(0).scale(1));
+  // Two legs pulling apart: moving along the ground would shorten one and stretch the other, so the body
+  // goes down, to 6 over the targets (the 8-6-10 triangle), or, out of reach even then, to their level,
+  // where the shortfalls are least (root_offset's answer).
+  const Vec3 apart = root_shift({{{0, 10, 0}, {-8, 0, 0}, 0, 10}, {{0, 10, 0}, {8, 0, 0}, 0, 10}}, 1, 0.25);
+  CHECK(apart.y == doctest::Approx(-4).epsilon(1e-6));
+  CHECK(std::abs(apart.x) + std::abs(apart.z) < 1e-6);
+  const Vec3 out_of_reach = root_shift({{{0, 10, 0}, {-12, 0, 0}, 0, 10}, {{0, 10, 0}, {12, 0, 0}, 0, 10}}, 1, 0.25);
+  CHECK(out_of_reach.y == doctest::Approx(-10).epsilon(1e-4));
+  CHECK(root_offset({{{0, 10, 0}, {-12, 0, 0}, 0, 10}, {{0, 10, 0}, {12, 0, 0}, 0, 10}}, 1) == doctest::Approx(-10));
+  CHECK(root_shift({}, 1, 0.25).y == 0.0);
+}
+
+TEST_CASE("root_shift stays small where four legs pull against each other (a Fox frame of D1_ex03)") {
+  // Frame 418 of a Fox retarget of D1_ex03 (file units, H ~ 90): a plain Gauss-Newton step on the min_span
+  // holes sent the root 22 H away; the line search keeps it near the legs.
+  const std::vector<LegReach> legs = {
+      {{-71.062, 46.214, -371.787}, {-76.261, 0.984, -360.187}, 19.1352, 46.8812},
+      {{-62.041, 48.568, -361.429}, {-65.311, 3.402, -349.014}, 19.5592, 47.9201},
+      {{-34.440, 48.422, -404.176}, {-19.915, 6.694, -409.213}, 16.9583, 39.2072},
+      {{-25.410, 50.780, -393.827}, {-27.583, 6.694, -390.748}, 16.9583, 38.1562}};
+  const engine::Vec3 d = root_shift(legs, 1, 0.25);
+  CHECK(engine::length(d) < 0.1 * 90);
+  for (const LegReach& l : legs) {
+    const double span = engine::length(l.limb_root + d - l.target);
+    CHECK(span <= l.max_span * (1 + 1e-4));
+    CHECK(span >= l.min_span * (1 - 1e-4));
+  }
+}
+
 TEST_CASE("smooth_root_offsets never asks less than a frame demands, and keeps a constant") {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 0);
@@ -163,48 +214,58 @@ TEST_CASE("FootLockInput::validate names each bad input") {
   CHECK(message([](FootLockInput& in) { in.feet[1] = {5, -1, in.feet[1].contact}; }).find("foot 1: its leg shares joint 'hipL' with foot 0") != std::string::npos);
 }
 
-TEST_CASE("foot lock pins a sliding, sinking gait on the ground, keeps bones and moves the root only up and down") {
+TEST_CASE("foot lock pins a sliding, sinking gait on the ground, keeps bones and moves the root least") {
   const engine::Skeleton sk = test_skeleton();
   const engine::Motion raw = sliding_sinking_motion(sk);
   const FootLockInput in = test_input(sk, raw);
-  auto locked = foot_lock(in);
-  REQUIRE(locked);
-  const engine::Motion& out = *locked;
-  REQUIRE(out.frame_count() == kFrames);
-  FootLockOptions o;
-  for (size_t k = 0; k < in.feet.size(); ++k) {
-    const int foot = in.feet[k].joint;
-    const std::vector<ContactInterval> iv = contact_intervals(in.feet[k].contact, o);
-    REQUIRE(iv.size() >= 2);
-    double raw_slide = 0, raw_depth = 0;
-    for (const ContactInterval& c : iv) {
-      const Vec3 first = matrix_fk(sk, out, c.first)[foot];
-      for (int t = c.first; t <= c.last; ++t) {
-        const Vec3 p = matrix_fk(sk, out, t)[foot], r = matrix_fk(sk, raw, t)[foot];
-        const Vec3 r0 = matrix_fk(sk, raw, c.first)[foot];
-        CAPTURE(k);
-        CAPTURE(t);
-        CHECK(std::abs(p.y - in.ground_height) < 1e-4 * kH);
-        CHECK(std::hypot(p.x - first.x, p.z - first.z) < 1e-4 * kH);
-        raw_slide = std::max(raw_slide, std::hypot(r.x - r0.x, r.z - r0.z));
-        raw_depth = std::min(raw_depth, r.y - in.ground_height);
+  FootLockOptions vertical_only;
+  vertical_only.horizontal_root_cost = 0;
+  double mean_drop[2] = {0, 0};
+  for (const FootLockOptions& o : {FootLockOptions{}, vertical_only}) {
+    const bool along_ground = o.horizontal_root_cost > 0;
+    CAPTURE(along_ground);
+    auto locked = foot_lock(in, o);
+    REQUIRE(locked);
+    const engine::Motion& out = *locked;
+    REQUIRE(out.frame_count() == kFrames);
+    for (size_t k = 0; k < in.feet.size(); ++k) {
+      const int foot = in.feet[k].joint;
+      const std::vector<ContactInterval> iv = contact_intervals(in.feet[k].contact, o);
+      REQUIRE(iv.size() >= 2);
+      double raw_slide = 0, raw_depth = 0;
+      for (const ContactInterval& c : iv) {
+        const Vec3 first = matrix_fk(sk, out, c.first)[foot];
+        for (int t = c.first; t <= c.last; ++t) {
+          const Vec3 p = matrix_fk(sk, out, t)[foot], r = matrix_fk(sk, raw, t)[foot];
+          const Vec3 r0 = matrix_fk(sk, raw, c.first)[foot];
+          CAPTURE(k);
+          CAPTURE(t);
+          CHECK(std::abs(p.y - in.ground_height) < 1e-4 * kH);
+          CHECK(std::hypot(p.x - first.x, p.z - first.z) < 1e-4 * kH);
+          raw_slide = std::max(raw_slide, std::hypot(r.x - r0.x, r.z - r0.z));
+          raw_depth = std::min(raw_depth, r.y - in.ground_height);
+        }
       }
+      // The input does fail what the output passes: its stances slide and sink.
+      CHECK(raw_slide > 0.05 * kH);
+      CHECK(raw_depth < -0.05 * kH);
     }
-    // The input does fail what the output passes: its stances slide and sink.
-    CHECK(raw_slide > 0.05 * kH);
-    CHECK(raw_depth < -0.05 * kH);
+    for (int t = 0; t < kFrames; ++t) {
+      const std::vector<Vec3> p = matrix_fk(sk, out, t), r = matrix_fk(sk, raw, t);
+      CAPTURE(t);
+      for (int foot : {6, 9}) CHECK(p[foot].y > in.ground_height - 0.02 * kH);
+      for (int j = 1; j < sk.joint_count(); ++j)
+        CHECK(std::abs(engine::length(p[j] - p[sk.parent(j)]) - engine::length(sk.rest_offset(j))) < 1e-6);
+      // Up and down only, or also along the ground by a fraction of the body's height; the spine and head
+      // ride on the root unchanged.
+      const double departure = std::hypot(p[0].x - r[0].x, p[0].z - r[0].z);
+      CHECK(departure < (along_ground ? 0.1 * kH : 1e-12));
+      for (int j : {1, 2}) CHECK(engine::length((p[j] - p[0]) - (r[j] - r[0])) < 1e-12);
+      mean_drop[along_ground ? 0 : 1] += (r[0].y - p[0].y) / kFrames;
+    }
   }
-  for (int t = 0; t < kFrames; ++t) {
-    const std::vector<Vec3> p = matrix_fk(sk, out, t), r = matrix_fk(sk, raw, t);
-    CAPTURE(t);
-    for (int foot : {6, 9}) CHECK(p[foot].y > in.ground_height - 0.02 * kH);
-    for (int j = 1; j < sk.joint_count(); ++j)
-      CHECK(std::abs(engine::length(p[j] - p[sk.parent(j)]) - engine::length(sk.rest_offset(j))) < 1e-6);
-    // The root moves only along the up axis; the spine and head ride on it unchanged.
-    CHECK(std::abs(p[0].x - r[0].x) < 1e-12);
-    CHECK(std::abs(p[0].z - r[0].z) < 1e-12);
-    for (int j : {1, 2}) CHECK(engine::length((p[j] - p[0]) - (r[j] - r[0])) < 1e-12);
-  }
+  // Following the pins along the ground, the body has to go down less far to reach them.
+  CHECK(mean_drop[0] < mean_drop[1]);
 }
 
 TEST_CASE("foot lock pins a foot with a sole at the ground plus its sole") {
