@@ -619,11 +619,13 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   }
   const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
   int tvecs = g.len / kernels::kVL;
-  // K <= kVL: taps in the lanes, one (listed block, c_in) row per accumulator column. Stride 1 reads the
-  // (padded copy of the) input rows, stride 2 its two phases in the two halves of the lanes (when each
-  // phase's taps fit a half); other strides read an im2col copy with one tap vector per output position.
-  const bool taps_in_lanes = sp.kernel <= kernels::kVL;
-  const bool halves = taps_in_lanes && sp.stride == 2 && (sp.kernel + 1) / 2 <= kernels::kVL / 2;
+  // K <= kMaxTapVectors * kVL: taps in the lanes of nt vectors, one (listed block, c_in) row per
+  // accumulator column. Stride 1 reads the (padded copy of the) input rows, stride 2 its two phases in the
+  // two halves of each vector's lanes (when each phase's taps fit nt halves); other strides read an im2col
+  // copy with nt tap vectors per output position.
+  const int nt = (sp.kernel + kernels::kVL - 1) / kernels::kVL, tap_lanes = nt * kernels::kVL;
+  const bool taps_in_lanes = nt <= kernels::kMaxTapVectors;
+  const bool halves = taps_in_lanes && sp.stride == 2 && (sp.kernel + 1) / 2 <= tap_lanes / 2;
   // Where the kernels read each (block, c_in) row's taps: the phase-split input, or the im2col copy.
   // tap_step is the kernels' x_tstride (conv_kernels.h): the distance from a position to the next in
   // the input itself (stride 1), from phase 0 to phase 1 (halves), or from one tap vector to the next.
@@ -640,8 +642,8 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   } else {
     const int64_t rows_all = int64_t(batch) * plan.in_channels();
     tap_at = Layout<5>::row_major("block_conv im2col [B, block, c_in, t, lane]", batch, sp.n_in_blocks, sp.c_in, t_out,
-                                  kernels::kVL);
-    const auto col_rows = Layout<3>::row_major("block_conv im2col rows [B * C_in, t, lane]", rows_all, t_out, kernels::kVL);
+                                  tap_lanes);
+    const auto col_rows = Layout<3>::row_major("block_conv im2col rows [B * C_in, t, lane]", rows_all, t_out, tap_lanes);
     const auto x_rows = Layout<2>::row_major("block_conv input rows [B * C_in, t]", rows_all, t_in);
     tap_step = tap_at.stride(3);
     tap_capacity = tap_at.size();
@@ -651,9 +653,9 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
     parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
       for (int64_t r = r0; r < r1; ++r)
         for (int t = 0; t < t_out; ++t) {
-          float* c = col + col_rows.row({r, t, 0}, kernels::kVL);
+          float* c = col + col_rows.row({r, t, 0}, tap_lanes);
           std::copy_n(px + x_rows.row({r, int64_t(t) * s}, k_taps), k_taps, c);
-          std::fill(c + k_taps, c + kernels::kVL, 0.0f);
+          std::fill(c + k_taps, c + tap_lanes, 0.0f);
         }
     }, 16);
     tap_rows = col;
@@ -671,14 +673,15 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
           for (int ci = 0; ci < sp.c_in; ++ci, ++q) row_off[q] = tap_at.at(0, sp.reads[o][l], ci, 0, 0);
         const int64_t off_max = max_offset(row_off);
         // How far past a row's first float the kernels read: a tap vector (two halves) at each of t_out positions.
-        const int64_t tap_reach = halves ? tap_step + (t_out - 1) + kernels::kVL / 2 : (t_out - 1) * tap_step + kernels::kVL;
+        const int64_t tap_reach = halves ? tap_step + (t_out - 1) + tap_lanes / 2 : (t_out - 1) * tap_step + tap_lanes;
         check_reach("block_conv tap rows", tap_at.at(batch - 1, 0, 0, 0, 0), off_max + tap_reach, tap_capacity);
-        for (int c0 = 0; c0 < rows; c0 += kernels::kTapNC) {
-          int nc = std::min(kernels::kTapNC, rows - c0);
-          for (int co0 = 0; co0 < sp.c_out; co0 += kernels::kTapMR) {
-            int mr = std::min(kernels::kTapMR, sp.c_out - co0);
+        const int tile_nc = kernels::tap_columns(nt), tile_mr = kernels::tap_rows(nt);
+        for (int c0 = 0; c0 < rows; c0 += tile_nc) {
+          int nc = std::min(tile_nc, rows - c0);
+          for (int co0 = 0; co0 < sp.c_out; co0 += tile_mr) {
+            int mr = std::min(tile_mr, sp.c_out - co0);
             const float* gb = g.data + g.by_block.block({0, o, co0, 0}, {batch, 1, mr, t_out});
-            kernels::tile_tap_dot_for(mr, nc, halves)(gb, g.by_block.stride(2), g.by_block.stride(0), tap_rows,
+            kernels::tile_tap_dot_for(mr, nc, halves, nt)(gb, g.by_block.stride(2), g.by_block.stride(0), tap_rows,
                                                       row_off.data() + c0, tap_at.stride(0), tap_step, batch, t_out, sp.kernel,
                                                       dwo + dw_at.block({co0, c0, 0}, {mr, nc, sp.kernel}), dw_at.stride(0));
           }

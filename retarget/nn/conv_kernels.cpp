@@ -18,27 +18,28 @@ constexpr DotFn pick_dot(int nr, std::integer_sequence<int, NR...>) {
   return fns[nr - 1];
 }
 
-template <int MR, bool Halves, int... NC>
+template <int MR, bool Halves, int NT, int... NC>
 constexpr TapDotFn pick_tap(int nc, std::integer_sequence<int, NC...>) {
-  TapDotFn fns[] = {&tile_tap_dot<MR, NC + 1, Halves>...};
+  TapDotFn fns[] = {&tile_tap_dot<MR, NC + 1, Halves, NT>...};
   return fns[nc - 1];
 }
 
-template <bool Halves>
+template <bool Halves, int NT, int... MR>
+TapDotFn pick_tap_rows(int mr, int nc, std::integer_sequence<int, MR...>) {
+  const TapDotFn fns[] = {pick_tap<MR + 1, Halves, NT>(nc, std::make_integer_sequence<int, tap_columns(NT)>{})...};
+  return fns[mr - 1];
+}
+
+template <bool Halves, int NT>
 TapDotFn pick_tap_rows(int mr, int nc) {
-  auto seq = std::make_integer_sequence<int, kTapNC>{};
-  switch (mr) {
-    case 1: return pick_tap<1, Halves>(nc, seq);
-    case 2: return pick_tap<2, Halves>(nc, seq);
-    case 3: return pick_tap<3, Halves>(nc, seq);
-    default: return pick_tap<4, Halves>(nc, seq);
-  }
+  return pick_tap_rows<Halves, NT>(mr, nc, std::make_integer_sequence<int, tap_rows(NT)>{});
 }
 
 }  // namespace
 
-TapDotFn tile_tap_dot_for(int mr, int nc, bool halves) {
-  return halves ? pick_tap_rows<true>(mr, nc) : pick_tap_rows<false>(mr, nc);
+TapDotFn tile_tap_dot_for(int mr, int nc, bool halves, int nt) {
+  if (nt >= 2) return halves ? pick_tap_rows<true, 2>(mr, nc) : pick_tap_rows<false, 2>(mr, nc);
+  return halves ? pick_tap_rows<true, 1>(mr, nc) : pick_tap_rows<false, 1>(mr, nc);
 }
 
 DotFn tile_dot_for(int mr, int nr) {

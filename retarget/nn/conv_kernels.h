@@ -42,6 +42,13 @@ inline VecF load_halves(const float* lo, const float* hi) {
   VecF r;
   std::memcpy(&r, &v, sizeof r);
   return r;
+#elif defined(__AVX__)
+  // Intrinsics, not two memcpy into one vector: GCC built that as two 16-byte stores to the stack and a
+  // 32-byte load back, which no store forwards, and it stalled each tap vector of the AVX2 kernels.
+  __m256 v = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(lo)), _mm_loadu_ps(hi), 1);
+  VecF r;
+  std::memcpy(&r, &v, sizeof r);
+  return r;
 #else
   VecF r;
   std::memcpy(&r, lo, sizeof(float) * kVL / 2);
@@ -162,57 +169,73 @@ using DotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64
 constexpr int kDotMR = kWideRegisterFile ? 4 : 3, kDotNR = kWideRegisterFile ? 4 : 3;
 DotFn tile_dot_for(int mr, int nr);  // mr 1..kDotMR, nr 1..kDotNR
 
-// Weight gradient with the taps in the vector lanes (needs K <= kVL), so no horizontal sums:
-// out[m * out_stride + c * K + k] = sum_b sum_t g[b][m][t] * (tap k of x row c of batch b at output t),
-// g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[c]. Every element sums over b,
-// then t, ascending. Three ways to read a row's taps at t:
-// - x_tstride 1, not Halves: the (stride-1) input itself, lane k = x[t + k]; a row is read up to kVL - K
-//   floats past its end, so the caller pads the buffer (those lanes are dropped);
-// - x_tstride kVL, not Halves: an im2col copy with one tap vector per output position (any stride);
-// - Halves (stride 2, K <= kVL): the row split into its two stride phases, the second x_tstride floats
-//   after the first; the low half of the lanes reads phase 0 at t (taps 0, 2, 4, ...), the high half
-//   phase 1 at t (taps 1, 3, ...): the even and odd taps without an im2col copy.
-template <int MR, int NC, bool Halves = false>
+// Weight gradient with the taps in the vector lanes (K <= NT * kVL: NT tap vectors per row), so no
+// horizontal sums: out[m * out_stride + c * K + k] = sum_b sum_t g[b][m][t] * (tap k of x row c of batch b
+// at output t), g rows at g + b * g_batch + m * g_row, x rows at x + b * x_batch + off[c]. Every element
+// sums over b, then t, ascending. Three ways to read a row's taps at t:
+// - x_tstride 1, not Halves: the (stride-1) input itself, lane l of tap vector v = x[t + v * kVL + l]; a
+//   row is read up to NT * kVL - K floats past its end, so the caller pads the buffer (those lanes are
+//   dropped);
+// - x_tstride NT * kVL, not Halves: an im2col copy with NT tap vectors per output position (any stride);
+// - Halves (stride 2, K <= NT * kVL): the row split into its two stride phases, the second x_tstride
+//   floats after the first; in tap vector v the low half of the lanes reads phase 0 at t + v * kVL / 2
+//   (taps v * kVL + 0, 2, 4, ...), the high half phase 1 there (taps v * kVL + 1, 3, ...): the even and odd
+//   taps without an im2col copy.
+// K = 15 on AVX2 (kVL 8) is NT = 2: with one tap per lane of a dot over t instead (tile_dot), each
+// output needed a horizontal sum, and the loads of overlapping, misaligned input rows outnumbered the FMAs.
+template <int MR, int NC, bool Halves = false, int NT = 1>
 void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x, const int64_t* off, int64_t x_batch,
                   int64_t x_tstride, int batch, int t_out, int k_taps, float* out, int64_t out_stride) {
   constexpr int kHalf = kVL / 2;
-  VecF acc[MR][NC];
-#pragma GCC unroll 4
+  VecF acc[MR][NC][NT];
+#pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
 #pragma GCC unroll 8
-    for (int c = 0; c < NC; ++c) acc[m][c] = VecF{};
+    for (int c = 0; c < NC; ++c)
+#pragma GCC unroll 2
+      for (int v = 0; v < NT; ++v) acc[m][c][v] = VecF{};
   for (int b = 0; b < batch; ++b) {
     const float* gb = g + b * g_batch;
     const float* xr[NC];
 #pragma GCC unroll 8
     for (int c = 0; c < NC; ++c) xr[c] = x + b * x_batch + off[c];
     for (int t = 0; t < t_out; ++t) {
-      VecF xv[NC];
+      VecF xv[NC][NT];
 #pragma GCC unroll 8
-      for (int c = 0; c < NC; ++c) {
-        if constexpr (Halves) {
-          xv[c] = load_halves(xr[c] + t, xr[c] + x_tstride + t);
-        } else {
-          xv[c] = loadu(xr[c] + t * x_tstride);
+      for (int c = 0; c < NC; ++c)
+#pragma GCC unroll 2
+        for (int v = 0; v < NT; ++v) {
+          if constexpr (Halves) {
+            xv[c][v] = load_halves(xr[c] + t + v * kHalf, xr[c] + x_tstride + t + v * kHalf);
+          } else {
+            xv[c][v] = loadu(xr[c] + t * x_tstride + v * kVL);
+          }
         }
-      }
-#pragma GCC unroll 4
+#pragma GCC unroll 8
       for (int m = 0; m < MR; ++m) {
         VecF gv = splat(gb + m * g_row + t);
 #pragma GCC unroll 8
-        for (int c = 0; c < NC; ++c) acc[m][c] += gv * xv[c];
+        for (int c = 0; c < NC; ++c)
+#pragma GCC unroll 2
+          for (int v = 0; v < NT; ++v) acc[m][c][v] += gv * xv[c][v];
       }
     }
   }
+  // Unrolled, so every accumulator is named by constants and none has to live in memory (indexed at run
+  // time here, GCC stored all of them to the stack on every step of the loop above).
+#pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
+#pragma GCC unroll 8
     for (int c = 0; c < NC; ++c) {
-      float lanes[kVL];
-      storeu(lanes, acc[m][c]);
+      float lanes[NT * kVL];
+#pragma GCC unroll 2
+      for (int v = 0; v < NT; ++v) storeu(lanes + v * kVL, acc[m][c][v]);
       float* o = out + m * out_stride + c * k_taps;
       if constexpr (Halves) {
-        for (int l = 0; l < kVL; ++l) {
-          const int k = l < kHalf ? 2 * l : 2 * (l - kHalf) + 1;
-          if (k < k_taps) o[k] = lanes[l];
+        for (int i = 0; i < NT * kVL; ++i) {
+          const int v = i / kVL, l = i % kVL;
+          const int k = v * kVL + (l < kHalf ? 2 * l : 2 * (l - kHalf) + 1);
+          if (k < k_taps) o[k] = lanes[i];
         }
       } else {
         std::memcpy(o, lanes, sizeof(float) * k_taps);
@@ -222,8 +245,15 @@ void tile_tap_dot(const float* g, int64_t g_row, int64_t g_batch, const float* x
 
 using TapDotFn = void (*)(const float*, int64_t, int64_t, const float*, const int64_t*, int64_t, int64_t, int, int, int,
                           float*, int64_t);
-// MR x NC accumulators + NC tap vectors + 1 broadcast: 4 x 6 (31 registers) with AVX-512, 3 x 3 (13) otherwise.
-constexpr int kTapMR = kWideRegisterFile ? 4 : 3, kTapNC = kWideRegisterFile ? 6 : 3;
-TapDotFn tile_tap_dot_for(int mr, int nc, bool halves = false);  // mr 1..kTapMR, nc 1..kTapNC
+// Tap vectors per row the weight gradient's taps-in-lanes kernels handle (K <= kMaxTapVectors * kVL).
+constexpr int kMaxTapVectors = 2;
+// Tile shapes: MR x NC x NT accumulators + NC x NT tap vectors + 1 broadcast within the registers. One tap
+// vector: 4 x 6 (31 registers) with AVX-512, 3 x 3 (13) otherwise; two: 4 x 3 (31) with AVX-512, 6 x 1
+// (15) otherwise.
+constexpr int tap_rows(int nt) { return kWideRegisterFile ? 4 : (nt == 1 ? 3 : 6); }
+constexpr int tap_columns(int nt) { return kWideRegisterFile ? (nt == 1 ? 6 : 3) : (nt == 1 ? 3 : 1); }
+constexpr int kTapMR = tap_rows(1), kTapNC = tap_columns(1);
+// mr 1..tap_rows(nt), nc 1..tap_columns(nt), nt 1..kMaxTapVectors.
+TapDotFn tile_tap_dot_for(int mr, int nc, bool halves = false, int nt = 1);
 
 }  // namespace p2m::nn::kernels

@@ -146,10 +146,15 @@ TEST_CASE("grad: block conv weight-gradient form, stride 1 (taps in the vector l
                   {random_tensor({2, 9, t_out}, r), random_tensor({2, 8, t_in}, r)});
 }
 
-TEST_CASE("weight gradient at a layer's size (K 15, stride 1 and 2) equals the definition") {
-  // 9 slots, 5 -> 7 channels, K = 15: several channel tiles and row tiles, partial ones too.
-  for (int stride : {1, 2}) {
-    BlockConvSpec sp{9, 5, 9, 7, 15, stride, {}};
+TEST_CASE("weight gradient at a layer's size (K 9-17, strides 1-3) equals the definition") {
+  // 9 slots, 5 -> 7 channels: several channel tiles and row tiles, partial ones too. With 8 lanes K 9-16
+  // take two tap vectors (stride 1 reads the input, 2 its phases, 3 an im2col copy), 17 the dot kernel;
+  // with 16 lanes K <= 16 takes one.
+  for (int kernel : {15, 9, 16, 17})
+  for (int stride : {1, 2, 3}) {
+    CAPTURE(kernel);
+    CAPTURE(stride);
+    BlockConvSpec sp{9, 5, 9, 7, kernel, stride, {}};
     for (int o = 0; o < 9; ++o) {
       std::vector<int> reads;
       for (int i = std::max(0, o - 2); i <= std::min(8, o + 1); ++i) reads.push_back(i);
@@ -164,13 +169,13 @@ TEST_CASE("weight gradient at a layer's size (K 15, stride 1 and 2) equals the d
       for (int co = 0; co < sp.c_out; ++co)
         for (size_t l = 0; l < sp.reads[o].size(); ++l)
           for (int ci = 0; ci < sp.c_in; ++ci)
-            for (int k = 0; k < 15; ++k) {
+            for (int k = 0; k < kernel; ++k) {
               double want = 0;
               for (int bi = 0; bi < b; ++bi)
                 for (int t = 0; t < t_out; ++t)
                   want += double(g.data()[(size_t(bi) * 63 + o * 7 + co) * t_out + t]) *
                           x.data()[(size_t(bi) * 45 + sp.reads[o][l] * 5 + ci) * t_in + t * stride + k];
-              float got = dw.data()[plan->weight_offset(o) + (int64_t(co) * sp.reads[o].size() + l) * 5 * 15 + ci * 15 + k];
+              float got = dw.data()[plan->weight_offset(o) + (int64_t(co) * sp.reads[o].size() + l) * 5 * kernel + ci * kernel + k];
               REQUIRE(got == doctest::Approx(want).epsilon(1e-4).scale(1.0));
             }
   }
