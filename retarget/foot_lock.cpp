@@ -420,9 +420,10 @@ Result<engine::Motion> foot_lock(const FootLockInput& in, const FootLockOptions&
     std::vector<int> chain;  // ik_chain: what the IK moves
     std::vector<double> length;  // per frame: the chain's length, its links as the input pose has them
     // Per frame, the fraction of its length beyond which the leg's reach is eased: the soft reach, or the
-    // input's own span plus the reach margin where the leg is straighter than that (at most the hard reach). With the soft reach
-    // alone a creature that walks on nearly straight legs (the Fox: hips 0.37 H over its feet in its own
-    // walk) was lowered into a crouch (0.30 H) to bring every leg within 0.9 of its length.
+    // input's own span plus the reach margin where the leg is straighter than that (at most the hard
+    // reach). With the soft reach alone a creature that walks on nearly straight legs (the Fox: hips 0.37 H
+    // over its feet in its own walk) was lowered into a crouch (0.30 H) to bring every leg within 0.9 of
+    // its length.
     std::vector<double> soft;
     std::vector<Vec3> targets;
     Vec3 knee_axis_local;  // the knee's bend axis in the limb root's frame, from the most bent frame

@@ -41,7 +41,7 @@ struct FootLockOptions {
   // (root_shift); 0 or less: up and down only (root_offset). A leg left behind by the sliding raw feet then
   // draws the body after its pin instead of lowering it into a crouch. Fox retargets of D1_053 / D1_ex03,
   // hips over the ground (median, raw 0.292 / 0.297 H): up and down only 0.265 / 0.273; cost 1: 0.268 /
-  // 0.276; 0.25 with reach_margin 0.03: 0.278 / 0.281 (hips moved along the ground by 0.006 H median,
+  // 0.276; 0.25 with reach_margin 0.03: 0.277 / 0.279 (hips moved along the ground by 0.006 H median,
   // 0.045 H at most; jitter, contact and slide unchanged to 1 %).
   double horizontal_root_cost = 0.25;
   // How much straighter than the input pose has it a leg may be made before the root moves for it (a share

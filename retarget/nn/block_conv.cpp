@@ -621,11 +621,11 @@ Tensor weight_grad_values(const Tensor& d_y, const Tensor& x, const BlockConvPla
   int tvecs = g.len / kernels::kVL;
   // K <= kMaxTapVectors * kVL: taps in the lanes of nt vectors, one (listed block, c_in) row per
   // accumulator column. Stride 1 reads the (padded copy of the) input rows, stride 2 its two phases in the
-  // two halves of each vector's lanes (when each phase's taps fit nt halves); other strides read an im2col
-  // copy with nt tap vectors per output position.
+  // two halves of each vector's lanes (each phase's ceil(K / 2) taps always fit nt halves); other strides
+  // read an im2col copy with nt tap vectors per output position.
   const int nt = (sp.kernel + kernels::kVL - 1) / kernels::kVL, tap_lanes = nt * kernels::kVL;
   const bool taps_in_lanes = nt <= kernels::kMaxTapVectors;
-  const bool halves = taps_in_lanes && sp.stride == 2 && (sp.kernel + 1) / 2 <= tap_lanes / 2;
+  const bool halves = taps_in_lanes && sp.stride == 2;
   // Where the kernels read each (block, c_in) row's taps: the phase-split input, or the im2col copy.
   // tap_step is the kernels' x_tstride (conv_kernels.h): the distance from a position to the next in
   // the input itself (stride 1), from phase 0 to phase 1 (halves), or from one tap vector to the next.
