@@ -175,9 +175,8 @@ Tensor linear_leaky_relu(const Tensor& x, const Tensor& weight, const Tensor& bi
   };
   if (bf16_products() && detail::small_gemm_bf16_fits(k, m)) {
     // bf16 products: bias and activation on each tile as it is finished (no second pass over y).
-    const std::vector<float> wt = detail::transposed(weight.data(), m, k);
     const detail::BiasLeakyRelu epilogue{pb, slope};
-    detail::small_gemm_bf16(x.data(), n, k, wt.data(), m, py, &epilogue);
+    detail::small_gemm_bf16_wt(x.data(), n, k, weight.data(), m, py, &epilogue);
   } else if (detail::small_gemm_fits(k, m)) {
     // Many rows times a small weight: tile kernels on the transposed weight, then bias and activation.
     const std::vector<float> wt = detail::transposed(weight.data(), m, k);

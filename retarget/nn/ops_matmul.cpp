@@ -5,6 +5,7 @@
 #include "retarget/nn/layout.h"
 #include "retarget/nn/ops.h"
 #include "retarget/nn/parallel.h"
+#include "retarget/nn/precision.h"
 #include "retarget/nn/small_gemm.h"
 
 namespace p2m::nn {
@@ -57,8 +58,12 @@ Tensor matmul_2d(const Tensor& a, const Tensor& b, bool trans_a, bool trans_b) {
   float* py = y.data();
   if (!trans_a && detail::small_gemm_fits(k, m)) {
     // Many rows times a small matrix: the tile kernels read both in place (Eigen would pack a and clear y).
-    const std::vector<float> bt = trans_b ? detail::transposed(b.data(), m, k) : std::vector<float>{};
-    detail::small_gemm(a.data(), n, k, trans_b ? bt.data() : b.data(), m, py);
+    if (trans_b && bf16_products() && detail::small_gemm_bf16_fits(k, m)) {
+      detail::small_gemm_bf16_wt(a.data(), n, k, b.data(), m, py);
+    } else {
+      const std::vector<float> bt = trans_b ? detail::transposed(b.data(), m, k) : std::vector<float>{};
+      detail::small_gemm(a.data(), n, k, trans_b ? bt.data() : b.data(), m, py);
+    }
   } else if (trans_a && !trans_b && detail::tall_gemm_tn_fits(k, n, m)) {
     // A weight gradient over many rows into a narrow result: register tiles, no packing (Eigen packs
     // both operands, which costs as much as the products at these shapes).

@@ -23,12 +23,68 @@ int vectors_for(int64_t m) { return kernels::kMaxNV >= 4 && m % (4 * kernels::kV
 }  // namespace
 
 bool small_gemm_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * kernels::kVL) == 0; }
+// Blocks of kTransposeBlock x kTransposeBlock: one block's source rows and destination rows stay in L1,
+// where an element-by-element transpose of a wide matrix touches a new cache line per store (measured:
+// ~3 % of a bf16 training iteration, serial, for the critics' weights).
+void transpose_into(const float* src, int64_t rows, int64_t cols, float* dst) {
+  constexpr int64_t kTransposeBlock = 32;
+  const auto src_at = Layout<2>::row_major("transpose_into source [rows, cols]", rows, cols);
+  const auto dst_at = Layout<2>::row_major("transpose_into destination [cols, rows]", cols, rows);
+  const int64_t row_blocks = (rows + kTransposeBlock - 1) / kTransposeBlock;
+  auto blocks = [&](int64_t b0, int64_t b1) {
+    for (int64_t rb = b0; rb < b1; ++rb) {
+      const int64_t r0 = rb * kTransposeBlock, r1 = std::min(rows, r0 + kTransposeBlock);
+      for (int64_t c0 = 0; c0 < cols; c0 += kTransposeBlock) {
+        const int64_t c1 = std::min(cols, c0 + kTransposeBlock);
+        for (int64_t c = c0; c < c1; ++c)
+          for (int64_t r = r0; r < r1; ++r) dst[dst_at.at(c, r)] = src[src_at.at(r, c)];
+      }
+    }
+  };
+  if (rows * cols >= (int64_t(1) << 16)) parallel_for(row_blocks, blocks, 1);
+  else blocks(0, row_blocks);
+}
+
 bool small_gemm_bf16_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * bf16::kLanes) == 0; }
 
-// The bf16 product: a's rows rounded to bf16 (k padded to even: its pairs are neighbours), b's rows
-// 2 p and 2 p + 1 interleaved into pair row p, and the same panels and tiles as the fp32 product.
-void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y, const BiasLeakyRelu* epilogue) {
-  using bf16::Bf16;
+namespace {
+
+// b's rows 2 p and 2 p + 1 interleaved into pair row p of b2 ([pair, (j, 2)]; a zero row after an odd k).
+void pack_pairs(const float* b, int64_t k, int64_t m, bf16::Bf16* b2) {
+  const int64_t k2 = (k + 1) / 2;
+  const auto b_at = Layout<2>::row_major("small_gemm bf16 b [pair, (j, 2)]", k2, 2 * m);
+  parallel_for(k2, [&](int64_t p0, int64_t p1) {
+    for (int64_t p = p0; p < p1; ++p)
+      bf16::interleave(b + 2 * p * m, 2 * p + 1 < k ? b + (2 * p + 1) * m : nullptr, m, 2 * p + 1 < k ? m : 0,
+                       b2 + b_at.row({p, 0}, 2 * m));
+  }, std::max<int64_t>(1, 16384 / m));
+}
+
+// The same pairs from b^T given as w [m, k] (a Linear's weight): w's row j rounded to bf16 holds, as one
+// uint32 per pair, the pairs (p, j) for every p; written to b2 sixteen rows of w at a time, so that each
+// pair row of b2 gets a whole cache line per block.
+void pack_pairs_transposed(const float* w, int64_t m, int64_t k, bf16::Bf16* b2) {
+  constexpr int64_t kRows = 16;
+  const int64_t k2 = (k + 1) / 2;
+  const auto w_at = Layout<2>::row_major("small_gemm weight [m, k]", m, k);
+  const auto pairs_at = Layout<2>::row_major("small_gemm bf16 weight rows [row of the block, pair]", kRows, k2);
+  const auto b2_at = Layout<2>::row_major("small_gemm bf16 b as pairs [pair, j]", k2, m);
+  uint32_t* out = reinterpret_cast<uint32_t*>(b2);
+  parallel_for((m + kRows - 1) / kRows, [&](int64_t q0, int64_t q1) {
+    uint32_t* rows = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16WeightRows, pairs_at.size()));
+    for (int64_t q = q0; q < q1; ++q) {
+      const int64_t j0 = q * kRows, count = std::min(kRows, m - j0);
+      bf16::convert_groups(w + w_at.row({j0, 0}, k), count, static_cast<int>(k), k, reinterpret_cast<bf16::Bf16*>(rows), 2 * k2);
+      for (int64_t p = 0; p < k2; ++p)
+        for (int64_t r = 0; r < count; ++r) out[b2_at.at(p, j0 + r)] = rows[pairs_at.at(r, p)];
+    }
+  }, std::max<int64_t>(1, 4096 / (kRows * k2)));
+}
+
+// The bf16 product on b2 (pair rows of b): a's rows rounded to bf16 (k padded to even: its pairs are
+// neighbours), and the same panels and tiles as the fp32 product.
+void small_gemm_bf16_packed(const float* a, int64_t n, int64_t k, const bf16::Bf16* b2, int64_t m, float* y,
+                            const BiasLeakyRelu* epilogue) {
   const int64_t lanes = bf16::kLanes;
   const int nv = m % (4 * lanes) == 0 ? 4 : 2;
   const int mr = nv == 4 ? 4 : bf16::kMaxMR;
@@ -39,12 +95,9 @@ void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64
   const auto b_at = Layout<2>::row_major("small_gemm bf16 b [pair, (j, 2)]", k2, 2 * m);
   const auto y_at = Layout<2>::row_major("small_gemm y [n, m]", n, m);
   uint32_t* a2 = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16Weights, a_at.size()));
-  Bf16* b2 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, b_at.size()));
   parallel_for(n, [&](int64_t r0, int64_t r1) {
-    bf16::convert_groups(a + r0 * k, r1 - r0, static_cast<int>(k), k, reinterpret_cast<Bf16*>(a2 + a_at.at(r0, 0)), 2 * k2);
+    bf16::convert_groups(a + r0 * k, r1 - r0, static_cast<int>(k), k, reinterpret_cast<bf16::Bf16*>(a2 + a_at.at(r0, 0)), 2 * k2);
   }, std::max<int64_t>(1, 8192 / k));
-  for (int64_t p = 0; p < k2; ++p)
-    bf16::interleave(b + 2 * p * m, 2 * p + 1 < k ? b + (2 * p + 1) * m : nullptr, m, 2 * p + 1 < k ? m : 0, b2 + b_at.row({p, 0}, 2 * m));
   const int64_t depth = std::min(k2, max_pairs);
   std::vector<int64_t> off(depth);
   for (int64_t r = 0; r < depth; ++r) off[r] = b_at.at(r, 0);
@@ -74,6 +127,24 @@ void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64
         }
       }
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));
+}
+
+bf16::Bf16* pairs_buffer(int64_t k, int64_t m) {
+  return reinterpret_cast<bf16::Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, size_t((k + 1) / 2 * m)));
+}
+
+}  // namespace
+
+void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y, const BiasLeakyRelu* epilogue) {
+  bf16::Bf16* b2 = pairs_buffer(k, m);
+  pack_pairs(b, k, m, b2);
+  small_gemm_bf16_packed(a, n, k, b2, m, y, epilogue);
+}
+
+void small_gemm_bf16_wt(const float* a, int64_t n, int64_t k, const float* w, int64_t m, float* y, const BiasLeakyRelu* epilogue) {
+  bf16::Bf16* b2 = pairs_buffer(k, m);
+  pack_pairs_transposed(w, m, k, b2);
+  small_gemm_bf16_packed(a, n, k, b2, m, y, epilogue);
 }
 
 void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y) {

@@ -10,13 +10,9 @@
 
 namespace p2m::nn::detail {
 
-// src [rows, cols] row-major written transposed into dst [cols, rows].
-inline void transpose_into(const float* src, int64_t rows, int64_t cols, float* dst) {
-  const auto src_at = Layout<2>::row_major("transpose_into source [rows, cols]", rows, cols);
-  const auto dst_at = Layout<2>::row_major("transpose_into destination [cols, rows]", cols, rows);
-  for (int64_t r = 0; r < rows; ++r)
-    for (int64_t c = 0; c < cols; ++c) dst[dst_at.at(c, r)] = src[src_at.at(r, c)];
-}
+// src [rows, cols] row-major written transposed into dst [cols, rows], in cache-sized blocks (split
+// across the pool when large).
+void transpose_into(const float* src, int64_t rows, int64_t cols, float* dst);
 inline std::vector<float> transposed(const float* src, int64_t rows, int64_t cols) {
   std::vector<float> t(static_cast<std::size_t>(rows * cols));
   transpose_into(src, rows, cols, t.data());
@@ -41,6 +37,9 @@ bool small_gemm_bf16_fits(int64_t k, int64_t m);
 // small_gemm in bf16 (only where cpu_has_bf16()), with an optional bias + activation epilogue: the same
 // values as the product followed by a separate pass, without a second pass over y.
 void small_gemm_bf16(const float* a, int64_t n, int64_t k, const float* b, int64_t m, float* y, const BiasLeakyRelu* epilogue = nullptr);
+// The same product with b given as its transpose w [m, k] (a Linear's weight), rounded and paired
+// straight from w: the same values as small_gemm_bf16(a, n, k, transposed(w), m, ...).
+void small_gemm_bf16_wt(const float* a, int64_t n, int64_t k, const float* w, int64_t m, float* y, const BiasLeakyRelu* epilogue = nullptr);
 
 // Whether tall_gemm_tn serves a^T b for a [rows, n] and b [rows, m]: many rows reduced into a result
 // with few rows (n <= 256) and a width m of whole vectors.

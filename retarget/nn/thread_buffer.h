@@ -20,6 +20,7 @@ enum class ThreadBuffer {
   kBf16Weights,       // bf16 products: the weights (or a product's left side) rounded to bf16
   kBf16InputGradWeights,  // bf16 block conv input gradient: one block's flipped weights in bf16
   kBf16OutputGrad,    // bf16 block conv weight gradient: the output gradient rounded to bf16
+  kBf16WeightRows,    // bf16 products: a block of a Linear weight's rows rounded to bf16, before pairing
   kCount
 };
 

@@ -255,6 +255,39 @@ TEST_CASE("bf16 small products (the critics' layers) match the double reference"
   }
 }
 
+TEST_CASE("bf16 products with the right side given transposed (a Linear's weight) match the double reference") {
+  if (skip_without_bf16()) return;
+  // k odd (the last pair half zero) and deeper than a 256-deep panel; m of 2, 4 and 6 vectors, so that
+  // the 16-row blocks of the weight's pairing end inside and at the end of w.
+  struct Dims {
+    int n, k, m;
+  };
+  for (Dims d : {Dims{13, 7, 32}, Dims{37, 301, 64}, Dims{5, 6, 96}, Dims{70, 1728, 128}}) {
+    Rng r(19);
+    Tensor a = random_tensor({d.n, d.k}, r), w = random_tensor({d.m, d.k}, r);
+    Tensor w_t = Tensor::empty(Shape{d.k, d.m});
+    for (int j = 0; j < d.m; ++j)
+      for (int p = 0; p < d.k; ++p) w_t.data()[size_t(p) * d.m + j] = w.data()[size_t(j) * d.k + p];
+    Tensor y, y_plain;
+    {
+      const PrecisionGuard bf(MatmulPrecision::kBf16);
+      y = matmul_2d(a, w, false, true);
+      y_plain = matmul_2d(a, w_t, false, false);
+    }
+    const std::string what = "matmul_2d x w^T " + std::to_string(d.n) + "x" + std::to_string(d.k) + "x" + std::to_string(d.m);
+    std::vector<Ref> refs(size_t(d.n) * d.m);
+    for (int i = 0; i < d.n; ++i)
+      for (int j = 0; j < d.m; ++j)
+        for (int p = 0; p < d.k; ++p) refs[size_t(i) * d.m + j].add(a.data()[size_t(i) * d.k + p], w.data()[size_t(j) * d.k + p]);
+    check_products(what, y.data(), refs);
+    // The same rounded pairs in the same order as pairing the transposed copy: equal bits.
+    for (size_t i = 0; i < refs.size(); ++i) {
+      INFO(what << " element " << i);
+      REQUIRE(y.data()[i] == y_plain.data()[i]);
+    }
+  }
+}
+
 TEST_CASE("bf16 linear_leaky_relu: bias and activation on the tiles equal a separate pass over the bf16 product") {
   if (skip_without_bf16()) return;
   Rng r(17);
