@@ -30,10 +30,12 @@ class FramePacer {
   // A frame was drawn from start_s to end_s. While training runs, the next one waits so that
   // drawing takes at most kTrainingDuty of the wall time. A frame holds the cores
   // (nn::ComputeHold: the training waits while it draws), so its whole wall time is the
-  // training's loss: a quarter keeps the training at three quarters of its speed alone (issue
-  // 15's bound), and a frame that took 100 ms on a loaded machine is followed by 300 ms of sleep.
+  // training's loss, and the hand-offs and the caches the frame evicts cost a few points more: a
+  // fifth keeps the training above three quarters of its speed alone (issue 15's bound; a quarter
+  // measured 72-73 % on an AVX-512 host in session 15). A frame that took 100 ms on a loaded
+  // machine is followed by 400 ms of sleep.
   void drew(double start_s, double end_s, bool sharing_with_training);
-  static constexpr double kTrainingDuty = 0.25;
+  static constexpr double kTrainingDuty = 0.2;
   // A turn of the loop starts (after its wait): turns are at least one frame slot apart.
   void begin_turn(double now_s) { last_turn_s_ = now_s; }
   // How long to wait for events before the next turn: to the next frame slot while something
