@@ -29,6 +29,25 @@ int resolve_threads(int t) {
 
 std::string clip_label(const engine::Clip& c) { return c.source.empty() ? c.name : c.source; }
 
+// The motion's frames [0, count) with frame 0 repeated where the motion is shorter: a single pose
+// becomes a held pose, and a held pose's retarget its first frame again.
+engine::Motion frames_of_first(const engine::Motion& motion, const engine::Skeleton& skeleton, int count) {
+  const engine::MotionDesc& in = motion.desc();
+  engine::MotionDesc d;
+  d.frame_time_s = in.frame_time_s;
+  d.frame_count = count;
+  d.joint_count = in.joint_count;
+  const size_t joints = static_cast<size_t>(in.joint_count);
+  for (int f = 0; f < count; ++f) {
+    const size_t from = static_cast<size_t>(f < in.frame_count ? f : 0) * joints;
+    d.local_translations.insert(d.local_translations.end(), in.local_translations.begin() + from,
+                                in.local_translations.begin() + from + joints);
+    d.local_rotations.insert(d.local_rotations.end(), in.local_rotations.begin() + from, in.local_rotations.begin() + from + joints);
+  }
+  auto built = engine::Motion::build(std::move(d), skeleton, "held pose");
+  return built ? *built : motion;  // frames of a valid motion on its own skeleton cannot fail
+}
+
 }  // namespace
 
 StoredParams store_params(const nn::ParamStore& store, const nn::Adam& adam) {
@@ -258,9 +277,22 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
   const ModelFile& m = spec_;
   if (auto st = check_same_skeleton(m.source_skeleton, clip, "the model's source skeleton"); !st) return st;
   if (auto st = check_finite(clip); !st) return st;
-  if (clip.motion.frame_count() < 2)
-    return Status::error(format_error(clip_label(clip), 0, "too few frames to retarget", "at least 2",
-                                      std::to_string(clip.motion.frame_count())));
+  if (clip.motion.frame_count() < 1)
+    return Status::error(format_error(clip_label(clip), 0, "no frames to retarget", "at least 1", "0"));
+  if (clip.motion.frame_count() == 1) {
+    // A single pose (a reference or rest pose file) is retargeted as that pose held still for one
+    // training window, and the result's first frame is the answer: the networks and the losses
+    // work on motion, and a held pose is the motion a pose stands for.
+    engine::Clip held = clip;
+    const int frames = std::max(2, static_cast<int>(std::ceil(m.train.window * clip.motion.fps() / m.train.fps)));
+    held.motion = frames_of_first(clip.motion, clip.skeleton, frames);
+    auto d = retarget_detailed(held, options);
+    if (!d) return d.status();
+    d->source_reduced = frames_of_first(d->source_reduced, m.pairing.source.reduced.skeleton, 1);
+    d->target_reduced = frames_of_first(d->target_reduced, m.pairing.target.reduced.skeleton, 1);
+    d->clip.motion = frames_of_first(d->clip.motion, d->clip.skeleton, 1);
+    return d;
+  }
   RetargetDetail out;
   // A clip in another up axis or unit than the training source's is first brought into its frame.
   const engine::Motion in_frame = to_side_frame(m.pairing.source, clip.skeleton, clip.motion, clip.up);

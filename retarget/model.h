@@ -61,7 +61,8 @@ class Model {
   Model& operator=(Model&&) noexcept;
   ~Model();
 
-  // Retargets a clip of the source skeleton (any length, at least 2 frames) into a clip of the target's.
+  // Retargets a clip of the source skeleton (any length; a single frame is retargeted as that pose
+  // held still, and comes back as one frame) into a clip of the target's.
   Result<engine::Clip> retarget(const engine::Clip& source_clip, RetargetOptions options = {}) const;
   Result<RetargetDetail> retarget_detailed(const engine::Clip& source_clip, RetargetOptions options = {}) const;
 

@@ -216,3 +216,40 @@ TEST_CASE("a Model loaded from the file retargets exactly as the Trainer that sa
       CHECK(a->motion.rotation(f, j).w == b->motion.rotation(f, j).w);
     }
 }
+
+TEST_CASE("a single pose is retargeted as that pose held for a training window, and comes back as one frame") {
+  const Model& model = trained().model();
+  const ModelFile& m = model.spec();
+  const engine::Clip pose = test::load_shared_clip("dog/pan_dog_std.bvh");  // the MANN dog's one reference frame
+  REQUIRE(pose.motion.frame_count() == 1);
+  // The same pose held still for one training window, built here frame by frame.
+  const int frames = static_cast<int>(std::ceil(m.train.window * pose.motion.fps() / m.train.fps));
+  engine::MotionDesc d = pose.motion.desc();
+  d.frame_count = frames;
+  d.local_translations.clear();
+  d.local_rotations.clear();
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < pose.motion.joint_count(); ++j) {
+      d.local_translations.push_back(pose.motion.translation(0, j));
+      d.local_rotations.push_back(pose.motion.rotation(0, j));
+    }
+  engine::Clip held = pose;
+  held.motion = *engine::Motion::build(d, pose.skeleton);
+  for (bool cleanup : {false, true}) {
+    INFO("cleanup " << cleanup);
+    auto one = model.retarget_detailed(pose, RetargetOptions{cleanup});
+    auto many = model.retarget_detailed(held, RetargetOptions{cleanup});
+    REQUIRE_MESSAGE(one, one.message());
+    REQUIRE_MESSAGE(many, many.message());
+    REQUIRE(one->clip.motion.frame_count() == 1);
+    REQUIRE(one->source_reduced.frame_count() == 1);
+    REQUIRE(one->target_reduced.frame_count() == 1);
+    REQUIRE(one->clip.skeleton.joint_count() == m.target_skeleton.joint_count());
+    for (int j = 0; j < one->clip.motion.joint_count(); ++j) {
+      CHECK(engine::length(one->clip.motion.translation(0, j) - many->clip.motion.translation(0, j)) == 0.0);
+      const engine::Quat a = one->clip.motion.rotation(0, j), b = many->clip.motion.rotation(0, j);
+      CHECK(a.w == b.w);
+      CHECK(a.x == b.x);
+    }
+  }
+}
