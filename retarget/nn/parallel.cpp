@@ -38,6 +38,14 @@ inline void cpu_relax() {
 #endif
 }
 
+// PoolTiming's counts, in nanoseconds (atomics: workers add their own).
+std::atomic<bool> g_timing{false};
+std::atomic<int64_t> g_jobs{0}, g_region_ns{0}, g_wait_ns{0}, g_busy_ns{0};
+
+inline int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 // Hand-offs happen ~400 times per training step (counted), often for well under a millisecond of work,
 // so both sides spin briefly before sleeping: waking a sleeping worker is slow in a VM (measured: the
 // 2-thread step lost ~15 % to it). Spinning is bounded (kSpin), so
@@ -76,6 +84,8 @@ class Pool {
   // different threads take turns: the pool runs one job at a time.
   void run(const std::function<void(int)>& job) {
     std::lock_guard<std::mutex> turn(run_mu_);
+    const bool timed = g_timing.load(std::memory_order_relaxed);
+    const int64_t start = timed ? now_ns() : 0;
     job_ = &job;
     pending_.store(n_ - 1, std::memory_order_relaxed);
     {
@@ -87,12 +97,19 @@ class Pool {
     t_inside_pool = true;
     job(0);
     t_inside_pool = false;
+    const int64_t own_done = timed ? now_ns() : 0;
     auto all_done = [this] { return pending_.load(std::memory_order_acquire) == 0; };
     if (!spin_until(all_done)) {
       std::unique_lock<std::mutex> lock(mu_);
       done_cv_.wait(lock, all_done);
     }
     job_ = nullptr;
+    if (timed) {
+      const int64_t end = now_ns();
+      g_jobs.fetch_add(1, std::memory_order_relaxed);
+      g_region_ns.fetch_add(end - start, std::memory_order_relaxed);
+      g_wait_ns.fetch_add(end - own_done, std::memory_order_relaxed);
+    }
   }
 
  private:
@@ -107,7 +124,13 @@ class Pool {
       }
       seen = generation_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_relaxed)) return;
-      (*job_)(index);
+      if (g_timing.load(std::memory_order_relaxed)) {
+        const int64_t t0 = now_ns();
+        (*job_)(index);
+        g_busy_ns.fetch_add(now_ns() - t0, std::memory_order_relaxed);
+      } else {
+        (*job_)(index);
+      }
       if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
         std::lock_guard<std::mutex> lock(mu_);  // pairs with the caller's predicate check under mu_
         done_cv_.notify_one();
@@ -150,6 +173,23 @@ ComputeHold::~ComputeHold() {
     g_holds.fetch_sub(1, std::memory_order_acq_rel);
   }
   g_hold_released.notify_all();
+}
+
+void set_pool_timing(bool on) {
+  g_jobs = 0;
+  g_region_ns = 0;
+  g_wait_ns = 0;
+  g_busy_ns = 0;
+  g_timing.store(on, std::memory_order_relaxed);
+}
+
+PoolTiming pool_timing() {
+  PoolTiming t;
+  t.jobs = g_jobs.load(std::memory_order_relaxed);
+  t.region_s = 1e-9 * static_cast<double>(g_region_ns.load(std::memory_order_relaxed));
+  t.caller_wait_s = 1e-9 * static_cast<double>(g_wait_ns.load(std::memory_order_relaxed));
+  t.worker_busy_s = 1e-9 * static_cast<double>(g_busy_ns.load(std::memory_order_relaxed));
+  return t;
 }
 
 void set_thread_yields_to_holds(bool yields) { t_yields_to_holds = yields; }

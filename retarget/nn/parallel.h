@@ -22,6 +22,17 @@ void parallel_for(int64_t n, const std::function<void(int64_t, int64_t)>& fn, in
 // Like parallel_for, but ranges are cut so that their total cost (cost[i] per item) is balanced.
 void parallel_for_cost(const std::vector<int64_t>& cost, const std::function<void(int64_t, int64_t)>& fn);
 
+// Where a multi-threaded step's wall time goes, for benchmarks (p2m-bench iteration --profile 1): counted
+// only while enabled, at two clock reads per job. Serial time is the wall time outside the regions.
+struct PoolTiming {
+  int64_t jobs = 0;          // parallel regions run on the pool
+  double region_s = 0;       // the caller's wall time inside them
+  double caller_wait_s = 0;  // of that, waiting for the other threads after finishing its own range
+  double worker_busy_s = 0;  // summed over the workers: time spent running their ranges
+};
+void set_pool_timing(bool on);  // also resets the counts
+PoolTiming pool_timing();
+
 // Holds: while a ComputeHold is alive anywhere in the process, a thread that yields to holds waits at
 // the start of its next parallel_for (or parallel_for_cost) until no hold is left, or for at most
 // kMaxHoldWait per call. A GUI thread holds the cores while it draws a frame, so the frame does not

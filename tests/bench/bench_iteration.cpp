@@ -48,7 +48,8 @@ P2M_BENCH_HELP("iteration",
                "dog -> T.rex skeletons, random inputs, --batch 16, --window 64 frames, --threads 2 compute\n"
                "threads; --iters 10 timed iterations after one warm-up.\n"
                "--config default: our training default (D_M also trains G); reference: the released code's\n"
-               "choices, the same work as the PyTorch reference. --profile 1 adds a per-op table (stderr).\n"
+               "choices, the same work as the PyTorch reference. --profile 1 adds a per-op table and the\n"
+               "wall time split into the compute pool's parallel regions and serial code (stderr).\n"
                "--precision auto|fp32|bf16: the convolutions' and critics' products (auto: bf16 where the CPU\n"
                "has AVX-512 BF16; the default is fp32, the configuration measured before issue 15).\n"
                "Prints ms_per_iter (wall), cpu_ms_per_iter (process CPU, all threads) and parameter counts.\n"
@@ -117,6 +118,7 @@ int run(const std::vector<std::string>& args) {
   HistoryPool pool(net.train.history_size, net.train.history_probability);
   train_iteration(net, b, pool, rng);  // warm-up: scratch buffers, thread pool
   nn::set_op_profiling(profile);
+  nn::set_pool_timing(profile);
   const double t0 = bench::now_s(), c0 = bench::cpu_s();
   float sink = 0;
   for (int i = 0; i < iters; ++i) sink += train_iteration(net, b, pool, rng).generator_total;
@@ -128,7 +130,16 @@ int run(const std::vector<std::string>& args) {
               static_cast<long long>(net.pose_params.size()), static_cast<long long>(net.motion_params.size()),
               nn::precision_name(precision), sink == sink ? "true" : "false");
   if (profile) {
+    const nn::PoolTiming pt = nn::pool_timing();
+    nn::set_pool_timing(false);
     nn::set_op_profiling(false);
+    // Wall time per iteration split into the pool's parallel regions and the serial rest.
+    const double region_ms = pt.region_s * 1000.0 / iters;
+    std::fprintf(stderr,
+                 "pool (ms per iteration): %.0f parallel regions %.2f (the caller waiting at their ends %.2f, workers busy "
+                 "%.2f), serial %.2f of %.2f wall\n",
+                 double(pt.jobs) / iters, region_ms, pt.caller_wait_s * 1000.0 / iters, pt.worker_busy_s * 1000.0 / iters,
+                 ms - region_ms, ms);
     std::fprintf(stderr, "%-28s %8s %10s %8s %10s   (ms per iteration)\n", "op", "fwd n", "fwd ms", "bwd n", "bwd ms");
     for (const nn::OpProfile& p : nn::op_profile())
       std::fprintf(stderr, "%-28s %8.1f %10.2f %8.1f %10.2f\n", p.name, double(p.forward_calls) / iters,
