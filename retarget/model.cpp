@@ -29,12 +29,12 @@ int resolve_threads(int t) {
 
 std::string clip_label(const engine::Clip& c) { return c.source.empty() ? c.name : c.source; }
 
-// The motion's frames [0, count) with frame 0 repeated where the motion is shorter: a single pose
-// becomes a held pose, and a held pose's retarget its first frame again.
-engine::Motion frames_of_first(const engine::Motion& motion, const engine::Skeleton& skeleton, int count) {
+// The motion's frames [0, count) with frame 0 repeated where the motion is shorter, at `frame_time_s`: a
+// single pose becomes a held pose, and a held pose's retarget its first frame again.
+engine::Motion frames_of_first(const engine::Motion& motion, const engine::Skeleton& skeleton, int count, double frame_time_s) {
   const engine::MotionDesc& in = motion.desc();
   engine::MotionDesc d;
-  d.frame_time_s = in.frame_time_s;
+  d.frame_time_s = frame_time_s;
   d.frame_count = count;
   d.joint_count = in.joint_count;
   const size_t joints = static_cast<size_t>(in.joint_count);
@@ -283,14 +283,15 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
     // A single pose (a reference or rest pose file) is retargeted as that pose held still for one
     // training window, and the result's first frame is the answer: the networks and the losses
     // work on motion, and a held pose is the motion a pose stands for.
+    // Held at the model's own rate (not the file's frame time, which a one-frame file barely states).
     engine::Clip held = clip;
-    const int frames = std::max(2, static_cast<int>(std::ceil(m.train.window * clip.motion.fps() / m.train.fps)));
-    held.motion = frames_of_first(clip.motion, clip.skeleton, frames);
+    const double frame_time = 1.0 / m.train.fps;
+    held.motion = frames_of_first(clip.motion, clip.skeleton, std::max(2, m.train.window), frame_time);
     auto d = retarget_detailed(held, options);
     if (!d) return d.status();
-    d->source_reduced = frames_of_first(d->source_reduced, m.pairing.source.reduced.skeleton, 1);
-    d->target_reduced = frames_of_first(d->target_reduced, m.pairing.target.reduced.skeleton, 1);
-    d->clip.motion = frames_of_first(d->clip.motion, d->clip.skeleton, 1);
+    d->source_reduced = frames_of_first(d->source_reduced, m.pairing.source.reduced.skeleton, 1, frame_time);
+    d->target_reduced = frames_of_first(d->target_reduced, m.pairing.target.reduced.skeleton, 1, frame_time);
+    d->clip.motion = frames_of_first(d->clip.motion, d->clip.skeleton, 1, d->clip.motion.frame_time_s());
     return d;
   }
   RetargetDetail out;

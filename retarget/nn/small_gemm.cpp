@@ -23,6 +23,7 @@ int vectors_for(int64_t m) { return kernels::kMaxNV >= 4 && m % (4 * kernels::kV
 }  // namespace
 
 bool small_gemm_fits(int64_t k, int64_t m) { return k >= 1 && m % (2 * kernels::kVL) == 0; }
+
 // Blocks of kTransposeBlock x kTransposeBlock: one block's source rows and destination rows stay in L1,
 // where an element-by-element transpose of a wide matrix touches a new cache line per store (measured:
 // ~3 % of a bf16 training iteration, serial, for the critics' weights).

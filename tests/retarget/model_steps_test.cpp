@@ -218,13 +218,15 @@ TEST_CASE("a Model loaded from the file retargets exactly as the Trainer that sa
 }
 
 TEST_CASE("a single pose is retargeted as that pose held for a training window, and comes back as one frame") {
+  // pan_dog_std.bvh states 60 fps; the hold is at the model's rate whatever a one-frame file says.
   const Model& model = trained().model();
   const ModelFile& m = model.spec();
   const engine::Clip pose = test::load_shared_clip("dog/pan_dog_std.bvh");  // the MANN dog's one reference frame
   REQUIRE(pose.motion.frame_count() == 1);
-  // The same pose held still for one training window, built here frame by frame.
-  const int frames = static_cast<int>(std::ceil(m.train.window * pose.motion.fps() / m.train.fps));
+  // The same pose held still for one training window at the model's rate, built here frame by frame.
+  const int frames = m.train.window;
   engine::MotionDesc d = pose.motion.desc();
+  d.frame_time_s = 1.0 / m.train.fps;
   d.frame_count = frames;
   d.local_translations.clear();
   d.local_rotations.clear();
