@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/analysis.h"
 #include "engine/kinematics.h"
@@ -40,6 +41,17 @@ Status check_finite(const engine::Clip& clip) {
                                               clip.skeleton.name(j) + "'",
                                           "finite numbers", "NaN or Inf"));
   return Status::ok();
+}
+
+Status check_resampled_length(const engine::Clip& clip, double fps) {
+  const engine::Motion& m = clip.motion;
+  const double frames = std::floor(std::max(0, m.frame_count() - 1) * m.frame_time_s() * fps + 1e-6) + 1;
+  if (frames <= engine::kMaxFrames) return Status::ok();
+  char found[160];
+  std::snprintf(found, sizeof found, "%.4g frames (%d frames of %g s)", frames, m.frame_count(), m.frame_time_s());
+  return Status::error(format_error(clip.source.empty() ? clip.name : clip.source, 0, "clip too long once resampled",
+                                    "at most " + std::to_string(engine::kMaxFrames) + " frames at " + std::to_string(static_cast<int>(fps)) + " fps",
+                                    found));
 }
 
 engine::Motion reduce_and_resample(const ReducedSkeleton& reduced, const engine::Skeleton& original,

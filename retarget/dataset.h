@@ -21,6 +21,9 @@ Status check_same_skeleton(const engine::Skeleton& reference, const engine::Clip
 // Every rotation and translation of the clip is finite (readers already check; this guards clips built
 // in code). The message names the clip, the frame and the joint.
 Status check_finite(const engine::Clip& clip);
+// The clip resampled at `fps` keeps to engine::kMaxFrames: a file's frame time can be anything positive
+// (a long clip stating 100 s a frame would become millions of frames at 30 fps and never finish).
+Status check_resampled_length(const engine::Clip& clip, double fps);
 
 // A clip's motion on its side's reduced skeleton, resampled at `fps` (fps <= 0 keeps the clip's rate:
 // target poses are unordered, so they are never interpolated).

@@ -23,6 +23,7 @@ Result<ClipMetrics> evaluate_written(const Model& model, const engine::Clip& sou
   if (auto s = check_same_skeleton(model.target_skeleton(), written, "the model's target skeleton"); !s) return s;
   const Pairing& p = model.pairing();
   const double fps = model.spec().train.fps, eps = model.spec().train.contact_epsilon;
+  if (auto s = check_resampled_length(source_clip, fps); !s) return s;
   const engine::Skeleton& ssk = p.source.reduced.skeleton;
   const engine::Motion source = reduce_and_resample(p.source.reduced, model.source_skeleton(), source_clip.motion, fps);
   const engine::Motion& target = written.motion;

@@ -277,6 +277,7 @@ Result<RetargetDetail> Model::retarget_detailed(const engine::Clip& clip, Retarg
   const ModelFile& m = spec_;
   if (auto st = check_same_skeleton(m.source_skeleton, clip, "the model's source skeleton"); !st) return st;
   if (auto st = check_finite(clip); !st) return st;
+  if (auto st = check_resampled_length(clip, m.train.fps); !st) return st;
   if (clip.motion.frame_count() < 1)
     return Status::error(format_error(clip_label(clip), 0, "no frames to retarget", "at least 1", "0"));
   if (clip.motion.frame_count() == 1) {

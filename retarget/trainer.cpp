@@ -172,6 +172,7 @@ static Status prepare_data(Trainer::Impl& impl, const TrainerInputs& in, bool us
   for (const engine::Clip& c : in.source_clips) {
     if (auto s = check_same_skeleton(m.source_skeleton, c, "the model's source skeleton"); !s) return s;
     if (auto s = check_finite(c); !s) return s;
+    if (auto s = check_resampled_length(c, m.train.fps); !s) return s;
   }
   for (const engine::Clip& c : in.target_poses) {
     if (auto s = check_same_skeleton(m.target_skeleton, c, "the model's target skeleton"); !s) return s;

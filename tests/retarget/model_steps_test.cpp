@@ -255,3 +255,19 @@ TEST_CASE("a single pose is retargeted as that pose held for a training window, 
     }
   }
 }
+
+TEST_CASE("a clip whose frame time would make it longer than kMaxFrames at the model's rate is refused, not resampled") {
+  const Model& model = trained().model();
+  engine::Clip slow = test::load_shared_clip("dog/D1_053_KAN01_002.bvh");
+  engine::MotionDesc d = slow.motion.desc();
+  d.frame_time_s = 100.0;  // 3844 frames of 100 s: 11.5 million frames at 30 fps
+  slow.motion = *engine::Motion::build(d, slow.skeleton);
+  auto out = model.retarget_detailed(slow);
+  REQUIRE_FALSE(out);
+  CHECK(out.message().find("clip too long once resampled") != std::string::npos);
+  CHECK(out.message().find("D1_053_KAN01_002") != std::string::npos);
+  // At 2 s a frame it is 230 k frames: within the bound.
+  d.frame_time_s = 2.0;
+  slow.motion = *engine::Motion::build(d, slow.skeleton);
+  CHECK(check_resampled_length(slow, model.spec().train.fps));
+}
