@@ -45,7 +45,7 @@ Status check_finite(const engine::Clip& clip) {
 
 Status check_resampled_length(const engine::Clip& clip, double fps) {
   const engine::Motion& m = clip.motion;
-  const double frames = std::floor(std::max(0, m.frame_count() - 1) * m.frame_time_s() * fps + 1e-6) + 1;
+  const double frames = resampled_frame_count(m, fps);
   if (frames <= engine::kMaxFrames) return Status::ok();
   char found[160];
   std::snprintf(found, sizeof found, "%.4g frames (%d frames of %g s)", frames, m.frame_count(), m.frame_time_s());

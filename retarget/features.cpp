@@ -18,15 +18,20 @@ using engine::Quat;
 using engine::Skeleton;
 using engine::Vec3;
 
+double resampled_frame_count(const Motion& motion, double fps) {
+  const int n = motion.frame_count();
+  if (n == 0) return 0;
+  // The small slack keeps an exact multiple (e.g. 2 s at 30 fps) from losing its last frame.
+  return std::floor((n - 1) * motion.frame_time_s() * fps + 1e-6) + 1;
+}
+
 Motion resample(const Skeleton& skeleton, const Motion& motion, double fps) {
   const int n = motion.frame_count();
   const int joints = motion.joint_count();
   MotionDesc d;
   d.frame_time_s = 1.0 / fps;
   d.joint_count = joints;
-  const double duration = (n - 1) * motion.frame_time_s();
-  // The small slack keeps an exact multiple (e.g. 2 s at 30 fps) from losing its last frame.
-  d.frame_count = n == 0 ? 0 : static_cast<int>(std::floor(duration * fps + 1e-6)) + 1;
+  d.frame_count = static_cast<int>(resampled_frame_count(motion, fps));
   d.local_translations.resize(static_cast<size_t>(d.frame_count) * joints);
   d.local_rotations.resize(d.local_translations.size());
   for (int k = 0; k < d.frame_count; ++k) {

@@ -66,8 +66,11 @@ engine::Quat body_frame(const engine::Skeleton& skeleton, const std::vector<engi
                         int up_axis);
 
 // The clip resampled at `fps` over the same duration (slerp rotations, lerp translations); the
-// last sample is at or before the clip's end. Frame count = floor(duration * fps) + 1.
+// last sample is at or before the clip's end. Frame count = resampled_frame_count(motion, fps).
 engine::Motion resample(const engine::Skeleton& skeleton, const engine::Motion& motion, double fps);
+// floor(duration * fps) + 1 (0 for an empty clip), as a double so that a clip whose frame time makes
+// it too long to hold can be told before it is resampled (dataset.h check_resampled_length).
+double resampled_frame_count(const engine::Motion& motion, double fps);
 
 // Features of a clip at `fps` (resampled first when the clip's rate differs by more than 1e-6).
 // `with_velocity` false gives a target pose set: no horizontal displacement, only the root's height.

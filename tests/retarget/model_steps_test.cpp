@@ -252,6 +252,8 @@ TEST_CASE("a single pose is retargeted as that pose held for a training window, 
       const engine::Quat a = one->clip.motion.rotation(0, j), b = many->clip.motion.rotation(0, j);
       CHECK(a.w == b.w);
       CHECK(a.x == b.x);
+      CHECK(a.y == b.y);
+      CHECK(a.z == b.z);
     }
   }
 }
