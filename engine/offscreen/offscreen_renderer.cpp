@@ -12,6 +12,19 @@ Result<OffscreenRenderer> OffscreenRenderer::create(int width, int height, const
   return OffscreenRenderer(std::move(*context), std::move(*renderer));
 }
 
+OffscreenRenderer::~OffscreenRenderer() {
+  (void)context_.make_current();  // fails only for a moved-from one, which owns no GL objects
+}
+
+OffscreenRenderer& OffscreenRenderer::operator=(OffscreenRenderer&& other) noexcept {
+  if (this != &other) {
+    (void)context_.make_current();
+    renderer_ = std::move(other.renderer_);  // ours are deleted here, in our context
+    context_ = std::move(other.context_);
+  }
+  return *this;
+}
+
 Result<render::Image> OffscreenRenderer::render(const render::Scene& scene, const render::Camera& camera) {
   if (Status s = context_.make_current(); !s) return s;
   if (Status s = renderer_.draw(scene, camera, context_.width(), context_.height()); !s) return s;

@@ -13,6 +13,11 @@ namespace p2m::offscreen {
 class OffscreenRenderer {
  public:
   static Result<OffscreenRenderer> create(int width, int height, const render::RendererOptions& options = {});
+  // GL names are per context: the renderer's objects are deleted with its own context current, not
+  // whichever another renderer left current (which would delete that one's objects of the same names).
+  ~OffscreenRenderer();
+  OffscreenRenderer(OffscreenRenderer&&) noexcept = default;
+  OffscreenRenderer& operator=(OffscreenRenderer&& other) noexcept;
   Result<render::Image> render(const render::Scene& scene, const render::Camera& camera);
   Status resize(int width, int height) { return context_.resize(width, height); }
   int width() const { return context_.width(); }

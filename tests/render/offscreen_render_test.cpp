@@ -187,3 +187,18 @@ TEST_CASE("resolving only where the scene drew gives the picture a whole-frame r
   CHECK_MESSAGE(differing == 0, differing << " bytes differ; renders kept at " << test::keep_artifact(s.image, "resolve_rect")
                                           << " and " << test::keep_artifact(*image, "resolve_whole"));
 }
+
+TEST_CASE("a second renderer that comes and goes leaves the first one's picture as it was") {
+  // GL names are per context, and the second one's objects have the same names as the first's:
+  // deleted with the first context current, they would take the first renderer's with them.
+  const Shot before = render_pair(40);
+  {
+    auto other = offscreen::OffscreenRenderer::create(kWidth / 2, kHeight / 2);
+    REQUIRE_MESSAGE(other, other.message());
+    auto image = other->render(before.scene, before.camera);
+    REQUIRE_MESSAGE(image, image.message());
+    REQUIRE(renderer().render(before.scene, before.camera));  // the first one current when the other goes
+  }
+  const Shot after = render_pair(40);
+  CHECK(after.image.rgba == before.image.rgba);
+}
