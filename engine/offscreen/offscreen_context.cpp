@@ -66,6 +66,10 @@ Status OffscreenContext::make_current() {
   return Status::ok();
 }
 
+bool OffscreenContext::is_current() const {
+  return impl_ && impl_->context && impl_->api->get_current_context() == impl_->context;
+}
+
 Status OffscreenContext::resize(int width, int height) {
   if (Status s = check_size(width, height); !s) return s;
   impl_->buffer.assign(static_cast<size_t>(width) * height * 4, 0);

@@ -22,6 +22,7 @@ class OffscreenContext {
   ~OffscreenContext();
 
   Status make_current();
+  bool is_current() const;  // this context is the calling thread's current one
   // Reallocates the framebuffer; the context stays current.
   Status resize(int width, int height);
   int width() const { return width_; }

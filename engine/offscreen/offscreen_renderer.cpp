@@ -13,13 +13,13 @@ Result<OffscreenRenderer> OffscreenRenderer::create(int width, int height, const
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
-  (void)context_.make_current();  // fails only for a moved-from one, which owns no GL objects
+  if (!context_.is_current()) renderer_.abandon_gl_objects();
 }
 
 OffscreenRenderer& OffscreenRenderer::operator=(OffscreenRenderer&& other) noexcept {
   if (this != &other) {
-    (void)context_.make_current();
-    renderer_ = std::move(other.renderer_);  // ours are deleted here, in our context
+    if (!context_.is_current()) renderer_.abandon_gl_objects();
+    renderer_ = std::move(other.renderer_);
     context_ = std::move(other.context_);
   }
   return *this;

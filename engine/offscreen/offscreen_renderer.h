@@ -13,8 +13,10 @@ namespace p2m::offscreen {
 class OffscreenRenderer {
  public:
   static Result<OffscreenRenderer> create(int width, int height, const render::RendererOptions& options = {});
-  // GL names are per context: the renderer's objects are deleted with its own context current, not
-  // whichever another renderer left current (which would delete that one's objects of the same names).
+  // GL names are per context: the renderer's objects are deleted only with its own context current.
+  // With another one current (another renderer's, whose objects have the same names) they are
+  // left to die with the context. No GL call is made then: at exit, Mesa may have stopped its
+  // threads already, and making a context current would crash.
   ~OffscreenRenderer();
   OffscreenRenderer(OffscreenRenderer&&) noexcept = default;
   OffscreenRenderer& operator=(OffscreenRenderer&& other) noexcept;

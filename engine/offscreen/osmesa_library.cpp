@@ -42,6 +42,7 @@ Result<OsmesaApi> load_osmesa(const std::vector<std::string>& names) {
   resolve(lib, "OSMesaDestroyContext", &api.destroy_context, &missing);
   resolve(lib, "OSMesaMakeCurrent", &api.make_current, &missing);
   resolve(lib, "OSMesaGetProcAddress", &api.get_proc_address, &missing);
+  resolve(lib, "OSMesaGetCurrentContext", &api.get_current_context, &missing);
   if (!missing.empty())
     return Status::error(format_error("offscreen", 0, "the OSMesa library lacks entry points",
                                       "OSMesa 11.2 or newer (OSMesaCreateContextAttribs)", "no " + missing));

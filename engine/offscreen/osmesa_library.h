@@ -16,6 +16,7 @@ struct OsmesaApi {
   void (*destroy_context)(Context) = nullptr;
   unsigned char (*make_current)(Context, void* buffer, unsigned type, int width, int height) = nullptr;
   void (*(*get_proc_address)(const char* name))() = nullptr;
+  Context (*get_current_context)() = nullptr;
 };
 
 // Loads the library once per process (thread-safe) and never unloads it: contexts may live until exit.

@@ -31,4 +31,5 @@ file(GLOB P2M_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(p2m_render STATIC ${P2M_RENDER_SOURCES} ${P2M_SHADER_HEADER})
 target_include_directories(p2m_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(p2m_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(p2m_render PUBLIC p2m_engine p2m_glad PRIVATE p2m_warnings)
+# meshoptimizer (mesh levels of detail) is opened with dlopen on first use: meshopt_library.h.
+target_link_libraries(p2m_render PUBLIC p2m_engine p2m_glad PRIVATE ${CMAKE_DL_LIBS} p2m_warnings)

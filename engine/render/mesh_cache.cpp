@@ -1,6 +1,7 @@
 // Uploading a SkinnedMesh: every primitive's vertices and indices appended into one set of
 // attribute buffers (locations 0-5 of shaders/skinned.vert) under one VAO, draw batches over
-// runs of primitives, one mipmapped texture per decoded image.
+// runs of primitives with their levels of detail after the full triangles in the index buffer,
+// one mipmapped texture per decoded image.
 #include "engine/render/mesh_cache.h"
 
 #include <glad/gl.h>
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+
+#include "engine/render/mesh_lod.h"
 
 namespace p2m::render {
 
@@ -35,7 +38,7 @@ void append(std::vector<T>& to, const std::vector<T>& from) {
   to.insert(to.end(), from.begin(), from.end());
 }
 
-SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh) {
+SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, bool lod) {
   SkinnedMeshGl g;
   g.mesh = mesh;
   for (const engine::MeshTexture& t : mesh->textures) {
@@ -76,9 +79,23 @@ SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh) {
     for (std::uint32_t i : p.indices) indices.push_back(base + i);
     const int count = static_cast<int>(p.indices.size());
     if (!g.batches.empty() && g.batches.back().texture == texture && g.batches.back().double_sided == p.double_sided)
-      g.batches.back().index_count += count;
+      g.batches.back().levels[0].index_count += count;
     else
-      g.batches.push_back({first, count, texture, p.double_sided});
+      g.batches.push_back({{{first, count, 0.0f}}, {0.0f}, texture, p.double_sided});
+  }
+  const Result<const MeshoptApi*> meshopt = lod ? meshopt_api() : Result<const MeshoptApi*>(Status::error("not asked for"));
+  g.has_lod = meshopt.is_ok();
+  if (g.has_lod) {
+    for (MeshBatchGl& b : g.batches) {
+      const MeshLodGl full = b.levels[0];
+      const std::vector<LodLevel> levels = build_lod_levels(
+          **meshopt, positions, std::span<const std::uint32_t>(indices).subspan(static_cast<size_t>(full.first_index), static_cast<size_t>(full.index_count)));
+      for (size_t l = 1; l < levels.size(); ++l) {
+        b.levels.push_back({static_cast<int>(indices.size()), static_cast<int>(levels[l].indices.size()), levels[l].error});
+        b.errors.push_back(levels[l].error);
+        append(indices, levels[l].indices);
+      }
+    }
   }
 
   glGenVertexArrays(1, &g.vao);
@@ -116,7 +133,7 @@ const SkinnedMeshGl& MeshCache::get(const std::shared_ptr<const engine::SkinnedM
   entries_.erase(std::remove_if(entries_.begin(), entries_.end(), [](const SkinnedMeshGl& m) { return m.mesh.expired(); }), entries_.end());
   for (const SkinnedMeshGl& m : entries_)
     if (m.mesh.lock() == mesh) return m;
-  entries_.push_back(make(mesh));
+  entries_.push_back(make(mesh, lod_));
   return entries_.back();
 }
 

@@ -10,12 +10,19 @@
 
 namespace p2m::render {
 
+// One level of detail of a batch (mesh_lod.h): a range of the mesh's index buffer.
+struct MeshLodGl {
+  int first_index = 0;
+  int index_count = 0;
+  float error = 0;  // bind-space units; 0 for the full triangles
+};
+
 // Consecutive primitives that share a texture and sidedness: one draw call. Their base colours
 // travel per vertex, so a mesh of many plain materials (BrainStem: 59) is one draw.
 struct MeshBatchGl {
-  int first_index = 0;  // into the mesh's index buffer
-  int index_count = 0;
-  int texture = -1;     // into SkinnedMeshGl::textures
+  std::vector<MeshLodGl> levels;  // [0]: every triangle; then coarser, errors ascending
+  std::vector<float> errors;      // levels' errors, for choose_lod_level
+  int texture = -1;               // into SkinnedMeshGl::textures
   bool double_sided = false;
 };
 
@@ -26,6 +33,7 @@ struct SkinnedMeshGl {
   unsigned buffers[7] = {0, 0, 0, 0, 0, 0, 0};
   std::vector<MeshBatchGl> batches;  // in primitive order
   std::vector<unsigned> textures;
+  bool has_lod = false;  // levels were asked for and meshoptimizer was there to build them
 };
 
 class MeshCache {
@@ -34,11 +42,16 @@ class MeshCache {
   MeshCache(const MeshCache&) = delete;
   MeshCache& operator=(const MeshCache&) = delete;
   ~MeshCache();
-  // The GL objects of `mesh`, uploading it when new; drops meshes that have died.
+  // The GL objects of `mesh`, uploading it when new (with levels of detail when set_lod(true) was
+  // called before); drops meshes that have died.
   const SkinnedMeshGl& get(const std::shared_ptr<const engine::SkinnedMesh>& mesh);
+  void set_lod(bool on) { lod_ = on; }
+  // Forgets every entry without deleting its GL objects (Renderer::abandon_gl_objects).
+  void abandon() { entries_.clear(); }
 
  private:
   std::vector<SkinnedMeshGl> entries_;
+  bool lod_ = false;
 };
 
 }  // namespace p2m::render

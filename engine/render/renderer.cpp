@@ -10,12 +10,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 
 #include <glm/gtc/type_ptr.hpp>
 
 #include "engine/check.h"
 #include "engine/render/mesh_cache.h"
+#include "engine/render/mesh_lod.h"
 #include "engine/render/meshes.h"
 #include "engine/render/p2m_shaders.h"
 #include "engine/render/screen_cover.h"
@@ -134,6 +136,24 @@ class PassTimer {
 
 }  // namespace
 
+// How many pixels one bind-space unit of a mesh can span on screen this frame: the joints' largest
+// scale (bind -> display) over the depth of the nearest corner of the mesh's bounds. Infinite
+// (the full mesh) without bounds or when the mesh reaches the near plane.
+float pixels_per_bind_unit(const MeshInstance& mi, const glm::mat4& view, float px_per_unit_at_1, float near_plane) {
+  if (mi.bounds.empty()) return std::numeric_limits<float>::infinity();
+  float nearest = std::numeric_limits<float>::infinity();
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 corner((c & 1) ? mi.bounds.hi.x : mi.bounds.lo.x, (c & 2) ? mi.bounds.hi.y : mi.bounds.lo.y,
+                           (c & 4) ? mi.bounds.hi.z : mi.bounds.lo.z);
+    nearest = std::min(nearest, -(view * glm::vec4(corner, 1.0f)).z);
+  }
+  if (!(nearest > near_plane)) return std::numeric_limits<float>::infinity();
+  float scale = 0.0f;
+  for (const glm::mat4& j : mi.joints)
+    for (int c = 0; c < 3; ++c) scale = std::max(scale, glm::length(glm::vec3(j[c])));
+  return scale * px_per_unit_at_1 / nearest;
+}
+
 // Bones hidden by a mesh are drawn again over it at this opacity, so the skeleton reads through.
 constexpr float kHiddenBoneAlpha = 0.35f;
 
@@ -141,6 +161,8 @@ struct Renderer::Impl {
   GLuint bone_program = 0, sphere_program = 0, disc_program = 0, flat_program = 0;
   GLuint skinned_program = 0, skinned_textured_program = 0;  // plain and textured materials
   MeshCache meshes;
+  Status mesh_lod_status;
+  long long mesh_triangles_drawn = 0;
   GLuint joint_buffer = 0, joint_texture = 0;  // the buffer texture of joint rows
   std::vector<glm::vec4> joint_rows;
   MeshGl disc;
@@ -155,8 +177,10 @@ struct Renderer::Impl {
   PassTimer timer;
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   int msaa_width = 0, msaa_height = 0;
+  bool abandoned = false;  // abandon_gl_objects: nothing to delete
 
   ~Impl() {
+    if (abandoned) return;
     for (GLuint p : {bone_program, sphere_program, disc_program, flat_program, skinned_program, skinned_textured_program})
       if (p) glDeleteProgram(p);
     if (joint_texture) glDeleteTextures(1, &joint_texture);
@@ -170,11 +194,14 @@ struct Renderer::Impl {
     if (flat_vao) glDeleteVertexArrays(1, &flat_vao);
     release_msaa();
   }
-  void draw_meshes(const std::vector<MeshInstance>& items) {
+  // `px_per_unit_at_1`: pixels per display unit one unit in front of the eye.
+  void draw_meshes(const std::vector<MeshInstance>& items, const glm::mat4& view, float px_per_unit_at_1, float near_plane) {
+    mesh_triangles_drawn = 0;
     if (items.empty()) return;
     for (const MeshInstance& mi : items) {
       if (!mi.mesh || mi.joints.size() != mi.mesh->bind.size()) continue;  // a mismatch is the builder's bug
       const SkinnedMeshGl& g = meshes.get(mi.mesh);
+      const float px_per_bind_unit = pixels_per_bind_unit(mi, view, px_per_unit_at_1, near_plane);
       joint_rows.clear();
       for (const glm::mat4& j : mi.joints)
         for (int r = 0; r < 3; ++r) joint_rows.push_back(glm::vec4(j[0][r], j[1][r], j[2][r], j[3][r]));
@@ -198,8 +225,10 @@ struct Renderer::Impl {
         }
         if (b.double_sided) glDisable(GL_CULL_FACE);
         else glEnable(GL_CULL_FACE);
-        glDrawElements(GL_TRIANGLES, b.index_count, GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>(static_cast<size_t>(b.first_index) * sizeof(std::uint32_t)));
+        const MeshLodGl& level = b.levels[static_cast<size_t>(choose_lod_level(b.errors, px_per_bind_unit))];
+        mesh_triangles_drawn += level.index_count / 3;
+        glDrawElements(GL_TRIANGLES, level.index_count, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(static_cast<size_t>(level.first_index) * sizeof(std::uint32_t)));
       }
     }
     glBindVertexArray(0);
@@ -243,6 +272,13 @@ Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 Renderer::~Renderer() = default;
 
 int Renderer::msaa_samples() const { return impl_->samples; }
+void Renderer::abandon_gl_objects() {
+  if (!impl_) return;
+  impl_->abandoned = true;
+  impl_->meshes.abandon();
+}
+const Status& Renderer::mesh_lod_status() const { return impl_->mesh_lod_status; }
+long long Renderer::mesh_triangles_drawn() const { return impl_->mesh_triangles_drawn; }
 const std::vector<PassTime>& Renderer::pass_times() const { return impl_->pass_times; }
 
 Result<Renderer> Renderer::create(const RendererOptions& options) {
@@ -302,6 +338,9 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
   m.samples = options.msaa_samples > 1 ? std::min(options.msaa_samples, static_cast<int>(max_samples)) : 0;
   if (m.samples < 2) m.samples = 0;
   m.time_passes = options.time_passes;
+  if (!options.mesh_lod) m.mesh_lod_status = Status::error("mesh levels of detail are off");
+  else if (const Result<const MeshoptApi*> api = meshopt_api(); !api) m.mesh_lod_status = api.status();
+  m.meshes.set_lod(m.mesh_lod_status.is_ok());
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     return Status::error(format_error("renderer", 0, "OpenGL error while creating the renderer", "GL_NO_ERROR", "0x" + std::to_string(e)));
   return r;
@@ -311,6 +350,8 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   if (width < 1 || height < 1)
     return Status::error(format_error("renderer", 0, "bad viewport", "a positive size", std::to_string(width) + "x" + std::to_string(height)));
   Impl& m = *impl_;
+  if (m.abandoned)
+    return Status::error(format_error("renderer", 0, "drawing after abandon_gl_objects", "a renderer whose context lives", "abandoned"));
   m.timer.start(m.time_passes, m.pass_times);
   GLint target_fbo = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target_fbo);
@@ -367,15 +408,15 @@ Status Renderer::draw(const Scene& scene, const Camera& camera, int width, int h
   glEnable(GL_DEPTH_TEST);
   glDepthMask(GL_TRUE);
   glCullFace(GL_BACK);
-  m.draw_meshes(scene.meshes);
+  const glm::mat4 view = camera.view();
+  const float px_per_unit_at_1 = 0.5f * static_cast<float>(height) / std::tan(0.5f * camera.fov_y_rad);
+  m.draw_meshes(scene.meshes, view, px_per_unit_at_1, camera.near_plane);
   m.timer.end("meshes");
   glEnable(GL_CULL_FACE);
   // Each joint sphere and bone to its tessellation level (meshes.h) by its radius in pixels:
   // r * cot(fov / 2) * (height / 2) at its distance in front of the eye (a bone: its wider end,
   // at the nearer one). llvmpipe's time in the skeleton passes goes by triangles, and most
   // spheres and bones are a few pixels across.
-  const glm::mat4 view = camera.view();
-  const float px_per_unit_at_1 = 0.5f * static_cast<float>(height) / std::tan(0.5f * camera.fov_y_rad);
   const auto radius_px = [&](glm::vec3 centre, float radius) {
     const float depth = -(view * glm::vec4(centre, 1.0f)).z;
     return depth > camera.near_plane ? radius * px_per_unit_at_1 / depth : 1e30f;

@@ -15,6 +15,9 @@ namespace p2m::render {
 
 struct RendererOptions {
   int msaa_samples = 4;  // 0 or 1: no multisampling
+  // Skinned meshes drawn small use a coarser level of detail (mesh_lod.h: within half a pixel of
+  // the full mesh). Off: every triangle, always.
+  bool mesh_lod = true;
   // Measurement only: finish the GL work after each pass of a draw and record its CPU time
   // (pass_times). Serialises the driver, so a frame gets slower.
   bool time_passes = false;
@@ -38,6 +41,14 @@ class Renderer {
   // Draws into the viewport (0, 0, width, height) of the currently bound draw framebuffer.
   Status draw(const Scene& scene, const Camera& camera, int width, int height);
   int msaa_samples() const;
+  // Whether meshes get levels of detail: asked for, and meshoptimizer loaded (the message says why not).
+  const Status& mesh_lod_status() const;
+  // Skinned-mesh triangles the last draw submitted, after choosing levels of detail.
+  long long mesh_triangles_drawn() const;
+  // For a context that goes away while another one is current: forgets the GL objects without
+  // deleting them (the context's end frees them; deleting now would hit the current context's
+  // objects of the same names). The renderer cannot draw after this.
+  void abandon_gl_objects();
   // The passes of the last draw (empty unless RendererOptions::time_passes).
   const std::vector<PassTime>& pass_times() const;
 

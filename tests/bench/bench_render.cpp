@@ -36,13 +36,15 @@ P2M_BENCH_HELP("render",
                "Measures offscreen rendering on llvmpipe (OSMesa): one 1280x720 frame of two skeletons (the\n"
                "MANN dog D1_010_KAN01_002 and the Truebones chicken, or --source/--target CLIP) side by side\n"
                "with trajectories and contacts: scene build + draw + read back, --frames 30 frames after one\n"
-               "warm-up, --msaa S samples (default: the renderer's). --passes 1 times each pass of the renderer\n"
+               "warm-up, --msaa S samples (default: the renderer's), --lod 0 to draw every mesh triangle (default\n"
+               "1: levels of detail, engine/render/mesh_lod.h). --passes 1 times each pass of the renderer\n"
                "instead (glFinish after each, so frames get slower) and prints their mean CPU ms as \"passes\".\n"
                "Prints ms_per_frame (mean wall), ms_median, ms_best, the mean wall time of each step\n"
                "(build_ms: the Scene on the CPU; draw_ms: the GL calls, where llvmpipe shades vertices and\n"
                "bins triangles; finish_ms: glFinish, its rasterizer threads; read_ms: the copy out),\n"
                "cpu_ms_per_frame (process CPU, all threads: on a shared machine it tells load from work),\n"
-               "main_cpu_ms (the calling thread's part of it) and the GL renderer string.");
+               "main_cpu_ms (the calling thread's part of it), mesh_triangles (drawn per frame, mean; of\n"
+               "mesh_triangles_full), lod (on, or why not) and the GL renderer string.");
 
 int bench_render(const std::vector<std::string>& args) {
   std::string source = shared_data_dir() + "/dog/D1_010_KAN01_002.bvh";
@@ -56,6 +58,7 @@ int bench_render(const std::vector<std::string>& args) {
     if (args[i] == "--source") source = args[i + 1];
     if (args[i] == "--target") target = args[i + 1];
     if (args[i] == "--mesh") mesh_path = args[i + 1];
+    if (args[i] == "--lod") ropt.mesh_lod = std::atoi(args[i + 1].c_str()) != 0;
     if (args[i] == "--passes") ropt.time_passes = std::atoi(args[i + 1].c_str()) != 0;
   }
   if (!mesh_path.empty()) source = mesh_path;
@@ -87,6 +90,7 @@ int bench_render(const std::vector<std::string>& args) {
   camera.frame(layout.view, static_cast<float>(width) / height);
   struct Times {
     double build = 0, draw = 0, finish = 0, read = 0;
+    long long mesh_triangles = 0;
     std::vector<render::PassTime> passes;  // summed over frames, in the renderer's order
   };
   // OffscreenRenderer::render's steps one by one, so each can be timed.
@@ -110,6 +114,7 @@ int bench_render(const std::vector<std::string>& args) {
     t.draw += t2 - t1;
     t.finish += t3 - t2;
     t.read += t4 - t3;
+    t.mesh_triangles += r->renderer().mesh_triangles_drawn();
     for (const render::PassTime& p : r->renderer().pass_times()) {
       auto it = std::find_if(t.passes.begin(), t.passes.end(), [&](const render::PassTime& q) { return q.name == p.name; });
       if (it == t.passes.end()) t.passes.push_back(p);
@@ -133,6 +138,12 @@ int bench_render(const std::vector<std::string>& args) {
   for (double w : walls) total += w;
   std::sort(walls.begin(), walls.end());
   const double ms = 1e3 / frames;
+  long long full_triangles = 0;
+  if (mesh)
+    for (const engine::MeshPrimitive& p : mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
+  const Status& lod_status = r->renderer().mesh_lod_status();
+  std::string lod = lod_status ? std::string("on") : lod_status.message();
+  std::replace_if(lod.begin(), lod.end(), [](char c) { return c == '"' || c == '\\' || static_cast<unsigned char>(c) < 32; }, '\'');
   std::string passes;
   for (const render::PassTime& p : times.passes) {
     char item[160];
@@ -143,10 +154,11 @@ int bench_render(const std::vector<std::string>& args) {
   std::printf("{\"bench\":\"render\",\"width\":%d,\"height\":%d,\"skeletons\":2,\"mesh\":\"%s\",\"mesh_vertices\":%d,"
               "\"mesh_primitives\":%d,\"msaa\":%d,\"frames\":%d,\"ms_per_frame\":%.3f,\"ms_median\":%.3f,\"ms_best\":%.3f,"
               "\"build_ms\":%.3f,\"draw_ms\":%.3f,\"finish_ms\":%.3f,\"read_ms\":%.3f,\"cpu_ms_per_frame\":%.3f,"
-              "\"main_cpu_ms\":%.3f,%s%s%s\"gl\":\"%s\"}\n",
+              "\"main_cpu_ms\":%.3f,\"mesh_triangles\":%lld,\"mesh_triangles_full\":%lld,\"lod\":\"%s\",%s%s%s\"gl\":\"%s\"}\n",
               width, height, mesh_path.c_str(), mesh ? mesh->vertex_count() : 0, mesh ? int(mesh->primitives.size()) : 0,
               r->renderer().msaa_samples(), frames, total * ms, 1e3 * walls[walls.size() / 2], 1e3 * walls.front(),
               times.build * ms, times.draw * ms, times.finish * ms, times.read * ms, cpu * ms, main_cpu * ms,
+              times.mesh_triangles / frames, full_triangles, lod.c_str(),
               passes.empty() ? "" : "\"passes\":{", passes.c_str(), passes.empty() ? "" : "},", render::gl_description().c_str());
   return 0;
 }

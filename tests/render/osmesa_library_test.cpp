@@ -15,6 +15,7 @@ TEST_CASE("osmesa_api resolves every entry point once and hands out the same tab
   CHECK(bool((*a)->create_context_attribs));
   CHECK(bool((*a)->destroy_context));
   CHECK(bool((*a)->make_current));
+  CHECK(bool((*a)->get_current_context));
   REQUIRE(bool((*a)->get_proc_address));
   // GL entry points come through the library's own lookup, without a context.
   CHECK(bool((*a)->get_proc_address("glClear")));

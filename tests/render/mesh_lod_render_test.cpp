@@ -1,0 +1,151 @@
+// Levels of detail on screen (engine/render/mesh_lod.h): BrainStem (61 666 triangles) drawn small
+// enough that a coarser level is chosen looks like every triangle drawn. The yardstick is the full
+// mesh itself: the coarser level changes its silhouette and its colours less than panning the
+// camera by a quarter of a pixel does, and every skinned vertex of the full mesh (our CPU skinning,
+// projected) still lands on pixels the coarser mesh drew.
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/clip_io.h"
+#include "engine/gltf_mesh.h"
+#include "engine/offscreen/offscreen_renderer.h"
+#include "engine/render/scene_builder.h"
+#include "engine/skinning.h"
+#include "tests/render/render_check.h"
+#include "tests/test_paths.h"
+
+using namespace p2m;
+using namespace p2m::render;
+
+namespace {
+
+// BrainStem ~300 pixels tall, about as in `p2m-bench render --mesh` at 1280x720 beside a second
+// creature, and half that, where a coarser level still is chosen.
+struct Size {
+  int width, height;
+};
+constexpr Size kSizes[] = {{640, 360}, {320, 180}};
+
+struct Character {
+  engine::Clip clip;
+  std::shared_ptr<const engine::SkinnedMesh> mesh;
+  ClipTrack track;
+};
+
+const Character& brainstem() {
+  static const Character c = [] {
+    Character out;
+    auto clip = engine::load_clip(test::shared_data("gltf/BrainStem.glb"));
+    REQUIRE_MESSAGE(clip, clip.message());
+    auto mesh = engine::read_gltf_mesh(test::shared_data("gltf/BrainStem.glb"));
+    REQUIRE_MESSAGE(mesh, mesh.message());
+    out.clip = std::move(*clip);
+    out.mesh = std::make_shared<engine::SkinnedMesh>(std::move(*mesh));
+    auto t = make_clip_track(out.clip, DisplayScale::kCommonHeight, engine::UpAxis::Y);
+    REQUIRE_MESSAGE(t, t.message());
+    out.track = std::move(*t);
+    REQUIRE(attach_mesh(out.track, out.clip, out.mesh));
+    return out;
+  }();
+  return c;
+}
+
+struct Shot {
+  Camera camera;
+  Image image;
+  glm::vec3 offset{0};
+  long long triangles = 0;
+};
+
+Shot render_at(Size size, int frame, bool mesh, bool lod, float pan_px = 0.0f) {
+  const Character& c = brainstem();
+  RendererOptions ro;
+  ro.mesh_lod = lod;
+  auto r = offscreen::OffscreenRenderer::create(size.width, size.height, ro);
+  REQUIRE_MESSAGE(r, r.message());
+  if (lod) REQUIRE_MESSAGE(r->renderer().mesh_lod_status(), r->renderer().mesh_lod_status().message());
+  SceneOptions o;
+  o.trajectories = false;
+  o.contacts = false;
+  const Layout layout = layout_side_by_side({{&c.track, 0, c.track.frame_count - 1}}, o);
+  o.stage = layout.stage;
+  o.mesh = mesh;
+  o.bones = false;
+  Shot s;
+  s.offset = layout.offsets[0];
+  const Scene scene = build_scene({{&c.track, frame, s.offset, track_colour(0)}}, o);
+  s.camera.frame(layout.view, static_cast<float>(size.width) / static_cast<float>(size.height));
+  s.camera.pan(pan_px / static_cast<float>(size.height), 0.0f);
+  auto image = r->render(scene, s.camera);
+  REQUIRE_MESSAGE(image, image.message());
+  s.image = std::move(*image);
+  s.triangles = r->renderer().mesh_triangles_drawn();
+  return s;
+}
+
+bool changed(const Shot& shot, const Shot& bare, const std::uint8_t* q) {
+  const std::uint8_t* b = &bare.image.rgba[static_cast<size_t>(q - shot.image.rgba.data())];
+  return std::abs(q[0] - b[0]) + std::abs(q[1] - b[1]) + std::abs(q[2] - b[2]) > 12;
+}
+
+// How far `other` is from `full`: the pixels where one shows the mesh and the other the stage
+// (each against its own bare stage), and the sum of absolute colour differences where `full`
+// shows the mesh.
+struct Change {
+  int mesh = 0;  // pixels where `full` shows the mesh
+  int silhouette = 0;
+  long long colour = 0;
+};
+Change change_on_mesh(const Shot& full, const Shot& bare, const Shot& other, const Shot& other_bare) {
+  Change c;
+  for (size_t i = 0; i < full.image.rgba.size(); i += 4) {
+    const bool in_full = changed(full, bare, &full.image.rgba[i]);
+    c.mesh += in_full;
+    c.silhouette += in_full != changed(other, other_bare, &other.image.rgba[i]);
+    if (in_full)
+      for (int k = 0; k < 3; ++k) c.colour += std::abs(full.image.rgba[i + k] - other.image.rgba[i + k]);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("BrainStem drawn small with levels of detail: fewer triangles, the same picture") {
+  const Character& c = brainstem();
+  long long full_triangles = 0;
+  for (const engine::MeshPrimitive& p : c.mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
+  for (const Size size : kSizes)
+  for (int frame : {0, c.track.frame_count / 2}) {
+    CAPTURE(size.height);
+    CAPTURE(frame);
+    const Shot bare = render_at(size, frame, false, true);
+    const Shot full = render_at(size, frame, true, false);
+    const Shot lod = render_at(size, frame, true, true);
+    CHECK(full.triangles == full_triangles);
+    CHECK(lod.triangles * 10 <= full_triangles * 6);
+    const Shot pan = render_at(size, frame, true, false, 0.25f), pan_bare = render_at(size, frame, false, false, 0.25f);
+    const Change by_lod = change_on_mesh(full, bare, lod, bare), by_pan = change_on_mesh(full, bare, pan, pan_bare);
+    INFO(lod.triangles << " of " << full_triangles << " triangles; silhouettes differ at " << by_lod.silhouette
+                       << " pixels (a quarter-pixel pan: " << by_pan.silhouette << "), colours by " << by_lod.colour << " ("
+                       << by_pan.colour << ")");
+    CHECK(by_lod.mesh * 100 > size.width * size.height);
+    const bool same = by_lod.silhouette < by_pan.silhouette && by_lod.colour < by_pan.colour;
+    if (!same)
+      MESSAGE("kept: " << test::keep_artifact(full.image, "brainstem_full_" + std::to_string(size.height) + "_" + std::to_string(frame))
+                       << " and " << test::keep_artifact(lod.image, "brainstem_lod_" + std::to_string(size.height) + "_" + std::to_string(frame)));
+    CHECK(same);
+    // Every vertex of the full mesh, skinned on the CPU, on a pixel the coarser mesh drew.
+    const std::vector<engine::Vec3> world = engine::skinned_positions(*c.mesh, c.clip.skeleton, c.clip.motion, frame);
+    int covered = 0;
+    for (const engine::Vec3& p : world) {
+      const glm::vec4 d = c.track.display_from_file * glm::vec4(p.x, p.y, p.z, 1);
+      const glm::vec2 px = lod.camera.project(glm::vec3(d) + lod.offset, size.width, size.height);
+      covered += test::any_pixel_near(lod.image, px, 1.5f, [&](const std::uint8_t* q) { return changed(lod, bare, q); });
+    }
+    CHECK(covered == static_cast<int>(world.size()));
+  }
+}
