@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "engine/render/shared_library.h"
+
 #ifndef P2M_OSMESA_SONAME
 #define P2M_OSMESA_SONAME "libOSMesa.so.8"
 #endif
@@ -23,20 +25,10 @@ bool resolve(void* lib, const char* name, Fn* out, std::string* missing) {
 }  // namespace
 
 Result<OsmesaApi> load_osmesa(const std::vector<std::string>& names) {
+  const Result<void*> opened = render::open_shared_library(names, "offscreen", "OSMesa", "OSMesa (Debian: libosmesa6)");
+  if (!opened) return opened.status();
+  void* lib = *opened;
   OsmesaApi api;
-  void* lib = nullptr;
-  std::string why;
-  for (const std::string& name : names) {
-    // RTLD_LOCAL: its LLVM and GL symbols stay out of the global namespace of the process.
-    lib = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (lib) break;
-    if (const char* e = dlerror(); e && why.empty()) why = e;
-  }
-  if (!lib) {
-    const std::string first = names.empty() ? std::string("(none named)") : names.front();
-    return Status::error(format_error("offscreen", 0, "cannot load the OSMesa library " + first,
-                                      "OSMesa installed (Debian: libosmesa6)", why.empty() ? "no library named" : why));
-  }
   std::string missing;
   resolve(lib, "OSMesaCreateContextAttribs", &api.create_context_attribs, &missing);
   resolve(lib, "OSMesaDestroyContext", &api.destroy_context, &missing);

@@ -3,24 +3,16 @@
 
 #include <dlfcn.h>
 
+#include "engine/render/shared_library.h"
+
 namespace p2m::render {
 
 Result<MeshoptApi> load_meshopt(const std::vector<std::string>& names) {
-  void* lib = nullptr;
-  std::string why;
-  for (const std::string& name : names) {
-    lib = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (lib) break;
-    if (const char* e = dlerror(); e && why.empty()) why = e;
-  }
-  if (!lib) {
-    const std::string first = names.empty() ? std::string("(none named)") : names.front();
-    return Status::error(format_error("render", 0, "cannot load the meshoptimizer library " + first,
-                                      "meshoptimizer installed (Debian: libmeshoptimizer2d)", why.empty() ? "no library named" : why));
-  }
+  const Result<void*> lib = open_shared_library(names, "render", "meshoptimizer", "meshoptimizer (Debian: libmeshoptimizer2d)");
+  if (!lib) return lib.status();
   MeshoptApi api;
-  api.simplify = reinterpret_cast<decltype(api.simplify)>(dlsym(lib, "meshopt_simplify"));
-  api.simplify_scale = reinterpret_cast<decltype(api.simplify_scale)>(dlsym(lib, "meshopt_simplifyScale"));
+  api.simplify = reinterpret_cast<decltype(api.simplify)>(dlsym(*lib, "meshopt_simplify"));
+  api.simplify_scale = reinterpret_cast<decltype(api.simplify_scale)>(dlsym(*lib, "meshopt_simplifyScale"));
   if (!api.simplify || !api.simplify_scale)
     return Status::error(format_error("render", 0, "the meshoptimizer library lacks entry points",
                                       "meshoptimizer 0.18 or newer (meshopt_simplify with options)",

@@ -30,27 +30,8 @@ struct Size {
 };
 constexpr Size kSizes[] = {{640, 360}, {320, 180}};
 
-struct Character {
-  engine::Clip clip;
-  std::shared_ptr<const engine::SkinnedMesh> mesh;
-  ClipTrack track;
-};
-
-const Character& brainstem() {
-  static const Character c = [] {
-    Character out;
-    auto clip = engine::load_clip(test::shared_data("gltf/BrainStem.glb"));
-    REQUIRE_MESSAGE(clip, clip.message());
-    auto mesh = engine::read_gltf_mesh(test::shared_data("gltf/BrainStem.glb"));
-    REQUIRE_MESSAGE(mesh, mesh.message());
-    out.clip = std::move(*clip);
-    out.mesh = std::make_shared<engine::SkinnedMesh>(std::move(*mesh));
-    auto t = make_clip_track(out.clip, DisplayScale::kCommonHeight, engine::UpAxis::Y);
-    REQUIRE_MESSAGE(t, t.message());
-    out.track = std::move(*t);
-    REQUIRE(attach_mesh(out.track, out.clip, out.mesh));
-    return out;
-  }();
+const test::MeshedClip& brainstem() {
+  static const test::MeshedClip c = test::load_meshed_clip("gltf/BrainStem.glb");
   return c;
 }
 
@@ -62,7 +43,7 @@ struct Shot {
 };
 
 Shot render_at(Size size, int frame, bool mesh, bool lod, float pan_px = 0.0f) {
-  const Character& c = brainstem();
+  const test::MeshedClip& c = brainstem();
   RendererOptions ro;
   ro.mesh_lod = lod;
   auto r = offscreen::OffscreenRenderer::create(size.width, size.height, ro);
@@ -115,7 +96,7 @@ Change change_on_mesh(const Shot& full, const Shot& bare, const Shot& other, con
 }  // namespace
 
 TEST_CASE("BrainStem drawn small with levels of detail: fewer triangles, the same picture") {
-  const Character& c = brainstem();
+  const test::MeshedClip& c = brainstem();
   long long full_triangles = 0;
   for (const engine::MeshPrimitive& p : c.mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
   for (const Size size : kSizes)

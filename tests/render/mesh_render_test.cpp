@@ -23,29 +23,10 @@ namespace {
 
 constexpr int kWidth = 320, kHeight = 240;
 
-struct Fox {
-  engine::Clip walk;
-  std::shared_ptr<const engine::SkinnedMesh> mesh;
-  ClipTrack track;
-};
+using Fox = test::MeshedClip;
 
 const Fox& fox() {
-  static const Fox f = [] {
-    Fox out;
-    engine::LoadOptions lo;
-    lo.gltf_animation = "Walk";
-    auto clip = engine::load_clip(test::shared_data("gltf/Fox.glb"), lo);
-    REQUIRE_MESSAGE(clip, clip.message());
-    auto mesh = engine::read_gltf_mesh(test::shared_data("gltf/Fox.glb"));
-    REQUIRE_MESSAGE(mesh, mesh.message());
-    out.walk = std::move(*clip);
-    out.mesh = std::make_shared<engine::SkinnedMesh>(std::move(*mesh));
-    auto t = make_clip_track(out.walk, DisplayScale::kCommonHeight, engine::UpAxis::Y);
-    REQUIRE_MESSAGE(t, t.message());
-    out.track = std::move(*t);
-    REQUIRE(attach_mesh(out.track, out.walk, out.mesh));
-    return out;
-  }();
+  static const Fox f = test::load_meshed_clip("gltf/Fox.glb", "Walk");
   return f;
 }
 
@@ -96,7 +77,7 @@ Shot render_fox(int frame, bool mesh, bool bones, offscreen::OffscreenRenderer& 
 // the Fox's black nose is as dark as the background.
 double covered_fraction(const Shot& shot, const Shot& bare, int frame) {
   const Fox& f = fox();
-  const std::vector<engine::Vec3> world = engine::skinned_positions(*f.mesh, f.walk.skeleton, f.walk.motion, frame);
+  const std::vector<engine::Vec3> world = engine::skinned_positions(*f.mesh, f.clip.skeleton, f.clip.motion, frame);
   int covered = 0;
   for (const engine::Vec3& p : world) {
     const glm::vec4 d = f.track.display_from_file * glm::vec4(p.x, p.y, p.z, 1);

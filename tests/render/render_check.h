@@ -5,12 +5,18 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 
+#include <doctest/doctest.h>
 #include <glm/glm.hpp>
 
+#include "engine/clip_io.h"
+#include "engine/gltf_mesh.h"
 #include "engine/render/image.h"
 #include "engine/render/scene.h"
+#include "engine/render/scene_builder.h"
+#include "tests/test_paths.h"
 
 namespace p2m::test {
 
@@ -21,6 +27,31 @@ inline std::string keep_artifact(const render::Image& image, const std::string& 
   const std::string path = dir + "/" + name + ".png";
   const Status s = render::write_png(path, image);
   return s ? path : "(could not save: " + s.message() + ")";
+}
+
+// A glTF clip of ../shared/data with its skinned mesh attached to its track (common height, +Y up).
+struct MeshedClip {
+  engine::Clip clip;
+  std::shared_ptr<const engine::SkinnedMesh> mesh;
+  render::ClipTrack track;
+};
+
+// `animation` empty: the file's first. Fails the test case when the file does not load.
+inline MeshedClip load_meshed_clip(const std::string& shared_path, const std::string& animation = {}) {
+  MeshedClip out;
+  engine::LoadOptions lo;
+  lo.gltf_animation = animation;
+  auto clip = engine::load_clip(shared_data(shared_path), lo);
+  REQUIRE_MESSAGE(clip, clip.message());
+  auto mesh = engine::read_gltf_mesh(shared_data(shared_path));
+  REQUIRE_MESSAGE(mesh, mesh.message());
+  out.clip = std::move(*clip);
+  out.mesh = std::make_shared<engine::SkinnedMesh>(std::move(*mesh));
+  auto t = render::make_clip_track(out.clip, render::DisplayScale::kCommonHeight, engine::UpAxis::Y);
+  REQUIRE_MESSAGE(t, t.message());
+  out.track = std::move(*t);
+  REQUIRE(render::attach_mesh(out.track, out.clip, out.mesh));
+  return out;
 }
 
 inline bool near_colour(const std::uint8_t* p, glm::vec4 c, int tolerance) {
