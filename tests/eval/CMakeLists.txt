@@ -15,3 +15,8 @@ add_test(NAME eval:train_ablate_weights
          COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_ablate.py $<TARGET_FILE:p2m>
                  ${CMAKE_SOURCE_DIR}/samples)
 set_tests_properties(eval:train_ablate_weights PROPERTIES LABELS eval TIMEOUT 300)
+# measure_feet.py's slide decomposition (by stance position, after a root that follows the feet) on
+# synthetic files with a hand-computed answer.
+add_test(NAME eval:measure_feet_slide_parts
+         COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_measure_feet.py ${CMAKE_CURRENT_BINARY_DIR}/measure_feet)
+set_tests_properties(eval:measure_feet_slide_parts PROPERTIES LABELS eval TIMEOUT 120)

@@ -13,7 +13,11 @@ H = chain length (sum of bone offsets) from the first branching joint to the fir
 to the head. Prints planted-foot height, penetration (of the feet against the ground; body_penetration: that, or
 any other joint not below a foot against the floor, the ground lowered by how far the poses put their lowest joint
 under their lowest foot), source contact share, foot slide (x the source's own), contact consistency and
-jitter."""
+jitter. Where a planted foot slides: `slide_by_stance_position` (the slide on source contact frames by how many
+frames the frame is from the nearer end of its contact run: 0, 1, 2, 3-4, 5-7, 8+) and `slide_root_cancelled`
+(the slide left once a horizontal move of the whole body cancels, frame by frame, the mean move of the feet
+planted then: what a root that follows the planted feet could remove; the rest is the feet moving against
+each other)."""
 import argparse
 import json
 import math
@@ -204,6 +208,35 @@ def main():
                 height_sum += abs(tpos[t][tf[k]][up] - foot_ground[k]) / ht
                 slide_t += hdist(tpos[t][tf[k]], tpos[t - 1][tf[k]], up) / ht
                 slide_s += hdist(spos[t][sf[k]], spos[t - 1][sf[k]], up) / hs
+    # Runs of source contact per foot; each contact frame's distance to the nearer end of its run.
+    bins = [(0, 1), (1, 2), (2, 3), (3, 5), (5, 8), (8, 1 << 30)]
+    by_bin = [[0.0, 0] for _ in bins]
+    for k in range(n):
+        t = 0
+        while t < frames:
+            if not sl[k][t]:
+                t += 1
+                continue
+            end = t
+            while end < frames and sl[k][end]:
+                end += 1
+            for q in range(max(t, 1), end):
+                e = min(q - t, end - 1 - q)
+                b = next(i for i, (lo, hi) in enumerate(bins) if lo <= e < hi)
+                by_bin[b][0] += hdist(tpos[q][tf[k]], tpos[q - 1][tf[k]], up) / ht
+                by_bin[b][1] += 1
+            t = end
+    cancelled, cancelled_count = 0.0, 0
+    for t in range(1, frames):
+        planted = [k for k in range(n) if sl[k][t]]
+        if not planted:
+            continue
+        moves = [[tpos[t][tf[k]][i] - tpos[t - 1][tf[k]][i] for i in range(3)] for k in planted]
+        mean = [sum(m[i] for m in moves) / len(moves) for i in range(3)]
+        for m in moves:
+            cancelled += math.sqrt(sum((m[i] - mean[i]) ** 2 for i in range(3) if i != up)) / ht
+            cancelled_count += 1
+
     def feet_under(t):
         return any(tpos[t][tf[k]][up] < foot_ground[k] - 0.02 * ht for k in range(len(tf)))
     under = sum(1 for t in range(frames) if feet_under(t))
@@ -228,6 +261,9 @@ def main():
         "slide_ratio": slide_t / slide_s if slide_s > 0 else float("inf"),
         "contact_consistency": agree / (n * frames),
         "jitter": 100 * jit / max(1, count),
+        "slide_by_stance_position": {f"{lo}" + ("+" if hi > 1000 else "" if hi == lo + 1 else f"-{hi - 1}"):
+                                     100 * v / max(1, c) for (lo, hi), (v, c) in zip(bins, by_bin)},
+        "slide_root_cancelled": 100 * cancelled / max(1, cancelled_count),
     }
     if a.hips:
         j = index(tgt, a.hips)
@@ -237,6 +273,8 @@ def main():
         print(json.dumps(out))
     else:
         for k, v in out.items():
+            if isinstance(v, dict):
+                v = "  ".join(f"{b}: {x:.4f}" for b, x in v.items())
             print(f"{k:20s} {v:.4f}" if isinstance(v, float) else f"{k:20s} {v}")
 
 
