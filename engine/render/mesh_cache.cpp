@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "engine/render/mesh_lod.h"
 
 namespace p2m::render {
 
@@ -81,20 +80,24 @@ SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, bool 
     if (!g.batches.empty() && g.batches.back().texture == texture && g.batches.back().double_sided == p.double_sided)
       g.batches.back().levels[0].index_count += count;
     else
-      g.batches.push_back({{{first, count, 0.0f}}, {0.0f}, texture, p.double_sided});
+      g.batches.push_back({{{first, count}}, {}, texture, p.double_sided});
   }
   const Result<const MeshoptApi*> meshopt = lod ? meshopt_api() : Result<const MeshoptApi*>(Status::error("not asked for"));
   g.has_lod = meshopt.is_ok();
-  if (g.has_lod) {
-    for (MeshBatchGl& b : g.batches) {
-      const MeshLodGl full = b.levels[0];
-      const std::vector<LodLevel> levels = build_lod_levels(
-          **meshopt, positions, std::span<const std::uint32_t>(indices).subspan(static_cast<size_t>(full.first_index), static_cast<size_t>(full.index_count)));
-      for (size_t l = 1; l < levels.size(); ++l) {
-        b.levels.push_back({static_cast<int>(indices.size()), static_cast<int>(levels[l].indices.size()), levels[l].error});
-        b.errors.push_back(levels[l].error);
-        append(indices, levels[l].indices);
-      }
+  for (MeshBatchGl& b : g.batches) {
+    const MeshLodGl full = b.levels[0];
+    const std::span<const std::uint32_t> own =
+        std::span<const std::uint32_t>(indices).subspan(static_cast<size_t>(full.first_index), static_cast<size_t>(full.index_count));
+    if (!g.has_lod) {
+      b.stats.push_back({});
+      continue;
+    }
+    const std::vector<LodLevel> levels = build_lod_levels(**meshopt, positions, own);
+    b.stats.push_back(levels[0].stats);
+    for (size_t l = 1; l < levels.size(); ++l) {
+      b.levels.push_back({static_cast<int>(indices.size()), static_cast<int>(levels[l].indices.size())});
+      b.stats.push_back(levels[l].stats);
+      append(indices, levels[l].indices);
     }
   }
 

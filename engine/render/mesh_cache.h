@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/gltf_mesh.h"
+#include "engine/render/mesh_lod.h"
 
 namespace p2m::render {
 
@@ -14,14 +15,13 @@ namespace p2m::render {
 struct MeshLodGl {
   int first_index = 0;
   int index_count = 0;
-  float error = 0;  // bind-space units; 0 for the full triangles
 };
 
 // Consecutive primitives that share a texture and sidedness: one draw call. Their base colours
 // travel per vertex, so a mesh of many plain materials (BrainStem: 59) is one draw.
 struct MeshBatchGl {
-  std::vector<MeshLodGl> levels;  // [0]: every triangle; then coarser, errors ascending
-  std::vector<float> errors;      // levels' errors, for choose_lod_level
+  std::vector<MeshLodGl> levels;  // [0]: every triangle; then coarser
+  std::vector<LodStats> stats;    // per level, for choose_lod_level
   int texture = -1;               // into SkinnedMeshGl::textures
   bool double_sided = false;
 };

@@ -225,7 +225,7 @@ struct Renderer::Impl {
         }
         if (b.double_sided) glDisable(GL_CULL_FACE);
         else glEnable(GL_CULL_FACE);
-        const MeshLodGl& level = b.levels[static_cast<size_t>(choose_lod_level(b.errors, px_per_bind_unit))];
+        const MeshLodGl& level = b.levels[static_cast<size_t>(choose_lod_level(b.stats, px_per_bind_unit))];
         mesh_triangles_drawn += level.index_count / 3;
         glDrawElements(GL_TRIANGLES, level.index_count, GL_UNSIGNED_INT,
                        reinterpret_cast<const void*>(static_cast<size_t>(level.first_index) * sizeof(std::uint32_t)));

@@ -1,11 +1,12 @@
-// Levels of detail on screen (engine/render/mesh_lod.h): BrainStem (61 666 triangles) drawn small
-// enough that a coarser level is chosen looks like every triangle drawn. The yardstick is the full
+// Levels of detail on screen (engine/render/mesh_lod.h): BrainStem (61 666 triangles) and CesiumMan
+// (4 672, textured) drawn small enough that a coarser level is chosen look like every triangle drawn. The yardstick is the full
 // mesh itself: the coarser level changes its silhouette and its colours less than panning the
 // camera by a quarter of a pixel does, and every skinned vertex of the full mesh (our CPU skinning,
-// projected) still lands on pixels the coarser mesh drew.
+// projected) still lands near pixels the coarser mesh drew.
 #include <doctest/doctest.h>
 
 #include <cstdlib>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "engine/clip_io.h"
 #include "engine/gltf_mesh.h"
 #include "engine/offscreen/offscreen_renderer.h"
+#include "engine/render/mesh_lod.h"
 #include "engine/render/scene_builder.h"
 #include "engine/skinning.h"
 #include "tests/render/render_check.h"
@@ -35,6 +37,12 @@ const test::MeshedClip& brainstem() {
   return c;
 }
 
+// Textured, with uv seams, which the simplification must keep.
+const test::MeshedClip& cesium_man() {
+  static const test::MeshedClip c = test::load_meshed_clip("gltf/CesiumMan.glb");
+  return c;
+}
+
 struct Shot {
   Camera camera;
   Image image;
@@ -42,8 +50,7 @@ struct Shot {
   long long triangles = 0;
 };
 
-Shot render_at(Size size, int frame, bool mesh, bool lod, float pan_px = 0.0f) {
-  const test::MeshedClip& c = brainstem();
+Shot render_at(const test::MeshedClip& c, Size size, int frame, bool mesh, bool lod, float pan_px = 0.0f) {
   RendererOptions ro;
   ro.mesh_lod = lod;
   auto r = offscreen::OffscreenRenderer::create(size.width, size.height, ro);
@@ -93,40 +100,60 @@ Change change_on_mesh(const Shot& full, const Shot& bare, const Shot& other, con
   return c;
 }
 
+// At each of kSizes, whether a coarser level is chosen (`coarser`: fewer than 60 % of the triangles;
+// otherwise all of them), and the picture within the yardstick either way. `name` names the renders
+// kept when it fails.
+void check_same_picture(const test::MeshedClip& c, const std::string& name, const std::vector<bool>& coarser) {
+  long long full_triangles = 0;
+  for (const engine::MeshPrimitive& p : c.mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
+  for (size_t k = 0; k < std::size(kSizes); ++k)
+    for (int frame : {0, c.track.frame_count / 2}) {
+      const Size size = kSizes[k];
+      CAPTURE(size.height);
+      CAPTURE(frame);
+      const Shot bare = render_at(c, size, frame, false, true);
+      const Shot full = render_at(c, size, frame, true, false);
+      const Shot lod = render_at(c, size, frame, true, true);
+      CHECK(full.triangles == full_triangles);
+      if (coarser[k]) CHECK(lod.triangles * 10 <= full_triangles * 6);
+      else CHECK(lod.triangles == full_triangles);
+      const Shot pan = render_at(c, size, frame, true, false, 0.25f), pan_bare = render_at(c, size, frame, false, false, 0.25f);
+      const Change by_lod = change_on_mesh(full, bare, lod, bare), by_pan = change_on_mesh(full, bare, pan, pan_bare);
+      INFO(lod.triangles << " of " << full_triangles << " triangles; silhouettes differ at " << by_lod.silhouette
+                         << " pixels (a quarter-pixel pan: " << by_pan.silhouette << "), colours by " << by_lod.colour << " ("
+                         << by_pan.colour << ")");
+      CHECK(by_lod.mesh * 100 > size.width * size.height);
+      const bool same = by_lod.silhouette < by_pan.silhouette && by_lod.colour < by_pan.colour;
+      const std::string tag = name + "_" + std::to_string(size.height) + "_" + std::to_string(frame);
+      if (!same)
+        MESSAGE("kept: " << test::keep_artifact(full.image, tag + "_full") << " and " << test::keep_artifact(lod.image, tag + "_lod"));
+      CHECK(same);
+      // Every vertex of the full mesh, skinned on the CPU and projected, within 1.5 pixels of a pixel the
+      // full mesh drew, and within that plus the level's error bound (kLodMaxErrorPx) of one the coarser
+      // mesh drew.
+      const std::vector<engine::Vec3> world = engine::skinned_positions(*c.mesh, c.clip.skeleton, c.clip.motion, frame);
+      const auto covered_in = [&](const Shot& shot, float radius) {
+        int n = 0;
+        for (const engine::Vec3& p : world) {
+          const glm::vec4 d = c.track.display_from_file * glm::vec4(p.x, p.y, p.z, 1);
+          const glm::vec2 px = shot.camera.project(glm::vec3(d) + shot.offset, size.width, size.height);
+          n += test::any_pixel_near(shot.image, px, radius, [&](const std::uint8_t* q) { return changed(shot, bare, q); });
+        }
+        return n;
+      };
+      CHECK(covered_in(full, 1.5f) == static_cast<int>(world.size()));
+      CHECK(covered_in(lod, 1.5f + kLodMaxErrorPx) == static_cast<int>(world.size()));
+    }
+}
+
 }  // namespace
 
 TEST_CASE("BrainStem drawn small with levels of detail: fewer triangles, the same picture") {
-  const test::MeshedClip& c = brainstem();
-  long long full_triangles = 0;
-  for (const engine::MeshPrimitive& p : c.mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
-  for (const Size size : kSizes)
-  for (int frame : {0, c.track.frame_count / 2}) {
-    CAPTURE(size.height);
-    CAPTURE(frame);
-    const Shot bare = render_at(size, frame, false, true);
-    const Shot full = render_at(size, frame, true, false);
-    const Shot lod = render_at(size, frame, true, true);
-    CHECK(full.triangles == full_triangles);
-    CHECK(lod.triangles * 10 <= full_triangles * 6);
-    const Shot pan = render_at(size, frame, true, false, 0.25f), pan_bare = render_at(size, frame, false, false, 0.25f);
-    const Change by_lod = change_on_mesh(full, bare, lod, bare), by_pan = change_on_mesh(full, bare, pan, pan_bare);
-    INFO(lod.triangles << " of " << full_triangles << " triangles; silhouettes differ at " << by_lod.silhouette
-                       << " pixels (a quarter-pixel pan: " << by_pan.silhouette << "), colours by " << by_lod.colour << " ("
-                       << by_pan.colour << ")");
-    CHECK(by_lod.mesh * 100 > size.width * size.height);
-    const bool same = by_lod.silhouette < by_pan.silhouette && by_lod.colour < by_pan.colour;
-    if (!same)
-      MESSAGE("kept: " << test::keep_artifact(full.image, "brainstem_full_" + std::to_string(size.height) + "_" + std::to_string(frame))
-                       << " and " << test::keep_artifact(lod.image, "brainstem_lod_" + std::to_string(size.height) + "_" + std::to_string(frame)));
-    CHECK(same);
-    // Every vertex of the full mesh, skinned on the CPU, on a pixel the coarser mesh drew.
-    const std::vector<engine::Vec3> world = engine::skinned_positions(*c.mesh, c.clip.skeleton, c.clip.motion, frame);
-    int covered = 0;
-    for (const engine::Vec3& p : world) {
-      const glm::vec4 d = c.track.display_from_file * glm::vec4(p.x, p.y, p.z, 1);
-      const glm::vec2 px = lod.camera.project(glm::vec3(d) + lod.offset, size.width, size.height);
-      covered += test::any_pixel_near(lod.image, px, 1.5f, [&](const std::uint8_t* q) { return changed(lod, bare, q); });
-    }
-    CHECK(covered == static_cast<int>(world.size()));
-  }
+  check_same_picture(brainstem(), "brainstem", {true, true});
+}
+
+TEST_CASE("CesiumMan, textured with few large triangles: coarser only when small, the same picture") {
+  // At 300 pixels tall its half-resolution level's triangles are ~27 px^2: shaded per vertex, the
+  // difference shows, so every triangle is drawn; at 150 pixels, ~7 px^2, and the level is taken.
+  check_same_picture(cesium_man(), "cesium_man", {false, true});
 }

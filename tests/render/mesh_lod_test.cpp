@@ -66,7 +66,7 @@ TEST_CASE("a fine sphere's levels halve its triangles and stay within their stat
   const std::vector<LodLevel> levels = build_lod_levels(api(), s.positions, s.indices);
   REQUIRE(levels.size() >= 3);
   CHECK(levels[0].indices == s.indices);
-  CHECK(levels[0].error == 0.0f);
+  CHECK(levels[0].stats.error == 0.0f);
   // The worst distance from the unit sphere of any point of a level's triangles (corners, centroids
   // and edge midpoints): the full mesh's own chords sag inwards too, so a level's error is
   // measured against the full level's.
@@ -85,12 +85,15 @@ TEST_CASE("a fine sphere's levels halve its triangles and stay within their stat
     const std::vector<std::uint32_t>& ix = levels[l].indices;
     REQUIRE(ix.size() % 3 == 0);
     CHECK(4 * ix.size() <= 3 * levels[l - 1].indices.size());
-    CHECK(levels[l].error > levels[l - 1].error);
-    CHECK(levels[l].error <= kLodMaxRelativeError * 2.0f + 1e-6f);  // the sphere's extent is 2
+    CHECK(levels[l].stats.error > levels[l - 1].stats.error);
+    CHECK(levels[l].stats.error <= kLodMaxRelativeError * 2.0f + 1e-6f);  // the sphere's extent is 2
+    // The same sphere in fewer triangles: each about twice as large (the surface barely shrinks).
+    CHECK(levels[l].stats.triangle_area * static_cast<float>(levels[l].indices.size()) ==
+          doctest::Approx(levels[0].stats.triangle_area * static_cast<float>(s.indices.size())).epsilon(0.02));
     for (std::uint32_t i : ix) REQUIRE(i < s.positions.size() / 3);
     const float worst = worst_distance(ix) - full_worst;
-    INFO("level " << l << ": " << ix.size() / 3 << " triangles, stated error " << levels[l].error << ", measured " << worst);
-    CHECK(worst <= levels[l].error);
+    INFO("level " << l << ": " << ix.size() / 3 << " triangles, stated error " << levels[l].stats.error << ", measured " << worst);
+    CHECK(worst <= levels[l].stats.error);
   }
 }
 
@@ -107,7 +110,8 @@ TEST_CASE("a flat grid simplifies to far fewer triangles with its area and borde
       area += 0.5 * glm::length(n);
     }
     CHECK(area == doctest::Approx(32.0 * 32.0).epsilon(1e-5));
-    CHECK(level.error <= 1e-4f);
+    CHECK(level.stats.error <= 1e-4f);
+    CHECK(level.stats.triangle_area * static_cast<float>(level.indices.size() / 3) == doctest::Approx(32.0 * 32.0).epsilon(1e-5));
   }
   CHECK(levels.back().indices.size() * 8 <= g.indices.size());
 }
@@ -118,16 +122,20 @@ TEST_CASE("small batches are kept as they are") {
   CHECK(build_lod_levels(api(), {}, {}).size() == 1);
 }
 
-TEST_CASE("the coarsest level within kLodMaxErrorPx is chosen") {
-  const std::vector<float> errors{0.0f, 0.001f, 0.004f, 0.01f};
+TEST_CASE("the coarsest level within kLodMaxErrorPx and kLodMaxTrianglePixels is chosen") {
+  // Errors 0.001, 0.004, 0.01; triangles of 1e-6, 2e-6, 4e-6 and 8e-6 square units.
+  std::vector<LodStats> levels{{0.0f, 1e-6f}, {0.001f, 2e-6f}, {0.004f, 4e-6f}, {0.01f, 8e-6f}};
   const float p = kLodMaxErrorPx;
-  CHECK(choose_lod_level(errors, 200.0f * p) == 2);  // 0.2, 0.8 and 2 times the bound
-  CHECK(choose_lod_level(errors, 100.0f * p) == 3);  // the last exactly at it
-  CHECK(choose_lod_level(errors, 2000.0f * p) == 0);
-  CHECK(choose_lod_level(errors, 0.0f) == 3);
-  CHECK(choose_lod_level(errors, INFINITY) == 0);
-  CHECK(choose_lod_level(errors, NAN) == 0);
+  CHECK(choose_lod_level(levels, 200.0f * p) == 2);  // errors 0.2, 0.8 and 2 times the bound
+  CHECK(choose_lod_level(levels, 100.0f * p) == 3);  // the last exactly at it
+  CHECK(choose_lod_level(levels, 2000.0f * p) == 0);
+  CHECK(choose_lod_level(levels, 0.0f) == 3);
+  CHECK(choose_lod_level(levels, INFINITY) == 0);
+  CHECK(choose_lod_level(levels, NAN) == 0);
   CHECK(choose_lod_level({}, 10.0f) == 0);
+  // Large triangles stop the coarsening first: at 100 px a unit, 8e-6 is 0.08 px^2, so make them big.
+  for (LodStats& s : levels) s.triangle_area *= kLodMaxTrianglePixels / (4e-6f * 100.0f * p * 100.0f * p);
+  CHECK(choose_lod_level(levels, 100.0f * p) == 2);  // level 3's triangles twice the bound
 }
 
 TEST_CASE("a meshoptimizer library that is missing or incomplete is refused in one line") {
