@@ -1,11 +1,12 @@
 // Levels of detail for skinned meshes. A dense mesh drawn small has triangles of a few square
 // pixels each (BrainStem at 1280x720 beside a second creature: ~4), and llvmpipe's cost goes by
 // triangles (BrainStem: 61 666 of them, the mesh pass ~10 of a 4x MSAA frame's ~20 ms; halving them
-// saves ~4 ms a frame), while the picture cannot show detail finer than a pixel. So each draw batch keeps coarser copies of its triangles (meshoptimizer's
-// edge-collapse simplification; it keeps a subset of the vertices, so their normals, uvs and
-// skin weights stay valid), and the renderer draws the coarsest whose surface error, projected at
-// the mesh's nearest point, is within a pixel, and whose triangles stay small on screen: the
-// lighting is per vertex, and interpolated over larger triangles it shows (CesiumMan, below).
+// saves ~4 ms a frame), while the picture cannot show detail finer than a pixel. So each draw batch
+// keeps coarser copies of its triangles (meshoptimizer's edge-collapse simplification; it keeps a
+// subset of the vertices, so their normals, uvs and skin weights stay valid), and the renderer draws
+// the coarsest whose surface error, projected at the mesh's nearest point, is within a pixel, and
+// whose triangles stay small on screen: the lighting is per vertex, and interpolated over larger
+// triangles it shows (CesiumMan, below).
 #pragma once
 
 #include <cstdint>
