@@ -63,8 +63,7 @@ void Camera::frame(const Bounds& box, float aspect, float margin) {
   // eye is at least z + |x| / tan_h and z + |y| / tan_v away from the target.
   float d = 1e-4f, radius = 0;
   for (int i = 0; i < 8; ++i) {
-    const glm::vec3 p((i & 1) ? box.hi.x : box.lo.x, (i & 2) ? box.hi.y : box.lo.y, (i & 4) ? box.hi.z : box.lo.z);
-    const glm::vec3 r = p - target;
+    const glm::vec3 r = box.corner(i) - target;
     const float x = glm::dot(r, right), y = glm::dot(r, up), z = glm::dot(r, back);
     d = std::max({d, z + std::abs(x) / tan_h, z + std::abs(y) / tan_v});
     radius = std::max(radius, glm::length(r));

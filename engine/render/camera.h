@@ -6,6 +6,11 @@
 
 namespace p2m::render {
 
+// Corner i (0..7) of the box [lo, hi]: bit 0 picks x, bit 1 y, bit 2 z from hi, else from lo.
+inline glm::vec3 box_corner(glm::vec3 lo, glm::vec3 hi, int i) {
+  return {(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
+}
+
 struct Bounds {
   glm::vec3 lo{1e30f};
   glm::vec3 hi{-1e30f};
@@ -23,6 +28,7 @@ struct Bounds {
   }
   glm::vec3 centre() const { return (lo + hi) * 0.5f; }
   glm::vec3 size() const { return hi - lo; }
+  glm::vec3 corner(int i) const { return box_corner(lo, hi, i); }
 };
 
 class Camera {

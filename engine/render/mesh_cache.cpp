@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <type_traits>
 
-
 namespace p2m::render {
 
 namespace {
@@ -37,7 +36,7 @@ void append(std::vector<T>& to, const std::vector<T>& from) {
   to.insert(to.end(), from.begin(), from.end());
 }
 
-SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, bool lod) {
+SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, const MeshoptApi* meshopt) {
   SkinnedMeshGl g;
   g.mesh = mesh;
   for (const engine::MeshTexture& t : mesh->textures) {
@@ -82,17 +81,15 @@ SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, bool 
     else
       g.batches.push_back({{{first, count}}, {}, texture, p.double_sided});
   }
-  const Result<const MeshoptApi*> meshopt = lod ? meshopt_api() : Result<const MeshoptApi*>(Status::error("not asked for"));
-  g.has_lod = meshopt.is_ok();
   for (MeshBatchGl& b : g.batches) {
-    const MeshLodGl full = b.levels[0];
-    const std::span<const std::uint32_t> own =
-        std::span<const std::uint32_t>(indices).subspan(static_cast<size_t>(full.first_index), static_cast<size_t>(full.index_count));
-    if (!g.has_lod) {
+    if (!meshopt) {
       b.stats.push_back({});
       continue;
     }
-    const std::vector<LodLevel> levels = build_lod_levels(**meshopt, positions, own);
+    const MeshLodGl full = b.levels[0];
+    const std::span<const std::uint32_t> own =
+        std::span<const std::uint32_t>(indices).subspan(static_cast<size_t>(full.first_index), static_cast<size_t>(full.index_count));
+    const std::vector<LodLevel> levels = build_lod_levels(*meshopt, positions, own);
     b.stats.push_back(levels[0].stats);
     for (size_t l = 1; l < levels.size(); ++l) {
       b.levels.push_back({static_cast<int>(indices.size()), static_cast<int>(levels[l].indices.size())});
@@ -136,7 +133,7 @@ const SkinnedMeshGl& MeshCache::get(const std::shared_ptr<const engine::SkinnedM
   entries_.erase(std::remove_if(entries_.begin(), entries_.end(), [](const SkinnedMeshGl& m) { return m.mesh.expired(); }), entries_.end());
   for (const SkinnedMeshGl& m : entries_)
     if (m.mesh.lock() == mesh) return m;
-  entries_.push_back(make(mesh, lod_));
+  entries_.push_back(make(mesh, meshopt_));
   return entries_.back();
 }
 

@@ -33,7 +33,6 @@ struct SkinnedMeshGl {
   unsigned buffers[7] = {0, 0, 0, 0, 0, 0, 0};
   std::vector<MeshBatchGl> batches;  // in primitive order
   std::vector<unsigned> textures;
-  bool has_lod = false;  // levels were asked for and meshoptimizer was there to build them
 };
 
 class MeshCache {
@@ -42,16 +41,16 @@ class MeshCache {
   MeshCache(const MeshCache&) = delete;
   MeshCache& operator=(const MeshCache&) = delete;
   ~MeshCache();
-  // The GL objects of `mesh`, uploading it when new (with levels of detail when set_lod(true) was
-  // called before); drops meshes that have died.
+  // The GL objects of `mesh`, uploading it when new (with levels of detail built by `meshopt` when
+  // set_lod gave one before); drops meshes that have died.
   const SkinnedMeshGl& get(const std::shared_ptr<const engine::SkinnedMesh>& mesh);
-  void set_lod(bool on) { lod_ = on; }
+  void set_lod(const MeshoptApi* meshopt) { meshopt_ = meshopt; }
   // Forgets every entry without deleting its GL objects (Renderer::abandon_gl_objects).
   void abandon() { entries_.clear(); }
 
  private:
   std::vector<SkinnedMeshGl> entries_;
-  bool lod_ = false;
+  const MeshoptApi* meshopt_ = nullptr;  // null: every batch at its full triangles only
 };
 
 }  // namespace p2m::render

@@ -134,25 +134,21 @@ class PassTimer {
   double caller_ = 0, all_ = 0;
 };
 
-}  // namespace
-
 // How many pixels one bind-space unit of a mesh can span on screen this frame: the joints' largest
 // scale (bind -> display) over the depth of the nearest corner of the mesh's bounds. Infinite
 // (the full mesh) without bounds or when the mesh reaches the near plane.
 float pixels_per_bind_unit(const MeshInstance& mi, const glm::mat4& view, float px_per_unit_at_1, float near_plane) {
   if (mi.bounds.empty()) return std::numeric_limits<float>::infinity();
   float nearest = std::numeric_limits<float>::infinity();
-  for (int c = 0; c < 8; ++c) {
-    const glm::vec3 corner((c & 1) ? mi.bounds.hi.x : mi.bounds.lo.x, (c & 2) ? mi.bounds.hi.y : mi.bounds.lo.y,
-                           (c & 4) ? mi.bounds.hi.z : mi.bounds.lo.z);
-    nearest = std::min(nearest, -(view * glm::vec4(corner, 1.0f)).z);
-  }
+  for (int c = 0; c < 8; ++c) nearest = std::min(nearest, -(view * glm::vec4(mi.bounds.corner(c), 1.0f)).z);
   if (!(nearest > near_plane)) return std::numeric_limits<float>::infinity();
   float scale = 0.0f;
   for (const glm::mat4& j : mi.joints)
     for (int c = 0; c < 3; ++c) scale = std::max(scale, glm::length(glm::vec3(j[c])));
   return scale * px_per_unit_at_1 / nearest;
 }
+
+}  // namespace
 
 // Bones hidden by a mesh are drawn again over it at this opacity, so the skeleton reads through.
 constexpr float kHiddenBoneAlpha = 0.35f;
@@ -338,9 +334,13 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
   m.samples = options.msaa_samples > 1 ? std::min(options.msaa_samples, static_cast<int>(max_samples)) : 0;
   if (m.samples < 2) m.samples = 0;
   m.time_passes = options.time_passes;
-  if (!options.mesh_lod) m.mesh_lod_status = Status::error("mesh levels of detail are off");
-  else if (const Result<const MeshoptApi*> api = meshopt_api(); !api) m.mesh_lod_status = api.status();
-  m.meshes.set_lod(m.mesh_lod_status.is_ok());
+  if (!options.mesh_lod) {
+    m.mesh_lod_status = Status::error("mesh levels of detail are off");
+  } else if (const Result<const MeshoptApi*> api = meshopt_api(); !api) {
+    m.mesh_lod_status = api.status();
+  } else {
+    m.meshes.set_lod(*api);
+  }
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     return Status::error(format_error("renderer", 0, "OpenGL error while creating the renderer", "GL_NO_ERROR", "0x" + std::to_string(e)));
   return r;

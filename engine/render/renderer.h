@@ -15,8 +15,8 @@ namespace p2m::render {
 
 struct RendererOptions {
   int msaa_samples = 4;  // 0 or 1: no multisampling
-  // Skinned meshes drawn small use a coarser level of detail (mesh_lod.h: within half a pixel of
-  // the full mesh). Off: every triangle, always.
+  // Skinned meshes drawn small use a coarser level of detail (mesh_lod.h: within a pixel of the
+  // full mesh, its triangles small on screen). Off: every triangle, always.
   bool mesh_lod = true;
   // Measurement only: finish the GL work after each pass of a draw and record its CPU time
   // (pass_times). Serialises the driver, so a frame gets slower.

@@ -40,7 +40,7 @@ class Cover {
     *max = glm::vec2(-1e30f);
     for (int i = 0; i < 8; ++i) {
       glm::vec2 p;
-      if (!project({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z}, &p)) return false;
+      if (!project(box_corner(lo, hi, i), &p)) return false;
       *min = glm::min(*min, p);
       *max = glm::max(*max, p);
     }
