@@ -20,3 +20,9 @@ set_tests_properties(eval:train_ablate_weights PROPERTIES LABELS eval TIMEOUT 30
 add_test(NAME eval:measure_feet_slide_parts
          COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_measure_feet.py ${CMAKE_CURRENT_BINARY_DIR}/measure_feet)
 set_tests_properties(eval:measure_feet_slide_parts PROPERTIES LABELS eval TIMEOUT 120)
+# The dog pair's pose-set floor under other held-out splits (a diagnostic): it builds the split it is asked
+# for and refuses one whose held-out frames are trained on.
+add_test(NAME eval:split_floor_temporal
+         COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/split_floor.py ${CMAKE_CURRENT_BINARY_DIR}/split_floor
+                 --split temporal --data ${P2M_SHARED_DATA_DIR})
+set_tests_properties(eval:split_floor_temporal PROPERTIES LABELS eval TIMEOUT 120)

@@ -50,7 +50,7 @@ def write_pred(pair_dir, out_dir, edit):
 
 def test_copy(pair_dir, tmp):
     m = gt_metrics.evaluate(pair_dir, os.path.join(pair_dir, "eval_gt"))["mean"]
-    for k in ("angle_error", "rr_error", "global_error"):
+    for k in ("angle_error", "swing_error", "rr_error", "global_error"):
         check(abs(m[k]) < 1e-6, f"copy: {k} = {m[k]:.3g}, expected 0")
     check(m["jitter"] == m["jitter_gt"] and m["jitter"] > 0, f"copy: jitter {m['jitter']:.4f} = the ground truth's")
     check(m["contact_gt"] == 1.0, f"copy: contact agreement with the ground truth {m['contact_gt']}, expected 1")
@@ -86,6 +86,33 @@ def test_perturbed(pair_dir, tmp):
     check(abs(m["angle_error_per_joint"]["l_tibia"] - k) < 1e-3, f"turned: l_tibia's own error "
           f"{m['angle_error_per_joint']['l_tibia']:.4f}, expected {k}")
     check(m["rr_error"] > 0 and m["global_error"] > 0, "turned: position errors above 0")
+    # Its swing, by hand: a turn by k about x moves the unit bone u = (ux, uy, uz) to an angle theta with
+    # cos theta = ux^2 + (1 - ux^2) cos k. The other joints keep their local rotations: no swing.
+    sk = pair.sk
+    kid = [c for c, p in enumerate(sk.parents) if p == sk.index("l_tibia")]
+    check(len(kid) == 1, f"turned: l_tibia has one child ({len(kid)})")
+    ux = sk.offsets[kid[0]][0] / np.linalg.norm(sk.offsets[kid[0]])
+    want = np.degrees(np.arccos(ux ** 2 + (1 - ux ** 2) * np.cos(np.radians(k))))
+    sw = m["swing_error_per_joint"]
+    check(abs(sw["l_tibia"] - want) < 1e-3 and want > 1, f"turned: l_tibia's swing {sw['l_tibia']:.4f} deg, by hand {want:.4f}")
+    others = max(v for j, v in sw.items() if j != "l_tibia")
+    check(others < 1e-4, f"turned: the other joints' swing {others:.2g}, expected 0")
+    check(abs(m["swing_error"] - want / len(sw)) < 1e-3, f"turned: swing error {m['swing_error']:.5f}, expected "
+          f"{want / len(sw):.5f} ({len(sw)} joints)")
+
+    def twist(m):
+        j = m.skeleton.index("l_radius")
+        c = [c for c, p in enumerate(m.skeleton.parents) if p == j][0]
+        u = m.skeleton.offsets[c] / np.linalg.norm(m.skeleton.offsets[c])
+        a = np.radians(40.0)  # Rodrigues about the bone: u stays where it is
+        kx = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+        m.rotations[:, j] = m.rotations[:, j] @ (np.eye(3) + np.sin(a) * kx + (1 - np.cos(a)) * kx @ kx)
+
+    write_pred(pair_dir, os.path.join(tmp, "twisted"), twist)
+    m = gt_metrics.evaluate(pair_dir, os.path.join(tmp, "twisted"))["mean"]
+    check(abs(m["angle_error_per_joint"]["l_radius"] - 40) < 1e-3, f"twisted: l_radius angle error "
+          f"{m['angle_error_per_joint']['l_radius']:.4f}, expected 40")
+    check(m["swing_error"] < 1e-4, f"twisted about its bone: swing error {m['swing_error']:.2g}, expected 0")
 
     d = 5.0
 

@@ -12,6 +12,10 @@ the source's contacts):
   angle_error      mean over matched joints and frames of the angle of R_pred^-1 R_gt (local rotations), deg;
                    matched: target joints with a source counterpart (make_paired's joint map), End Sites excluded
   angle_error_body the same without the root joint
+  swing_error      the twist-free part of angle_error_body: mean over matched non-root joints with a bone below them
+                   and frames of the angle between R_pred u and R_gt u, u the unit offset of each child (averaged
+                   over a joint's children), deg. A turn about the bone itself (twist) moves no joint, so nothing
+                   but the pose critic constrains it; this separates it from where the bones point
   rr_error         mean squared distance of matched joint positions (End Sites included) after removing the
                    root's translation and rotation, / H^2, x1000
   global_error     the same on world positions
@@ -30,7 +34,8 @@ the source's contacts):
                    within eps of its nearest pose of the training set; recall(eps): share of training poses within
                    eps of their nearest retargeted pose
   pose_set_oracle  (no prediction) angle_error_body when every held-out frame is replaced by the pose of the training
-                   set nearest its ground truth in joint angles: the floor of picking poses from the set
+                   set nearest its ground truth in joint angles: the floor of picking poses from the set (overall
+                   and per held-out clip)
 """
 import argparse
 import json
@@ -144,14 +149,36 @@ def nearest_pose_angle(rotations, pose_rotations, chunk=32):
     return out
 
 
-def pose_set_oracle(pair_dir):
-    """angle_error_body of an oracle that replaces every held-out frame by the training pose nearest to its ground
-    truth in joint angles: what picking poses from the target's pose set can reach at best (frame-weighted)."""
+def pose_set_oracle_frames(pair_dir):
+    """Per held-out clip, per frame: angle_error_body of an oracle that replaces the frame by the training pose
+    nearest to its ground truth in joint angles."""
     pair = Pair(pair_dir)
     body = [j for j in pair.matched_rot if pair.sk.parents[j] >= 0]
-    errors = [nearest_pose_angle(bvh.read(os.path.join(pair_dir, "eval_gt", name + ".bvh")).rotations[:, body],
-                                 pair.poses.rotations[:, body]) for name in pair.info["eval"]]
-    return float(np.concatenate(errors).mean())
+    return {name: nearest_pose_angle(bvh.read(os.path.join(pair_dir, "eval_gt", name + ".bvh")).rotations[:, body],
+                                     pair.poses.rotations[:, body]) for name in pair.info["eval"]}
+
+
+def pose_set_oracle(pair_dir):
+    """What picking poses from the target's pose set can reach at best: the oracle's frame-weighted mean."""
+    return float(np.concatenate(list(pose_set_oracle_frames(pair_dir).values())).mean())
+
+
+def swing_joints(sk, joints):
+    """For each joint of `joints` that has children with a non-zero offset: (joint, unit offsets [C, 3])."""
+    out = []
+    for j in joints:
+        kids = [c for c, p in enumerate(sk.parents) if p == j and np.linalg.norm(sk.offsets[c]) > 1e-9]
+        if kids:
+            u = np.array([sk.offsets[c] / np.linalg.norm(sk.offsets[c]) for c in kids])
+            out.append((j, u))
+    return out
+
+
+def swing_angle_deg(ra, rb, u):
+    """[F] mean over the unit vectors u [C, 3] of the angle (deg) between ra u and rb u; ra, rb [F, 3, 3]."""
+    a, b = ra @ u.T, rb @ u.T  # [F, 3, C]
+    cos = np.clip((a * b).sum(axis=1), -1.0, 1.0)
+    return np.degrees(np.arccos(cos)).mean(axis=1)
 
 
 def clip_metrics(pair, pred, gt, src):
@@ -176,6 +203,10 @@ def clip_metrics(pair, pred, gt, src):
     body = [k for k, j in enumerate(pair.matched_rot) if sk.parents[j] >= 0]
     m["angle_error_body"] = float(ang[:, body].mean())
     m["angle_error_per_joint"] = {sk.names[j]: float(ang[:, k].mean()) for k, j in enumerate(pair.matched_rot)}
+    swings = {sk.names[j]: float(swing_angle_deg(pred.rotations[:, j], gt.rotations[:, j], u).mean())
+              for j, u in swing_joints(sk, [j for j in pair.matched_rot if sk.parents[j] >= 0])}
+    m["swing_error"] = float(np.mean(list(swings.values())))
+    m["swing_error_per_joint"] = swings
     M = pair.matched
     prel, grel = root_relative(pr, pp), root_relative(gr, gp)
     m["rr_error"] = float((((prel[:, M] - grel[:, M]) ** 2).sum(-1)).mean() / H ** 2 * 1000)
@@ -205,7 +236,7 @@ def clip_metrics(pair, pred, gt, src):
     return m
 
 
-SCALAR = ["angle_error", "angle_error_body", "rr_error", "global_error", "jitter", "jitter_gt", "contact", "contact_gt",
+SCALAR = ["angle_error", "angle_error_body", "swing_error", "rr_error", "global_error", "jitter", "jitter_gt", "contact", "contact_gt",
           "source_contact_share", "foot_height", "penetration", "foot_slide"]
 
 
@@ -223,7 +254,7 @@ def evaluate(pair_dir, pred_dir, pred_of=None):
         clips.append(m)
     w = np.array([c["frames"] for c in clips], dtype=float)
     mean = {k: float(np.dot(w, [c[k] for c in clips]) / w.sum()) for k in SCALAR}
-    for key in ("angle_error_per_joint", "position_error_per_joint"):
+    for key in ("angle_error_per_joint", "swing_error_per_joint", "position_error_per_joint"):
         mean[key] = {j: float(np.dot(w, [c[key][j] for c in clips]) / w.sum()) for j in clips[0][key]}
     poses = np.concatenate([c.pop("_poses") for c in clips])
     near_pred = nearest(poses, pair.pose_set)

@@ -55,6 +55,7 @@ RUNS = {
 SEED2 = {"dog": [("p2m", 2), ("frame-level", 2), ("no-gan", 2)], "human": [("p2m", 2), ("no-gan", 2)]}
 
 COLUMNS = [("angle_error", "angle err (deg)", "{:.2f}"), ("angle_error_body", "angle err w/o root", "{:.2f}"),
+           ("swing_error", "bone direction err (deg)", "{:.2f}"),
            ("rr_error", "root-rel err x1000/H²", "{:.2f}"),
            ("global_error", "global err x1000/H²", "{:.2f}"), ("jitter", "jitter x100", "{:.3f}"),
            ("contact", "contact vs source", "{:.1%}"), ("contact_gt", "contact vs GT", "{:.1%}"),
@@ -178,6 +179,10 @@ def plot_joints(pair, results, path):
     for i, k in enumerate(keys):
         v = [np.mean([r["mean"]["angle_error_per_joint"][j] for r in results[k]]) for j in joints]
         ax.bar(x + i * w, v, w, label=LABEL[k])
+    # The method's error without twist: where a bar stands far above its mark, the bone points right and
+    # turns about itself wrongly.
+    sw = [np.mean([r["mean"]["swing_error_per_joint"].get(j, np.nan) for r in results["p2m"]]) for j in joints]
+    ax.plot(x, sw, "k_", markersize=9, markeredgewidth=2, label=f"{LABEL['p2m']}: bone direction only")
     ax.set_xticks(x + 0.4 - w / 2)
     ax.set_xticklabels([j.replace("mixamorig:", "") for j in joints], rotation=60, ha="right", fontsize=7)
     ax.set_ylabel("angle error (deg)")
@@ -367,10 +372,14 @@ def main():
             lines.append((f"precision at ε = {gt_metrics.NAMED_EPSILON} H: method's lowest seed > no-gan's highest",
                           worst > best, f"{worst:.1%} vs {best:.1%}"))
         verdicts.append((pair, lines))
-        oracle = gt_metrics.pose_set_oracle(pair_dir)
+        oracle_frames = gt_metrics.pose_set_oracle_frames(pair_dir)
+        oracle = float(np.concatenate(list(oracle_frames.values())).mean())
+        per_clip = "; ".join(f"{name} {e.mean():.2f} (median {np.median(e):.2f})" for name, e in oracle_frames.items())
         floor = (f"Nearest training pose (an oracle: every held-out frame replaced by the pose of the target's pose set "
                  f"nearest its ground truth in joint angles): {oracle:.2f} deg w/o root, against the method's "
-                 f"{m['p2m']['angle_error_body'][0]:.2f}. What picking poses from the set can reach at best.")
+                 f"{m['p2m']['angle_error_body'][0]:.2f}. What picking poses from the set can reach at best. Per "
+                 f"clip: {per_clip}. The bone direction error is the angle error without the turn of each bone "
+                 f"about itself (twist), which moves no joint.")
         md_tables.append((pair, table_md(rows) + "\n\n" + floor))
         ver = "".join(f"<li class='{'pass' if ok else 'fail'}'>{'holds' if ok else 'does not hold'}: "
                       f"{html.escape(t)} ({html.escape(v)})</li>" for t, ok, v in lines)
