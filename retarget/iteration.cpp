@@ -1,6 +1,8 @@
 // Networks construction and the training iteration, top to bottom: G step, pose D step, motion D step.
 #include "retarget/iteration.h"
 
+#include <tuple>
+
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
 
@@ -104,8 +106,14 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   // G and AE share Enc_S: one encoding of x serves both (same values, half the encoder work).
   nn::Tensor z = net.g->encoder().forward(x);
   nn::Tensor y = net.g->decode(z, x);
-  nn::Tensor x_cycle = net.f->forward(y);
-  nn::Tensor x_auto = &net.ae->encoder() == &net.g->encoder() ? net.ae->decode(z, x) : net.ae->forward(x);
+  nn::Tensor x_cycle, x_auto;
+  if (&net.ae->encoder() == &net.g->encoder() && &net.ae->decoder() == &net.f->decoder()) {
+    // F and AE also share Dec_S: one decoder pass over both latents.
+    std::tie(x_cycle, x_auto) = decode_together(*net.f, net.f->encoder().forward(y), y, *net.ae, z, x);
+  } else {
+    x_cycle = net.f->forward(y);
+    x_auto = &net.ae->encoder() == &net.g->encoder() ? net.ae->decode(z, x) : net.ae->forward(x);
+  }
   EndEffectorPositions ee_s;
   {
     nn::NoGradGuard constant;  // the source side is data

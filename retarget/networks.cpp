@@ -75,6 +75,15 @@ nn::Tensor Generator::apply_residual(const nn::Tensor& net, const nn::Tensor& x)
   return nn::concat({root, nn::slice(net, 1, 6, c_out - 6), vel}, 1);
 }
 
+std::pair<nn::Tensor, nn::Tensor> decode_together(const Generator& a, const nn::Tensor& za, const nn::Tensor& xa,
+                                                  const Generator& b, const nn::Tensor& zb, const nn::Tensor& xb) {
+  P2M_CHECK(&a.decoder() == &b.decoder(), "decode_together: the generators must share their decoder");
+  P2M_CHECK(za.shape() == zb.shape(), "decode_together: latents of different shapes");
+  const int n = za.dim(0);
+  nn::Tensor both = a.decoder().forward(nn::concat({za, zb}, 0));
+  return {a.apply_residual(nn::slice(both, 0, 0, n), xa), b.apply_residual(nn::slice(both, 0, n, 2 * n), xb)};
+}
+
 nn::Tensor Generator::forward(const nn::Tensor& x) const {
   return apply_residual(decoder_->forward(encoder_->forward(x)), x);
 }

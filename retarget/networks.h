@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "retarget/config.h"
 #include "retarget/skeleton_layers.h"
@@ -63,6 +64,13 @@ class Generator {
   std::shared_ptr<const Decoder> decoder_;
   float scale_ = 0.1f;
 };
+
+// Two generators with one decoder (F = Enc_T + Dec_S and AE = Enc_S + Dec_S) on latents of one shape: a single
+// decoder pass over both batches, each half then given its own generator's residual. The values of
+// a.decode(za, xa) and b.decode(zb, xb); the decoder's weights are converted once and its weight gradient
+// taken in one product instead of two.
+std::pair<nn::Tensor, nn::Tensor> decode_together(const Generator& a, const nn::Tensor& za, const nn::Tensor& xa,
+                                                  const Generator& b, const nn::Tensor& zb, const nn::Tensor& xb);
 
 // Per frame, on joints 1..S-2 (J_d of them): a shared joint feature 6 -> 64 -> 64, one Linear(64 -> 1)
 // head per joint and a whole-pose MLP 64 J_d -> 128 -> 128 -> 1; score per joint = 10 head_j + whole.

@@ -185,3 +185,39 @@ TEST_CASE("decoding a shared encoding gives what each generator's forward gives,
   CHECK(scale > 0);
   CHECK(worst <= 1e-5 * scale);  // the same sum, added up in another order
 }
+
+TEST_CASE("decoding two latents together gives what each generator's own decode gives, values and weight gradients") {
+  // F = Enc_T + Dec_S and AE = Enc_S + Dec_S: the iteration runs Dec_S once over both batches.
+  const TopologyPlan ps = plan(kDogParents), pt = plan(kTrexParents);
+  nn::ParamStore store;
+  nn::Rng rng(9);
+  ModelConfig cfg;
+  auto enc_s = std::make_shared<Encoder>(store, "enc_s", ps, cfg, rng);
+  auto enc_t = std::make_shared<Encoder>(store, "enc_t", pt, cfg, rng);
+  auto dec_s = std::make_shared<Decoder>(store, "dec_s", ps, cfg, rng);
+  Generator f(enc_t, dec_s, cfg.residual_scale), ae(enc_s, dec_s, cfg.residual_scale);
+  nn::Tensor x = randn(nn::Shape{2, 168, 16}, rng), y = randn(nn::Shape{2, 174, 16}, rng);
+  const nn::Tensor zt = enc_t->forward(y), zs = enc_s->forward(x);
+  // A decoder weight reached only through Dec_S, once per half.
+  const nn::Tensor dec_weight = store.params()[store.params().size() - 2];
+  auto weight_grads = [&](const nn::Tensor& loss) {
+    store.zero_grad();
+    loss.backward();
+    return dec_weight.grad().to_vector();
+  };
+  auto [cycle, autoenc] = decode_together(f, zt, y, ae, zs, x);
+  nn::Tensor cycle_own = f.decode(zt, y), autoenc_own = ae.decode(zs, x);
+  CHECK(cycle.shape() == cycle_own.shape());
+  CHECK(cycle.to_vector() == cycle_own.to_vector());  // per sample the same products in the same order
+  CHECK(autoenc.to_vector() == autoenc_own.to_vector());
+  const std::vector<float> together = weight_grads(nn::add(nn::sum(nn::square(cycle)), nn::mul_scalar(nn::sum(nn::abs(autoenc)), 3.0f)));
+  const std::vector<float> own = weight_grads(nn::add(nn::sum(nn::square(cycle_own)), nn::mul_scalar(nn::sum(nn::abs(autoenc_own)), 3.0f)));
+  REQUIRE(together.size() == own.size());
+  double worst = 0, scale = 0;
+  for (size_t i = 0; i < own.size(); ++i) {
+    worst = std::max(worst, std::fabs(double(together[i]) - own[i]));
+    scale = std::max(scale, std::fabs(double(own[i])));
+  }
+  CHECK(scale > 0);
+  CHECK(worst <= 1e-5 * scale);  // the same sum over the batch, added up in another order
+}
