@@ -153,71 +153,70 @@ TEST_CASE("the residual adds 0.1 of the network output to the input's root slot"
   CHECK(y.data()[162 * 4] == doctest::Approx(1.2f));    // velocity slot
 }
 
-TEST_CASE("decoding a shared encoding gives what each generator's forward gives, values and weight gradients") {
-  // G = Enc_S + Dec_T and AE = Enc_S + Dec_S: the iteration encodes x once for both.
+namespace {
+// Gradients that are the same sums added up in another order: equal to float rounding of the largest.
+void check_same_sums(const std::vector<float>& got, const std::vector<float>& want) {
+  REQUIRE(got.size() == want.size());
+  double worst = 0, scale = 0;
+  for (size_t i = 0; i < want.size(); ++i) {
+    worst = std::max(worst, std::fabs(double(got[i]) - want[i]));
+    scale = std::max(scale, std::fabs(double(want[i])));
+  }
+  CHECK(scale > 0);
+  CHECK(worst <= 1e-5 * scale);
+}
+
+// The dog's and the T.rex's plans, a parameter store, and the gradient of one parameter for a loss.
+struct GeneratorParts {
   const TopologyPlan ps = plan(kDogParents), pt = plan(kTrexParents);
   nn::ParamStore store;
-  nn::Rng rng(7);
   ModelConfig cfg;
-  auto enc = std::make_shared<Encoder>(store, "enc", ps, cfg, rng);
-  auto dec_t = std::make_shared<Decoder>(store, "dec_t", pt, cfg, rng);
-  auto dec_s = std::make_shared<Decoder>(store, "dec_s", ps, cfg, rng);
-  Generator g(enc, dec_t, cfg.residual_scale), ae(enc, dec_s, cfg.residual_scale);
-  nn::Tensor x = randn(nn::Shape{2, 168, 16}, rng);
-  auto weight_grads = [&](const nn::Tensor& loss) {
+  std::vector<float> grad_of(const nn::Tensor& param, const nn::Tensor& loss) {
     store.zero_grad();
     loss.backward();
-    return nn::Tensor(store.params()[0]).grad().to_vector();  // enc.conv0.weight: reached through both paths
-  };
+    return param.grad().to_vector();
+  }
+};
+}  // namespace
+
+TEST_CASE("decoding a shared encoding gives what each generator's forward gives, values and weight gradients") {
+  // G = Enc_S + Dec_T and AE = Enc_S + Dec_S: the iteration encodes x once for both.
+  GeneratorParts n;
+  nn::Rng rng(7);
+  auto enc = std::make_shared<Encoder>(n.store, "enc", n.ps, n.cfg, rng);
+  auto dec_t = std::make_shared<Decoder>(n.store, "dec_t", n.pt, n.cfg, rng);
+  auto dec_s = std::make_shared<Decoder>(n.store, "dec_s", n.ps, n.cfg, rng);
+  Generator g(enc, dec_t, n.cfg.residual_scale), ae(enc, dec_s, n.cfg.residual_scale);
+  nn::Tensor x = randn(nn::Shape{2, 168, 16}, rng);
+  const nn::Tensor enc_weight = n.store.params()[0];  // enc.conv0.weight: reached through both paths
   nn::Tensor z = enc->forward(x);
   nn::Tensor y_shared = g.decode(z, x), a_shared = ae.decode(z, x);
   nn::Tensor y_own = g.forward(x), a_own = ae.forward(x);
   CHECK(y_shared.to_vector() == y_own.to_vector());
   CHECK(a_shared.to_vector() == a_own.to_vector());
-  const std::vector<float> shared = weight_grads(nn::add(nn::sum(nn::square(y_shared)), nn::sum(nn::square(a_shared))));
-  const std::vector<float> own = weight_grads(nn::add(nn::sum(nn::square(y_own)), nn::sum(nn::square(a_own))));
-  REQUIRE(shared.size() == own.size());
-  double worst = 0, scale = 0;
-  for (size_t i = 0; i < own.size(); ++i) {
-    worst = std::max(worst, std::fabs(double(shared[i]) - own[i]));
-    scale = std::max(scale, std::fabs(double(own[i])));
-  }
-  CHECK(scale > 0);
-  CHECK(worst <= 1e-5 * scale);  // the same sum, added up in another order
+  const std::vector<float> shared = n.grad_of(enc_weight, nn::add(nn::sum(nn::square(y_shared)), nn::sum(nn::square(a_shared))));
+  const std::vector<float> own = n.grad_of(enc_weight, nn::add(nn::sum(nn::square(y_own)), nn::sum(nn::square(a_own))));
+  check_same_sums(shared, own);
 }
 
 TEST_CASE("decoding two latents together gives what each generator's own decode gives, values and weight gradients") {
   // F = Enc_T + Dec_S and AE = Enc_S + Dec_S: the iteration runs Dec_S once over both batches.
-  const TopologyPlan ps = plan(kDogParents), pt = plan(kTrexParents);
-  nn::ParamStore store;
+  GeneratorParts n;
   nn::Rng rng(9);
-  ModelConfig cfg;
-  auto enc_s = std::make_shared<Encoder>(store, "enc_s", ps, cfg, rng);
-  auto enc_t = std::make_shared<Encoder>(store, "enc_t", pt, cfg, rng);
-  auto dec_s = std::make_shared<Decoder>(store, "dec_s", ps, cfg, rng);
-  Generator f(enc_t, dec_s, cfg.residual_scale), ae(enc_s, dec_s, cfg.residual_scale);
+  auto enc_s = std::make_shared<Encoder>(n.store, "enc_s", n.ps, n.cfg, rng);
+  auto enc_t = std::make_shared<Encoder>(n.store, "enc_t", n.pt, n.cfg, rng);
+  auto dec_s = std::make_shared<Decoder>(n.store, "dec_s", n.ps, n.cfg, rng);
+  Generator f(enc_t, dec_s, n.cfg.residual_scale), ae(enc_s, dec_s, n.cfg.residual_scale);
   nn::Tensor x = randn(nn::Shape{2, 168, 16}, rng), y = randn(nn::Shape{2, 174, 16}, rng);
   const nn::Tensor zt = enc_t->forward(y), zs = enc_s->forward(x);
   // A decoder weight reached only through Dec_S, once per half.
-  const nn::Tensor dec_weight = store.params()[store.params().size() - 2];
-  auto weight_grads = [&](const nn::Tensor& loss) {
-    store.zero_grad();
-    loss.backward();
-    return dec_weight.grad().to_vector();
-  };
+  const nn::Tensor dec_weight = n.store.params()[n.store.params().size() - 2];
   auto [cycle, autoenc] = decode_together(f, zt, y, ae, zs, x);
   nn::Tensor cycle_own = f.decode(zt, y), autoenc_own = ae.decode(zs, x);
   CHECK(cycle.shape() == cycle_own.shape());
   CHECK(cycle.to_vector() == cycle_own.to_vector());  // per sample the same products in the same order
   CHECK(autoenc.to_vector() == autoenc_own.to_vector());
-  const std::vector<float> together = weight_grads(nn::add(nn::sum(nn::square(cycle)), nn::mul_scalar(nn::sum(nn::abs(autoenc)), 3.0f)));
-  const std::vector<float> own = weight_grads(nn::add(nn::sum(nn::square(cycle_own)), nn::mul_scalar(nn::sum(nn::abs(autoenc_own)), 3.0f)));
-  REQUIRE(together.size() == own.size());
-  double worst = 0, scale = 0;
-  for (size_t i = 0; i < own.size(); ++i) {
-    worst = std::max(worst, std::fabs(double(together[i]) - own[i]));
-    scale = std::max(scale, std::fabs(double(own[i])));
-  }
-  CHECK(scale > 0);
-  CHECK(worst <= 1e-5 * scale);  // the same sum over the batch, added up in another order
+  const std::vector<float> together = n.grad_of(dec_weight, nn::add(nn::sum(nn::square(cycle)), nn::mul_scalar(nn::sum(nn::abs(autoenc)), 3.0f)));
+  const std::vector<float> own = n.grad_of(dec_weight, nn::add(nn::sum(nn::square(cycle_own)), nn::mul_scalar(nn::sum(nn::abs(autoenc_own)), 3.0f)));
+  check_same_sums(together, own);
 }
