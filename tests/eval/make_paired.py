@@ -3,7 +3,8 @@
 
   tests/eval/make_paired.py OUT_DIR [--data DIR]
 
-Two pairs, each the same motion on two skeletons:
+Two pairs, each the same motion on two skeletons (and the dog pair a second time, "dog-temporal", held out in time
+instead of by clip; PAIRS says why):
   dog    the MANN dog onto "wolf": legs 1.3x, spine 1.1x (shorter for its legs), neck and head 0.85x, a spine
          joint split in two (a joint with no source counterpart), no tail, renamed joints, rotation order ZYX (MANN: ZXY), and a rest pose
          that is the standing reference dog (pan_dog_std.bvh, in the root's frame) instead of MANN's
@@ -116,6 +117,20 @@ PAIRS = {
                 eval=[("dog/D1_009_KAN01_002.bvh", None), ("dog/D1_ex03_KAN02_012.bvh", None)],
                 feet={"l_front_paw_end": "LeftHand_end", "r_front_paw_end": "RightHand_end",
                       "l_hind_paw_end": "LeftFoot_end", "r_hind_paw_end": "RightFoot_end"}),
+    # The same bodies, held out in time instead of by clip (the human pair's kind of split): the last ~20 % of
+    # each of the three clips with the most frames, after a gap of 100 source frames (60 fps) from the part
+    # trained on; every other clip trained on. The report's dog split holds out a clip whose first 40 % has no near pose
+    # in the training set (its right upper arm carries a roll no other clip has, docs/status.md); this one
+    # measures the method where the pose set covers the held-out poses (tests/eval/split_floor.py prints both floors).
+    "dog-temporal": dict(spec=DOG, leg_ratio=DOG_LEG, order="ZYX", reference="dog/pan_dog_std.bvh",
+                         train=[("dog/D1_053_KAN01_002.bvh", (0, 2900)), ("dog/D1_ex03_KAN02_012.bvh", (0, 2700)),
+                                ("dog/D1_004_KAN01_001.bvh", None), ("dog/D1_007_KAN01_001.bvh", None),
+                                ("dog/D1_008_KAN01_001.bvh", None), ("dog/D1_010_KAN01_002.bvh", None),
+                                ("dog/D1_010_KAN01_004.bvh", None), ("dog/D1_009_KAN01_002.bvh", (0, 400))],
+                         eval=[("dog/D1_053_KAN01_002.bvh", (3000, 3844)), ("dog/D1_ex03_KAN02_012.bvh", (2800, 3594)),
+                               ("dog/D1_009_KAN01_002.bvh", (450, 548))],
+                         feet={"l_front_paw_end": "LeftHand_end", "r_front_paw_end": "RightHand_end",
+                               "l_hind_paw_end": "LeftFoot_end", "r_hind_paw_end": "RightFoot_end"}),
     "human": dict(spec=HUMAN, leg_ratio=HUM_LEG, order="XYZ", reference="human/pan_hum_std.bvh",
                   # The walk is cut in two: its first 2900 frames train, frames 3000..4199 are held out.
                   train=[("human/lafan1_dance1_subject1.bvh", None), ("human/lafan1_push1_subject2.bvh", None),

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The paired ground-truth report of issue 14, in one command (Debian's python3 with numpy and matplotlib).
 
-  tests/eval/report.py BUILD OUT [--steps N] [--models DIR] [--pairs dog,human] [--seeds2] [--threads K]
+  tests/eval/report.py BUILD OUT [--steps N] [--models DIR] [--pairs dog,dog-temporal,human] [--seeds2] [--threads K]
                        [--retarget-p2m P2M] [--no-train]
 
 Builds the paired data (make_paired.py) into OUT/paired, trains every model the tables need that is not
@@ -48,11 +48,13 @@ LABEL = {"p2m": "Pose-to-Motion (method)", "frame-level": "frame-level", "no-gan
 # What each pair trains: (variant, seed). Seed 2 where the acceptance comparison turns on it.
 RUNS = {
     "dog": [("p2m", 1), ("frame-level", 1), ("no-gan", 1), ("no-dm-to-g", 1), ("no-contact", 1), ("no-ee", 1)],
+    "dog-temporal": [("p2m", 1), ("frame-level", 1), ("no-gan", 1)],
     "human": [("p2m", 1), ("no-gan", 1)],
 }
 # Seed 2 where the acceptance turns on a comparison: the dog's method against frame-level (errors) and
 # against no-gan (precision), the human's method against no-gan (precision).
-SEED2 = {"dog": [("p2m", 2), ("frame-level", 2), ("no-gan", 2)], "human": [("p2m", 2), ("no-gan", 2)]}
+SEED2 = {"dog": [("p2m", 2), ("frame-level", 2), ("no-gan", 2)], "dog-temporal": [("p2m", 2), ("frame-level", 2), ("no-gan", 2)],
+         "human": [("p2m", 2), ("no-gan", 2)]}
 
 COLUMNS = [("angle_error", "angle err (deg)", "{:.2f}"), ("angle_error_body", "angle err w/o root", "{:.2f}"),
            ("swing_error", "bone direction err (deg)", "{:.2f}"),
@@ -269,7 +271,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--steps", type=int, default=150)
     ap.add_argument("--models")
-    ap.add_argument("--pairs", default="dog,human")
+    ap.add_argument("--pairs", default="dog,dog-temporal,human")
     ap.add_argument("--seeds2", action="store_true", help="a second seed for the dog's p2m and frame-level")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2, help="trainings at once")
@@ -356,7 +358,7 @@ def main():
         # The acceptance of issue 14 on this pair.
         m = {r["key"]: r["cols"] for r in rows}
         lines = []
-        if "frame-level" in m and pair == "dog":
+        if "frame-level" in m and pair.startswith("dog"):
             p, f = m["p2m"], m["frame-level"]
             lines.append(("global error: method <= frame-level", p["global_error"][0] <= f["global_error"][0],
                           f"{p['global_error'][0]:.2f} vs {f['global_error'][0]:.2f}"))

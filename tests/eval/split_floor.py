@@ -11,8 +11,8 @@ per tenth of each clip:
 
   report    the report's split: D1_009_KAN01_002 and D1_ex03_KAN02_012 held out
   swap      D1_009_KAN01_002 and D1_053_KAN01_002 held out, D1_ex03_KAN02_012 trained on
-  temporal  the last ~20 % of each of D1_053, D1_ex03 and D1_009 held out (a gap of 100 source frames after the
-            part trained on), every other clip trained on: the human pair's kind of split
+  temporal  the report's dog-temporal pair: the last ~20 % of each of D1_053, D1_ex03 and D1_009 held out (a gap
+            of 100 source frames after the part trained on), every other clip trained on
 """
 import argparse
 import contextlib
@@ -37,11 +37,8 @@ SPLITS = {
     "report": (make_paired.PAIRS["dog"]["train"], make_paired.PAIRS["dog"]["eval"]),
     # D1_ex03 first: make_paired analyses the skeleton on the first training clip (as the report puts D1_053 first).
     "swap": ([clip("D1_ex03_KAN02_012")] + OTHERS, [clip("D1_009_KAN01_002"), clip("D1_053_KAN01_002")]),
-    # Source frames at 60 fps: D1_053 has 3844, D1_ex03 3594, D1_009 548.
-    "temporal": ([clip("D1_053_KAN01_002", (0, 2900)), clip("D1_ex03_KAN02_012", (0, 2700))] + OTHERS +
-                 [clip("D1_009_KAN01_002", (0, 400))],
-                 [clip("D1_053_KAN01_002", (3000, 3844)), clip("D1_ex03_KAN02_012", (2800, 3594)),
-                  clip("D1_009_KAN01_002", (450, 548))]),
+    # The report's second dog pair (make_paired.PAIRS["dog-temporal"]).
+    "temporal": (make_paired.PAIRS["dog-temporal"]["train"], make_paired.PAIRS["dog-temporal"]["eval"]),
 }
 
 
