@@ -17,7 +17,10 @@ Result<SceneViews> SceneViews::create(bool top_down, bool bgra) {
   // 4x MSAA keeps thin bones smooth on a GPU; on llvmpipe (Xvfb, OSMesa) it costs ~10 ms of
   // CPU per frame, which the training worker needs more, so software GL draws without it.
   const bool software = render::gl_description().find("llvmpipe") != std::string::npos;
-  auto r = render::Renderer::create({software ? 0 : 4});
+  render::RendererOptions options;
+  options.msaa_samples = software ? 0 : 4;
+  options.mesh_lod_async = true;  // a dense mesh appears at once, whole, and coarser when its levels are built
+  auto r = render::Renderer::create(options);
   if (!r) return r.status();
   return SceneViews(std::move(*r), top_down, bgra);
 }

@@ -3,6 +3,7 @@
 // mistaken for the old one). Owned by a Renderer; use with its context current.
 #pragma once
 
+#include <future>
 #include <memory>
 #include <vector>
 
@@ -42,15 +43,36 @@ class MeshCache {
   MeshCache& operator=(const MeshCache&) = delete;
   ~MeshCache();
   // The GL objects of `mesh`, uploading it when new (with levels of detail built by `meshopt` when
-  // set_lod gave one before); drops meshes that have died.
+  // set_lod gave one before); drops meshes that have died. With asynchronous levels, a new mesh is
+  // uploaded at its full triangles at once and its levels are added by the first call after a worker
+  // thread has built them.
   const SkinnedMeshGl& get(const std::shared_ptr<const engine::SkinnedMesh>& mesh);
   void set_lod(const MeshoptApi* meshopt) { meshopt_ = meshopt; }
+  // Levels built off the GL thread (the studio: a dense mesh costs ~50 ms of simplification, one
+  // late frame), or in get() itself (the default: a frame drawn offscreen uses them at once).
+  void set_async_lod(bool async) { async_lod_ = async; }
+  // Meshes whose levels are still being built.
+  int lods_pending() const { return static_cast<int>(pending_.size()); }
   // Forgets every entry without deleting its GL objects (Renderer::abandon_gl_objects).
-  void abandon() { entries_.clear(); }
+  void abandon() {
+    entries_.clear();
+    pending_.clear();
+  }
 
  private:
+  // Per batch its levels (mesh_lod.h), [0] the full triangles.
+  using BatchLevels = std::vector<std::vector<LodLevel>>;
+  struct PendingLevels {
+    std::weak_ptr<const engine::SkinnedMesh> mesh;
+    std::vector<std::uint32_t> indices;  // the index buffer as uploaded, to append the levels to
+    std::future<BatchLevels> levels;
+  };
+  void add_ready_levels();
+
   std::vector<SkinnedMeshGl> entries_;
+  std::vector<PendingLevels> pending_;
   const MeshoptApi* meshopt_ = nullptr;  // null: every batch at its full triangles only
+  bool async_lod_ = false;
 };
 
 }  // namespace p2m::render

@@ -274,6 +274,7 @@ void Renderer::abandon_gl_objects() {
   impl_->meshes.abandon();
 }
 const Status& Renderer::mesh_lod_status() const { return impl_->mesh_lod_status; }
+int Renderer::mesh_lods_pending() const { return impl_->meshes.lods_pending(); }
 long long Renderer::mesh_triangles_drawn() const { return impl_->mesh_triangles_drawn; }
 const std::vector<PassTime>& Renderer::pass_times() const { return impl_->pass_times; }
 
@@ -340,6 +341,7 @@ Result<Renderer> Renderer::create(const RendererOptions& options) {
     m.mesh_lod_status = api.status();
   } else {
     m.meshes.set_lod(*api);
+    m.meshes.set_async_lod(options.mesh_lod_async);
   }
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     return Status::error(format_error("renderer", 0, "OpenGL error while creating the renderer", "GL_NO_ERROR", "0x" + std::to_string(e)));

@@ -18,6 +18,9 @@ struct RendererOptions {
   // Skinned meshes drawn small use a coarser level of detail (mesh_lod.h: within a pixel of the
   // full mesh, its triangles small on screen). Off: every triangle, always.
   bool mesh_lod = true;
+  // Build a new mesh's levels on a worker thread and draw it whole until they are ready (the studio:
+  // no late frame when a dense mesh appears). Off: built before the mesh's first draw.
+  bool mesh_lod_async = false;
   // Measurement only: finish the GL work after each pass of a draw and record its CPU time
   // (pass_times). Serialises the driver, so a frame gets slower.
   bool time_passes = false;
@@ -45,6 +48,8 @@ class Renderer {
   const Status& mesh_lod_status() const;
   // Skinned-mesh triangles the last draw submitted, after choosing levels of detail.
   long long mesh_triangles_drawn() const;
+  // Meshes whose levels of detail a worker is still building (RendererOptions::mesh_lod_async).
+  int mesh_lods_pending() const;
   // For a context that goes away while another one is current: forgets the GL objects without
   // deleting them (the context's end frees them; deleting now would hit the current context's
   // objects of the same names). The renderer cannot draw after this.

@@ -5,10 +5,12 @@
 // projected) still lands near pixels the coarser mesh drew.
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <iterator>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/clip_io.h"
@@ -50,12 +52,9 @@ struct Shot {
   long long triangles = 0;
 };
 
-Shot render_at(const test::MeshedClip& c, Size size, int frame, bool mesh, bool lod, float pan_px = 0.0f) {
-  RendererOptions ro;
-  ro.mesh_lod = lod;
-  auto r = offscreen::OffscreenRenderer::create(size.width, size.height, ro);
-  REQUIRE_MESSAGE(r, r.message());
-  if (lod) REQUIRE_MESSAGE(r->renderer().mesh_lod_status(), r->renderer().mesh_lod_status().message());
+// The scene of frame `frame` framed at `size` (the camera panned by `pan_px` pixels), in a Shot without
+// its image yet.
+Shot framed(const test::MeshedClip& c, Size size, int frame, bool mesh, Scene& scene, float pan_px = 0.0f) {
   SceneOptions o;
   o.trajectories = false;
   o.contacts = false;
@@ -65,13 +64,28 @@ Shot render_at(const test::MeshedClip& c, Size size, int frame, bool mesh, bool 
   o.bones = false;
   Shot s;
   s.offset = layout.offsets[0];
-  const Scene scene = build_scene({{&c.track, frame, s.offset, track_colour(0)}}, o);
+  scene = build_scene({{&c.track, frame, s.offset, track_colour(0)}}, o);
   s.camera.frame(layout.view, static_cast<float>(size.width) / static_cast<float>(size.height));
   s.camera.pan(pan_px / static_cast<float>(size.height), 0.0f);
-  auto image = r->render(scene, s.camera);
+  return s;
+}
+
+void draw(offscreen::OffscreenRenderer& r, const Scene& scene, Shot& s) {
+  auto image = r.render(scene, s.camera);
   REQUIRE_MESSAGE(image, image.message());
   s.image = std::move(*image);
-  s.triangles = r->renderer().mesh_triangles_drawn();
+  s.triangles = r.renderer().mesh_triangles_drawn();
+}
+
+Shot render_at(const test::MeshedClip& c, Size size, int frame, bool mesh, bool lod, float pan_px = 0.0f) {
+  RendererOptions ro;
+  ro.mesh_lod = lod;
+  auto r = offscreen::OffscreenRenderer::create(size.width, size.height, ro);
+  REQUIRE_MESSAGE(r, r.message());
+  if (lod) REQUIRE_MESSAGE(r->renderer().mesh_lod_status(), r->renderer().mesh_lod_status().message());
+  Scene scene;
+  Shot s = framed(c, size, frame, mesh, scene, pan_px);
+  draw(*r, scene, s);
   return s;
 }
 
@@ -156,4 +170,32 @@ TEST_CASE("CesiumMan, textured with few large triangles: coarser only when small
   // At 300 pixels tall its half-resolution level's triangles are ~27 px^2: shaded per vertex, the
   // difference shows, so every triangle is drawn; at 150 pixels, ~7 px^2, and the level is taken.
   check_same_picture(cesium_man(), "cesium_man", {false, true});
+}
+
+TEST_CASE("levels of detail built on a worker: the mesh drawn whole until they are ready, then as with levels built at once") {
+  const test::MeshedClip& c = brainstem();
+  const Size size = kSizes[1];  // small enough for a coarser level
+  const Shot at_once = render_at(c, size, 0, true, true);
+  RendererOptions ro;
+  ro.mesh_lod_async = true;
+  auto r = offscreen::OffscreenRenderer::create(size.width, size.height, ro);
+  REQUIRE_MESSAGE(r, r.message());
+  REQUIRE_MESSAGE(r->renderer().mesh_lod_status(), r->renderer().mesh_lod_status().message());
+  Scene scene;
+  Shot first = framed(c, size, 0, true, scene);
+  draw(*r, scene, first);
+  long long full_triangles = 0;
+  for (const engine::MeshPrimitive& p : c.mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
+  // The first draw uploads the mesh and starts the worker; levels are added only by a later draw.
+  CHECK(first.triangles == full_triangles);
+  CHECK(at_once.triangles < full_triangles);
+  Shot later = first;
+  for (int k = 0; k < 500 && r->renderer().mesh_lods_pending() > 0; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    draw(*r, scene, later);
+  }
+  REQUIRE(r->renderer().mesh_lods_pending() == 0);
+  draw(*r, scene, later);
+  CHECK(later.triangles == at_once.triangles);
+  CHECK(later.image.rgba == at_once.image.rgba);
 }
