@@ -35,11 +35,14 @@ std::string shared_data_dir() {
 P2M_BENCH_HELP("render",
                "Measures offscreen rendering on llvmpipe (OSMesa): one 1280x720 frame of two skeletons (the\n"
                "MANN dog D1_010_KAN01_002 and the Truebones chicken, or --source/--target CLIP) side by side\n"
-               "with trajectories and contacts: scene build + draw + read back, --frames 30 frames after one\n"
+               "with trajectories and contacts: scene build + draw + read back, --frames 30 frames after the\n"
                "warm-up, --msaa S samples (default: the renderer's), --lod 0 to draw every mesh triangle (default\n"
-               "1: levels of detail, engine/render/mesh_lod.h). --passes 1 times each pass of the renderer\n"
+               "1: levels of detail, engine/render/mesh_lod.h), --lod-async 1 to build them on a worker as the studio\n"
+               "does (the mesh drawn whole until then). --passes 1 times each pass of the renderer\n"
                "instead (glFinish after each, so frames get slower) and prints their mean CPU ms as \"passes\".\n"
-               "Prints ms_per_frame (mean wall), ms_median, ms_best, the mean wall time of each step\n"
+               "Prints first_frame_ms (the first frame with the mesh, after one without it: its upload, and its\n"
+               "levels of detail unless --lod-async), ms_per_frame (mean wall), ms_median, ms_best, ms_worst,\n"
+               "the mean wall time of each step\n"
                "(build_ms: the Scene on the CPU; draw_ms: the GL calls, where llvmpipe shades vertices and\n"
                "bins triangles; finish_ms: glFinish, its rasterizer threads; read_ms: the copy out),\n"
                "cpu_ms_per_frame (process CPU, all threads: on a shared machine it tells load from work),\n"
@@ -59,6 +62,7 @@ int bench_render(const std::vector<std::string>& args) {
     if (args[i] == "--target") target = args[i + 1];
     if (args[i] == "--mesh") mesh_path = args[i + 1];
     if (args[i] == "--lod") ropt.mesh_lod = std::atoi(args[i + 1].c_str()) != 0;
+    if (args[i] == "--lod-async") ropt.mesh_lod_async = std::atoi(args[i + 1].c_str()) != 0;
     if (args[i] == "--passes") ropt.time_passes = std::atoi(args[i + 1].c_str()) != 0;
   }
   if (!mesh_path.empty()) source = mesh_path;
@@ -122,8 +126,16 @@ int bench_render(const std::vector<std::string>& args) {
     }
     return Status::ok();
   };
+  // Warm-up: a frame without the mesh (the renderer's first frame, its one-time costs), then the first
+  // with it, timed: what a mesh costs when it appears in a running view (its upload, and its levels of
+  // detail unless --lod-async).
   Times times;
+  options.mesh = false;
   if (Status warm = frame(0, times); !warm) return std::fprintf(stderr, "p2m-bench: %s\n", warm.message().c_str()), 1;
+  options.mesh = true;
+  const double first0 = bench::now_s();
+  if (Status warm = frame(0, times); !warm) return std::fprintf(stderr, "p2m-bench: %s\n", warm.message().c_str()), 1;
+  const double first_frame = bench::now_s() - first0;
   times = {};
   std::vector<double> walls;
   const double cpu0 = bench::cpu_s(), main_cpu0 = bench::thread_cpu_s();
@@ -152,18 +164,20 @@ int bench_render(const std::vector<std::string>& args) {
     passes += item;
   }
   std::printf("{\"bench\":\"render\",\"width\":%d,\"height\":%d,\"skeletons\":2,\"mesh\":\"%s\",\"mesh_vertices\":%d,"
-              "\"mesh_primitives\":%d,\"msaa\":%d,\"frames\":%d,\"ms_per_frame\":%.3f,\"ms_median\":%.3f,\"ms_best\":%.3f,"
+              "\"mesh_primitives\":%d,\"msaa\":%d,\"frames\":%d,\"first_frame_ms\":%.3f,\"ms_per_frame\":%.3f,\"ms_median\":%.3f,"
+              "\"ms_best\":%.3f,\"ms_worst\":%.3f,"
               "\"build_ms\":%.3f,\"draw_ms\":%.3f,\"finish_ms\":%.3f,\"read_ms\":%.3f,\"cpu_ms_per_frame\":%.3f,"
               "\"main_cpu_ms\":%.3f,\"mesh_triangles\":%lld,\"mesh_triangles_full\":%lld,\"lod\":\"%s\",%s%s%s\"gl\":\"%s\"}\n",
               width, height, mesh_path.c_str(), mesh ? mesh->vertex_count() : 0, mesh ? int(mesh->primitives.size()) : 0,
-              r->renderer().msaa_samples(), frames, total * ms, 1e3 * walls[walls.size() / 2], 1e3 * walls.front(),
+              r->renderer().msaa_samples(), frames, 1e3 * first_frame, total * ms, 1e3 * walls[walls.size() / 2], 1e3 * walls.front(),
+              1e3 * walls.back(),
               times.build * ms, times.draw * ms, times.finish * ms, times.read * ms, cpu * ms, main_cpu * ms,
               times.mesh_triangles / frames, full_triangles, lod.c_str(),
               passes.empty() ? "" : "\"passes\":{", passes.c_str(), passes.empty() ? "" : "},", render::gl_description().c_str());
   return 0;
 }
 
-P2M_BENCH("render", "[--frames N] [--msaa S] [--passes 0|1] [--source CLIP] [--target CLIP] [--mesh GLB]: ms per 1280x720 offscreen frame, 2 skeletons (one as its skinned mesh with --mesh)", bench_render);
+P2M_BENCH("render", "[--frames N] [--msaa S] [--lod 0|1] [--lod-async 0|1] [--passes 0|1] [--source CLIP] [--target CLIP] [--mesh GLB]: ms per 1280x720 offscreen frame, 2 skeletons (one as its skinned mesh with --mesh)", bench_render);
 
 }  // namespace
 
