@@ -124,10 +124,12 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
 using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t, int64_t);
 constexpr int kMaxMR = 8;
 // The widest tile_gemm tile in vectors, and its rows for nv vectors: MR x NV accumulators + NV row
-// vectors + 1 broadcast within the registers (AVX-512: 4 x 4 or 8 x 2; 16 registers: 6 x 2 or 8 x 1).
+// vectors + 1 broadcast within the registers (AVX-512: 6 x 4, 29 of 32, or 8 x 2; 16 registers: 6 x 2 or
+// 8 x 1). With 4 vectors, 6 rows instead of 4 load each row vector for more products: one iteration 95 ->
+// 92.6 ms in fp32 (session 17); 12 x 2 (27 registers) was slower than 8 x 2.
 constexpr int kMaxNV = kWideRegisterFile ? 4 : 2;
 constexpr int gemm_rows(int nv) {
-  if (kWideRegisterFile) return nv == 4 ? 4 : kMaxMR;
+  if (kWideRegisterFile) return nv == 4 ? 6 : kMaxMR;
   return nv == 1 ? kMaxMR : 6;
 }
 

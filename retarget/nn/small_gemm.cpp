@@ -83,12 +83,12 @@ void pack_pairs_transposed(const float* w, int64_t m, int64_t k, bf16::Bf16* b2)
 }
 
 // The bf16 product on b2 (pair rows of b): a's rows rounded to bf16 (k padded to even: its pairs are
-// neighbours), and the same panels and tiles as the fp32 product.
+// neighbours), and the same panels and tiles as the fp32 product (6 x 4 vectors, or 8 x 2).
 void small_gemm_bf16_packed(const float* a, int64_t n, int64_t k, const bf16::Bf16* b2, int64_t m, float* y,
                             const BiasLeakyRelu* epilogue) {
   const int64_t lanes = bf16::kLanes;
   const int nv = m % (4 * lanes) == 0 ? 4 : 2;
-  const int mr = nv == 4 ? 4 : bf16::kMaxMR;
+  const int mr = nv == 4 ? 6 : bf16::kMaxMR;
   const int64_t tile = nv * lanes;
   const int64_t k2 = (k + 1) / 2;            // pairs
   const int64_t max_pairs = kMaxDepth / 2;  // per depth panel
