@@ -22,7 +22,10 @@ inline __mmask16 first(int64_t n) { return n >= 16 ? __mmask16(0xffff) : __mmask
 
 template <int MR, int NV, bool Accumulate>
 void tile_gemm(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out, int64_t out_stride,
-               int64_t v_stride) {
+               int64_t v_stride, int64_t v_stride2) {
+  int64_t at[NV];
+#pragma GCC unroll 4
+  for (int v = 0; v < NV; ++v) at[v] = (v % 2) * v_stride + (v / 2) * v_stride2;
   __m512 acc[MR][NV];
 #pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
@@ -32,7 +35,7 @@ void tile_gemm(const uint32_t* w, int64_t w_stride, const Bf16* base, const int6
     const Bf16* xr = base + off[p];
     __m512bh xv[NV];
 #pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) xv[v] = (__m512bh)_mm512_loadu_si512(xr + v * v_stride);
+    for (int v = 0; v < NV; ++v) xv[v] = (__m512bh)_mm512_loadu_si512(xr + at[v]);
 #pragma GCC unroll 8
     for (int m = 0; m < MR; ++m) {
       const __m512bh wb = (__m512bh)_mm512_set1_epi32(static_cast<int>(w[m * w_stride + p]));

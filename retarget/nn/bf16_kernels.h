@@ -25,11 +25,11 @@ void convert_groups(const float* src, int64_t groups, int k, int64_t src_stride,
 // (<= n) floats and is zero after them (b may be null: nb 0).
 void interleave(const float* a, const float* b, int64_t n, int64_t nb, Bf16* dst);
 
-// out[m * out_stride + v * kLanes + l] (+)= sum_p sum_e w[m * w_stride + p][e] * x[off[p] + v * v_stride + 2 l + e]
+// out[m * out_stride + v * kLanes + l] (+)= sum_p sum_e w[m * w_stride + p][e] * x[off[p] + at(v) + 2 l + e]
 // for m < MR, v < NV, l < kLanes, p < n, e < 2, with w's pairs as one uint32 each (low half first) and x
 // = base: the fp32 tile_gemm (conv_kernels.h) with the reduction taken two at a time.
 using TileFn = void (*)(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out,
-                        int64_t out_stride, int64_t v_stride);
+                        int64_t out_stride, int64_t v_stride, int64_t v_stride2);
 constexpr int kMaxMR = 8;
 TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);  // mr 1..kMaxMR, nv 1, 2 or 4
 

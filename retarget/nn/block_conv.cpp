@@ -68,23 +68,31 @@ int tile_vectors(int tvecs) { return tvecs >= 4 && kernels::kMaxNV >= 4 ? 4 : (t
 
 // How rows of `tvecs` vectors become register tiles of nv vectors x up to max_mr rows. Rows of a single
 // vector (t_out <= kVL: the stride-2 layers at the coarse level) take the tile's vectors from
-// consecutive batch elements instead of consecutive times, so the tile is as wide as elsewhere. A
-// tile then covers `pieces` batch elements of piece_t positions each (otherwise one of nv * kVL).
+// consecutive batch elements instead of consecutive times, so the tile is as wide as elsewhere; rows of
+// two vectors (t_out <= 2 kVL) take two from each of two batch elements where four fit the registers
+// (a 6 x 4 tile instead of 8 x 2: each row vector loaded serves 6 products instead of 8 loads of the
+// broadcast side per 16). A tile then covers `pieces` batch elements of piece_t positions each (otherwise
+// one of nv * kVL).
 struct TileShape {
   int nv, max_mr;
   int pieces, piece_t;
-  int64_t v_stride;  // distance between the tile's vectors in the rows read
-  Layout<3> out;     // the tile's outputs [row, piece, t]: rows nv * kVL floats apart
+  // Where the tile's vector v is read: (v % 2) * v_stride + (v / 2) * v_stride2 (tile_gemm).
+  int64_t v_stride, v_stride2;
+  Layout<3> out;  // the tile's outputs [row, piece, t]: rows nv * kVL floats apart
+  // The offset of the tile's last vector from its first.
+  int64_t last_vector() const { return ((nv - 1) % 2) * v_stride + ((nv - 1) / 2) * v_stride2; }
 };
 // lanes: outputs per vector; vector_elems: elements a vector reads (twice the lanes for bf16 pairs).
 TileShape tile_shape(int tvecs, int batch, int64_t batch_stride, int lanes = kernels::kVL, int64_t vector_elems = kernels::kVL) {
   const bool across_batch = tvecs == 1 && batch % 2 == 0;
+  const bool two_by_two = tvecs == 2 && batch % 2 == 0 && kernels::kMaxNV >= 4;
   TileShape ts;
-  ts.nv = across_batch ? (batch % 4 == 0 && kernels::kMaxNV >= 4 ? 4 : 2) : tile_vectors(tvecs);
+  ts.nv = two_by_two ? 4 : across_batch ? (batch % 4 == 0 && kernels::kMaxNV >= 4 ? 4 : 2) : tile_vectors(tvecs);
   ts.max_mr = kernels::gemm_rows(ts.nv);
-  ts.pieces = across_batch ? ts.nv : 1;
-  ts.piece_t = across_batch ? lanes : ts.nv * lanes;
+  ts.pieces = two_by_two ? 2 : across_batch ? ts.nv : 1;
+  ts.piece_t = two_by_two ? 2 * lanes : across_batch ? lanes : ts.nv * lanes;
   ts.v_stride = across_batch ? batch_stride : vector_elems;
+  ts.v_stride2 = two_by_two ? batch_stride : 2 * ts.v_stride;
   ts.out = Layout<3>::row_major("block_conv tile [row, piece, t]", ts.max_mr, ts.pieces, ts.piece_t);
   return ts;
 }
@@ -253,14 +261,14 @@ Tensor forward_values(const Tensor& x, const Tensor& w, const BlockConvPlan& pla
             float* out = tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t});
             if (bf) {
               const int64_t first = in.at.at(b, 0, 0, 0) + 2 * int64_t(t0);
-              check_reach("block_conv bf16 input", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, in.capacity);
+              check_reach("block_conv bf16 input", first, off_max + ts.last_vector() + bf16::kVecElems, in.capacity);
               fn16(w2o + w2_at.block({co0, 0}, {mr, n}), w2_at.stride(0), in.data + first, off.data(), n, out, ts.out.stride(0),
-                   ts.v_stride);
+                   ts.v_stride, ts.v_stride2);
             } else {
               const int64_t first = ph.by_block.at(b, 0, 0, 0, t0);
-              check_reach("block_conv phased input", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, ph.capacity);
+              check_reach("block_conv phased input", first, off_max + ts.last_vector() + kernels::kVL, ph.capacity);
               fn(wo + w_at.block({co0, 0}, {mr, n}), w_at.stride(0), ph.data + first, off.data(), n, out, ts.out.stride(0),
-                 ts.v_stride);
+                 ts.v_stride, ts.v_stride2);
             }
             const int valid = std::min(piece_t, t_out - t0);
             for (int m = 0; m < mr; ++m)
@@ -402,9 +410,9 @@ Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockCon
             auto fn16 = bf16::tile_gemm_for(mr, nv);
             for (int t0 = 0; t0 < len; t0 += piece_t) {
               const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
-              check_reach("block_conv bf16 padded output gradient", first, off_max + (nv - 1) * ts.v_stride + bf16::kVecElems, capacity);
+              check_reach("block_conv bf16 padded output gradient", first, off_max + ts.last_vector() + bf16::kVecElems, capacity);
               fn16(w2 + w2_at.block({p, ci0, 0}, {1, mr, n}), w2_at.stride(1), g2 + first, off.data(), n,
-                   tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+                   tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride, ts.v_stride2);
               const int valid = std::min(piece_t, len - t0);
               for (int m = 0; m < mr; ++m)
                 for (int pc = 0; pc < pieces; ++pc) {
@@ -480,9 +488,9 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
           auto fn = kernels::tile_gemm_for(mr, nv);
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
             const int64_t first = g.by_block.at(b, 0, 0, t0);
-            check_reach("block_conv padded output gradient", first, off_max + (nv - 1) * ts.v_stride + kernels::kVL, g.capacity);
+            check_reach("block_conv padded output gradient", first, off_max + ts.last_vector() + kernels::kVL, g.capacity);
             fn(wt + wt_at.block({q0, 0}, {mr, inner}), wt_at.stride(0), g.data + first, off.data(), inner,
-               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride);
+               tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride, ts.v_stride2);
             const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
             for (int m = 0; m < mr; ++m) {

@@ -90,14 +90,20 @@ inline float hsum(typename Lanes<N>::type v) {
   }
 }
 
-// out[m][v * kVL + l] = sum_r w[m * w_stride + r] * (base + off[r] + v * v_stride)[l] for m < MR, v < NV,
+// out[m][v * kVL + l] = sum_r w[m * w_stride + r] * (base + off[r] + at(v))[l] for m < MR, v < NV,
 // l < kVL: an MR x (NV * kVL) output tile held in registers while r runs over the whole reduction.
-// With v_stride = kVL the tile's vectors are one row read NV * kVL wide (the caller pads rows); a larger
-// v_stride takes each vector from another place (the next batch element when rows are a single vector).
+// at(v) = (v % 2) * v_stride + (v / 2) * v_stride2: with v_stride2 = 2 v_stride the vectors are
+// evenly spaced. With v_stride = kVL they are one row read NV * kVL wide (the caller pads rows); a larger
+// v_stride takes each vector from another place (the next batch element when rows are a single vector);
+// v_stride = kVL and v_stride2 = the batch's stride take two vectors from each of two batch elements
+// (rows of two vectors).
 // With Accumulate the tile is added to what out holds (a product split over several depth panels).
 template <int MR, int NV, bool Accumulate = false>
 void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_t* off, int n, float* out, int64_t out_stride,
-               int64_t v_stride) {
+               int64_t v_stride, int64_t v_stride2) {
+  int64_t at[NV];  // where vector v is read: (v % 2) * v_stride + (v / 2) * v_stride2
+#pragma GCC unroll 4
+  for (int v = 0; v < NV; ++v) at[v] = (v % 2) * v_stride + (v / 2) * v_stride2;
   VecF acc[MR][NV];
 #pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
@@ -107,7 +113,7 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
     const float* xr = base + off[r];
     VecF xv[NV];
 #pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) xv[v] = loadu(xr + v * v_stride);
+    for (int v = 0; v < NV; ++v) xv[v] = loadu(xr + at[v]);
 #pragma GCC unroll 8
     for (int m = 0; m < MR; ++m) {
       VecF wb = splat(w + m * w_stride + r);
@@ -121,7 +127,7 @@ void tile_gemm(const float* w, int64_t w_stride, const float* base, const int64_
     for (int v = 0; v < NV; ++v) storeu(out + m * out_stride + v * kVL, acc[m][v]);
 }
 
-using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t, int64_t);
+using TileFn = void (*)(const float*, int64_t, const float*, const int64_t*, int, float*, int64_t, int64_t, int64_t);
 constexpr int kMaxMR = 8;
 // The widest tile_gemm tile in vectors, and its rows for nv vectors: MR x NV accumulators + NV row
 // vectors + 1 broadcast within the registers (AVX-512: 6 x 4, 29 of 32, or 8 x 2; 16 registers: 6 x 2 or

@@ -113,7 +113,7 @@ void small_gemm_bf16_packed(const float* a, int64_t n, int64_t k, const bf16::Bf
           float* yt = y + y_at.block({r0, c0}, {rows, tile});
           bf16::tile_gemm_for(rows, nv, p0 > 0)(a2 + a_at.block({r0, p0}, {rows, kc}), a_at.stride(0),
                                                b2 + b_at.block({p0, 2 * c0}, {kc, 2 * tile}), off.data(), kc, yt, y_at.stride(0),
-                                               2 * lanes);
+                                               2 * lanes, 4 * lanes);
           if (epilogue && p0 + kc == k2) {
             const float* bias = epilogue->bias + c0;
             const float slope = epilogue->slope;
@@ -172,7 +172,8 @@ void small_gemm(const float* a, int64_t n, int64_t k, const float* b, int64_t m,
           const int rows = static_cast<int>(std::min<int64_t>(mr, n - r0));
           kernels::tile_gemm_for(rows, nv, k0 > 0)(a + a_at.block({r0, k0}, {rows, kc}), a_at.stride(0),
                                                   b + b_at.block({k0, c0}, {kc, tile}), off.data(), kc,
-                                                  y + y_at.block({r0, c0}, {rows, tile}), y_at.stride(0), kernels::kVL);
+                                                  y + y_at.block({r0, c0}, {rows, tile}), y_at.stride(0), kernels::kVL,
+                                                  2 * kernels::kVL);
         }
       }
   }, std::max<int64_t>(1, (int64_t(1) << 16) / (mr * std::min(k, kMaxDepth) * m)));
