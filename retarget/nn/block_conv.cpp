@@ -70,9 +70,8 @@ int tile_vectors(int tvecs) { return tvecs >= 4 && kernels::kMaxNV >= 4 ? 4 : (t
 // vector (t_out <= kVL: the stride-2 layers at the coarse level) take the tile's vectors from
 // consecutive batch elements instead of consecutive times, so the tile is as wide as elsewhere; rows of
 // two vectors (t_out <= 2 kVL) take two from each of two batch elements where four fit the registers
-// (a 6 x 4 tile instead of 8 x 2: each row vector loaded serves 6 products instead of 8 loads of the
-// broadcast side per 16). A tile then covers `pieces` batch elements of piece_t positions each (otherwise
-// one of nv * kVL).
+// (a 6 x 4 tile instead of 8 x 2: 10 loads per 24 products instead of 10 per 16). A tile then covers
+// `pieces` batch elements of piece_t positions each (otherwise one of nv * kVL).
 struct TileShape {
   int nv, max_mr;
   int pieces, piece_t;
