@@ -37,49 +37,26 @@ void append(std::vector<T>& to, const std::vector<T>& from) {
   to.insert(to.end(), from.begin(), from.end());
 }
 
-// Every batch's levels from the mesh's positions and its index buffer (levels[b][0]: the batch's own
-// triangles). Reads only its arguments: it runs on a worker thread for asynchronous levels.
-std::vector<std::vector<LodLevel>> build_batch_levels(const MeshoptApi& meshopt, const std::vector<float>& positions,
-                                                      const std::vector<std::uint32_t>& indices,
-                                                      const std::vector<MeshLodGl>& full) {
-  std::vector<std::vector<LodLevel>> out;
-  for (const MeshLodGl& f : full)
-    out.push_back(build_lod_levels(meshopt, positions,
-                                   std::span<const std::uint32_t>(indices).subspan(static_cast<size_t>(f.first_index),
-                                                                                   static_cast<size_t>(f.index_count))));
-  return out;
-}
-
-// The coarser levels appended to `indices` and listed in the batches (which hold their full level).
-void add_levels(std::vector<MeshBatchGl>& batches, std::vector<std::uint32_t>& indices,
-                const std::vector<std::vector<LodLevel>>& levels) {
-  for (size_t b = 0; b < batches.size(); ++b) {
-    batches[b].stats = {levels[b][0].stats};
-    batches[b].levels.resize(1);
-    for (size_t l = 1; l < levels[b].size(); ++l) {
-      batches[b].levels.push_back({static_cast<int>(indices.size()), static_cast<int>(levels[b][l].indices.size())});
-      batches[b].stats.push_back(levels[b][l].stats);
-      append(indices, levels[b][l].indices);
+// Each batch's coarser levels (mesh_lod.h) appended to `indices` and listed in the batch, which holds its
+// full triangles. Reads and writes only its arguments: for asynchronous levels it runs on a worker.
+void add_levels(const MeshoptApi& meshopt, const std::vector<float>& positions, std::vector<MeshBatchGl>& batches,
+                std::vector<std::uint32_t>& indices) {
+  for (MeshBatchGl& b : batches) {
+    const MeshLodGl full = b.levels[0];
+    const std::vector<LodLevel> levels = build_lod_levels(
+        meshopt, positions, std::span<const std::uint32_t>(indices).subspan(static_cast<size_t>(full.first_index), static_cast<size_t>(full.index_count)));
+    b.stats = {levels[0].stats};
+    for (size_t l = 1; l < levels.size(); ++l) {
+      b.levels.push_back({static_cast<int>(indices.size()), static_cast<int>(levels[l].indices.size())});
+      b.stats.push_back(levels[l].stats);
+      append(indices, levels[l].indices);
     }
   }
 }
 
-std::vector<MeshLodGl> full_levels(const std::vector<MeshBatchGl>& batches) {
-  std::vector<MeshLodGl> full;
-  for (const MeshBatchGl& b : batches) full.push_back(b.levels[0]);
-  return full;
-}
-
-// What a worker needs to build a mesh's levels: copies, so the mesh may die meanwhile.
-struct LevelJob {
-  std::vector<float> positions;
-  std::vector<std::uint32_t> indices;
-  std::vector<MeshLodGl> full;
-};
-
 // The mesh uploaded. With `levels_later` (and meshopt) the batches get their full triangles only, and
 // the job to build the rest is written there; otherwise the levels are built and uploaded here.
-SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, const MeshoptApi* meshopt, LevelJob* levels_later) {
+SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, const MeshoptApi* meshopt, MeshLevelJob* levels_later) {
   SkinnedMeshGl g;
   g.mesh = mesh;
   for (const engine::MeshTexture& t : mesh->textures) {
@@ -125,8 +102,8 @@ SkinnedMeshGl make(const std::shared_ptr<const engine::SkinnedMesh>& mesh, const
       g.batches.push_back({{{first, count}}, {}, texture, p.double_sided});
   }
   for (MeshBatchGl& b : g.batches) b.stats.push_back({});
-  if (meshopt && levels_later) *levels_later = {positions, indices, full_levels(g.batches)};
-  else if (meshopt) add_levels(g.batches, indices, build_batch_levels(*meshopt, positions, indices, full_levels(g.batches)));
+  if (meshopt && levels_later) *levels_later = {positions, indices, g.batches};
+  else if (meshopt) add_levels(*meshopt, positions, g.batches, indices);
 
   glGenVertexArrays(1, &g.vao);
   glBindVertexArray(g.vao);
@@ -163,14 +140,14 @@ void MeshCache::add_ready_levels() {
       ++p;
       continue;
     }
-    const std::vector<std::vector<LodLevel>> levels = p->levels.get();
+    MeshLevelJob done = p->levels.get();
     const std::shared_ptr<const engine::SkinnedMesh> alive = p->mesh.lock();
     for (SkinnedMeshGl& m : entries_) {
       if (!alive || m.mesh.lock() != alive) continue;
-      add_levels(m.batches, p->indices, levels);
+      m.batches = std::move(done.batches);
       // The element buffer is the VAO's: bind it to replace the indices with the longer list.
       glBindVertexArray(m.vao);
-      upload(GL_ELEMENT_ARRAY_BUFFER, m.buffers[6], p->indices);
+      upload(GL_ELEMENT_ARRAY_BUFFER, m.buffers[6], done.indices);
       glBindVertexArray(0);
     }
     p = pending_.erase(p);
@@ -188,13 +165,12 @@ const SkinnedMeshGl& MeshCache::get(const std::shared_ptr<const engine::SkinnedM
     entries_.push_back(make(mesh, meshopt_, nullptr));
     return entries_.back();
   }
-  LevelJob job;
+  MeshLevelJob job;
   entries_.push_back(make(mesh, meshopt_, &job));
-  std::vector<std::uint32_t> uploaded = job.indices;
   const MeshoptApi* meshopt = meshopt_;
-  pending_.push_back({mesh, std::move(uploaded),
-                      std::async(std::launch::async, [meshopt, job = std::move(job)] {
-                        return build_batch_levels(*meshopt, job.positions, job.indices, job.full);
+  pending_.push_back({mesh, std::async(std::launch::async, [meshopt, job = std::move(job)]() mutable {
+                        add_levels(*meshopt, job.positions, job.batches, job.indices);
+                        return std::move(job);
                       })});
   return entries_.back();
 }

@@ -3,6 +3,7 @@
 // mistaken for the old one). Owned by a Renderer; use with its context current.
 #pragma once
 
+#include <cstdint>
 #include <future>
 #include <memory>
 #include <vector>
@@ -36,6 +37,14 @@ struct SkinnedMeshGl {
   std::vector<unsigned> textures;
 };
 
+// A mesh's levels of detail built on a worker, from copies (the mesh may die meanwhile): its positions, its
+// index buffer as uploaded and its batches, which come back with their levels and the longer buffer.
+struct MeshLevelJob {
+  std::vector<float> positions;
+  std::vector<std::uint32_t> indices;
+  std::vector<MeshBatchGl> batches;
+};
+
 class MeshCache {
  public:
   MeshCache() = default;
@@ -60,12 +69,9 @@ class MeshCache {
   }
 
  private:
-  // Per batch its levels (mesh_lod.h), [0] the full triangles.
-  using BatchLevels = std::vector<std::vector<LodLevel>>;
   struct PendingLevels {
     std::weak_ptr<const engine::SkinnedMesh> mesh;
-    std::vector<std::uint32_t> indices;  // the index buffer as uploaded, to append the levels to
-    std::future<BatchLevels> levels;
+    std::future<MeshLevelJob> levels;
   };
   void add_ready_levels();
 

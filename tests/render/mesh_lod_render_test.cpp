@@ -114,12 +114,17 @@ Change change_on_mesh(const Shot& full, const Shot& bare, const Shot& other, con
   return c;
 }
 
+long long full_triangles(const test::MeshedClip& c) {
+  long long n = 0;
+  for (const engine::MeshPrimitive& p : c.mesh->primitives) n += static_cast<long long>(p.indices.size() / 3);
+  return n;
+}
+
 // At each of kSizes, whether a coarser level is chosen (`coarser`: fewer than 60 % of the triangles;
 // otherwise all of them), and the picture within the yardstick either way. `name` names the renders
 // kept when it fails.
 void check_same_picture(const test::MeshedClip& c, const std::string& name, const std::vector<bool>& coarser) {
-  long long full_triangles = 0;
-  for (const engine::MeshPrimitive& p : c.mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
+  const long long all = full_triangles(c);
   for (size_t k = 0; k < std::size(kSizes); ++k)
     for (int frame : {0, c.track.frame_count / 2}) {
       const Size size = kSizes[k];
@@ -128,12 +133,12 @@ void check_same_picture(const test::MeshedClip& c, const std::string& name, cons
       const Shot bare = render_at(c, size, frame, false, true);
       const Shot full = render_at(c, size, frame, true, false);
       const Shot lod = render_at(c, size, frame, true, true);
-      CHECK(full.triangles == full_triangles);
-      if (coarser[k]) CHECK(lod.triangles * 10 <= full_triangles * 6);
-      else CHECK(lod.triangles == full_triangles);
+      CHECK(full.triangles == all);
+      if (coarser[k]) CHECK(lod.triangles * 10 <= all * 6);
+      else CHECK(lod.triangles == all);
       const Shot pan = render_at(c, size, frame, true, false, 0.25f), pan_bare = render_at(c, size, frame, false, false, 0.25f);
       const Change by_lod = change_on_mesh(full, bare, lod, bare), by_pan = change_on_mesh(full, bare, pan, pan_bare);
-      INFO(lod.triangles << " of " << full_triangles << " triangles; silhouettes differ at " << by_lod.silhouette
+      INFO(lod.triangles << " of " << all << " triangles; silhouettes differ at " << by_lod.silhouette
                          << " pixels (a quarter-pixel pan: " << by_pan.silhouette << "), colours by " << by_lod.colour << " ("
                          << by_pan.colour << ")");
       CHECK(by_lod.mesh * 100 > size.width * size.height);
@@ -184,11 +189,9 @@ TEST_CASE("levels of detail built on a worker: the mesh drawn whole until they a
   Scene scene;
   Shot first = framed(c, size, 0, true, scene);
   draw(*r, scene, first);
-  long long full_triangles = 0;
-  for (const engine::MeshPrimitive& p : c.mesh->primitives) full_triangles += static_cast<long long>(p.indices.size() / 3);
   // The first draw uploads the mesh and starts the worker; levels are added only by a later draw.
-  CHECK(first.triangles == full_triangles);
-  CHECK(at_once.triangles < full_triangles);
+  CHECK(first.triangles == full_triangles(c));
+  CHECK(at_once.triangles < full_triangles(c));
   Shot later = first;
   for (int k = 0; k < 500 && r->renderer().mesh_lods_pending() > 0; ++k) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
