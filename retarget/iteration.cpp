@@ -1,8 +1,7 @@
 // Networks construction and the training iteration, top to bottom: G step, pose D step, motion D step.
 #include "retarget/iteration.h"
 
-#include <tuple>
-
+#include "engine/check.h"
 #include "retarget/nn/autograd.h"
 #include "retarget/nn/ops.h"
 
@@ -103,17 +102,12 @@ IterationLosses train_iteration(Networks& net, const Batch& batch, HistoryPool& 
   // ---- G step ----
   set_trainable(net.pose_params, false);
   set_trainable(net.motion_params, false);
-  // G and AE share Enc_S: one encoding of x serves both (same values, half the encoder work).
+  // AE = Enc_S + Dec_S shares G's encoder and F's decoder (Networks::build): one encoding of x serves G and
+  // AE (same values, half the encoder work), and one decoder pass over both latents serves F and AE.
+  P2M_CHECK(&net.ae->encoder() == &net.g->encoder(), "train_iteration: AE must share G's encoder");
   nn::Tensor z = net.g->encoder().forward(x);
   nn::Tensor y = net.g->decode(z, x);
-  nn::Tensor x_cycle, x_auto;
-  if (&net.ae->encoder() == &net.g->encoder() && &net.ae->decoder() == &net.f->decoder()) {
-    // F and AE also share Dec_S: one decoder pass over both latents.
-    std::tie(x_cycle, x_auto) = decode_together(*net.f, net.f->encoder().forward(y), y, *net.ae, z, x);
-  } else {
-    x_cycle = net.f->forward(y);
-    x_auto = &net.ae->encoder() == &net.g->encoder() ? net.ae->decode(z, x) : net.ae->forward(x);
-  }
+  const auto [x_cycle, x_auto] = decode_together(*net.f, net.f->encoder().forward(y), y, *net.ae, z, x);
   EndEffectorPositions ee_s;
   {
     nn::NoGradGuard constant;  // the source side is data
