@@ -95,12 +95,20 @@ struct TrainArgs {
   std::vector<std::string> sources, targets, ablations, loss_weights;
   std::string out, preview;
   std::string variant = variant_name(Variant::kP2m), root_height = "grounded", precision = "auto";
+  double learning_rate = TrainConfig{}.learning_rate;
+  std::string learning_rate_schedule = kLearningRateScheduleNames[static_cast<int>(TrainConfig{}.learning_rate_schedule)];
   int steps = kDefaultSteps, seed = 1, threads = 0, checkpoint_every = 0, progress_every = 50;
   int batch = TrainConfig{}.batch_size, window = TrainConfig{}.window;
   double fps = TrainConfig{}.fps;
   bool resume = false;
   PairingArgs pairing;
 };
+
+std::string shortest(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
 
 int run_train(const TrainArgs& args) {
   const std::vector<std::string>& sources = args.sources;
@@ -117,6 +125,10 @@ int run_train(const TrainArgs& args) {
   in.train.batch_size = args.batch;
   in.train.window = args.window;
   in.train.fps = static_cast<float>(args.fps);
+  in.train.learning_rate = static_cast<float>(args.learning_rate);
+  for (int i = 0; i < kLearningRateScheduleCount; ++i)  // one of the names: checked when parsed
+    if (args.learning_rate_schedule == kLearningRateScheduleNames[i]) in.train.learning_rate_schedule = static_cast<LearningRateSchedule>(i);
+  in.train.schedule_steps = args.steps;
   in.pairing = pairing_options(args.pairing);
   nn::parse_precision(args.precision, &in.precision);  // one of the names: checked when parsed
   // Ablations of docs/method.md §9 on the full method: a term's weight set to 0, or G not trained against D_M.
@@ -215,6 +227,14 @@ CommandRun declare_train(CLI::App& cli) {
                  "the convolutions' and critics' products: auto (default: bf16 where the CPU has avx512_bf16, else "
                  "fp32), fp32 or bf16 (fp32 accumulation and fp32 weights either way)")
       ->type_name("P")->check(one_of({"auto", "fp32", "bf16"}, "unknown precision"));
+  cli.add_option("--learning-rate", a->learning_rate,
+                 "the optimisers' learning rate at the first step (default " + shortest(TrainConfig{}.learning_rate) + ")")
+      ->type_name("LR")->check(number_in(1e-8, 1.0));
+  cli.add_option("--learning-rate-schedule", a->learning_rate_schedule,
+                 "constant, or linear: falling to zero at --steps (default " + a->learning_rate_schedule +
+                     "; --resume to a larger --steps stretches the fall to it)")
+      ->type_name("S")->check(one_of({std::begin(kLearningRateScheduleNames), std::end(kLearningRateScheduleNames)},
+                                     "unknown learning rate schedule"));
   cli.add_flag("--resume", a->resume, "continue the run saved in --out");
   cli.add_option("--ablate", a->ablations,
                  "contact (no contact loss), ee (no end-effector losses), dm-to-g (G gets no gradient from D_M) or "
@@ -243,7 +263,8 @@ const CommandRegistrar kRegister{Command{
     "train",
     "train a retargeting model from source clips and target poses",
     "p2m train --source CLIP... --target POSES... --out MODEL.p2m [--steps N] [--seed S] [--threads K] "
-    "[--variant " + variant_choices("|", "|") + "] [--precision auto|fp32|bf16] [--ablate contact|ee|dm-to-g|root]... "
+    "[--variant " + variant_choices("|", "|") + "] [--precision auto|fp32|bf16] [--learning-rate LR] "
+    "[--learning-rate-schedule constant|linear] [--ablate contact|ee|dm-to-g|root]... "
     "[--loss-weight NAME=W]... [--resume]",
     "", declare_train}};
 

@@ -55,6 +55,16 @@ enum class GradientPenaltyForm {
 // How many values the enum has (the model file checks stored values against it); keep kReleased last.
 inline constexpr int kGradientPenaltyFormCount = static_cast<int>(GradientPenaltyForm::kReleased) + 1;
 
+// How the optimisers' learning rate moves over a run (docs/method.md §3).
+enum class LearningRateSchedule {
+  kConstant,     // the paper's: the same rate every step
+  kLinearDecay,  // from the rate at the first step down to zero at the end of the run's budget
+};
+inline constexpr int kLearningRateScheduleCount = static_cast<int>(LearningRateSchedule::kLinearDecay) + 1;
+// The schedules' names, as `p2m train --learning-rate-schedule` spells them, in the enum's order.
+inline constexpr const char* kLearningRateScheduleNames[] = {"constant", "linear"};
+static_assert(std::size(kLearningRateScheduleNames) == kLearningRateScheduleCount, "one name per schedule");
+
 struct ModelConfig {
   Variant variant = Variant::kP2m;
   GlobalNeighbourhood global_neighbourhood = GlobalNeighbourhood::kFixed;  // a decision (§9)
@@ -133,7 +143,9 @@ struct TrainConfig {
   bool motion_adversarial_for_g = true;
   GradientPenaltyForm gradient_penalty_form = GradientPenaltyForm::kPerSample;
   float gradient_penalty_eps = 1e-12f;  // inside the norm's sqrt: finite gradient at 0
-  float learning_rate = 1e-4f;
+  float learning_rate = 1e-4f;  // the rate of the first step; LearningRateSchedule says what follows
+  LearningRateSchedule learning_rate_schedule = LearningRateSchedule::kConstant;
+  int schedule_steps = 0;  // kLinearDecay: the run's budget, the step count at which the rate reaches zero
   float adam_beta1 = 0.5f;
   float adam_beta2 = 0.999f;
   float adam_eps = 1e-8f;

@@ -229,6 +229,8 @@ void put_train_config(Writer& w, const TrainConfig& t) {
   w.f32(t.contact_epsilon);
   w.i32(t.threads);
   w.pod<uint64_t>(t.seed);
+  w.u32(static_cast<uint32_t>(t.learning_rate_schedule));
+  w.i32(t.schedule_steps);
 }
 
 TrainConfig get_train_config(Reader& r, uint32_t version) {
@@ -253,6 +255,13 @@ TrainConfig get_train_config(Reader& r, uint32_t version) {
   t.contact_epsilon = r.finite_f32("contact epsilon");
   t.threads = r.i32_in(0, 1024, "threads");
   t.seed = r.pod<uint64_t>();
+  if (version >= 4) {  // before, every run kept its rate constant
+    t.learning_rate_schedule =
+        static_cast<LearningRateSchedule>(r.enum_below(kLearningRateScheduleCount, "learning rate schedule"));
+    t.schedule_steps = r.i32_in(0, 100000000, "schedule steps");
+    if (r.ok() && t.learning_rate_schedule == LearningRateSchedule::kLinearDecay && t.schedule_steps < 1)
+      r.fail("schedule steps out of range", "the budget of a decaying rate, >= 1", std::to_string(t.schedule_steps));
+  }
   return t;
 }
 

@@ -31,7 +31,9 @@ constexpr char kModelMagic[8] = {'P', '2', 'M', '\0', 'M', 'O', 'D', 'L'};
 // networks were trained on), so they are refused with what to do.
 // 3: the root loss (LossWeights::root) and its history term; a version-2 file reads both as 0 (it was
 // trained without the term).
-constexpr uint32_t kModelVersion = 3;
+// 4: the learning rate's schedule (TrainConfig::learning_rate_schedule, schedule_steps); a version-3 file
+// reads as constant (every run kept its rate).
+constexpr uint32_t kModelVersion = 4;
 constexpr uint32_t kOldestModelVersion = 2;
 
 // One ParamStore with its Adam state, as stored: names and shapes check the rebuilt networks.

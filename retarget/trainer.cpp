@@ -9,6 +9,7 @@
 
 #include "engine/analysis.h"
 #include "retarget/dataset.h"
+#include "retarget/learning_rate.h"
 #include "retarget/metrics.h"
 #include "retarget/mirror.h"
 #include "retarget/model_file.h"
@@ -35,6 +36,11 @@ Status check_config(const TrainConfig& t, const std::string& where) {
   if (!(t.fps >= 1 && t.fps <= 1000)) return bad("training fps out of range", "1..1000", std::to_string(t.fps));
   if (!(t.learning_rate > 0) || !std::isfinite(t.learning_rate))
     return bad("learning rate out of range", "a positive number", std::to_string(t.learning_rate));
+  if (static_cast<int>(t.learning_rate_schedule) < 0 || static_cast<int>(t.learning_rate_schedule) >= kLearningRateScheduleCount)
+    return bad("unknown learning rate schedule", "0.." + std::to_string(kLearningRateScheduleCount - 1),
+               std::to_string(static_cast<int>(t.learning_rate_schedule)));
+  if (t.learning_rate_schedule == LearningRateSchedule::kLinearDecay && t.schedule_steps < 1)
+    return bad("a decaying learning rate needs the run's budget", "schedule steps >= 1", std::to_string(t.schedule_steps));
   if (t.threads < 0 || t.threads > nn::kMaxThreads)
     return bad("thread count out of range", "0.." + std::to_string(nn::kMaxThreads), std::to_string(t.threads));
   return Status::ok();
@@ -304,6 +310,10 @@ Result<std::unique_ptr<Trainer>> Trainer::resume(const std::string& path, Traine
   if (in.source_clips.empty()) return Status::error(format_error("train", 0, "no source clips", "at least one", "none"));
   // The run continues with the file's configuration; only the thread count may change.
   (*impl)->model->set_threads(in.train.threads);
+  // A decaying rate reaches zero at the end of the budget: resumed for a larger budget, the decay stretches
+  // to the new end (the rate rises again from where it was), or the added steps would not move the weights.
+  TrainConfig& file_train = (*impl)->spec().train;
+  file_train.schedule_steps = std::max(file_train.schedule_steps, in.train.schedule_steps);
   if (auto s = prepare_data(**impl, in, true); !s) return s;
   return std::unique_ptr<Trainer>(new Trainer(std::move(*impl)));
 }
@@ -320,6 +330,8 @@ Status Trainer::step() {
   nn::Rng rng = step_rng(s.spec().train.seed, s.step);
   const Batch batch = s.data->sample(s.spec().train.batch_size, rng);
   const nn::PrecisionGuard products(s.precision);
+  const float rate = learning_rate_at(s.spec().train, s.step);
+  for (nn::Adam* opt : {n.opt_generators.get(), n.opt_pose.get(), n.opt_motion.get()}) opt->options().lr = rate;
   const IterationLosses l = train_iteration(n, batch, *s.pool, rng);
 
   std::string problem;

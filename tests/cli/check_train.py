@@ -54,6 +54,11 @@ def trained(name, *extra):
 check('--loss-weight contact=0 is --ablate contact', trained('w0.p2m', '--loss-weight', 'contact=0') == trained('a.p2m', '--ablate', 'contact'))
 check('--loss-weight at the default value changes nothing', trained('w5.p2m', '--loss-weight', 'contact=5') == model.read_bytes())
 check('--loss-weight another value trains another model', trained('w50.p2m', '--loss-weight', 'contact=50') != model.read_bytes())
+# --learning-rate at the default and a constant schedule are no options at all; a linear fall trains another model.
+check('--learning-rate 1e-4 --learning-rate-schedule constant is the default',
+      trained('lr.p2m', '--learning-rate', '1e-4', '--learning-rate-schedule', 'constant') == model.read_bytes())
+check('--learning-rate-schedule linear trains another model',
+      trained('lin.p2m', '--learning-rate-schedule', 'linear') != model.read_bytes())
 
 # Retarget: any clip of the source skeleton, written on the target's skeleton.
 out = tmp / 'out.bvh'
@@ -137,6 +142,13 @@ expect_error('unknown variant', ['train', '--source', source, '--target', target
 
 expect_error('unknown precision', ['train', '--source', source, '--target', target, '--out', tmp / 'q.p2m', '--precision', 'fp16'],
              '--precision', out=tmp / 'q.p2m')
+
+expect_error('unknown learning rate schedule',
+             ['train', '--source', source, '--target', target, '--out', tmp / 'k.p2m', '--learning-rate-schedule', 'cosine'],
+             '--learning-rate-schedule', out=tmp / 'k.p2m')
+expect_error('learning rate out of range',
+             ['train', '--source', source, '--target', target, '--out', tmp / 'k.p2m', '--learning-rate', '0'],
+             '--learning-rate', out=tmp / 'k.p2m')
 
 # --precision: the start line says which products ran; fp32 is there on every CPU.
 r = run('train', '--source', source, '--target', target, '--out', tmp / 'f.p2m', '--steps', 1, '--precision', 'fp32', *TINY)

@@ -134,3 +134,11 @@ TEST_CASE("every kept file of a version older than this build reads is refused, 
           std::string::npos);
   }
 }
+
+TEST_CASE("a version-3 model file, from before schedules, reads as a constant learning rate") {
+  std::vector<uint8_t> b = read_bytes(fixture_path(3));
+  auto m = decode_model(b, "v3.p2m");
+  REQUIRE_MESSAGE(m, m.message());
+  CHECK(m->train.learning_rate_schedule == LearningRateSchedule::kConstant);
+  CHECK(m->train.schedule_steps == 0);
+}

@@ -107,7 +107,7 @@ TEST_CASE("a model file of another version names both versions") {
   REQUIRE_FALSE(m);
   CHECK(m.message() ==
         "model.p2m: model file version 1 is older than this build reads: train the model again (p2m train), or open it "
-        "with an older p2m; expected versions 2..3, found version 1");
+        "with an older p2m; expected versions 2.." + std::to_string(kModelVersion) + ", found version 1");
 }
 
 TEST_CASE("a file that is not a model is refused by its magic") {
