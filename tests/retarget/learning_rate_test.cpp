@@ -23,10 +23,7 @@ TrainConfig linear(float rate, int budget) {
 }
 
 std::vector<float> steps_then_weights(Trainer& t, int n) {
-  for (int i = 0; i < n; ++i) {
-    const Status s = t.step();
-    REQUIRE_MESSAGE(s, s.message());
-  }
+  test::run_steps(t, n);
   return t.weights();
 }
 

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <memory>
+#include <vector>
 #include <string>
 
 #include <unistd.h>
@@ -38,6 +39,15 @@ inline std::unique_ptr<retarget::Trainer> make_trainer(retarget::TrainerInputs i
   auto t = retarget::Trainer::create(std::move(in));
   REQUIRE_MESSAGE(t, t.message());
   return std::move(*t);
+}
+
+// N steps of a trainer, each required to succeed; the loss history after them.
+inline std::vector<retarget::LossRecord> run_steps(retarget::Trainer& t, int n) {
+  for (int i = 0; i < n; ++i) {
+    const Status s = t.step();
+    REQUIRE_MESSAGE(s, s.message());
+  }
+  return t.history();
 }
 
 // CTest runs every test case as its own process, two at a time: the process id keeps their files apart.

@@ -14,13 +14,7 @@ using namespace p2m::retarget;
 
 namespace {
 
-std::vector<LossRecord> run_steps(Trainer& t, int n) {
-  for (int i = 0; i < n; ++i) {
-    const Status s = t.step();
-    REQUIRE_MESSAGE(s, s.message());
-  }
-  return t.history();
-}
+using test::run_steps;
 
 bool same_bits(const std::vector<LossRecord>& a, const std::vector<LossRecord>& b) {
   if (a.size() != b.size()) return false;
