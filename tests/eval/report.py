@@ -80,12 +80,14 @@ def run(cmd, log=None):
 def train(p2m, pair_dir, info, variant, seed, steps, threads, models):
     name = f"{os.path.basename(pair_dir)}-{variant}-s{seed}"
     out = os.path.join(models, name + ".p2m")
-    if os.path.exists(out):
+    if os.path.exists(os.path.join(models, name + ".seconds")):  # written once the training has finished
         return name
+    # A model file without it is the checkpoint of an interrupted training: continue that (bit-identically).
+    resume = ["--resume"] if os.path.exists(out) else []
     t0 = time.time()
     run([p2m, "train", "--source", *info["train"], "--target", os.path.join(pair_dir, "target_poses.bvh"),
          "--out", out, "--steps", str(steps), "--seed", str(seed), "--threads", str(threads),
-         "--progress-every", "25", *VARIANTS[variant]], log=os.path.join(models, name + ".train.log"))
+         "--progress-every", "25", *VARIANTS[variant], *resume], log=os.path.join(models, name + ".train.log"))
     with open(os.path.join(models, name + ".seconds"), "w") as f:
         f.write(f"{time.time() - t0:.0f}\n")
     return name
