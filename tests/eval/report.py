@@ -48,7 +48,7 @@ LABEL = {"p2m": "Pose-to-Motion (method)", "frame-level": "frame-level", "no-gan
 # What each pair trains: (variant, seed). Seed 2 where the acceptance comparison turns on it.
 RUNS = {
     "dog": [("p2m", 1), ("frame-level", 1), ("no-gan", 1), ("no-dm-to-g", 1), ("no-contact", 1), ("no-ee", 1)],
-    "dog-temporal": [("p2m", 1), ("frame-level", 1), ("no-gan", 1)],
+    "dog-temporal": [("p2m", 1), ("frame-level", 1), ("no-gan", 1), ("no-contact", 1), ("no-ee", 1)],
     "human": [("p2m", 1), ("no-gan", 1)],
 }
 # Seed 2 where the acceptance turns on a comparison: the dog's method against frame-level (errors) and
