@@ -96,7 +96,7 @@ struct TrainArgs {
   std::string out, preview;
   std::string variant = variant_name(Variant::kP2m), root_height = "grounded", precision = "auto";
   double learning_rate = TrainConfig{}.learning_rate;
-  std::string learning_rate_schedule = kLearningRateScheduleNames[static_cast<int>(TrainConfig{}.learning_rate_schedule)];
+  std::string learning_rate_schedule = learning_rate_schedule_name(TrainConfig{}.learning_rate_schedule);
   int steps = kDefaultSteps, seed = 1, threads = 0, checkpoint_every = 0, progress_every = 50;
   int batch = TrainConfig{}.batch_size, window = TrainConfig{}.window;
   double fps = TrainConfig{}.fps;
@@ -126,8 +126,7 @@ int run_train(const TrainArgs& args) {
   in.train.window = args.window;
   in.train.fps = static_cast<float>(args.fps);
   in.train.learning_rate = static_cast<float>(args.learning_rate);
-  for (int i = 0; i < kLearningRateScheduleCount; ++i)  // one of the names: checked when parsed
-    if (args.learning_rate_schedule == kLearningRateScheduleNames[i]) in.train.learning_rate_schedule = static_cast<LearningRateSchedule>(i);
+  learning_rate_schedule_from_name(args.learning_rate_schedule, &in.train.learning_rate_schedule);  // checked when parsed
   in.train.schedule_steps = args.steps;
   in.pairing = pairing_options(args.pairing);
   nn::parse_precision(args.precision, &in.precision);  // one of the names: checked when parsed

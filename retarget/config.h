@@ -64,6 +64,12 @@ inline constexpr int kLearningRateScheduleCount = static_cast<int>(LearningRateS
 // The schedules' names, as `p2m train --learning-rate-schedule` spells them, in the enum's order.
 inline constexpr const char* kLearningRateScheduleNames[] = {"constant", "linear"};
 static_assert(std::size(kLearningRateScheduleNames) == kLearningRateScheduleCount, "one name per schedule");
+inline const char* learning_rate_schedule_name(LearningRateSchedule s) { return kLearningRateScheduleNames[static_cast<int>(s)]; }
+inline bool learning_rate_schedule_from_name(std::string_view name, LearningRateSchedule* out) {
+  for (int i = 0; i < kLearningRateScheduleCount; ++i)
+    if (name == kLearningRateScheduleNames[i]) return *out = static_cast<LearningRateSchedule>(i), true;
+  return false;
+}
 
 struct ModelConfig {
   Variant variant = Variant::kP2m;

@@ -308,7 +308,8 @@ Result<std::unique_ptr<Trainer>> Trainer::resume(const std::string& path, Traine
   auto impl = impl_from_file(path);
   if (!impl) return impl.status();
   if (in.source_clips.empty()) return Status::error(format_error("train", 0, "no source clips", "at least one", "none"));
-  // The run continues with the file's configuration; only the thread count may change.
+  // The run continues with the file's configuration; only the thread count and the end of a decaying
+  // rate's budget may change.
   (*impl)->model->set_threads(in.train.threads);
   // A decaying rate reaches zero at the end of the budget: resumed for a larger budget, the decay stretches
   // to the new end (the rate rises again from where it was), or the added steps would not move the weights.

@@ -6,7 +6,6 @@
 #include <cstdio>
 
 #include "retarget/learning_rate.h"
-#include "retarget/model_file.h"
 #include "trainer_fixture.h"
 
 using namespace p2m;

@@ -5,8 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <memory>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
