@@ -26,3 +26,8 @@ add_test(NAME eval:split_floor_temporal
          COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/split_floor.py ${CMAKE_CURRENT_BINARY_DIR}/split_floor
                  --split temporal --data ${P2M_SHARED_DATA_DIR})
 set_tests_properties(eval:split_floor_temporal PROPERTIES LABELS eval TIMEOUT 120)
+# cut_clip.py (run_acceptance.sh's temporal split) on a real clip, read back by bvh.py.
+add_test(NAME eval:cut_clip_real_file
+         COMMAND ${P2M_EVAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cut_clip.py ${P2M_SHARED_DATA_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cut_clip)
+set_tests_properties(eval:cut_clip_real_file PROPERTIES LABELS eval TIMEOUT 120)
