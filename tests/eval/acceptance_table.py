@@ -4,7 +4,8 @@
   tests/eval/acceptance_table.py OUT_DIR
 
 One row per (target, variant, cleanup) and held-out clip, then the mean over the contact-rich walks
-(D1_053_KAN01_002, D1_ex03_KAN02_012, or their held-out ends under SPLIT=temporal: D1_053_KAN01_002_3000_3844...). Columns, all on the clip as written: jitter (x100, / H) and its root
+(D1_053_KAN01_002, D1_ex03_KAN02_012, or under SPLIT=temporal their held-out ends, named as
+D1_053_KAN01_002_3000_3844). Columns, all on the clip as written: jitter (x100, / H) and its root
 part, contact consistency, foot slide on the source's contact frames as a multiple of the dog's own,
 contact_height (mean |planted foot height above the target's ground| / H), penetration (frames with a foot
 more than 0.02 H under it), any_under (frames with any joint that far under: a tail, the hips; "-" in

@@ -30,7 +30,7 @@ def cut(text, first, end, path="clip"):
     if not 0 <= first < end <= len(rows):
         raise ValueError(f"{path}: frames [{first}, {end}) are not inside its {len(rows)} frames")
     piece = rows[first:end]
-    return "\n".join([head.rstrip("\r\n").replace("\r", ""), "MOTION", f"Frames: {len(piece)}", frame_time, *piece]) + "\n"
+    return "\n".join([head.rstrip("\n"), "MOTION", f"Frames: {len(piece)}", frame_time, *piece]) + "\n"
 
 
 def main():
@@ -39,14 +39,14 @@ def main():
         return 2
     src, first, end, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
     try:
-        with open(src, newline=None) as f:
+        with open(src, newline=None) as f:  # universal newlines: a CRLF file's rows come without the \r
             text = cut(f.read(), first, end, src)
     except (OSError, ValueError) as e:
         print(f"cut_clip.py: {e}", file=sys.stderr)
         return 1
-    with open(out + ".part", "w") as f:
+    with open(out + ".tmp", "w") as f:
         f.write(text)
-    os.replace(out + ".part", out)
+    os.replace(out + ".tmp", out)
     return 0
 
 

@@ -37,6 +37,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bvh  # noqa: E402
+import walk_spans  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -123,11 +124,11 @@ PAIRS = {
     # in the training set (its right upper arm carries a roll no other clip has, docs/status.md); this one
     # measures the method where the pose set covers the held-out poses (tests/eval/split_floor.py prints both floors).
     "dog-temporal": dict(spec=DOG, leg_ratio=DOG_LEG, order="ZYX", reference="dog/pan_dog_std.bvh",
-                         train=[("dog/D1_053_KAN01_002.bvh", (0, 2900)), ("dog/D1_ex03_KAN02_012.bvh", (0, 2700)),
+                         train=[*((f"dog/{c}.bvh", span) for c, span in walk_spans.TRAINED.items()),
                                 ("dog/D1_004_KAN01_001.bvh", None), ("dog/D1_007_KAN01_001.bvh", None),
                                 ("dog/D1_008_KAN01_001.bvh", None), ("dog/D1_010_KAN01_002.bvh", None),
                                 ("dog/D1_010_KAN01_004.bvh", None), ("dog/D1_009_KAN01_002.bvh", (0, 400))],
-                         eval=[("dog/D1_053_KAN01_002.bvh", (3000, 3844)), ("dog/D1_ex03_KAN02_012.bvh", (2800, 3594)),
+                         eval=[*((f"dog/{c}.bvh", span) for c, span in walk_spans.HELD_OUT.items()),
                                ("dog/D1_009_KAN01_002.bvh", (450, 548))],
                          feet={"l_front_paw_end": "LeftHand_end", "r_front_paw_end": "RightHand_end",
                                "l_hind_paw_end": "LeftFoot_end", "r_hind_paw_end": "RightFoot_end"}),

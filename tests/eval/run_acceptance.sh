@@ -15,7 +15,7 @@
 # Held out (never trained on): D1_010_KAN01_004 (a run: the dog's feet are rarely planted) and the two
 # contact-rich walks D1_053_KAN01_002 and D1_ex03_KAN02_012 (the dog in contact half the time or more).
 # SPLIT=temporal holds out only the walks' ends, as the paired benchmark's dog-temporal pair does
-# (tests/eval/make_paired.py): frames 3000-3843 of D1_053 and 2800-3593 of D1_ex03 (60 fps); the frames
+# (tests/eval/walk_spans.py): frames 3000-3843 of D1_053 and 2800-3593 of D1_ex03 (60 fps); the frames
 # before them, less a gap of 100, are trained on. Their standing and weight shifting, which no other clip
 # has, is then in the training data; the frames scored are still never trained on (docs/status.md,
 # session 19, has what each split measures).
@@ -41,8 +41,11 @@ cut() {  # cut CLIP FIRST END: frames [FIRST, END) of CLIP as $OUT/clips/CLIP_FI
 case ${SPLIT:-clips} in
   clips) ;;
   temporal)
-    SRC+=("$(cut D1_053_KAN01_002 0 2900)" "$(cut D1_ex03_KAN02_012 0 2700)")
-    EVAL=("$DATA/dog/D1_010_KAN01_004.bvh" "$(cut D1_053_KAN01_002 3000 3844)" "$(cut D1_ex03_KAN02_012 2800 3594)")
+    EVAL=("$DATA/dog/D1_010_KAN01_004.bvh")
+    while read -r clip first end part; do
+      piece=$(cut "$clip" "$first" "$end")
+      if [[ $part == trained ]]; then SRC+=("$piece"); else EVAL+=("$piece"); fi
+    done < <(python3 "$HERE/walk_spans.py")
     ;;
   *) echo "run_acceptance.sh: SPLIT=${SPLIT} is not clips or temporal" >&2; exit 2 ;;
 esac
