@@ -325,116 +325,127 @@ PaddedRows pad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_ou
   return p;
 }
 
-// The bf16 input gradient as forward convs: with stride s, input position s v + p (phase p) gets
-// sum over the readers' c_out and j of W[p + s j] d_y[v - j]. With d_y padded in front by J - 1 zeros
-// (J = ceil(K / s) taps in the longest phase) that is a correlation of the padded d_y with each phase's
-// flipped taps W[p + s (J - 1 - j')] (zero past K): the forward's kernel with taps paired and d_y as a
-// pair stream. Each d_x element is written once (no col2im accumulation over K rows), each product
-// row sums over readers * c_out * J instead of readers * c_out, and the weights are rearranged in runs
-// of taps instead of one float at a time.
+// The bf16 input gradient as the fp32 one below computes it (products of the transposed weights and d_y,
+// then col2im), with the reduction over (reader, c_out) taken two output channels at a time: d_y's rows
+// become pair streams of neighbouring channels (element 2 t holds channel 2 c at t, 2 t + 1 channel 2 c + 1;
+// zero past an odd c_out) and each transposed weight row pairs the same two channels. Only the useful
+// products are computed: t_out positions a tap row. The earlier correlation form (d_y zero-padded and
+// convolved with flipped taps over every padded input position) spent (K - 1) / t_out more on the
+// borders, plus whole vectors past each row's end: 1.5-2.1x the products at t_out 16-32.
 Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
-  const int batch = d_y.dim(0), t_out = d_y.dim(2), k_taps = sp.kernel, s = sp.stride;
-  const int taps = (k_taps + s - 1) / s, kp = (taps + 1) / 2;  // per phase: taps, tap pairs
+  const int batch = d_y.dim(0), t_out = d_y.dim(2), s = sp.stride, k_taps = sp.kernel;
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
-  const auto dx_at = blocked("block_conv1d_input_grad [B, block, c_in, t]", batch, sp.n_in_blocks, sp.c_in, t_in);
-  // d_y with taps - 1 zeros in front and enough after, as pair streams: element 2 q holds padded q, q + 1.
-  const int64_t front = taps - 1, padded = t_out + 2 * int64_t(taps);
-  const auto g_at = Layout<4>::row_major("block_conv bf16 padded output gradient [B, block, c_out, element]", batch, sp.n_out_blocks,
-                                         sp.c_out, 2 * padded);
+  float* pdx = dx.data();
+  const Phased dx_split = phased_layout("block_conv phased input gradient", batch, sp, t_in);
+  const int len = dx_split.len;
+  const int64_t rows_all = dx_split.by_row.extent(0);
+  float* acc = s == 1 ? pdx : thread_buffer(ThreadBuffer::kPhasedInputGrad, dx_split.by_row.size());
+  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
+    std::fill(acc + dx_split.by_row.at(r0, 0, 0), acc + dx_split.by_row.at(r1 - 1, s - 1, len - 1) + 1, 0.0f);
+  }, 64);
+  // d_y as pair streams, rows padded with zeros to whole vectors.
+  const int c_pairs = (sp.c_out + 1) / 2;
+  const int g_len = (t_out + bf16::kLanes - 1) / bf16::kLanes * bf16::kLanes;
+  const auto g_at = Layout<4>::row_major("block_conv bf16 output gradient pairs [B, block, channel pair, element]", batch,
+                                         sp.n_out_blocks, c_pairs, 2 * int64_t(g_len));
   const int64_t capacity = g_at.size() + kTailBf16;
   Bf16* g2 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Input, (capacity + 1) / 2));
   std::fill(g2 + g_at.size(), g2 + capacity, Bf16{0});
-  const int64_t g_rows = int64_t(batch) * sp.n_out_blocks * sp.c_out;
-  const auto gy_rows = Layout<2>::row_major("block_conv output gradient rows [B * C_out, t]", g_rows, t_out);
-  const auto g2_rows = Layout<2>::row_major("block_conv bf16 padded output gradient rows [B * C_out, element]", g_rows, 2 * padded);
+  const auto gy_at = blocked("block_conv output gradient [B, block, c_out, t]", batch, sp.n_out_blocks, sp.c_out, t_out);
   const float* pg = d_y.data();
-  parallel_for(g_rows, [&](int64_t r0, int64_t r1) {
-    float* row = thread_buffer(ThreadBuffer::kPaddedOutputGrad, padded);
-    std::fill(row, row + front, 0.0f);
-    std::fill(row + front + t_out, row + padded, 0.0f);
+  parallel_for(int64_t(batch) * sp.n_out_blocks * c_pairs, [&](int64_t r0, int64_t r1) {
     for (int64_t r = r0; r < r1; ++r) {
-      std::copy_n(pg + gy_rows.row({r, 0}, t_out), t_out, row + front);
-      bf16::interleave(row, row + 1, padded, padded - 1, g2 + g2_rows.row({r, 0}, 2 * padded));
+      const int c = static_cast<int>(r % c_pairs);
+      const int o = static_cast<int>(r / c_pairs % sp.n_out_blocks), b = static_cast<int>(r / c_pairs / sp.n_out_blocks);
+      const float* first = pg + gy_at.row({b, o, 2 * c, 0}, t_out);
+      const float* second = 2 * c + 1 < sp.c_out ? pg + gy_at.row({b, o, 2 * c + 1, 0}, t_out) : nullptr;
+      Bf16* dst = g2 + g_at.row({b, o, c, 0}, 2 * int64_t(g_len));
+      bf16::interleave(first, second, t_out, second ? t_out : 0, dst);
+      std::fill(dst + 2 * int64_t(t_out), dst + 2 * int64_t(g_len), Bf16{0});
     }
   }, 64);
-  const int len0 = (t_in + s - 1) / s;  // positions of phase 0, the longest
-  const TileShape ts = tile_shape((len0 + bf16::kLanes - 1) / bf16::kLanes, batch, g_at.stride(0), bf16::kLanes, bf16::kVecElems);
+  const TileShape ts = tile_shape(g_len / bf16::kLanes, batch, g_at.stride(0), bf16::kLanes, bf16::kVecElems);
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
+  // Rows of the transposed weights: one per (k, c_in), tap-major, so that a tile's rows are different
+  // channels at one tap and its col2im adds go to different d_x rows; with (c_in, k) order neighbouring
+  // rows added into the same row one position apart, and each add's load waited on the previous store.
+  const int rows = sp.c_in * k_taps;
+  const int64_t weights = plan.weight_count();
+  Bf16* w16 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Weights, (weights + 1) / 2));
   const float* pw = w.data();
-  float* pdx = dx.data();
+  parallel_for(weights, [&](int64_t e0, int64_t e1) { bf16::convert(pw + e0, e1 - e0, w16 + e0); }, 4096);
   parallel_for_cost(in_block_costs(plan), [&](int64_t i_begin, int64_t i_end) {
     float* tile = thread_buffer(ThreadBuffer::kInputGradTile, ts.out.size());
     for (int i = static_cast<int>(i_begin); i < i_end; ++i) {
       const auto& rd = plan.readers(i);
-      if (rd.empty()) {
-        for (int b = 0; b < batch; ++b)
-          std::fill_n(pdx + dx_at.block({b, i, 0, 0}, {1, 1, sp.c_in, t_in}), int64_t(sp.c_in) * t_in, 0.0f);
-        continue;
-      }
-      // Per phase, flipped weight rows [phase, c_in, (reader, c_out, tap j' padded to even)].
-      const auto wf_at = Layout<5>::row_major("block_conv flipped weights [phase, c_in, reader, c_out, j']", s, sp.c_in, rd.size(),
-                                              sp.c_out, 2 * kp);
-      const int n = static_cast<int>(rd.size()) * sp.c_out * kp;  // pairs per row
-      float* wf = thread_buffer(ThreadBuffer::kInputGradWeights, wf_at.size());
+      if (rd.empty()) continue;
+      // wt[(k, ci), (r, c)] = the pair (W_{o_r}[2 c, l_r, ci, k], W_{o_r}[2 c + 1, l_r, ci, k]);
+      // off[(r, c)] = the pair row of (o_r, c) within a batch element.
+      const auto column_at = Layout<2>::row_major("block_conv bf16 reader columns [reader, channel pair]", rd.size(), c_pairs);
+      const int n = static_cast<int>(column_at.size());
+      const auto wt_at = Layout<2>::row_major("block_conv bf16 transposed weight pairs [(c_in, k), (reader, pair)]", rows, n);
+      uint32_t* wt = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wt_at.size()));
       std::vector<int64_t> off(n);
+      std::vector<const Bf16*> even(n), odd(n);  // where column (r, c)'s two weight rows start (odd: null past c_out)
       for (size_t r = 0; r < rd.size(); ++r) {
         auto [o, l] = rd[r];
-        const auto w_at = Layout<4>::row_major("block_conv weights of an output block [c_out, listed block, c_in, k]", sp.c_out,
-                                               sp.reads[o].size(), sp.c_in, k_taps);
-        const float* wo = pw + plan.weight_offset(o);
-        for (int co = 0; co < sp.c_out; ++co) {
-          for (int ci = 0; ci < sp.c_in; ++ci) {
-            const float* src = wo + w_at.row({co, l, ci, 0}, k_taps);
-            for (int p = 0; p < s; ++p) {
-              float* dst = wf + wf_at.row({p, ci, int64_t(r), co, 0}, 2 * kp);
-              for (int j = 0; j < 2 * kp; ++j) {
-                const int k = p + s * (taps - 1 - j);
-                dst[j] = j < taps && k < k_taps ? src[k] : 0.0f;
-              }
-            }
-          }
-          for (int j = 0; j < kp; ++j) off[(r * sp.c_out + co) * kp + j] = g_at.at(0, o, co, 0) + 4 * int64_t(j);
+        const auto w_at = Layout<3>::row_major("block_conv weights of an output block [c_out, listed block, (c_in, k)]",
+                                               sp.c_out, sp.reads[o].size(), rows);
+        for (int c = 0; c < c_pairs; ++c) {
+          const int64_t e = column_at.at(r, c);
+          off[e] = g_at.at(0, o, c, 0);
+          even[e] = w16 + plan.weight_offset(o) + w_at.row({2 * c, l, 0}, rows);
+          odd[e] = 2 * c + 1 < sp.c_out ? w16 + plan.weight_offset(o) + w_at.row({2 * c + 1, l, 0}, rows) : nullptr;
         }
       }
-      uint32_t* w2 = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wf_at.size() / 2));
-      bf16::convert(wf, wf_at.size(), reinterpret_cast<Bf16*>(w2));
-      const auto w2_at = Layout<3>::row_major("block_conv bf16 flipped weight pairs [phase, c_in, pair]", s, sp.c_in, n);
+      for (int q = 0; q < rows; ++q) {
+        const int at = (q % sp.c_in) * k_taps + q / sp.c_in;  // (ci, k) in the stored [c_in, K] order
+        uint32_t* dst = wt + wt_at.row({q, 0}, n);
+        for (int e = 0; e < n; ++e) dst[e] = uint32_t(even[e][at]) | (odd[e] ? uint32_t(odd[e][at]) << 16 : 0u);
+      }
       const int64_t off_max = max_offset(off);
-      for (int p = 0; p < s; ++p) {
-        const int len = (t_in - p + s - 1) / s;  // positions s v + p < t_in
-        for (int b = 0; b < batch; b += pieces) {
-          for (int ci0 = 0; ci0 < sp.c_in; ci0 += max_mr) {
-            const int mr = std::min(max_mr, sp.c_in - ci0);
-            auto fn16 = bf16::tile_gemm_for(mr, nv);
-            for (int t0 = 0; t0 < len; t0 += piece_t) {
-              const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
-              check_reach("block_conv bf16 padded output gradient", first, off_max + ts.last_vector() + bf16::kVecElems, capacity);
-              fn16(w2 + w2_at.block({p, ci0, 0}, {1, mr, n}), w2_at.stride(1), g2 + first, off.data(), n,
-                   tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride, ts.v_stride2);
-              const int valid = std::min(piece_t, len - t0);
-              for (int m = 0; m < mr; ++m)
-                for (int pc = 0; pc < pieces; ++pc) {
-                  const float* src = tile + ts.out.row({m, pc, 0}, valid);
-                  if (s == 1) {
-                    std::copy_n(src, valid, pdx + dx_at.row({b + pc, i, ci0 + m, t0}, valid));
-                  } else {
-                    float* dst = pdx + dx_at.row({b + pc, i, ci0 + m, 0}, t_in);
-                    for (int t = 0; t < valid; ++t) dst[s * (t0 + t) + p] = src[t];
-                  }
-                }
+      for (int b = 0; b < batch; b += pieces) {
+        for (int q0 = 0; q0 < rows; q0 += max_mr) {
+          const int mr = std::min(max_mr, rows - q0);
+          auto fn16 = bf16::tile_gemm_for(mr, nv);
+          for (int t0 = 0; t0 < t_out; t0 += piece_t) {
+            const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
+            check_reach("block_conv bf16 output gradient pairs", first, off_max + ts.last_vector() + bf16::kVecElems, capacity);
+            fn16(wt + wt_at.block({q0, 0}, {mr, n}), wt_at.stride(0), g2 + first, off.data(), n,
+                 tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride, ts.v_stride2);
+            const int valid = std::min(piece_t, t_out - t0);
+            // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
+            for (int m = 0; m < mr; ++m) {
+              const int q = q0 + m, k = q / sp.c_in, ci = q % sp.c_in;
+              for (int pc = 0; pc < pieces; ++pc) {
+                float* d = acc + dx_split.by_block.row({b + pc, i, ci, k % s, k / s + t0}, valid);
+                const float* src = tile + ts.out.row({m, pc, 0}, valid);
+                for (int t = 0; t < valid; ++t) d[t] += src[t];
+              }
             }
           }
         }
       }
     }
   });
+  if (s == 1) return dx;
+  const auto dx_rows = Layout<2>::row_major("block_conv1d_input_grad rows [B * C_in, t]", rows_all, t_in);
+  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      float* b = pdx + dx_rows.row({r, 0}, t_in);
+      for (int p = 0; p < s; ++p) {
+        const float* a = acc + dx_split.by_row.row({r, p, 0}, len);
+        for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[u];
+      }
+    }
+  }, 64);
   return dx;
 }
 
 Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan& plan, int t_in) {
   const BlockConvSpec& sp = plan.spec();
-  if (bf16_products() && (sp.stride == 1 || sp.stride == 2)) return input_grad_values_bf16(d_y, w, plan, t_in);
+  if (bf16_products()) return input_grad_values_bf16(d_y, w, plan, t_in);
   int batch = d_y.dim(0), t_out = d_y.dim(2);
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
   int rows = sp.c_in * sp.kernel;  // of the transposed weights: one per (c_in, k)

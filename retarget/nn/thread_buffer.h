@@ -18,7 +18,7 @@ enum class ThreadBuffer {
   kInputGradWeights,  // block conv input gradient: the transposed weights of one block
   kBf16Input,         // bf16 products: the conv's input (or a product's right side) rounded to bf16
   kBf16Weights,       // bf16 products: the weights (or a product's left side) rounded to bf16
-  kBf16InputGradWeights,  // bf16 block conv input gradient: one block's flipped weights in bf16
+  kBf16InputGradWeights,  // bf16 block conv input gradient: one block's transposed weight pairs
   kBf16OutputGrad,    // bf16 block conv weight gradient: the output gradient rounded to bf16
   kBf16WeightRows,    // bf16 products: a block of a Linear weight's rows rounded to bf16, before pairing
   kCount

@@ -91,6 +91,14 @@ std::vector<ConvCase> conv_cases() {
   return c;
 }
 
+// The input gradient's products are bf16 at any stride (the forward and the weight gradient only at 1
+// and 2): the shapes above and a stride 3.
+std::vector<ConvCase> input_grad_cases() {
+  std::vector<ConvCase> c = conv_cases();
+  c.push_back({BlockConvSpec{3, 4, 2, 7, 7, 3, {{0, 1}, {1, 2}}}, 2, 40});
+  return c;
+}
+
 // The dense [C_out, C_in, K] weight value of (output channel, input channel, tap), zero where masked.
 float weight_at(const BlockConvPlan& plan, const Tensor& w, int out_c, int in_c, int k) {
   const BlockConvSpec& sp = plan.spec();
@@ -172,7 +180,9 @@ TEST_CASE("bf16 block conv forward matches the double reference on odd shapes") 
 
 TEST_CASE("bf16 block conv input gradient matches the double reference on odd shapes") {
   if (skip_without_bf16()) return;
-  for (const ConvCase& cc : conv_cases()) {
+  for (int threads : {1, 2})
+  for (const ConvCase& cc : input_grad_cases()) {
+    set_num_threads(threads);
     auto plan = BlockConvPlan::make(cc.spec);
     const BlockConvSpec& sp = plan->spec();
     const int t_out = plan->out_length(cc.t_in), co_all = plan->out_channels(), ci_all = plan->in_channels();
@@ -198,6 +208,7 @@ TEST_CASE("bf16 block conv input gradient matches the double reference on odd sh
     check_products(("block_conv1d_input_grad K " + std::to_string(sp.kernel) + " stride " + std::to_string(sp.stride)),
                    dx.data(), refs);
   }
+  set_num_threads(1);
 }
 
 TEST_CASE("bf16 block conv weight gradient matches the double reference on odd shapes") {
