@@ -60,7 +60,6 @@ TileFn pick_gemm(int mr, int nv) {
   switch (nv) {
     case 1: return pick<1, Acc>(mr, seq);
     case 2: return pick<2, Acc>(mr, seq);
-    case 3: return pick<3, Acc>(mr, seq);
     default: return pick<4, Acc>(mr, seq);
   }
 }

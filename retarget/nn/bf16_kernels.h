@@ -31,8 +31,7 @@ void interleave(const float* a, const float* b, int64_t n, int64_t nb, Bf16* dst
 using TileFn = void (*)(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out,
                         int64_t out_stride, int64_t v_stride, int64_t v_stride2);
 constexpr int kMaxMR = 8;
-// mr 1..kMaxMR, nv 1..4 (nv 3: 24 accumulators, 3 row vectors and a broadcast, 28 of the 32 registers).
-TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);
+TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);  // mr 1..kMaxMR, nv 1, 2 or 4
 
 // The conv weight gradient with the taps in the lanes (conv_kernels.h tile_tap_dot) and output times
 // taken two at a time: out[m * out_stride + c * k_taps + k] = sum_b sum_t g[b][m][t] * x_c[b](tap k at t)
