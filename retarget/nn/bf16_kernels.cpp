@@ -20,17 +20,22 @@ inline __m512i pack_pairs(__m512 a, __m512 b) {
 
 inline __mmask16 first(int64_t n) { return n >= 16 ? __mmask16(0xffff) : __mmask16((1u << n) - 1u); }
 
+// The tile's vector v is read at (v % 2) v_stride + (v / 2) v_stride2 and written at (v % 2) o_stride +
+// (v / 2) o_stride2 of its row.
 template <int MR, int NV, bool Accumulate>
-void tile_gemm(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out, int64_t out_stride,
-               int64_t v_stride, int64_t v_stride2) {
-  int64_t at[NV];
+inline void tile_gemm_impl(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out,
+                           int64_t out_stride, int64_t v_stride, int64_t v_stride2, int64_t o_stride, int64_t o_stride2) {
+  int64_t at[NV], to[NV];
 #pragma GCC unroll 4
-  for (int v = 0; v < NV; ++v) at[v] = (v % 2) * v_stride + (v / 2) * v_stride2;
+  for (int v = 0; v < NV; ++v) {
+    at[v] = (v % 2) * v_stride + (v / 2) * v_stride2;
+    to[v] = (v % 2) * o_stride + (v / 2) * o_stride2;
+  }
   __m512 acc[MR][NV];
 #pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
 #pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) acc[m][v] = Accumulate ? _mm512_loadu_ps(out + m * out_stride + v * kLanes) : _mm512_setzero_ps();
+    for (int v = 0; v < NV; ++v) acc[m][v] = Accumulate ? _mm512_loadu_ps(out + m * out_stride + to[v]) : _mm512_setzero_ps();
   for (int p = 0; p < n; ++p) {
     const Bf16* xr = base + off[p];
     __m512bh xv[NV];
@@ -46,7 +51,25 @@ void tile_gemm(const uint32_t* w, int64_t w_stride, const Bf16* base, const int6
 #pragma GCC unroll 8
   for (int m = 0; m < MR; ++m)
 #pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) _mm512_storeu_ps(out + m * out_stride + v * kLanes, acc[m][v]);
+    for (int v = 0; v < NV; ++v) _mm512_storeu_ps(out + m * out_stride + to[v], acc[m][v]);
+}
+
+template <int MR, int NV, bool Accumulate>
+void tile_gemm(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out, int64_t out_stride,
+               int64_t v_stride, int64_t v_stride2) {
+  tile_gemm_impl<MR, NV, Accumulate>(w, w_stride, base, off, n, out, out_stride, v_stride, v_stride2, kLanes, 2 * kLanes);
+}
+
+template <int MR, int NV>
+void tile_gemm_into(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out,
+                    int64_t out_stride, int64_t v_stride, int64_t v_stride2, int64_t o_stride, int64_t o_stride2) {
+  tile_gemm_impl<MR, NV, true>(w, w_stride, base, off, n, out, out_stride, v_stride, v_stride2, o_stride, o_stride2);
+}
+
+template <int NV, int... MR>
+IntoFn pick_into(int mr, std::integer_sequence<int, MR...>) {
+  IntoFn fns[] = {&tile_gemm_into<MR + 1, NV>...};
+  return fns[mr - 1];
 }
 
 template <int NV, bool Acc, int... MR>
@@ -202,6 +225,15 @@ void interleave(const float* a, const float* b, int64_t n, int64_t nb, Bf16* dst
     const __m512i p = pack_pairs(va, vb);
     const int64_t elems = 2 * (left < 16 ? left : 16);
     _mm512_mask_storeu_epi16(dst + 2 * i, elems >= 32 ? __mmask32(0xffffffffu) : __mmask32((1u << elems) - 1u), p);
+  }
+}
+
+IntoFn tile_gemm_into_for(int mr, int nv) {
+  auto seq = std::make_integer_sequence<int, kMaxMR>{};
+  switch (nv) {
+    case 1: return pick_into<1>(mr, seq);
+    case 2: return pick_into<2>(mr, seq);
+    default: return pick_into<4>(mr, seq);
   }
 }
 

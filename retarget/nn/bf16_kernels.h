@@ -33,6 +33,13 @@ using TileFn = void (*)(const uint32_t* w, int64_t w_stride, const Bf16* base, c
 constexpr int kMaxMR = 8;
 TileFn tile_gemm_for(int mr, int nv, bool accumulate = false);  // mr 1..kMaxMR, nv 1, 2 or 4
 
+// The accumulating tile_gemm with its vector v added at out + m * out_stride + (v % 2) * o_stride + (v / 2) *
+// o_stride2 instead of at v * kLanes: a tile whose vectors belong to different rows of its destination
+// (two batch elements, or one each) added there directly.
+using IntoFn = void (*)(const uint32_t* w, int64_t w_stride, const Bf16* base, const int64_t* off, int n, float* out,
+                        int64_t out_stride, int64_t v_stride, int64_t v_stride2, int64_t o_stride, int64_t o_stride2);
+IntoFn tile_gemm_into_for(int mr, int nv);  // mr 1..kMaxMR, nv 1, 2 or 4
+
 // The conv weight gradient with the taps in the lanes (conv_kernels.h tile_tap_dot) and output times
 // taken two at a time: out[m * out_stride + c * k_taps + k] = sum_b sum_t g[b][m][t] * x_c[b](tap k at t)
 // for m < MR, c < NC. g rows (bf16, zero after the last time, an even count) at g + b * g_batch + m * g_row,

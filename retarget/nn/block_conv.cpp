@@ -371,6 +371,11 @@ Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockCon
   // channels at one tap and its col2im adds go to different d_x rows; with (c_in, k) order neighbouring
   // rows added into the same row one position apart, and each add's load waited on the previous store.
   const int rows = sp.c_in * k_taps;
+  // Where a tile's vectors v % 2 and v / 2 step in d_x (tile_gemm_into): along a row, or to the next batch element.
+  const int64_t dx_batch = dx_split.by_block.stride(0);
+  const std::pair<int64_t, int64_t> into = pieces == 1                  ? std::pair<int64_t, int64_t>{bf16::kLanes, 2 * bf16::kLanes}
+                                           : piece_t == 2 * bf16::kLanes ? std::pair<int64_t, int64_t>{bf16::kLanes, dx_batch}
+                                                                         : std::pair<int64_t, int64_t>{dx_batch, 2 * dx_batch};
   const int64_t weights = plan.weight_count();
   Bf16* w16 = reinterpret_cast<Bf16*>(thread_buffer(ThreadBuffer::kBf16Weights, (weights + 1) / 2));
   const float* pw = w.data();
@@ -409,9 +414,20 @@ Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockCon
         for (int q0 = 0; q0 < rows; q0 += max_mr) {
           const int mr = std::min(max_mr, rows - q0);
           auto fn16 = bf16::tile_gemm_for(mr, nv);
+          // A tile whose rows share a tap and whose lanes are all inside the rows adds its products into d_x
+          // itself (rows c_in apart at one shift), with no pass over a tile buffer.
+          const int k_first = q0 / sp.c_in;
+          const bool one_tap = (q0 + mr - 1) / sp.c_in == k_first;
           for (int t0 = 0; t0 < t_out; t0 += piece_t) {
             const int64_t first = g_at.at(b, 0, 0, 0) + 2 * int64_t(t0);
             check_reach("block_conv bf16 output gradient pairs", first, off_max + ts.last_vector() + bf16::kVecElems, capacity);
+            if (one_tap && t0 + piece_t <= t_out) {
+              const int ci0 = q0 % sp.c_in;
+              float* d = acc + dx_split.by_block.block({b, i, ci0, k_first % s, k_first / s + t0}, {pieces, 1, mr, 1, piece_t});
+              bf16::tile_gemm_into_for(mr, nv)(wt + wt_at.block({q0, 0}, {mr, n}), wt_at.stride(0), g2 + first, off.data(), n, d,
+                                               dx_split.by_block.stride(2), ts.v_stride, ts.v_stride2, into.first, into.second);
+              continue;
+            }
             fn16(wt + wt_at.block({q0, 0}, {mr, n}), wt_at.stride(0), g2 + first, off.data(), n,
                  tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride, ts.v_stride2);
             const int valid = std::min(piece_t, t_out - t0);

@@ -92,10 +92,13 @@ std::vector<ConvCase> conv_cases() {
 }
 
 // The input gradient's products are bf16 at any stride (the forward and the weight gradient only at 1
-// and 2): the shapes above and a stride 3.
+// and 2): the shapes above, a stride 3, and whole tiles of two batch elements (t_out 32, even batch) and of
+// one (t_out 64), which add into d_x directly.
 std::vector<ConvCase> input_grad_cases() {
   std::vector<ConvCase> c = conv_cases();
   c.push_back({BlockConvSpec{3, 4, 2, 7, 7, 3, {{0, 1}, {1, 2}}}, 2, 40});
+  c.push_back({BlockConvSpec{3, 4, 2, 6, 5, 1, {{0, 1}, {1, 2}}}, 2, 36});
+  c.push_back({BlockConvSpec{3, 6, 2, 6, 15, 2, {{0, 2}, {1, 2}}}, 3, 141});
   return c;
 }
 
