@@ -325,6 +325,49 @@ PaddedRows pad_rows(const float* g, int batch, const BlockConvSpec& sp, int t_ou
   return p;
 }
 
+// The input gradient's accumulator: split into stride phases (col2im adds tap k of output t at phase
+// k % s, position k / s + t), zeroed. With one phase that layout is d_x itself, accumulated in place.
+float* phase_accumulator(const Phased& split, int s, float* dx) {
+  const int len = split.len;
+  float* acc = s == 1 ? dx : thread_buffer(ThreadBuffer::kPhasedInputGrad, split.by_row.size());
+  parallel_for(split.by_row.extent(0), [&](int64_t r0, int64_t r1) {
+    std::fill(acc + split.by_row.at(r0, 0, 0), acc + split.by_row.at(r1 - 1, s - 1, len - 1) + 1, 0.0f);
+  }, 64);
+  return acc;
+}
+
+// Adds a tile's rows into the accumulator: tile row m is transposed-weight row q0 + m, whose (channel,
+// tap) tap_of(q) gives; its `pieces` batch elements from b on, `valid` positions from t0 on.
+template <class TapOf>
+void add_tile_rows(const float* tile, const Layout<3>& tile_at, int q0, int mr, int pieces, int valid, int b, int i, int t0,
+                   int s, const Phased& split, float* acc, const TapOf& tap_of) {
+  for (int m = 0; m < mr; ++m) {
+    const auto [ci, k] = tap_of(q0 + m);
+    for (int pc = 0; pc < pieces; ++pc) {
+      float* d = acc + split.by_block.row({b + pc, i, ci, k % s, k / s + t0}, valid);
+      const float* src = tile + tile_at.row({m, pc, 0}, valid);
+      for (int t = 0; t < valid; ++t) d[t] += src[t];
+    }
+  }
+}
+
+// d_x from the phase-split accumulator (nothing to do for stride 1, where it is d_x).
+void gather_phases(const float* acc, const Phased& split, int s, int t_in, float* dx) {
+  if (s == 1) return;
+  const int len = split.len;
+  const int64_t rows = split.by_row.extent(0);
+  const auto dx_rows = Layout<2>::row_major("block_conv1d_input_grad rows [B * C_in, t]", rows, t_in);
+  parallel_for(rows, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      float* b = dx + dx_rows.row({r, 0}, t_in);
+      for (int p = 0; p < s; ++p) {
+        const float* a = acc + split.by_row.row({r, p, 0}, len);
+        for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[u];
+      }
+    }
+  }, 64);
+}
+
 // The bf16 input gradient as the fp32 one below computes it (products of the transposed weights and d_y,
 // then col2im), with the reduction over (reader, c_out) taken two output channels at a time: d_y's rows
 // become pair streams of neighbouring channels (element 2 t holds channel 2 c at t, 2 t + 1 channel 2 c + 1;
@@ -338,12 +381,7 @@ Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockCon
   Tensor dx = Tensor::empty(Shape{batch, plan.in_channels(), t_in});
   float* pdx = dx.data();
   const Phased dx_split = phased_layout("block_conv phased input gradient", batch, sp, t_in);
-  const int len = dx_split.len;
-  const int64_t rows_all = dx_split.by_row.extent(0);
-  float* acc = s == 1 ? pdx : thread_buffer(ThreadBuffer::kPhasedInputGrad, dx_split.by_row.size());
-  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
-    std::fill(acc + dx_split.by_row.at(r0, 0, 0), acc + dx_split.by_row.at(r1 - 1, s - 1, len - 1) + 1, 0.0f);
-  }, 64);
+  float* acc = phase_accumulator(dx_split, s, pdx);
   // d_y as pair streams, rows padded with zeros to whole vectors.
   const int c_pairs = (sp.c_out + 1) / 2;
   const int g_len = (t_out + bf16::kLanes - 1) / bf16::kLanes * bf16::kLanes;
@@ -430,32 +468,15 @@ Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockCon
             }
             fn16(wt + wt_at.block({q0, 0}, {mr, n}), wt_at.stride(0), g2 + first, off.data(), n,
                  tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride, ts.v_stride2);
-            const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
-            for (int m = 0; m < mr; ++m) {
-              const int q = q0 + m, k = q / sp.c_in, ci = q % sp.c_in;
-              for (int pc = 0; pc < pieces; ++pc) {
-                float* d = acc + dx_split.by_block.row({b + pc, i, ci, k % s, k / s + t0}, valid);
-                const float* src = tile + ts.out.row({m, pc, 0}, valid);
-                for (int t = 0; t < valid; ++t) d[t] += src[t];
-              }
-            }
+            add_tile_rows(tile, ts.out, q0, mr, pieces, std::min(piece_t, t_out - t0), b, i, t0, s, dx_split, acc,
+                          [&](int q) { return std::pair<int, int>{q % sp.c_in, q / sp.c_in}; });
           }
         }
       }
     }
   });
-  if (s == 1) return dx;
-  const auto dx_rows = Layout<2>::row_major("block_conv1d_input_grad rows [B * C_in, t]", rows_all, t_in);
-  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
-    for (int64_t r = r0; r < r1; ++r) {
-      float* b = pdx + dx_rows.row({r, 0}, t_in);
-      for (int p = 0; p < s; ++p) {
-        const float* a = acc + dx_split.by_row.row({r, p, 0}, len);
-        for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[u];
-      }
-    }
-  }, 64);
+  gather_phases(acc, dx_split, s, t_in, pdx);
   return dx;
 }
 
@@ -468,14 +489,8 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
   const float* pw = w.data();
   float* pdx = dx.data();
   const int s = sp.stride;
-  // The phase-split d_x; with one phase that layout is d_x itself, accumulated in place.
   const Phased dx_split = phased_layout("block_conv phased input gradient", batch, sp, t_in);
-  const int len = dx_split.len;
-  const int64_t rows_all = dx_split.by_row.extent(0);
-  float* acc = s == 1 ? pdx : thread_buffer(ThreadBuffer::kPhasedInputGrad, dx_split.by_row.size());
-  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
-    std::fill(acc + dx_split.by_row.at(r0, 0, 0), acc + dx_split.by_row.at(r1 - 1, s - 1, len - 1) + 1, 0.0f);
-  }, 64);
+  float* acc = phase_accumulator(dx_split, s, pdx);
   const PaddedRows g = pad_rows(d_y.data(), batch, sp, t_out);
   const TileShape ts = tile_shape(g.len / kernels::kVL, batch, g.by_block.stride(0));
   const int nv = ts.nv, max_mr = ts.max_mr, pieces = ts.pieces, piece_t = ts.piece_t;
@@ -517,32 +532,15 @@ Tensor input_grad_values(const Tensor& d_y, const Tensor& w, const BlockConvPlan
             check_reach("block_conv padded output gradient", first, off_max + ts.last_vector() + kernels::kVL, g.capacity);
             fn(wt + wt_at.block({q0, 0}, {mr, inner}), wt_at.stride(0), g.data + first, off.data(), inner,
                tile + ts.out.block({0, 0, 0}, {mr, pieces, piece_t}), ts.out.stride(0), ts.v_stride, ts.v_stride2);
-            const int valid = std::min(piece_t, t_out - t0);
             // col2im into the phase-split gradient: this input block's rows belong to this thread alone.
-            for (int m = 0; m < mr; ++m) {
-              int q = q0 + m, ci = q / sp.kernel, k = q % sp.kernel;
-              for (int pc = 0; pc < pieces; ++pc) {
-                float* d = acc + dx_split.by_block.row({b + pc, i, ci, k % s, k / s + t0}, valid);
-                const float* src = tile + ts.out.row({m, pc, 0}, valid);
-                for (int t = 0; t < valid; ++t) d[t] += src[t];
-              }
-            }
+            add_tile_rows(tile, ts.out, q0, mr, pieces, std::min(piece_t, t_out - t0), b, i, t0, s, dx_split, acc,
+                          [&](int q) { return std::pair<int, int>{q / sp.kernel, q % sp.kernel}; });
           }
         }
       }
     }
   });
-  if (s == 1) return dx;
-  const auto dx_rows = Layout<2>::row_major("block_conv1d_input_grad rows [B * C_in, t]", rows_all, t_in);
-  parallel_for(rows_all, [&](int64_t r0, int64_t r1) {
-    for (int64_t r = r0; r < r1; ++r) {
-      float* b = pdx + dx_rows.row({r, 0}, t_in);
-      for (int p = 0; p < s; ++p) {
-        const float* a = acc + dx_split.by_row.row({r, p, 0}, len);
-        for (int u = 0, t = p; t < t_in; ++u, t += s) b[t] = a[u];
-      }
-    }
-  }, 64);
+  gather_phases(acc, dx_split, s, t_in, pdx);
   return dx;
 }
 
