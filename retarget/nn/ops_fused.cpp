@@ -44,19 +44,29 @@ GroupLayouts group_layouts(int64_t n, int groups, int f) {
           Layout<2>::row_major("group weights [group, f]", groups, f)};
 }
 
+// sum_k a[k] b[k] in a fixed order: 16 running sums (lane l takes k = l mod 16, ascending), added in
+// lane order, then the tail. A single running sum is a chain of dependent adds the compiler may not
+// reorder (no -ffast-math); sixteen are one vector.
+inline float dot16(const float* a, const float* b, int f) {
+  constexpr int kLanes = 16;
+  float part[kLanes] = {};
+  int k = 0;
+  for (; k + kLanes <= f; k += kLanes)
+    for (int l = 0; l < kLanes; ++l) part[l] += a[k + l] * b[k + l];
+  float acc = 0.0f;
+  for (int l = 0; l < kLanes; ++l) acc += part[l];
+  for (; k < f; ++k) acc += a[k] * b[k];
+  return acc;
+}
+
 // Raw kernels: out [N, G] = sum_f x[n, g, f] w[g, f]; out [N, G, F] = s[n, g] w[g, f];
 // out [G, F] = sum_n s[n, g] x[n, g, f] (n ascending).
 void group_dot_values(const float* x, const float* w, float* out, int64_t n, int groups, int f) {
   const GroupLayouts at = group_layouts(n, groups, f);
   parallel_for(n, [&](int64_t s, int64_t e) {
     for (int64_t r = s; r < e; ++r)
-      for (int g = 0; g < groups; ++g) {
-        const float* xr = x + at.rows.row({r, g, 0}, f);
-        const float* wr = w + at.weights.row({g, 0}, f);
-        float acc = 0.0f;
-        for (int k = 0; k < f; ++k) acc += xr[k] * wr[k];
-        out[at.per_group.at(r, g)] = acc;
-      }
+      for (int g = 0; g < groups; ++g)
+        out[at.per_group.at(r, g)] = dot16(x + at.rows.row({r, g, 0}, f), w + at.weights.row({g, 0}, f), f);
   }, std::max<int64_t>(1, kGrain / (int64_t(groups) * f)));
 }
 
