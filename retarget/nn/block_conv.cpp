@@ -427,7 +427,7 @@ Tensor input_grad_values_bf16(const Tensor& d_y, const Tensor& w, const BlockCon
       // off[(r, c)] = the pair row of (o_r, c) within a batch element.
       const auto column_at = Layout<2>::row_major("block_conv bf16 reader columns [reader, channel pair]", rd.size(), c_pairs);
       const int n = static_cast<int>(column_at.size());
-      const auto wt_at = Layout<2>::row_major("block_conv bf16 transposed weight pairs [(c_in, k), (reader, pair)]", rows, n);
+      const auto wt_at = Layout<2>::row_major("block_conv bf16 transposed weight pairs [(k, c_in), (reader, pair)]", rows, n);
       uint32_t* wt = reinterpret_cast<uint32_t*>(thread_buffer(ThreadBuffer::kBf16InputGradWeights, wt_at.size()));
       std::vector<int64_t> off(n);
       std::vector<const Bf16*> even(n), odd(n);  // where column (r, c)'s two weight rows start (odd: null past c_out)
